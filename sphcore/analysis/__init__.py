@@ -1,0 +1,1 @@
+"""Measurements on particle states: gauges, free-surface elevation, steady state, errors."""

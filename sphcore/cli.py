@@ -1,0 +1,94 @@
+"""Command line: `sphcore run | info` (one command per workflow step)."""
+import argparse
+import sys
+from pathlib import Path
+
+from ._jit import set_threads
+from .scene import SceneError
+
+
+def _common_scene_args(p):
+    p.add_argument("--dp", type=float, help="particle spacing [m] (overrides the scene's dp)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scene value, e.g. --set time.tmax=2 (repeatable)")
+
+
+def cmd_run(a):
+    from .scene import load_scene
+    from .solver import Interrupted, Run
+    threads = set_threads(a.threads)
+    try:
+        if a.resume:
+            run = Run.resume(a.resume, a.overrides, progress=not a.quiet)
+            out = Path(a.resume)
+        else:
+            if not a.scene or not a.out:
+                print("sphcore run: give SCENE and --out DIR (or --resume DIR)", file=sys.stderr)
+                return 2
+            scene = load_scene(a.scene, a.overrides, a.dp)
+            out = Path(a.out)
+            if (out / "state.nc").exists() and not a.force:
+                print(f"sphcore run: {out / 'state.nc'} exists; use --force to overwrite it or "
+                      f"--resume {out} to extend it", file=sys.stderr)
+                return 2
+            run = Run(scene, out, progress=not a.quiet)
+        m = run.model
+        print(f"scene {m.scene.name}: {len(run.state.rho)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
+              f"c0 = {m.c0:.4g} m/s, terms: {m.terms()}, {threads} thread(s)")
+        summary = run.run()
+    except SceneError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except Interrupted as e:
+        print(f"interrupted: {e}", file=sys.stderr)
+        return 130
+    print(summary.text())
+    print(f"wrote {out / 'state.nc'}, {out / 'monitors.nc'}" + (f", {out / 'vtk/particles.pvd'}" if run.vtk else ""))
+    return 0
+
+
+def cmd_info(a):
+    import xarray as xr
+    path = Path(a.file)
+    if not path.is_file():
+        print(f"sphcore info: {path}: no such file", file=sys.stderr)
+        return 2
+    with xr.open_dataset(path) as ds:
+        at = ds.attrs
+        print(f"{path}: {at.get('title', 'netCDF file')}")
+        dims = ", ".join(f"{k} = {v}" for k, v in ds.sizes.items())
+        print(f"  dims: {dims}")
+        if "time" in ds.coords and ds.sizes.get("time"):
+            t = ds["time"].values
+            print(f"  time: {t[0]:.6g} .. {t[-1]:.6g} s ({len(t)} records)")
+        for name, var in ds.data_vars.items():
+            print(f"  {name}{tuple(var.dims)} [{var.attrs.get('units', '')}]")
+        keys = ["dim", "dp", "h", "c0", "B", "kernel", "integrator", "boundary_modes", "sphcore_version",
+                "wall_time_s", "steps", "particle_steps_per_s", "complete"]
+        for k in keys + sorted(k for k in at if k.startswith(("term_", "timer_", "excluded_", "provenance_"))):
+            if k in at:
+                print(f"  {k}: {at[k]}")
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="sphcore", description="numba WCSPH runs for coarse-to-fine studies")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a scene")
+    r.add_argument("scene", nargs="?", help="scene YAML file")
+    r.add_argument("--out", help="output directory (state.nc, monitors.nc, vtk/)")
+    r.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoint")
+    r.add_argument("--threads", type=int, help="numba threads (default: all cores)")
+    r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    _common_scene_args(r)
+    r.set_defaults(func=cmd_run)
+    i = sub.add_parser("info", help="say what a state.nc or monitors.nc holds")
+    i.add_argument("file")
+    i.set_defaults(func=cmd_info)
+    a = ap.parse_args(argv)
+    return a.func(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

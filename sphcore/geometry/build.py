@@ -1,0 +1,151 @@
+"""Turn a scene's geometry into particles: positions, kinds, mk numbers, initial velocity.
+
+Shapes are drawn in order at the scene's dp. A fillbox floods, from its seed, the lattice points
+of its box that are at least 0.9 dp from every particle drawn before it (so it fills exactly the
+region the walls enclose). The result is checked before anything runs: some fluid, nothing
+outside the domain, no fluid on top of a wall.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._jit import jit
+from ..constants import FIXED, FLUID
+from ..neighbours import make_grid, nearest_distance, sort_by_cell
+from ..scene import Scene, SceneError
+from . import shapes
+
+FILL_CLEARANCE = 0.9  # a fillbox point must be this many dp from any particle drawn before
+OVERLAP = 0.5  # fluid closer than this many dp to a wall particle is an error
+
+
+@dataclass
+class Particles:
+    """Particles of a scene before the run: arrays of length N (positions padded to 3)."""
+
+    pos: np.ndarray  # (N, 3) [m]
+    vel: np.ndarray  # (N, 3) [m/s]
+    kind: np.ndarray  # (N,) FLUID / FIXED / MOVING
+    mk: np.ndarray  # (N,) mk of the shape
+    shape: np.ndarray  # (N,) index of the geometry item that made the particle
+
+    def __len__(self):
+        return len(self.kind)
+
+
+def _shape_points(s, dp, dim):
+    t, role = s["type"], s.get("role", "fluid")
+    pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
+    if t == "box":
+        lo, hi = pad(s["min"]), pad(s["max"])
+        if s.get("hollow"):
+            return shapes.box_walls(lo, hi, dp, dim, s["layers"], s["faces"])
+        return shapes.box_solid(lo, hi, dp, dim)
+    if t == "circle":
+        return shapes.disc(s["center"], s["radius"], dp, role, s.get("layers"), s.get("inside", False))
+    if t == "cylinder":
+        return shapes.cylinder(s["center"], s["radius"], s["length"], s["axis"], dp, role,
+                               s.get("layers"), s.get("inside", False))
+    if t == "polygon":
+        return shapes.polygon(s["vertices"], dp, role, s.get("layers"))
+    raise AssertionError(t)
+
+
+@jit
+def _flood(free, seed):
+    """Cells of the boolean grid `free` (nx, ny, nz) connected to `seed` through faces."""
+    nx, ny, nz = free.shape
+    filled = np.zeros(free.shape, np.bool_)
+    queue = np.empty((free.size, 3), np.int64)
+    queue[0] = seed
+    filled[seed[0], seed[1], seed[2]] = True
+    head, tail = 0, 1
+    while head < tail:
+        i, j, k = queue[head]
+        head += 1
+        for di, dj, dk in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
+            a, b, c = i + di, j + dj, k + dk
+            if 0 <= a < nx and 0 <= b < ny and 0 <= c < nz and free[a, b, c] and not filled[a, b, c]:
+                filled[a, b, c] = True
+                queue[tail] = (a, b, c)
+                tail += 1
+    return filled
+
+
+def _distance_to(points, others, dp, lo, hi):
+    """Distance from each point to the nearest of `others`, capped at 2 dp."""
+    if len(others) == 0 or len(points) == 0:
+        return np.full(len(points), np.inf)
+    grid = make_grid(lo, hi, 2.0 * dp)
+    order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
+    return nearest_distance(points, others[order], cells, grid, 2.0 * dp)
+
+
+def _fillbox(s, dp, dim, drawn, src, key):
+    pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
+    lo, hi = pad(s["min"]), pad(s["max"])
+    axes = [shapes._axis_points(lo[d], hi[d], dp) for d in range(dim)]
+    pts = shapes._grid(axes, dim)
+    shape = [len(a) for a in axes] + [1] * (3 - dim)
+    box_lo = [lo[d] - 2 * dp for d in range(3)]
+    box_hi = [hi[d] + 2 * dp for d in range(3)]
+    free = _distance_to(pts, drawn, dp, box_lo, box_hi) >= FILL_CLEARANCE * dp
+    free = free.reshape(shape)
+    seed = [int(np.clip(np.floor((s["seed"][d] - lo[d]) / dp), 0, shape[d] - 1)) for d in range(dim)]
+    seed += [0] * (3 - dim)
+    if not free[tuple(seed)]:
+        raise SceneError(src, f"{key}.seed", f"the seed {s['seed']} lies on or next to a wall at dp = {dp:g}")
+    filled = _flood(free, np.array(seed, np.int64)).ravel()
+    return pts[filled]
+
+
+def build_particles(scene: Scene) -> Particles:
+    """Draw every shape of the scene at its dp and check the result."""
+    dp, dim, src = scene.dp, scene.dim, scene.source
+    pos, vel, kind, mk, idx = [], [], [], [], []
+    for i, s in enumerate(scene.geometry):
+        key = f"geometry[{i}]"
+        drawn = np.concatenate(pos) if pos else np.zeros((0, 3))
+        if s["type"] == "fillbox":
+            p = _fillbox(s, dp, dim, drawn, src, key)
+        else:
+            p = _shape_points(s, dp, dim)
+        if len(p) == 0:
+            raise SceneError(src, key, f"the shape makes no particle at dp = {dp:g}")
+        fluid = s.get("role", "fluid") == "fluid"
+        v = np.zeros((len(p), 3))
+        if fluid and "velocity" in s:
+            v[:, :dim] = s["velocity"]
+        pos.append(p)
+        vel.append(v)
+        kind.append(np.full(len(p), FLUID if fluid else FIXED, np.int32))
+        mk.append(np.full(len(p), s.get("mk", 0), np.int32))
+        idx.append(np.full(len(p), i, np.int32))
+    parts = Particles(np.concatenate(pos), np.concatenate(vel), np.concatenate(kind),
+                      np.concatenate(mk), np.concatenate(idx))
+    check_particles(scene, parts)
+    return parts
+
+
+def check_particles(scene: Scene, parts: Particles):
+    """Errors for a particle set that cannot run: no fluid, outside the domain, overlaps."""
+    src, dp = scene.source, scene.dp
+    fluid = parts.kind == FLUID
+    if not fluid.any():
+        raise SceneError(src, "geometry", f"no fluid particles at dp = {dp:g}")
+    lo = np.array(scene.domain_min)
+    hi = np.array(scene.domain_max)
+    dim = scene.dim
+    outside = ((parts.pos[:, :dim] < lo[:dim]) | (parts.pos[:, :dim] > hi[:dim])).any(1)
+    if outside.any():
+        i = int(parts.shape[np.argmax(outside)])
+        raise SceneError(src, f"geometry[{i}]", f"{int(outside.sum())} particle(s) lie outside the domain "
+                         f"{list(lo[:dim])} .. {list(hi[:dim])}")
+    bound = ~fluid
+    if bound.any():
+        d = _distance_to(parts.pos[fluid], parts.pos[bound], dp, lo - 2 * dp, hi + 2 * dp)
+        bad = d < OVERLAP * dp
+        if bad.any():
+            i = int(parts.shape[fluid][np.argmax(bad)])
+            raise SceneError(src, f"geometry[{i}]", f"{int(bad.sum())} fluid particle(s) overlap boundary "
+                             f"particles (closer than {OVERLAP} dp): the fluid shape reaches into a wall")

@@ -1,0 +1,81 @@
+"""netCDF4 files appended one record at a time along an unlimited `time` dimension.
+
+The file is written under `<name>.part` and renamed when the run completes, so an interrupted
+run never leaves a file that looks complete. Files open with `xarray.open_dataset`.
+"""
+from pathlib import Path
+
+import netCDF4
+import numpy as np
+
+from . import finish, part_name
+
+
+class Appender:
+    """A netCDF file with static variables and variables over the unlimited `time` dim.
+
+    dims: {name: size} for the fixed dims; static: {name: (dims, array, units)};
+    series: {name: (dims, dtype, units)} with dims starting at 'time'."""
+
+    def __init__(self, path, dims, static, series, attrs, resume_records=None):
+        self.path = Path(path)
+        self.part = part_name(self.path)
+        self.series = series
+        if resume_records is not None:
+            self._truncate(resume_records)
+            self.ds = netCDF4.Dataset(self.part, "a")
+            self.n = resume_records
+            return
+        self.part.parent.mkdir(parents=True, exist_ok=True)
+        self.ds = ds = netCDF4.Dataset(self.part, "w", format="NETCDF4")
+        ds.createDimension("time", None)
+        for name, size in dims.items():
+            ds.createDimension(name, size)
+        t = ds.createVariable("time", "f8", ("time",))
+        t.units = "s"
+        t.long_name = "simulated time"
+        for name, (vdims, data, units) in static.items():
+            v = ds.createVariable(name, np.asarray(data).dtype, vdims)
+            v[:] = data
+            if units:
+                v.units = units
+        for name, (vdims, dtype, units) in series.items():
+            fill = np.nan if np.dtype(dtype).kind == "f" else None
+            v = ds.createVariable(name, dtype, vdims, zlib=False, fill_value=fill)
+            if units:
+                v.units = units
+        self.set_attrs(attrs)
+        self.n = 0
+
+    def _truncate(self, n):
+        """Keep the first n records of an existing .part file (for --resume)."""
+        tmp = self.part.with_name(self.part.name + ".tmp")
+        with netCDF4.Dataset(self.part) as src, netCDF4.Dataset(tmp, "w", format="NETCDF4") as dst:
+            dst.setncatts({k: src.getncattr(k) for k in src.ncattrs()})
+            for name, dim in src.dimensions.items():
+                dst.createDimension(name, None if dim.isunlimited() else len(dim))
+            for name, var in src.variables.items():
+                fill = getattr(var, "_FillValue", None)
+                out = dst.createVariable(name, var.dtype, var.dimensions, fill_value=fill)
+                out.setncatts({k: var.getncattr(k) for k in var.ncattrs() if k != "_FillValue"})
+                out[:] = var[:n] if var.dimensions and var.dimensions[0] == "time" else var[:]
+        tmp.replace(self.part)
+
+    def set_attrs(self, attrs):
+        for k, v in attrs.items():
+            self.ds.setncattr(k, v if not isinstance(v, bool) else int(v))
+
+    def append(self, time, **values):
+        k = self.n
+        self.ds["time"][k] = time
+        for name, arr in values.items():
+            self.ds[name][k] = arr
+        self.n += 1
+        self.ds.sync()
+
+    def close(self, complete: bool, attrs=None):
+        if attrs:
+            self.set_attrs(attrs)
+        self.ds.close()
+        if complete:
+            finish(self.path)

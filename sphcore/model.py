@@ -1,0 +1,109 @@
+"""The numerical model of a scene: constants (h, c0, B), the enabled terms, grid and limits.
+
+Everything the time loop needs is decided here, before it starts: each physics term is a
+namedtuple when the scene switches it on and None when it is off (DESIGN.md §4).
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import FLUID
+from .integrators import Limits
+from .kernels import evaluate, make_kernel
+from .neighbours import Grid, make_grid
+from .physics.density_diffusion import make_ddt
+from .physics.eos import Tait, hydrostatic_density, make_tait
+from .physics.forces import Tensile
+from .physics.viscosity import Laminar, make_viscosity
+from .scene import Scene, SceneError
+
+MAX_MOVE = 0.9  # a fluid particle moving further than this many cells in one step is excluded
+
+
+@dataclass
+class Model:
+    scene: Scene
+    dim: int
+    dp: float  # [m]
+    h: float  # [m]
+    c0: float  # [m/s]
+    hswl: float  # [m]
+    eos: Tait
+    kernel: tuple
+    visc: tuple | None
+    ddt: tuple | None
+    tensile: tuple | None
+    grid: Grid
+    limits: Limits
+    dt_min: float  # [s]
+    dt_visc: float  # [s] viscous stability limit (inf without laminar viscosity)
+    mass: float  # particle mass rho0 dp^dim [kg]
+
+    def terms(self) -> dict:
+        """The enabled terms by name (what the run computes), for outputs and reports."""
+        return {"kernel": type(self.kernel).__name__,
+                "viscosity": type(self.visc).__name__ if self.visc else "none",
+                "density_diffusion": type(self.ddt).__name__ if self.ddt else "none",
+                "tensile_correction": "on" if self.tensile else "off"}
+
+
+def fluid_height(pos, kind, dim, dp):
+    """Height of the fluid [m]: top of the highest minus bottom of the lowest fluid particle."""
+    z = pos[kind == FLUID, dim - 1]
+    return float(z.max() - z.min() + dp)
+
+
+def make_model(scene: Scene, pos, kind) -> Model:
+    """Derive the model from a scene and its particles (positions decide hswl)."""
+    dim, dp = scene.dim, scene.dp
+    h = scene.h
+    g = np.array(scene.gravity)
+    hswl = scene.hswl_given or fluid_height(pos, kind, dim, dp)
+    if scene.c0_given:
+        c0 = float(scene.c0_given)
+    else:
+        c0 = scene.coefsound * math.sqrt(np.linalg.norm(g) * hswl)
+    eos = make_tait(scene.rho0, c0, scene.gamma)
+    kernel = make_kernel(scene.kernel, h, dim)
+    visc = make_viscosity(scene.viscosity, c0, h)
+    ddt = make_ddt(scene.density_diffusion, h, c0, eos, g)
+    tensile = None
+    if scene.tensile:
+        w_dp = float(evaluate(kernel, np.array([dp]))[0][0])
+        tensile = Tensile(1.0 / w_dp)
+    lo, hi = np.array(scene.domain_min), np.array(scene.domain_max)
+    # 2D: the grid is one cell thick in z
+    try:
+        grid = make_grid(lo, hi, 2.0 * h, scene.periodic)
+    except ValueError as e:
+        raise SceneError(scene.source, "domain.periodic", str(e)) from None
+    period = np.array(grid.period)
+    limits = Limits(g + np.array(scene.body_force), lo, hi, period, scene.rho0,
+                    scene.exclusion["rho_min"], scene.exclusion["rho_max"],
+                    MAX_MOVE * float(np.min(grid.cs[:dim])))
+    dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
+    return Model(scene, dim, dp, h, c0, hswl, eos, kernel, visc, ddt, tensile, grid, limits,
+                 scene.time["dt_min_coef"] * h / c0, dt_visc, scene.rho0 * dp**dim)
+
+
+def initial_density(model: Model, pos, kind, mode="hydrostatic"):
+    """Initial density [kg/m^3]: rho0, or hydrostatic below the top of each fluid column
+    (columns dp wide; boundary particles take the column of fluid above them, if any)."""
+    rho = np.full(len(kind), model.eos.rho0)
+    g = float(np.linalg.norm(model.scene.gravity))
+    if mode == "uniform" or g == 0.0:
+        return rho
+    dim, dp = model.dim, model.dp
+    up = dim - 1
+    keys = np.floor(pos[:, :up] / dp).astype(np.int64)
+    fluid = kind == FLUID
+    tops = {}
+    for key, z in zip(map(tuple, keys[fluid]), pos[fluid, up]):
+        if z > tops.get(key, -np.inf):
+            tops[key] = z
+    top = np.array([tops.get(tuple(k), np.nan) for k in keys]) + 0.5 * dp
+    depth = top - pos[:, up]
+    wet = np.isfinite(depth) & (depth > 0)
+    rho[wet] = hydrostatic_density(model.eos, g, depth[wet])
+    return rho

@@ -1,0 +1,210 @@
+"""Cell-linked list: particles sorted by cell (counting sort), with the neighbour cells of each
+cell precomputed as contiguous particle ranges plus the shift of their periodic image.
+
+Cells have side >= 2h (the kernel support) on every axis, so all neighbours of a particle lie in
+its own cell and the adjacent ones. Cells are numbered x fastest, so the three cells of a row
+along x are one contiguous range of sorted particles (split in two only across a periodic x edge).
+Inactive particles are sorted into an extra bin after the last cell and are never visited.
+"""
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import prange
+
+from ._jit import jit, pjit
+
+# lo: lower corner [m]; cs: cell side per axis [m]; n: cells per axis; period: image shift per
+# axis [m] (0 for non-periodic axes). Arrays of 3 (numba's parallel loops do not take nested
+# tuples); 2D uses n[2] = 1.
+Grid = namedtuple("Grid", ["lo", "cs", "n", "period"])
+# start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
+# cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c,
+# shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used.
+Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng"])
+
+
+def make_grid(lo, hi, support, periodic=(False, False, False)):
+    """Grid over the box [lo, hi] (3-vectors, m) for kernel support `support` = 2h [m].
+
+    A periodic axis needs at least 3 cells so that no cell is its own neighbour twice."""
+    lo = [float(v) for v in lo]
+    hi = [float(v) for v in hi]
+    n, cs, period = [], [], []
+    for d in range(3):
+        length = hi[d] - lo[d]
+        if length <= 0.0:
+            n.append(1)
+            cs.append(max(support, 1.0))
+            period.append(0.0)
+            continue
+        nd = max(1, int(math.floor(length / support)))
+        if periodic[d] and nd < 3:
+            raise ValueError(f"periodic axis {'xyz'[d]} spans {length:g} m, under 3 kernel supports "
+                             f"(3 x {support:g} m): make the domain longer or dp smaller")
+        n.append(nd)
+        cs.append(length / nd)
+        period.append(length if periodic[d] else 0.0)
+    return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period))
+
+
+@jit
+def cell_coords(grid, x, y, z):
+    """Integer cell coordinates of a point, clamped into the grid."""
+    cx = min(max(int((x - grid.lo[0]) / grid.cs[0]), 0), grid.n[0] - 1)
+    cy = min(max(int((y - grid.lo[1]) / grid.cs[1]), 0), grid.n[1] - 1)
+    cz = min(max(int((z - grid.lo[2]) / grid.cs[2]), 0), grid.n[2] - 1)
+    return cx, cy, cz
+
+
+@pjit
+def _cell_index(pos, active, grid):
+    nc = grid.n[0] * grid.n[1] * grid.n[2]
+    out = np.empty(pos.shape[0], np.int64)
+    for i in prange(pos.shape[0]):
+        if active[i]:
+            cx, cy, cz = cell_coords(grid, pos[i, 0], pos[i, 1], pos[i, 2])
+            out[i] = cx + grid.n[0] * (cy + grid.n[1] * cz)
+        else:
+            out[i] = nc
+    return out
+
+
+@jit
+def _counting_sort(cidx, nbins):
+    count = np.zeros(nbins + 1, np.int64)
+    for i in range(cidx.size):
+        count[cidx[i] + 1] += 1
+    for c in range(nbins):
+        count[c + 1] += count[c]
+    start = count.copy()
+    order = np.empty(cidx.size, np.int64)
+    for i in range(cidx.size):  # stable: keeps the previous order inside a cell
+        c = cidx[i]
+        order[count[c]] = i
+        count[c] += 1
+    return order, start
+
+
+@pjit
+def _neighbour_ranges(start, grid):
+    nx, ny, nz = grid.n[0], grid.n[1], grid.n[2]
+    nc = nx * ny * nz
+    rng = np.zeros((nc, 27, 2), np.int64)
+    shift = np.zeros((nc, 27, 3))
+    nrng = np.zeros(nc, np.int64)
+    for c in prange(nc):
+        cx = c % nx
+        cy = (c // nx) % ny
+        cz = c // (nx * ny)
+        k = 0
+        for oz in range(-1, 2):
+            z = cz + oz
+            sz = 0.0
+            if z < 0 or z >= nz:
+                if grid.period[2] == 0.0:
+                    continue
+                sz = grid.period[2] if z >= nz else -grid.period[2]
+                z = z % nz
+            if nz == 1 and oz != 0:
+                continue
+            for oy in range(-1, 2):
+                y = cy + oy
+                sy = 0.0
+                if y < 0 or y >= ny:
+                    if grid.period[1] == 0.0:
+                        continue
+                    sy = grid.period[1] if y >= ny else -grid.period[1]
+                    y = y % ny
+                row = nx * (y + ny * z)
+                # the row's x cells: merge the non-wrapped ones into one range
+                x0 = max(cx - 1, 0)
+                x1 = min(cx + 1, nx - 1)
+                rng[c, k, 0] = start[row + x0]
+                rng[c, k, 1] = start[row + x1 + 1]
+                shift[c, k, 0] = 0.0
+                shift[c, k, 1] = sy
+                shift[c, k, 2] = sz
+                k += 1
+                if grid.period[0] != 0.0:
+                    if cx - 1 < 0:
+                        rng[c, k, 0] = start[row + nx - 1]
+                        rng[c, k, 1] = start[row + nx]
+                        shift[c, k, 0] = -grid.period[0]
+                        shift[c, k, 1] = sy
+                        shift[c, k, 2] = sz
+                        k += 1
+                    if cx + 1 > nx - 1:
+                        rng[c, k, 0] = start[row]
+                        rng[c, k, 1] = start[row + 1]
+                        shift[c, k, 0] = grid.period[0]
+                        shift[c, k, 1] = sy
+                        shift[c, k, 2] = sz
+                        k += 1
+        nrng[c] = k
+    return rng, shift, nrng
+
+
+def sort_by_cell(pos, active, grid):
+    """Permutation that sorts particles by cell (inactive last), and the cell ranges.
+
+    pos: (N, 3) positions [m]; active: (N,) bool. Returns (order, Cells) where Cells refer to
+    the particles *after* applying `order`."""
+    cidx = _cell_index(pos, active, grid)
+    nc = grid.n[0] * grid.n[1] * grid.n[2]
+    order, start = _counting_sort(cidx, nc + 1)
+    rng, shift, nrng = _neighbour_ranges(start, grid)
+    return order, Cells(start, cidx[order], rng, shift, nrng)
+
+
+def wrap_periodic(pos, grid):
+    """Bring positions back into the box along periodic axes (in place)."""
+    for d in range(3):
+        if grid.period[d] != 0.0:
+            pos[:, d] = grid.lo[d] + np.mod(pos[:, d] - grid.lo[d], grid.period[d])
+
+
+@pjit
+def count_neighbours(pos, cells, support):
+    """Number of neighbours within `support` of each sorted active particle (itself excluded)."""
+    n = cells.start[cells.start.size - 2]
+    out = np.zeros(pos.shape[0], np.int64)
+    s2 = support * support
+    for i in prange(n):
+        c = cells.cell[i]
+        m = 0
+        for k in range(cells.nrng[c]):
+            for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+                dx = pos[i, 0] - pos[j, 0] - cells.shift[c, k, 0]
+                dy = pos[i, 1] - pos[j, 1] - cells.shift[c, k, 1]
+                dz = pos[i, 2] - pos[j, 2] - cells.shift[c, k, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 < s2 and j != i:
+                    m += 1
+        out[i] = m
+    return out
+
+
+@jit
+def point_cell(grid, x, y, z):
+    """Cell number of an arbitrary point (clamped into the grid)."""
+    cx, cy, cz = cell_coords(grid, x, y, z)
+    return cx + grid.n[0] * (cy + grid.n[1] * cz)
+
+
+@pjit
+def nearest_distance(points, pos, cells, grid, rmax):
+    """Distance [m] from each point (M, 3) to the nearest sorted active particle, capped at rmax
+    (which must not exceed the grid's cell side)."""
+    out = np.empty(points.shape[0])
+    for a in prange(points.shape[0]):
+        c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
+        best = rmax * rmax
+        for k in range(cells.nrng[c]):
+            for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+                dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
+                dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
+                dz = points[a, 2] - pos[j, 2] - cells.shift[c, k, 2]
+                best = min(best, dx * dx + dy * dy + dz * dz)
+        out[a] = np.sqrt(best)
+    return out

@@ -1,0 +1,1 @@
+"""Physics terms, one module per family; `forces.interact` sums the enabled ones in one pass."""

@@ -1,0 +1,74 @@
+"""Density diffusion terms (DDT) added to the continuity equation (notes §1.6).
+
+Molteni & Colagrossi (2009):
+    D_a = delta 2h c0 sum_b (rho_a - rho_b) F_ab r^2/(r^2 + eta^2) V_b
+Fourtakas et al. (2019), the hydrostatic part removed:
+    D_a = -delta 2h c0 sum_b [(rho_b - rho_a) - rho^H_ab] F_ab r^2/(r^2 + eta^2) V_b
+    rho^H_ab = rho0 [(1 - rho0 (g . r_ab)/B)^(1/gamma) - 1]   (g . r_ab = -|g| z_ab)
+With DBC walls the sum runs over fluid neighbours only; `molteni` and `fourtakas` cancel the whole
+term of a fluid particle that has any boundary neighbour, `fourtakas_full` keeps it (notes §1.6).
+"""
+from collections import namedtuple
+
+from numba import types
+from numba.extending import overload
+
+# c = delta 2h c0 [m^2/s]
+MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])
+# c = delta 2h c0; rho0 [kg/m^3]; k = rho0/B [s^2/m^2]; gx, gy, gz [m/s^2]; inv_gamma
+Fourtakas = namedtuple("Fourtakas", ["c", "rho0", "k", "gx", "gy", "gz", "inv_gamma"])
+FourtakasFull = namedtuple("FourtakasFull", ["c", "rho0", "k", "gx", "gy", "gz", "inv_gamma"])
+
+MODELS = ("none", "molteni", "fourtakas", "fourtakas_full")
+
+
+def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
+    """DDT term from the scene's `physics.density_diffusion` block, or None when switched off."""
+    model = spec.get("model", "none")
+    if model == "none":
+        return None
+    c = float(spec.get("delta", 0.1)) * 2.0 * h * c0
+    if model == "molteni":
+        return MolteniColagrossi(c)
+    g = [float(v) for v in gravity] + [0.0] * (3 - len(gravity))
+    args = (c, eos.rho0, eos.rho0 / eos.B, g[0], g[1], g[2], 1.0 / eos.gamma)
+    if model == "fourtakas":
+        return Fourtakas(*args)
+    if model == "fourtakas_full":
+        return FourtakasFull(*args)
+    raise ValueError(f"unknown density diffusion model {model!r}")
+
+
+def _cls(t):
+    return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
+
+
+def ddt_pair(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
+    """Contribution of fluid neighbour b to D_a [kg/m^3/s] (jitted code only)."""
+
+
+@overload(ddt_pair, inline="always")
+def _ddt_pair(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
+    if _cls(ddt) is MolteniColagrossi:
+        def molteni(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
+            return ddt.c * (rho_a - rho_b) * F * r2 / (r2 + eta2) * V_b
+        return molteni
+    if _cls(ddt) in (Fourtakas, FourtakasFull):
+        def fourtakas(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
+            gr = ddt.gx * dx + ddt.gy * dy + ddt.gz * dz
+            rho_h = ddt.rho0 * ((1.0 - ddt.k * gr) ** ddt.inv_gamma - 1.0)
+            return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 / (r2 + eta2) * V_b
+        return fourtakas
+
+
+def cancels_near_boundary(ddt):
+    """True when a boundary neighbour switches the particle's whole DDT off (jitted only)."""
+
+
+@overload(cancels_near_boundary, inline="always")
+def _cancels_near_boundary(ddt):
+    cancel = _cls(ddt) is not FourtakasFull
+
+    def impl(ddt):
+        return cancel
+    return impl

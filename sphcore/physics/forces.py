@@ -1,0 +1,112 @@
+"""The fused pair loop: momentum, continuity and density diffusion for every active particle.
+
+Gather form over the cell list: each particle sums its own neighbours, so the loop runs in
+parallel without atomics and gives the same bits for the same inputs. The terms that are on
+arrive as namedtuples, the ones that are off as None; numba prunes `is not None` branches at
+compile time, so a scene pays only for the terms it uses.
+
+Fluid particle a (notes §1.4, §1.5):
+    dv_a/dt   = -sum_b m_b [(p_a + p_b)/(rho_a rho_b) + tensile_ab] F_ab r_ab + viscous_a
+    drho_a/dt =  rho_a sum_b V_b (v_ab . r_ab) F_ab + D_a
+DBC boundary particle a (fluid neighbours only): drho_a/dt = rho_a sum_j V_j (v_aj . r_aj) F_aj.
+Also per particle: vdt_a = max_b h |v_ab . r_ab| / (r^2 + eta^2) for the time step [1/s].
+"""
+from collections import namedtuple
+
+import numpy as np
+from numba import prange
+
+from .._jit import pjit
+from ..constants import FLUID
+from ..kernels import kernel_f, kernel_w
+from .density_diffusion import cancels_near_boundary, ddt_pair
+from .viscosity import viscous_accel
+
+# Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(dp)
+Tensile = namedtuple("Tensile", ["inv_wdp"])
+
+
+@pjit
+def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ace, drho, vdt):
+    """Fill ace [m/s^2] (gravity excluded), drho [kg/m^3/s] and vdt [1/s] of the sorted active
+    particles. pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int."""
+    start, cellof, rng, shift, nrng = cells
+    n_active = start[start.size - 2]
+    h = kernel.h
+    s2 = 4.0 * h * h
+    eta2 = 0.01 * h * h
+    for i in prange(n_active):
+        c = cellof[i]
+        xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
+        ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
+        rho_i = rho[i]
+        p_i = p[i]
+        fluid_i = kind[i] == FLUID
+        ax = 0.0
+        ay = 0.0
+        az = 0.0
+        dr = 0.0
+        dd = 0.0
+        vmax = 0.0
+        near_bound = False
+        if tensile is not None:
+            R_i = (0.01 if p_i > 0.0 else -0.2) * p_i / (rho_i * rho_i)
+        for k in range(nrng[c]):
+            sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
+            for j in range(rng[c, k, 0], rng[c, k, 1]):
+                dx = xi - pos[j, 0] - sx
+                dy = yi - pos[j, 1] - sy
+                dz = zi - pos[j, 2] - sz
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= s2 or j == i:
+                    continue
+                fluid_j = kind[j] == FLUID
+                if not (fluid_i or fluid_j):
+                    continue  # no boundary-boundary interaction
+                r = np.sqrt(r2)
+                F = kernel_f(kernel, r)
+                dvx = ui - vel[j, 0]
+                dvy = vi - vel[j, 1]
+                dvz = wi - vel[j, 2]
+                vr = dvx * dx + dvy * dy + dvz * dz
+                m_j = mass[j]
+                rho_j = rho[j]
+                V_j = m_j / rho_j
+                dr += V_j * vr * F
+                mu = h * abs(vr) / (r2 + eta2)
+                if mu > vmax:
+                    vmax = mu
+                if not fluid_i:
+                    continue
+                pij = (p_i + p[j]) / (rho_i * rho_j)
+                if tensile is not None:
+                    R_j = (0.01 if p[j] > 0.0 else -0.2) * p[j] / (rho_j * rho_j)
+                    fab = kernel_w(kernel, r) * tensile.inv_wdp
+                    fab2 = fab * fab
+                    pij += (R_i + R_j) * fab2 * fab2
+                gx = -m_j * pij * F
+                ax += gx * dx
+                ay += gx * dy
+                az += gx * dz
+                if visc is not None:
+                    vx, vy, vz = viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, eta2, F,
+                                               rho_i, rho_j)
+                    ax += m_j * vx
+                    ay += m_j * vy
+                    az += m_j * vz
+                if ddt is not None:
+                    if fluid_j:
+                        dd += ddt_pair(ddt, dx, dy, dz, r2, eta2, F, rho_i, rho_j, V_j)
+                    else:
+                        near_bound = True
+        ace[i, 0] = ax
+        ace[i, 1] = ay
+        ace[i, 2] = az
+        if ddt is not None:
+            if near_bound and cancels_near_boundary(ddt):
+                dd = 0.0
+            dr = rho_i * dr + dd
+        else:
+            dr = rho_i * dr
+        drho[i] = dr
+        vdt[i] = vmax

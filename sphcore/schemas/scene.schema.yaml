@@ -1,0 +1,235 @@
+# JSON-schema (2020-12) of an sphcore scene. Units SI. Every key has a one-line description;
+# keys with a `default` may be left out. Unknown keys are errors.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: sphcore scene
+type: object
+additionalProperties: false
+required: [dim, dp, domain, geometry, time]
+$defs:
+  vec:
+    description: a point or vector, one number per dimension
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 3
+  mk:
+    description: the shape's mk number (groups particles for boundary conditions and outputs)
+    type: integer
+    minimum: 0
+    default: 0
+  role:
+    description: what the shape's particles are
+    enum: [fluid, boundary]
+  layers:
+    description: number of boundary particle layers (null = enough for the kernel, ceil(2h/dp))
+    type: [integer, "null"]
+    minimum: 1
+    default: null
+  velocity:
+    description: initial velocity of the shape's fluid particles [m/s]
+    $ref: "#/$defs/vec"
+properties:
+  name:
+    description: name of the scene (defaults to the file name)
+    type: string
+  description:
+    description: free text shown by `sphcore info`
+    type: string
+  dim:
+    description: number of space dimensions (2D uses x, y with gravity along -y; 3D x, y, z)
+    enum: [2, 3]
+  dp:
+    description: initial particle spacing [m]
+    type: number
+    exclusiveMinimum: 0
+  domain:
+    description: the simulated box; fluid leaving it is excluded
+    type: object
+    additionalProperties: false
+    required: [min, max]
+    properties:
+      min: {$ref: "#/$defs/vec", description: "lower corner of the domain [m]"}
+      max: {$ref: "#/$defs/vec", description: "upper corner of the domain [m]"}
+      periodic:
+        description: axes with periodic boundaries
+        type: array
+        items: {enum: [x, y, z]}
+        uniqueItems: true
+        default: []
+  fluid:
+    description: fluid properties and equation of state
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rho0: {description: "reference density [kg/m^3]", type: number, exclusiveMinimum: 0, default: 1000.0}
+      gamma: {description: "Tait exponent [-]", type: number, exclusiveMinimum: 0, default: 7.0}
+      coefsound: {description: "c0 = coefsound sqrt(g hswl) when c0 is not given [-]", type: number, exclusiveMinimum: 0, default: 20.0}
+      c0: {description: "speed of sound [m/s] (null: from coefsound)", type: [number, "null"], exclusiveMinimum: 0, default: null}
+      hswl: {description: "still-water height for c0 [m] (null: height of the fluid)", type: [number, "null"], exclusiveMinimum: 0, default: null}
+      gravity: {description: "gravity [m/s^2] (default: -9.81 along the last axis)", $ref: "#/$defs/vec"}
+  sph:
+    description: SPH discretisation
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      kernel: {description: "smoothing kernel", enum: [wendland, cubic], default: wendland}
+      coefh: {description: "h = coefh sqrt(dim) dp (DualSPHysics default 0.866025)", type: number, exclusiveMinimum: 0, default: 0.866025}
+      tensile_correction: {description: "Monaghan tensile correction (cubic kernel only)", type: boolean, default: false}
+  physics:
+    description: the terms simulated; a term that is off is never computed
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      viscosity:
+        description: viscous term of the momentum equation
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          model: {description: "none | artificial (Monaghan) | laminar (Lo & Shao)", enum: [none, artificial, laminar], default: artificial}
+          alpha: {description: "artificial viscosity coefficient [-]", type: number, minimum: 0, default: 0.01}
+          nu: {description: "kinematic viscosity for laminar [m^2/s]", type: number, minimum: 0, default: 1.0e-6}
+      density_diffusion:
+        description: density diffusion term of the continuity equation
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          model: {description: "none | molteni | fourtakas | fourtakas_full", enum: [none, molteni, fourtakas, fourtakas_full], default: fourtakas}
+          delta: {description: "DDT coefficient [-]", type: number, minimum: 0, default: 0.1}
+      body_force:
+        description: "extra acceleration on the fluid [m/s^2], e.g. the driving force of a channel (not part of the hydrostatics)"
+        $ref: "#/$defs/vec"
+  geometry:
+    description: shapes drawn at dp, in order; each gives fluid or boundary particles with an mk
+    type: array
+    minItems: 1
+    items:
+      type: object
+      required: [type]
+      properties:
+        type: {description: "box | fillbox | circle | cylinder | polygon", enum: [box, fillbox, circle, cylinder, polygon]}
+      allOf:
+        - if: {properties: {type: {const: box}}}
+          then:
+            additionalProperties: false
+            required: [type, role, min, max]
+            properties:
+              type: true
+              role: {$ref: "#/$defs/role"}
+              mk: {$ref: "#/$defs/mk"}
+              min: {$ref: "#/$defs/vec", description: "lower corner [m]: the fluid/wall interface for walls"}
+              max: {$ref: "#/$defs/vec", description: "upper corner [m]"}
+              hollow: {description: "boundary only: walls of `layers` layers outside the box on `faces` (false: a solid block)", type: boolean, default: false}
+              faces: {description: "faces with walls of a hollow box", type: array, items: {enum: [xmin, xmax, ymin, ymax, zmin, zmax]}, uniqueItems: true}
+              layers: {$ref: "#/$defs/layers"}
+              velocity: {$ref: "#/$defs/velocity"}
+        - if: {properties: {type: {const: fillbox}}}
+          then:
+            additionalProperties: false
+            required: [type, seed, min, max]
+            properties:
+              type: true
+              role: {const: fluid, description: "fillboxes make fluid"}
+              mk: {$ref: "#/$defs/mk"}
+              seed: {$ref: "#/$defs/vec", description: "a point inside the region to fill [m]"}
+              min: {$ref: "#/$defs/vec", description: "lower corner of the box the fill stays in [m]"}
+              max: {$ref: "#/$defs/vec", description: "upper corner of the box the fill stays in [m]"}
+              velocity: {$ref: "#/$defs/velocity"}
+        - if: {properties: {type: {enum: [circle, cylinder]}}}
+          then:
+            additionalProperties: false
+            required: [type, role, center, radius]
+            properties:
+              type: true
+              role: {$ref: "#/$defs/role"}
+              mk: {$ref: "#/$defs/mk"}
+              center: {$ref: "#/$defs/vec", description: "centre [m] (cylinder: of its lower end)"}
+              radius: {description: "radius of the interface [m]", type: number, exclusiveMinimum: 0}
+              length: {description: "cylinder only: length along its axis [m]", type: number, exclusiveMinimum: 0}
+              axis: {description: "cylinder only: axis direction", enum: [x, y, z], default: z}
+              inside: {description: "boundary only: true = walls around fluid inside the circle, false = a solid obstacle", type: boolean, default: false}
+              layers: {$ref: "#/$defs/layers"}
+              velocity: {$ref: "#/$defs/velocity"}
+        - if: {properties: {type: {const: polygon}}}
+          then:
+            additionalProperties: false
+            required: [type, role, vertices]
+            properties:
+              type: true
+              role: {$ref: "#/$defs/role"}
+              mk: {$ref: "#/$defs/mk"}
+              vertices: {description: "2D only: the corners [m], in order", type: array, minItems: 3, items: {$ref: "#/$defs/vec"}}
+              layers: {$ref: "#/$defs/layers"}
+              velocity: {$ref: "#/$defs/velocity"}
+  boundary:
+    description: boundary condition per mkbound
+    type: object
+    default: {}
+    properties:
+      default:
+        description: condition of every boundary mk not named otherwise
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          method: {description: "dbc (dynamic boundary condition)", enum: [dbc], default: dbc}
+  initial:
+    description: initial state
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      density: {description: "hydrostatic (per fluid column, through the EOS) | uniform (rho0)", enum: [hydrostatic, uniform], default: hydrostatic}
+  time:
+    description: time controls
+    type: object
+    additionalProperties: false
+    required: [tmax]
+    properties:
+      tmax: {description: "simulated time [s]", type: number, exclusiveMinimum: 0}
+      output_interval: {description: "time between snapshots [s] (null: tmax/50)", type: [number, "null"], exclusiveMinimum: 0, default: null}
+      cfl: {description: "CFL number of the variable time step", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
+      integrator: {description: "symplectic | verlet", enum: [symplectic, verlet], default: symplectic}
+      verlet_steps: {description: "Verlet uses the Euler form every this many steps", type: integer, minimum: 1, default: 40}
+      dt_min_coef: {description: "smallest dt = dt_min_coef h/c0 (smaller ones are raised and counted)", type: number, exclusiveMinimum: 0, default: 0.05}
+  exclusion:
+    description: limits beyond which a fluid particle is excluded
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rho_min: {description: "lowest density [kg/m^3] (null: 0.7 rho0)", type: [number, "null"], default: null}
+      rho_max: {description: "highest density [kg/m^3] (null: 1.3 rho0)", type: [number, "null"], default: null}
+  gauges:
+    description: quantities measured at every output and written to monitors.nc
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, type]
+      properties:
+        name: {description: "variable name in monitors.nc", type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
+        type: {description: "pressure | velocity (at a point) | elevation (free surface at x or (x, y)) | front (largest coordinate of the fluid along an axis)", enum: [pressure, velocity, elevation, front]}
+        point: {type: array, items: {type: number}, minItems: 1, maxItems: 3, description: "pressure/velocity: the point [m]; elevation: the column's horizontal position [m] (1 number in 2D, 2 in 3D)"}
+        axis: {description: "front: the axis", enum: [x, y, z], default: x}
+        kclimit: {description: "smallest kernel sum for a valid point value (else NaN)", type: number, minimum: 0, default: 0.5}
+  checkpoint:
+    description: HDF5 checkpoints for --resume (also written on SIGTERM / SIGINT)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      every_steps: {description: "every this many steps (0: off)", type: integer, minimum: 0, default: 0}
+      every_seconds: {description: "every this many wall-clock seconds (0: off)", type: number, minimum: 0, default: 600}
+  output:
+    description: what is written
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      vtk: {description: "write a VTK time series (.pvd + one .vtp per snapshot)", type: boolean, default: true}

@@ -1,0 +1,452 @@
+"""The time loop: sort, interact, step, exclude, measure, write, checkpoint.
+
+`Run` owns one simulation of a scene into an output directory:
+    state.nc     snapshots (DESIGN.md §3), written as state.nc.part until complete
+    monitors.nc  per output: energy, max |v|, mean density, counts, dt, gauges
+    vtk/         particles_XXXX.vtp + particles.pvd for ParaView
+    checkpoint.h5  what `--resume` needs to continue bit for bit
+Timers exclude the first step, which carries numba's compilation (reported as `startup_s`).
+"""
+from __future__ import annotations
+
+import math
+import signal
+import time as wallclock
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .analysis import gauges as gauge_ops
+from .constants import ACTIVE, FLUID, STATUS_NAMES
+from .geometry.build import Particles, build_particles
+from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
+from .io import checkpoint as ckpt
+from .io.netcdf import Appender
+from .io.vtk import Series
+from .model import Model, initial_density, make_model
+from .neighbours import sort_by_cell
+from .physics.eos import pressure
+from .physics.forces import interact
+from .scene import Scene, scene_from_dict
+
+BASE_FIELDS = ("pos", "vel", "rho", "mass", "kind", "mk", "idp", "status")
+AUX_FIELDS = {"symplectic": ("pos0", "vel0", "rho_prev"), "verlet": ("vel_m1", "rho_m1")}
+
+
+class Interrupted(RuntimeError):
+    """The run was stopped by a signal after writing a checkpoint."""
+
+
+@dataclass
+class State:
+    """Particle arrays in the solver's (cell-sorted) order; `idp` gives each one's stable id."""
+
+    pos: np.ndarray
+    vel: np.ndarray
+    rho: np.ndarray
+    mass: np.ndarray
+    kind: np.ndarray
+    mk: np.ndarray
+    idp: np.ndarray
+    status: np.ndarray
+    p: np.ndarray = None
+    aux: dict = field(default_factory=dict)
+
+    def fields(self):
+        return {**{k: getattr(self, k) for k in BASE_FIELDS}, **self.aux}
+
+    def permute(self, order):
+        for k in BASE_FIELDS:
+            setattr(self, k, getattr(self, k)[order])
+        self.aux = {k: v[order] for k, v in self.aux.items()}
+        self.p = self.p[order]
+
+    def by_id(self, a):
+        """Array `a` (in solver order) reordered by particle id."""
+        out = np.empty_like(a)
+        out[self.idp] = a
+        return out
+
+
+def new_state(model: Model, parts: Particles) -> State:
+    """Initial state of freshly drawn particles (hydrostatic density unless asked otherwise)."""
+    n = len(parts)
+    rho = initial_density(model, parts.pos, parts.kind, model.scene.initial["density"])
+    return State(parts.pos.copy(), parts.vel.copy(), rho, np.full(n, model.mass),
+                 parts.kind.astype(np.int32), parts.mk.astype(np.int32), np.arange(n, dtype=np.int64),
+                 np.zeros(n, np.int32), np.zeros(n))
+
+
+@dataclass
+class Summary:
+    particles: int
+    fluid: int
+    boundary: int
+    steps: int
+    t_end: float
+    wall_s: float
+    startup_s: float
+    particle_steps_per_s: float
+    excluded: dict
+    timers: dict
+    dt_min_hits: int
+    complete: bool
+
+    def text(self) -> str:
+        ex = ", ".join(f"{n} {why}" for why, n in self.excluded.items() if n) or "none"
+        return (f"{self.particles} particles ({self.fluid} fluid, {self.boundary} boundary), "
+                f"{self.steps} steps to t = {self.t_end:.4g} s in {self.wall_s:.1f} s wall "
+                f"(first step incl. compilation {self.startup_s:.1f} s); "
+                f"{self.particle_steps_per_s:.3g} particle-steps/s; excluded: {ex}")
+
+
+class Run:
+    """One simulation of a scene into `out_dir` (see the module docstring)."""
+
+    def __init__(self, scene: Scene, out_dir, state: State | None = None, progress=False,
+                 provenance: dict | None = None, _resume=None):
+        self.scene = scene
+        self.out = Path(out_dir)
+        self.progress = progress
+        self.provenance = provenance or {}
+        parts = None
+        if state is None:
+            parts = build_particles(scene)
+            pos, kind = parts.pos, parts.kind
+        else:
+            pos, kind = state.pos, state.kind
+        self.model = make_model(scene, pos, kind)
+        self.state = state if state is not None else new_state(self.model, parts)
+        if self.state.p is None:
+            self.state.p = np.zeros(len(self.state.rho))
+        self.integrator = scene.time["integrator"]
+        n = len(self.state.rho)
+        for k in AUX_FIELDS[self.integrator]:
+            if k not in self.state.aux:
+                src = {"pos0": self.state.pos, "vel0": self.state.vel, "vel_m1": self.state.vel}.get(k, self.state.rho)
+                self.state.aux[k] = src.copy()
+        self.ace = np.zeros((n, 3))
+        self.drho = np.zeros(n)
+        self.vdt = np.zeros(n)
+        self.t = 0.0
+        self.step = 0
+        self.dt = 0.0
+        self.next_out = 0.0
+        self.excluded = Counter()
+        self.dt_min_hits = 0
+        self.timers = Counter()
+        self.startup_s = 0.0
+        self.wall_before = 0.0  # wall time of the part of the run before a resume
+        self.cells = None
+        self._stop = None
+        self._resume = _resume
+
+    # -- one step ---------------------------------------------------------------------------
+    def _tick(self, name, t0):
+        t1 = wallclock.perf_counter()
+        if self._timing:
+            self.timers[name] += t1 - t0
+        return t1
+
+    def _sort(self):
+        st, m = self.state, self.model
+        order, self.cells = sort_by_cell(st.pos, st.status == ACTIVE, m.grid)
+        st.permute(order)
+        pressure(m.eos, st.rho, st.p)
+
+    def _interact(self):
+        st, m = self.state, self.model
+        interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, m.kernel, m.visc,
+                 m.ddt, m.tensile, self.ace, self.drho, self.vdt)
+
+    def _n_active(self):
+        return int(self.cells.start[-2])
+
+    def _time_step(self):
+        m = self.model
+        dt = variable_dt(self._n_active(), self.state.kind, self.ace, self.state.vel, self.vdt,
+                         m.h, m.c0, m.scene.time["cfl"], m.dt_visc)
+        if not math.isfinite(dt):
+            raise FloatingPointError(f"non-finite time step at t = {self.t:.6g} s (step {self.step})")
+        if dt < m.dt_min:
+            self.dt_min_hits += 1
+            dt = m.dt_min
+        return dt
+
+    def advance(self):
+        """One full time step."""
+        st, m = self.state, self.model
+        t0 = wallclock.perf_counter()
+        self._sort()
+        t0 = self._tick("neighbours", t0)
+        self._interact()
+        t0 = self._tick("forces", t0)
+        dt = self._time_step()
+        t0 = self._tick("dt", t0)
+        n = self._n_active()
+        if self.integrator == "symplectic":
+            a = st.aux
+            symplectic_predict(dt, n, st.pos, st.vel, st.rho, st.kind, self.ace, self.drho,
+                               m.limits, a["pos0"], a["vel0"], a["rho_prev"])
+            t0 = self._tick("integration", t0)
+            self._sort()
+            t0 = self._tick("neighbours", t0)
+            self._interact()
+            t0 = self._tick("forces", t0)
+            a = st.aux
+            symplectic_correct(dt, self._n_active(), st.pos, st.vel, st.rho, st.kind, st.status,
+                               self.ace, self.drho, m.limits, a["pos0"], a["vel0"], a["rho_prev"])
+        else:
+            euler = (self.step + 1) % m.scene.time["verlet_steps"] == 0
+            a = st.aux
+            verlet_step(dt, euler, n, st.pos, st.vel, st.rho, st.kind, st.status, self.ace,
+                        self.drho, m.limits, a["vel_m1"], a["rho_m1"])
+        self._tick("integration", t0)
+        self.dt = dt
+        self.t += dt
+        self.step += 1
+
+    # -- measurements and outputs ------------------------------------------------------------
+    def monitors(self) -> dict:
+        """Energy, extremes, counts and gauges of the current state (sorts it first)."""
+        st, m = self.state, self.model
+        self._sort()
+        fl = (st.kind == FLUID) & (st.status == ACTIVE)
+        v2 = (st.vel[fl] ** 2).sum(1)
+        out = {"kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
+               "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
+               "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
+               "fluid_count": int(fl.sum()),
+               "excluded_count": int((st.status != ACTIVE).sum()),
+               "dt": self.dt, "step": self.step}
+        for g in m.scene.gauges:
+            out.update(self._gauge(g))
+        return out
+
+    def _gauge(self, g):
+        st, m = self.state, self.model
+        dim = m.dim
+        name = g["name"]
+        if g["type"] in ("pressure", "velocity"):
+            pt = np.zeros((1, 3))
+            pt[0, :dim] = g["point"]
+            p, v = gauge_ops.point_values(pt, st, self.cells, m.grid, m.kernel, g["kclimit"])
+            if g["type"] == "pressure":
+                return {name: float(p[0])}
+            return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}
+        if g["type"] == "elevation":
+            z = gauge_ops.elevation_columns([g["point"]], st, self.cells, m.grid, m.kernel, dim,
+                                            m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1],
+                                            0.5 * m.dp)
+            return {name: float(z[0])}
+        ax = "xyz".index(g["axis"])
+        fl = (st.kind == FLUID) & (st.status == ACTIVE)
+        return {name: float(st.pos[fl, ax].max()) if fl.any() else math.nan}
+
+    def _monitor_series(self):
+        m = self.model
+        units = {"kinetic_energy": "J" if m.dim == 3 else "J/m", "max_speed": "m/s",
+                 "mean_density": "kg/m^3", "fluid_count": "1", "excluded_count": "1", "dt": "s", "step": "1"}
+        types = {"fluid_count": "i8", "excluded_count": "i8", "step": "i8"}
+        series = {k: (("time",), types.get(k, "f8"), u) for k, u in units.items()}
+        for g in m.scene.gauges:
+            if g["type"] == "velocity":
+                for d in range(m.dim):
+                    series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", "m/s")
+            else:
+                series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
+        return series
+
+    def _attrs(self):
+        m = self.model
+        return {"title": f"sphcore run of scene {m.scene.name}", "Conventions": "CF-1.10",
+                "scene_name": m.scene.name, "scene": m.scene.yaml(), "dim": m.dim, "dp": m.dp,
+                "h": m.h, "c0": m.c0, "B": m.eos.B, "rho0": m.eos.rho0, "gamma": m.eos.gamma,
+                "hswl": m.hswl, "kernel": m.scene.kernel, "boundary_modes": "dbc",
+                "integrator": self.integrator, "sphcore_version": __version__,
+                **{f"term_{k}": v for k, v in m.terms().items()},
+                **{f"provenance_{k}": v for k, v in self.provenance.items()}}
+
+    def _open_outputs(self, records=None):
+        st, m = self.state, self.model
+        dim, n = m.dim, len(st.rho)
+        static = {"kind": (("particle",), st.by_id(st.kind), ""),
+                  "mk": (("particle",), st.by_id(st.mk), ""),
+                  "idp": (("particle",), np.arange(n, dtype=np.int64), ""),
+                  "mass": (("particle",), st.by_id(st.mass), "kg"),
+                  "normal": (("particle", "dim"), np.zeros((n, dim)), "1"),
+                  "normal_dist": (("particle",), np.zeros(n), "m")}
+        series = {"pos": (("time", "particle", "dim"), "f8", "m"),
+                  "vel": (("time", "particle", "dim"), "f8", "m/s"),
+                  "rho": (("time", "particle"), "f8", "kg/m^3"),
+                  "p": (("time", "particle"), "f8", "Pa"),
+                  "status": (("time", "particle"), "i1", "")}
+        attrs = self._attrs()
+        self.state_nc = Appender(self.out / "state.nc", {"particle": n, "dim": dim}, static, series,
+                                 attrs, resume_records=records and records[0])
+        self.monitors_nc = Appender(self.out / "monitors.nc", {}, {}, self._monitor_series(), attrs,
+                                    resume_records=records and records[1])
+        self.vtk = None
+        if m.scene.output["vtk"]:
+            entries = []
+            if records:
+                entries = [(t, f"particles_{k:04d}.vtp") for k, t in enumerate(self.state_nc.ds["time"][:records[0]])]
+            self.vtk = Series(self.out / "vtk", "particles", entries)
+
+    def write_output(self):
+        st, m = self.state, self.model
+        dim = m.dim
+        mon = self.monitors()
+        pos = st.by_id(st.pos)[:, :dim]
+        vel = st.by_id(st.vel)[:, :dim]
+        rho, p, status = st.by_id(st.rho), st.by_id(st.p), st.by_id(st.status)
+        self.state_nc.append(self.t, pos=pos, vel=vel, rho=rho, p=p, status=status.astype(np.int8))
+        self.monitors_nc.append(self.t, **mon)
+        if self.vtk is not None:
+            self.vtk.add(self.t, pos, vel=vel, rho=rho, p=p, kind=st.by_id(st.kind),
+                         mk=st.by_id(st.mk), idp=np.arange(len(rho)), status=status)
+        self.next_out += m.scene.output_interval
+        return mon
+
+    # -- checkpoints ----------------------------------------------------------------------------
+    def write_checkpoint(self):
+        st = self.state
+        arrays = {k: v for k, v in st.fields().items()}
+        attrs = {"t": self.t, "step": self.step, "dt": self.dt, "next_out": self.next_out,
+                 "records_state": self.state_nc.n, "records_monitors": self.monitors_nc.n,
+                 "dt_min_hits": self.dt_min_hits, "scene": self.scene.yaml(),
+                 "scene_source": self.scene.source, "wall_s": self.wall_before + self._wall(),
+                 "excluded": repr(dict(self.excluded)), "timers": repr(dict(self.timers)),
+                 "startup_s": self.startup_s,
+                 **{f"provenance_{k}": v for k, v in self.provenance.items()}}
+        ckpt.save(self.out / "checkpoint.h5", arrays, attrs)
+
+    @classmethod
+    def resume(cls, out_dir, overrides=(), progress=False):
+        """Continue the run in out_dir from its checkpoint (tmax may be raised by overrides)."""
+        import ast
+
+        import yaml
+
+        from .scene import apply_override
+        out = Path(out_dir)
+        path = out / "checkpoint.h5"
+        if not path.is_file():
+            raise FileNotFoundError(f"{path}: no checkpoint to resume from")
+        arrays, attrs = ckpt.load(path)
+        raw = yaml.safe_load(attrs["scene"])
+        for a in overrides:
+            apply_override(raw, a, source=f"{path} (--set {a})")
+        scene = scene_from_dict(raw, source=attrs["scene_source"])
+        aux = {k: arrays[k] for k in arrays if k not in BASE_FIELDS}
+        state = State(**{k: arrays[k] for k in BASE_FIELDS}, aux=aux)
+        prov = {k[len("provenance_"):]: v for k, v in attrs.items() if k.startswith("provenance_")}
+        run = cls(scene, out, state=state, progress=progress, provenance=prov,
+                  _resume=(int(attrs["records_state"]), int(attrs["records_monitors"])))
+        run.t, run.step, run.dt = float(attrs["t"]), int(attrs["step"]), float(attrs["dt"])
+        run.next_out = float(attrs["next_out"])
+        run.dt_min_hits = int(attrs["dt_min_hits"])
+        run.excluded = Counter(ast.literal_eval(attrs["excluded"]))
+        run.timers = Counter(ast.literal_eval(attrs["timers"]))
+        run.startup_s = float(attrs["startup_s"])
+        run.wall_before = float(attrs["wall_s"])
+        for name in ("state.nc", "monitors.nc"):  # a completed run being extended
+            final = out / name
+            if final.is_file():
+                final.replace(out / (name + ".part"))
+        return run
+
+    # -- the loop -----------------------------------------------------------------------------
+    def _wall(self):
+        return wallclock.perf_counter() - self._t_start
+
+    def _on_signal(self, signum, frame):
+        self._stop = signum
+
+    def run(self) -> Summary:
+        """Run to the scene's tmax; returns the summary. On SIGTERM/SIGINT: checkpoint, raise."""
+        sc = self.scene
+        tmax = sc.time["tmax"]
+        self.out.mkdir(parents=True, exist_ok=True)
+        self._t_start = wallclock.perf_counter()
+        self._timing = False
+        self._open_outputs(self._resume)
+        old = {s: signal.signal(s, self._on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+        bar = None
+        if self.progress:
+            from tqdm import tqdm
+            bar = tqdm(total=tmax, initial=self.t, unit="s sim", bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s "
+                       "[{elapsed}<{remaining}{postfix}]", dynamic_ncols=True, mininterval=0.5)
+        every_steps = sc.checkpoint["every_steps"]
+        every_s = sc.checkpoint["every_seconds"]
+        last_ckpt = wallclock.perf_counter()
+        steps0, t_loop0 = self.step, None
+        complete = False
+        try:
+            if self._resume is None:
+                self.write_output()
+            first = True
+            while self.t < tmax * (1 - 1e-12):
+                t_step = wallclock.perf_counter()
+                self.advance()
+                if first:  # compilation happens here: time it apart from the steady loop
+                    self.startup_s += wallclock.perf_counter() - t_step
+                    self._timing, first = True, False
+                    steps0, t_loop0 = self.step, wallclock.perf_counter()
+                self._count_exclusions()
+                if self.t >= self.next_out * (1 - 1e-12) or self.t >= tmax * (1 - 1e-12):
+                    t0 = wallclock.perf_counter()
+                    mon = self.write_output()
+                    self._tick("output", t0)
+                    if not math.isfinite(mon["kinetic_energy"]):
+                        raise FloatingPointError(f"non-finite kinetic energy at t = {self.t:.6g} s")
+                now = wallclock.perf_counter()
+                if (every_steps and self.step % every_steps == 0) or (every_s and now - last_ckpt > every_s):
+                    self.write_checkpoint()
+                    last_ckpt = now
+                if bar is not None:
+                    rate = (self.step - steps0) / max(now - t_loop0, 1e-9) if t_loop0 else 0.0
+                    bar.set_postfix_str(f"{self.step} steps, {rate:.0f} steps/s", refresh=False)
+                    bar.update(min(self.t, tmax) - bar.n)
+                if self._stop is not None:
+                    self.write_checkpoint()
+                    raise Interrupted(f"stopped by signal {self._stop} at t = {self.t:.6g} s (step "
+                                      f"{self.step}); continue with: sphcore run --resume {self.out}")
+            complete = True
+            self.write_checkpoint()
+        finally:
+            for s, h in old.items():
+                signal.signal(s, h)
+            if bar is not None:
+                bar.close()
+            summary = self.summary(complete, steps0, t_loop0)
+            final = {"wall_time_s": summary.wall_s, "steps": self.step, "startup_s": self.startup_s,
+                     "particle_steps_per_s": summary.particle_steps_per_s, "complete": int(complete),
+                     "dt_min_hits": self.dt_min_hits,
+                     **{f"timer_{k}_s": v for k, v in self.timers.items()},
+                     **{f"excluded_{k.replace(' ', '_')}": v for k, v in summary.excluded.items()}}
+            self.state_nc.close(complete, final)
+            self.monitors_nc.close(complete, final)
+        return summary
+
+    def _count_exclusions(self):
+        st = self.state
+        if np.count_nonzero(st.status) == sum(self.excluded.values()):
+            return
+        counts = np.bincount(st.status, minlength=len(STATUS_NAMES))
+        self.excluded = Counter({STATUS_NAMES[k]: int(counts[k]) for k in STATUS_NAMES if k != ACTIVE and counts[k]})
+
+    def summary(self, complete, steps0=0, t_loop0=None) -> Summary:
+        st = self.state
+        n = len(st.rho)
+        nf = int((st.kind == FLUID).sum())
+        loop_s = (wallclock.perf_counter() - t_loop0) if t_loop0 else 0.0
+        steps = self.step - steps0
+        rate = n * steps / loop_s if loop_s > 0 else 0.0
+        excluded = {STATUS_NAMES[k]: 0 for k in STATUS_NAMES if k != ACTIVE}
+        excluded.update(self.excluded)
+        return Summary(n, nf, n - nf, self.step, self.t, self.wall_before + self._wall(),
+                       self.startup_s, rate, excluded, dict(self.timers), self.dt_min_hits, complete)
