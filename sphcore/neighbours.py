@@ -90,9 +90,11 @@ def _counting_sort(cidx, nbins):
 def _neighbour_ranges(start, grid):
     nx, ny, nz = grid.n[0], grid.n[1], grid.n[2]
     nc = nx * ny * nz
-    rng = np.zeros((nc, 27, 2), np.int64)
-    shift = np.zeros((nc, 27, 3))
-    nrng = np.zeros(nc, np.int64)
+    # at most one merged range per row of 3 x-cells, plus one periodic wrap
+    kmax = (3 if ny > 1 else 1) * (3 if nz > 1 else 1) * (2 if grid.period[0] != 0.0 else 1)
+    rng = np.empty((nc, kmax, 2), np.int64)
+    shift = np.empty((nc, kmax, 3))
+    nrng = np.empty(nc, np.int64)
     for c in prange(nc):
         cx = c % nx
         cy = (c // nx) % ny
@@ -109,6 +111,8 @@ def _neighbour_ranges(start, grid):
             if nz == 1 and oz != 0:
                 continue
             for oy in range(-1, 2):
+                if ny == 1 and oy != 0:
+                    continue
                 y = cy + oy
                 sy = 0.0
                 if y < 0 or y >= ny:

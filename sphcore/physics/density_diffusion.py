@@ -13,6 +13,8 @@ from collections import namedtuple
 from numba import types
 from numba.extending import overload
 
+from .._jit import jit
+
 # c = delta 2h c0 [m^2/s]
 MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])
 # c = delta 2h c0; rho0 [kg/m^3]; k = rho0/B [s^2/m^2]; gx, gy, gz [m/s^2]; inv_gamma
@@ -39,25 +41,36 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
     raise ValueError(f"unknown density diffusion model {model!r}")
 
 
+@jit(inline="always")
+def pow1m(x, a):
+    """(1 + x)^a - 1. Here |x| = rho0 |g| |z_ab| / B is ~1e-3 (B ~ 100 rho0 g hswl), where four
+    terms of the binomial series give it to < 1e-9 relative (|x| <= 1e-2) at a fraction of
+    the cost of pow."""
+    if abs(x) > 1e-2:
+        return (1.0 + x) ** a - 1.0
+    return a * x * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0)
+                                                  * (1.0 + (a - 3.0) * x * 0.25)))
+
+
 def _cls(t):
     return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
 
 
-def ddt_pair(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
-    """Contribution of fluid neighbour b to D_a [kg/m^3/s] (jitted code only)."""
+def ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """Contribution of fluid neighbour b to D_a [kg/m^3/s], ir = 1/(r^2 + eta^2) (jitted only)."""
 
 
 @overload(ddt_pair, inline="always")
-def _ddt_pair(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
+def _ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     if _cls(ddt) is MolteniColagrossi:
-        def molteni(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
-            return ddt.c * (rho_a - rho_b) * F * r2 / (r2 + eta2) * V_b
+        def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+            return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
         return molteni
     if _cls(ddt) in (Fourtakas, FourtakasFull):
-        def fourtakas(ddt, dx, dy, dz, r2, eta2, F, rho_a, rho_b, V_b):
-            gr = ddt.gx * dx + ddt.gy * dy + ddt.gz * dz
-            rho_h = ddt.rho0 * ((1.0 - ddt.k * gr) ** ddt.inv_gamma - 1.0)
-            return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 / (r2 + eta2) * V_b
+        def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+            x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
+            rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
+            return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
         return fourtakas
 
 

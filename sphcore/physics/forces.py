@@ -40,6 +40,7 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
         xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
         ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
         rho_i = rho[i]
+        irho_i = 1.0 / rho_i
         p_i = p[i]
         fluid_i = kind[i] == FLUID
         ax = 0.0
@@ -50,7 +51,7 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
         vmax = 0.0
         near_bound = False
         if tensile is not None:
-            R_i = (0.01 if p_i > 0.0 else -0.2) * p_i / (rho_i * rho_i)
+            R_i = (0.01 if p_i > 0.0 else -0.2) * p_i * irho_i * irho_i
         for k in range(nrng[c]):
             sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
             for j in range(rng[c, k, 0], rng[c, k, 1]):
@@ -71,16 +72,18 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
                 vr = dvx * dx + dvy * dy + dvz * dz
                 m_j = mass[j]
                 rho_j = rho[j]
-                V_j = m_j / rho_j
+                irho_j = 1.0 / rho_j
+                ir = 1.0 / (r2 + eta2)
+                V_j = m_j * irho_j
                 dr += V_j * vr * F
-                mu = h * abs(vr) / (r2 + eta2)
+                mu = h * abs(vr) * ir
                 if mu > vmax:
                     vmax = mu
                 if not fluid_i:
                     continue
-                pij = (p_i + p[j]) / (rho_i * rho_j)
+                pij = (p_i + p[j]) * irho_i * irho_j
                 if tensile is not None:
-                    R_j = (0.01 if p[j] > 0.0 else -0.2) * p[j] / (rho_j * rho_j)
+                    R_j = (0.01 if p[j] > 0.0 else -0.2) * p[j] * irho_j * irho_j
                     fab = kernel_w(kernel, r) * tensile.inv_wdp
                     fab2 = fab * fab
                     pij += (R_i + R_j) * fab2 * fab2
@@ -89,14 +92,14 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
                 ay += gx * dy
                 az += gx * dz
                 if visc is not None:
-                    vx, vy, vz = viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, eta2, F,
+                    vx, vy, vz = viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F,
                                                rho_i, rho_j)
                     ax += m_j * vx
                     ay += m_j * vy
                     az += m_j * vz
                 if ddt is not None:
                     if fluid_j:
-                        dd += ddt_pair(ddt, dx, dy, dz, r2, eta2, F, rho_i, rho_j, V_j)
+                        dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, V_j)
                     else:
                         near_bound = True
         ace[i, 0] = ax

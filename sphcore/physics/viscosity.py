@@ -29,23 +29,23 @@ def make_viscosity(spec: dict, c0: float, h: float):
     raise ValueError(f"unknown viscosity model {model!r}")
 
 
-def viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, eta2, F, rho_a, rho_b):
-    """Viscous acceleration of a due to b per unit m_b (jitted code only) -> (ax, ay, az)."""
+def viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
+    """Viscous acceleration of a due to b per unit m_b, ir = 1/(r^2 + eta^2) -> (ax, ay, az)."""
 
 
 @overload(viscous_accel, inline="always")
-def _viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, eta2, F, rho_a, rho_b):
+def _viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
     if isinstance(visc, types.BaseNamedTuple) and visc.instance_class is Artificial:
-        def artificial(visc, dx, dy, dz, dvx, dvy, dvz, r2, eta2, F, rho_a, rho_b):
+        def artificial(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
             vr = dvx * dx + dvy * dy + dvz * dz
             if vr >= 0.0:
                 return 0.0, 0.0, 0.0
             # -Pi_ab F r_ab with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab)
-            s = visc.alpha_c0_h * vr * F / ((r2 + eta2) * 0.5 * (rho_a + rho_b))
+            s = 2.0 * visc.alpha_c0_h * vr * F * ir / (rho_a + rho_b)
             return s * dx, s * dy, s * dz
         return artificial
     if isinstance(visc, types.BaseNamedTuple) and visc.instance_class is Laminar:
-        def laminar(visc, dx, dy, dz, dvx, dvy, dvz, r2, eta2, F, rho_a, rho_b):
-            s = visc.nu4 * F * r2 / ((rho_a + rho_b) * (r2 + eta2))
+        def laminar(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
+            s = visc.nu4 * F * r2 * ir / (rho_a + rho_b)
             return s * dvx, s * dvy, s * dvz
         return laminar
