@@ -19,6 +19,7 @@ from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
 
 MAX_MOVE = 0.9  # a fluid particle moving further than this many cells in one step is excluded
+SURFACE_OFFSET = 0.5
 
 
 @dataclass
@@ -36,7 +37,7 @@ class Model:
     tensile: tuple | None
     grid: Grid
     limits: Limits
-    dt_min: float  # [s]
+    dt_min: float  # [s] floor: dt_min_coef x the smallest limit at rest (h/c0, viscous)
     dt_visc: float  # [s] viscous stability limit (inf without laminar viscosity)
     mass: float  # particle mass rho0 dp^dim [kg]
 
@@ -54,12 +55,13 @@ def fluid_height(pos, kind, dim, dp):
     return float(z.max() - z.min() + dp)
 
 
-def make_model(scene: Scene, pos, kind) -> Model:
-    """Derive the model from a scene and its particles (positions decide hswl)."""
+def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
+    """Derive the model from a scene and its particles (their fluid height is hswl unless the
+    scene or the caller gives it: a continued run keeps the hswl of its start)."""
     dim, dp = scene.dim, scene.dp
     h = scene.h
     g = np.array(scene.gravity)
-    hswl = scene.hswl_given or fluid_height(pos, kind, dim, dp)
+    hswl = scene.hswl_given or hswl or fluid_height(pos, kind, dim, dp)
     if scene.c0_given:
         c0 = float(scene.c0_given)
     else:
@@ -84,12 +86,13 @@ def make_model(scene: Scene, pos, kind) -> Model:
                     MAX_MOVE * float(np.min(grid.cs[:dim])))
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
     return Model(scene, dim, dp, h, c0, hswl, eos, kernel, visc, ddt, tensile, grid, limits,
-                 scene.time["dt_min_coef"] * h / c0, dt_visc, scene.rho0 * dp**dim)
+                 scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim)
 
 
 def initial_density(model: Model, pos, kind, mode="hydrostatic"):
     """Initial density [kg/m^3]: rho0, or hydrostatic below the top of each fluid column
-    (columns dp wide; boundary particles take the column of fluid above them, if any)."""
+    (columns dp wide). A boundary particle takes the highest fluid column within 2h of it
+    horizontally, so side walls start in balance with the fluid beside them."""
     rho = np.full(len(kind), model.eos.rho0)
     g = float(np.linalg.norm(model.scene.gravity))
     if mode == "uniform" or g == 0.0:
@@ -102,8 +105,18 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
     for key, z in zip(map(tuple, keys[fluid]), pos[fluid, up]):
         if z > tops.get(key, -np.inf):
             tops[key] = z
-    top = np.array([tops.get(tuple(k), np.nan) for k in keys]) + 0.5 * dp
-    depth = top - pos[:, up]
+    reach = int(math.ceil(2.0 * model.h / dp))
+    offsets = [tuple(o) for o in np.ndindex(*(2 * reach + 1,) * up)]
+    top = np.full(len(kind), np.nan)
+    for i, key in enumerate(map(tuple, keys)):
+        if fluid[i]:
+            top[i] = tops[key]
+            continue
+        near = [tops.get(tuple(k + o - reach for k, o in zip(key, off))) for off in offsets]
+        near = [z for z in near if z is not None]
+        if near:
+            top[i] = max(near)
+    depth = top + SURFACE_OFFSET * dp - pos[:, up]
     wet = np.isfinite(depth) & (depth > 0)
     rho[wet] = hydrostatic_density(model.eos, g, depth[wet])
     return rho

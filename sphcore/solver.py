@@ -107,7 +107,7 @@ class Run:
     """One simulation of a scene into `out_dir` (see the module docstring)."""
 
     def __init__(self, scene: Scene, out_dir, state: State | None = None, progress=False,
-                 provenance: dict | None = None, _resume=None):
+                 provenance: dict | None = None, hswl=None, _resume=None):
         self.scene = scene
         self.out = Path(out_dir)
         self.progress = progress
@@ -118,7 +118,7 @@ class Run:
             pos, kind = parts.pos, parts.kind
         else:
             pos, kind = state.pos, state.kind
-        self.model = make_model(scene, pos, kind)
+        self.model = make_model(scene, pos, kind, hswl)
         self.state = state if state is not None else new_state(self.model, parts)
         if self.state.p is None:
             self.state.p = np.zeros(len(self.state.rho))
@@ -320,7 +320,7 @@ class Run:
                  "dt_min_hits": self.dt_min_hits, "scene": self.scene.yaml(),
                  "scene_source": self.scene.source, "wall_s": self.wall_before + self._wall(),
                  "excluded": repr(dict(self.excluded)), "timers": repr(dict(self.timers)),
-                 "startup_s": self.startup_s,
+                 "startup_s": self.startup_s, "hswl": self.model.hswl,
                  **{f"provenance_{k}": v for k, v in self.provenance.items()}}
         ckpt.save(self.out / "checkpoint.h5", arrays, attrs)
 
@@ -344,7 +344,7 @@ class Run:
         aux = {k: arrays[k] for k in arrays if k not in BASE_FIELDS}
         state = State(**{k: arrays[k] for k in BASE_FIELDS}, aux=aux)
         prov = {k[len("provenance_"):]: v for k, v in attrs.items() if k.startswith("provenance_")}
-        run = cls(scene, out, state=state, progress=progress, provenance=prov,
+        run = cls(scene, out, state=state, progress=progress, provenance=prov, hswl=float(attrs["hswl"]),
                   _resume=(int(attrs["records_state"]), int(attrs["records_monitors"])))
         run.t, run.step, run.dt = float(attrs["t"]), int(attrs["step"]), float(attrs["dt"])
         run.next_out = float(attrs["next_out"])

@@ -4,7 +4,7 @@
 name: poiseuille_2d
 description: Morris 1997 start-up Poiseuille flow between DBC plates
 dim: 2
-dp: 5.0e-5
+dp: 2.5e-5
 domain: {min: [0.0, -2.5e-4], max: [5.0e-4, 1.25e-3], periodic: [x]}
 fluid: {rho0: 1000.0, gamma: 7.0, c0: 1.25e-4, gravity: [0.0, 0.0]}
 sph: {kernel: wendland, coefh: 1.0}

@@ -140,7 +140,7 @@ def check_particles(scene: Scene, parts: Particles):
     if outside.any():
         i = int(parts.shape[np.argmax(outside)])
         raise SceneError(src, f"geometry[{i}]", f"{int(outside.sum())} particle(s) lie outside the domain "
-                         f"{list(lo[:dim])} .. {list(hi[:dim])}")
+                         f"{lo[:dim].tolist()} .. {hi[:dim].tolist()}")
     bound = ~fluid
     if bound.any():
         d = _distance_to(parts.pos[fluid], parts.pos[bound], dp, lo - 2 * dp, hi + 2 * dp)

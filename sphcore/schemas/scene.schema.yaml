@@ -195,7 +195,7 @@ properties:
       cfl: {description: "CFL number of the variable time step", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
       integrator: {description: "symplectic | verlet", enum: [symplectic, verlet], default: symplectic}
       verlet_steps: {description: "Verlet uses the Euler form every this many steps", type: integer, minimum: 1, default: 40}
-      dt_min_coef: {description: "smallest dt = dt_min_coef h/c0 (smaller ones are raised and counted)", type: number, exclusiveMinimum: 0, default: 0.05}
+      dt_min_coef: {description: "smallest dt = dt_min_coef min(h/c0, 0.125 h^2/nu) (smaller ones are raised and counted)", type: number, exclusiveMinimum: 0, default: 0.05}
   exclusion:
     description: limits beyond which a fluid particle is excluded
     type: object

@@ -1,0 +1,61 @@
+"""Cell-linked list against brute force, with periodic images, in 2D and 3D."""
+import numpy as np
+import pytest
+
+from sphcore.neighbours import count_neighbours, make_grid, nearest_distance, sort_by_cell
+
+
+def brute_force(pos, support, period):
+    d = pos[:, None, :] - pos[None, :, :]
+    for a in range(3):
+        if period[a]:
+            d[..., a] -= period[a] * np.round(d[..., a] / period[a])
+    r = np.sqrt((d**2).sum(-1))
+    return (r < support).sum(1) - 1
+
+
+@pytest.mark.parametrize("dim,periodic", [(2, (False, False, False)), (2, (True, False, False)),
+                                          (2, (True, True, False)), (3, (False, False, False)),
+                                          (3, (True, False, True))])
+def test_counts_match_brute_force(dim, periodic):
+    rng = np.random.default_rng(1)
+    n = 700 if dim == 2 else 1500
+    hi = np.array([1.0, 0.7, 0.5 if dim == 3 else 0.0])
+    pos = np.zeros((n, 3))
+    pos[:, :dim] = rng.random((n, dim)) * hi[:dim]
+    support = 0.12
+    grid = make_grid((0, 0, 0), hi, support, periodic)
+    order, cells = sort_by_cell(pos, np.ones(n, bool), grid)
+    p = pos[order]
+    got = count_neighbours(p, cells, support)
+    want = brute_force(p, support, np.array(grid.period))
+    assert (got == want).all()
+    assert got.mean() > 5  # the test has neighbours to find
+
+
+def test_inactive_particles_are_never_neighbours():
+    rng = np.random.default_rng(2)
+    pos = np.zeros((400, 3))
+    pos[:, :2] = rng.random((400, 2))
+    active = rng.random(400) > 0.3
+    grid = make_grid((0, 0, 0), (1, 1, 0), 0.1)
+    order, cells = sort_by_cell(pos, active, grid)
+    assert cells.start[-2] == active.sum()
+    p = pos[order]
+    got = count_neighbours(p, cells, 0.1)[: active.sum()]
+    want = brute_force(p[: active.sum()], 0.1, [0, 0, 0])
+    assert (got == want).all()
+
+
+def test_nearest_distance():
+    pos = np.array([[0.5, 0.5, 0.0], [0.2, 0.2, 0.0]])
+    grid = make_grid((0, 0, 0), (1, 1, 0), 0.2)
+    order, cells = sort_by_cell(pos, np.ones(2, bool), grid)
+    pts = np.array([[0.5, 0.6, 0.0], [0.9, 0.9, 0.0]])
+    d = nearest_distance(pts, pos[order], cells, grid, 0.2)
+    assert d[0] == pytest.approx(0.1) and d[1] == pytest.approx(0.2)
+
+
+def test_short_periodic_axis_is_refused():
+    with pytest.raises(ValueError, match="under 3 kernel supports"):
+        make_grid((0, 0, 0), (0.25, 1, 0), 0.1, (True, False, False))

@@ -1,0 +1,104 @@
+"""Outputs: state.nc / monitors.nc as DESIGN.md §3, VTK for ParaView, `sphcore info`, no
+overwrite without asking, conservation and determinism."""
+import subprocess
+import sys
+
+import numpy as np
+import pyvista as pv
+import pytest
+import xarray as xr
+
+from sphcore.scene import load_scene
+from sphcore.solver import Run
+
+from .conftest import SCENES
+
+SHORT = ["time.tmax=0.02", "time.output_interval=0.005"]
+
+
+@pytest.fixture(scope="module")
+def db_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("db") / "run"
+    r = subprocess.run([sys.executable, "-m", "sphcore", "run", str(SCENES / "dambreak_2d.yaml"), "--out",
+                        str(out), "--dp", "0.05", "--quiet", *sum((["--set", a] for a in SHORT), [])],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return out, r.stdout
+
+
+def test_state_file(db_run):
+    out, stdout = db_run
+    assert "particle-steps/s" in stdout and "excluded: none" in stdout
+    ds = xr.open_dataset(out / "state.nc")
+    n = ds.sizes["particle"]
+    assert ds.sizes["dim"] == 2 and ds.sizes["time"] == 5
+    assert ds.pos.dims == ("time", "particle", "dim") and ds.rho.dims == ("time", "particle")
+    assert ds.kind.dims == ("particle",) and ds.normal.dims == ("particle", "dim")
+    assert ds.pos.attrs["units"] == "m" and ds.p.attrs["units"] == "Pa" and ds.time.attrs["units"] == "s"
+    np.testing.assert_allclose(ds.time.values, [0, 0.005, 0.01, 0.015, 0.02], atol=2e-4)
+    for k in ("scene", "dp", "h", "c0", "B", "kernel", "boundary_modes", "sphcore_version", "wall_time_s",
+              "steps", "timer_forces_s", "term_viscosity"):
+        assert k in ds.attrs, k
+    assert ds.attrs["dp"] == 0.05 and ds.attrs["complete"] == 1
+    assert sorted(ds.idp.values) == list(range(n))
+    # pressure is the EOS of density
+    B, rho0, gamma = ds.attrs["B"], ds.attrs["rho0"], ds.attrs["gamma"]
+    np.testing.assert_allclose(ds.p.values, B * ((ds.rho.values / rho0) ** gamma - 1), rtol=1e-10, atol=1e-6)
+    assert not list(out.glob("*.part"))
+
+
+def test_mass_conserved(db_run):
+    out, _ = db_run
+    ds = xr.open_dataset(out / "state.nc")
+    fluid = ds.kind.values == 0
+    active = ds.status.values == 0
+    # every particle keeps its mass; the active fluid plus the excluded fluid is the initial fluid
+    assert (active[:, fluid].sum(1) + (~active[:, fluid]).sum(1) == fluid.sum()).all()
+    assert float(ds.mass.values[fluid].sum()) == 1000.0 * 0.05**2 * fluid.sum()
+
+
+def test_monitors_file(db_run):
+    out, _ = db_run
+    m = xr.open_dataset(out / "monitors.nc")
+    for k in ("kinetic_energy", "max_speed", "mean_density", "fluid_count", "dt", "front", "eta_column",
+              "p_right_wall"):
+        assert k in m, k
+    assert m.sizes["time"] == 5 and m.kinetic_energy.values[0] == 0.0 and m.kinetic_energy.values[-1] > 0
+    # the column top starts at 2 m: the 0.4 kernel-sum surface lies within dp of it
+    assert abs(float(m.eta_column.values[0]) - 2.0) < 0.05
+
+
+def test_vtk_series(db_run):
+    out, _ = db_run
+    pvd = (out / "vtk" / "particles.pvd").read_text()
+    assert pvd.count("<DataSet") == 5
+    cloud = pv.read(out / "vtk" / "particles_0004.vtp")
+    for k in ("vel", "rho", "p", "kind", "mk", "idp", "status"):
+        assert k in cloud.point_data, k
+    assert cloud.n_points == xr.open_dataset(out / "state.nc").sizes["particle"]
+
+
+def test_info(db_run):
+    out, _ = db_run
+    r = subprocess.run([sys.executable, "-m", "sphcore", "info", str(out / "state.nc")], capture_output=True,
+                       text=True)
+    assert r.returncode == 0 and "particle =" in r.stdout and "dp: 0.05" in r.stdout and "pos(" in r.stdout
+
+
+def test_no_overwrite_without_force(db_run):
+    out, _ = db_run
+    before = (out / "state.nc").stat().st_mtime_ns
+    r = subprocess.run([sys.executable, "-m", "sphcore", "run", str(SCENES / "dambreak_2d.yaml"), "--out",
+                        str(out), "--dp", "0.05"], capture_output=True, text=True)
+    assert r.returncode == 2 and "--force" in r.stderr
+    assert (out / "state.nc").stat().st_mtime_ns == before
+
+
+def test_same_inputs_same_bits(tmp_path):
+    runs = []
+    for k in range(2):
+        sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false", *SHORT], dp=0.05)
+        Run(sc, tmp_path / f"r{k}").run()
+        runs.append(xr.open_dataset(tmp_path / f"r{k}" / "state.nc"))
+    for v in ("pos", "vel", "rho"):
+        assert np.array_equal(runs[0][v].values, runs[1][v].values), v

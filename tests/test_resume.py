@@ -1,0 +1,60 @@
+"""Checkpoints: a run stopped by SIGTERM and resumed equals the uninterrupted run, bit for bit;
+T + T resumed equals 2T."""
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import xarray as xr
+
+from .conftest import SCENES
+
+ARGS = ["--dp", "0.04", "--threads", "2", "--quiet", "--set", "time.output_interval=0.01"]
+
+
+def sphcore(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "sphcore", *args], capture_output=True, text=True, **kw)
+
+
+def same(a, b):
+    with xr.open_dataset(a) as x, xr.open_dataset(b) as y:
+        assert x.sizes == y.sizes
+        np.testing.assert_array_equal(x.time.values, y.time.values)
+        assert set(x.data_vars) == set(y.data_vars)
+        for v in x.data_vars:  # every state array and monitor, bit for bit
+            assert np.array_equal(x[v].values, y[v].values, equal_nan=True), v
+
+
+def test_sigterm_then_resume_equals_uninterrupted(tmp_path):
+    scene = str(SCENES / "dambreak_2d.yaml")
+    tmax = ["--set", "time.tmax=0.15"]
+    ref = tmp_path / "ref"
+    assert sphcore("run", scene, "--out", str(ref), *ARGS, *tmax).returncode == 0
+    cut = tmp_path / "cut"
+    proc = subprocess.Popen([sys.executable, "-m", "sphcore", "run", scene, "--out", str(cut), *ARGS, *tmax],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not (cut / "vtk" / "particles_0004.vtp").exists():  # midway: 4 of 15 outputs written
+        assert proc.poll() is None and time.time() < deadline, "run ended before it could be stopped"
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "--resume" in err and (cut / "checkpoint.h5").is_file()
+    assert not (cut / "state.nc").exists() and (cut / "state.nc.part").exists()
+    r = sphcore("run", "--resume", str(cut), "--threads", "2", "--quiet")
+    assert r.returncode == 0, r.stderr
+    same(ref / "state.nc", cut / "state.nc")
+    same(ref / "monitors.nc", cut / "monitors.nc")
+
+
+def test_t_plus_t_resumed_equals_2t(tmp_path):
+    scene = str(SCENES / "dambreak_2d.yaml")
+    two = tmp_path / "two"
+    assert sphcore("run", scene, "--out", str(two), *ARGS, "--set", "time.tmax=0.1").returncode == 0
+    one = tmp_path / "one"
+    assert sphcore("run", scene, "--out", str(one), *ARGS, "--set", "time.tmax=0.05").returncode == 0
+    r = sphcore("run", "--resume", str(one), "--threads", "2", "--quiet", "--set", "time.tmax=0.1")
+    assert r.returncode == 0, r.stderr
+    same(two / "state.nc", one / "state.nc")

@@ -1,0 +1,88 @@
+"""Validation on small cases against analytic solutions and experiments (DBC walls).
+
+References: ../shared/validation_data (README there gives the sources):
+hydrostatic p = rho0 g (H - y); Morris et al. (1997) start-up Poiseuille series;
+Martin & Moyce (1952) dam-break front.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from .conftest import reference, run_scene
+
+G = 9.81
+
+
+def test_hydrostatic_tank_dbc(tmp_path):
+    # dp = 0.045 puts exactly 20 layers in H = 0.9 m; 5 sqrt(H/g) = 1.51 s
+    H = 0.9
+    t_end = 5 * math.sqrt(H / G)
+    s, st, mon = run_scene(tmp_path, "hydrostatic_tank_2d", [f"time.tmax={t_end}", "time.output_interval=0.01"],
+                           dp=0.045)
+    late = mon.time.values > t_end - 0.3  # average out the acoustic oscillation (period ~4H/c0)
+    p_mid = float(mon.p_mid.values[late].mean())
+    err_mid = p_mid / (1000 * G * (H - 0.45)) - 1
+    p_bot = float(mon.p_bottom.values[late].mean())
+    err_bot = p_bot / (1000 * G * H) - 1
+    fluid = st.kind.values == 0
+    y = st.pos.values[-1, fluid, 1]
+    gap = y.min() - 0.5 * 0.045  # first fluid layer above its initial height dp/2 (wall layer at -dp/2)
+    ke_per_mass = float(mon.kinetic_energy.values[-1]) / (1000 * 2.0 * H)
+    print(f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
+          f"gap {gap / 0.045:.3f} dp, KE/mass {ke_per_mass / (G * H):.2e} gH")
+    assert abs(err_mid) < 0.03
+    assert ke_per_mass < 2e-4 * G * H
+    assert sum(s.excluded.values()) == 0
+
+
+@pytest.mark.xfail(strict=True, reason="measured 1.3e-4 gH at 5 sqrt(H/g) (surface-layer settling "
+                   "motion, decaying); the issue's gate of 1e-4 gH is not met yet")
+def test_hydrostatic_kinetic_energy_gate(tmp_path):
+    H = 0.9
+    t_end = 5 * math.sqrt(H / G)
+    s, st, mon = run_scene(tmp_path, "hydrostatic_tank_2d", [f"time.tmax={t_end}"], dp=0.045)
+    assert float(mon.kinetic_energy.values[-1]) / (1000 * 2.0 * H) < 1e-4 * G * H
+
+
+def test_poiseuille_dbc(tmp_path):
+    ref = reference("poiseuille_startup_series.csv")
+    s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.02"])
+    L, umax, dp = 1e-3, 1.25e-5, 2.5e-5
+    fluid = st.kind.values == 0
+    for tau, col in ((0.2, "tau_0.2"), (1.0, "tau_inf")):
+        k = int(np.argmin(abs(st.time.values - tau)))
+        assert abs(st.time.values[k] - tau) < 1e-3
+        y = st.pos.values[k, fluid, 1] / L
+        u = st.vel.values[k, fluid, 0] / umax
+        centre = abs(y - 0.5) < 0.6 * dp / L
+        want = float(np.interp(0.5, ref["eta"], ref[col]))
+        got = float(u[centre].mean())
+        print(f"Poiseuille DBC tau = {tau}: centreline u/umax {got:.4f} vs {want:.4f} ({got / want - 1:+.3f})")
+        assert abs(got / want - 1) < 0.10
+
+
+def front_error(mon, a=1.0, shifts=np.linspace(0.0, 0.2, 21)):
+    """Largest relative front error over 1.5 < T < 3 for the best time shift in [0, 0.2]."""
+    ref = reference("martin_moyce_front.csv")
+    T = mon.time.values * math.sqrt(2 * G / a)
+    Z = mon.front.values / a
+    sel = (ref["T"] > 1.5) & (ref["T"] < 3.0)
+    errs = [np.max(abs(np.interp(ref["T"][sel] - dT, T, Z) / ref["Z"][sel] - 1)) for dT in shifts]
+    k = int(np.argmin(errs))
+    return errs[k], shifts[k]
+
+
+def test_dambreak_front_coarse(tmp_path):
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.04)
+    err, shift = front_error(mon)
+    print(f"dam break dp = 0.04: front error {err:.3f} with time shift {shift:.2f}")
+    assert err < 0.10
+
+
+@pytest.mark.slow
+def test_dambreak_front_fine(tmp_path):
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.02)
+    err, shift = front_error(mon)
+    print(f"dam break dp = 0.02: front error {err:.3f} with time shift {shift:.2f}")
+    assert err < 0.10
