@@ -1,0 +1,54 @@
+"""Only the effects a scene calls for: off terms are None (pruned at compile time), arrays of
+unused integrators are not allocated, and a second process starts without recompiling."""
+import subprocess
+import sys
+
+from sphcore.physics.density_diffusion import Fourtakas, MolteniColagrossi
+from sphcore.physics.viscosity import Artificial, Laminar
+from sphcore.scene import load_scene
+from sphcore.solver import Run
+
+from .conftest import SCENES
+
+
+def model_of(*overrides):
+    sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false", *overrides], dp=0.05)
+    return Run(sc, "unused")
+
+
+def test_terms_follow_the_scene():
+    r = model_of()
+    assert isinstance(r.model.visc, Artificial) and isinstance(r.model.ddt, Fourtakas) and r.model.tensile is None
+    r = model_of("physics.viscosity.model=none", "physics.density_diffusion.model=none")
+    assert r.model.visc is None and r.model.ddt is None
+    r = model_of("physics.viscosity.model=laminar", "physics.density_diffusion.model=molteni")
+    assert isinstance(r.model.visc, Laminar) and isinstance(r.model.ddt, MolteniColagrossi)
+    r = model_of("sph.kernel=cubic", "sph.tensile_correction=true")
+    assert r.model.tensile is not None
+
+
+def test_integrator_arrays_only_for_the_integrator():
+    assert set(model_of().state.aux) == {"pos0", "vel0", "rho_prev"}
+    assert set(model_of("time.integrator=verlet").state.aux) == {"vel_m1", "rho_m1"}
+
+
+CHILD = """
+import sys
+from sphcore.scene import load_scene
+from sphcore.solver import Run
+from sphcore.physics import forces
+sc = load_scene(sys.argv[1], ["output.vtk=false", "time.tmax=0.002", "time.output_interval=0.001", "physics.viscosity.model=none"], dp=0.05)
+Run(sc, sys.argv[2]).run()
+print("hits", sum(forces.interact.stats.cache_hits.values()), "misses", sum(forces.interact.stats.cache_misses.values()))
+"""
+
+
+def test_second_process_does_not_recompile(tmp_path):
+    outs = []
+    for k in range(2):
+        r = subprocess.run([sys.executable, "-c", CHILD, str(SCENES / "dambreak_2d.yaml"), str(tmp_path / f"r{k}")],
+                           capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        outs.append(r.stdout.split())
+    # the second process loads the specialised pair loop from numba's cache
+    assert outs[1][-3:] == ["1", "misses", "0"], outs
