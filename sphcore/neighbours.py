@@ -86,6 +86,17 @@ def _counting_sort(cidx, nbins):
     return order, start
 
 
+@jit(inline="always")
+def _put(rng, shift, c, k, first, end, sx, sy, sz):
+    """Store range k of cell c with its image shift; returns k + 1."""
+    rng[c, k, 0] = first
+    rng[c, k, 1] = end
+    shift[c, k, 0] = sx
+    shift[c, k, 1] = sy
+    shift[c, k, 2] = sz
+    return k + 1
+
+
 @pjit
 def _neighbour_ranges(start, grid):
     nx, ny, nz = grid.n[0], grid.n[1], grid.n[2]
@@ -124,27 +135,12 @@ def _neighbour_ranges(start, grid):
                 # the row's x cells: merge the non-wrapped ones into one range
                 x0 = max(cx - 1, 0)
                 x1 = min(cx + 1, nx - 1)
-                rng[c, k, 0] = start[row + x0]
-                rng[c, k, 1] = start[row + x1 + 1]
-                shift[c, k, 0] = 0.0
-                shift[c, k, 1] = sy
-                shift[c, k, 2] = sz
-                k += 1
+                k = _put(rng, shift, c, k, start[row + x0], start[row + x1 + 1], 0.0, sy, sz)
                 if grid.period[0] != 0.0:
-                    if cx - 1 < 0:
-                        rng[c, k, 0] = start[row + nx - 1]
-                        rng[c, k, 1] = start[row + nx]
-                        shift[c, k, 0] = -grid.period[0]
-                        shift[c, k, 1] = sy
-                        shift[c, k, 2] = sz
-                        k += 1
-                    if cx + 1 > nx - 1:
-                        rng[c, k, 0] = start[row]
-                        rng[c, k, 1] = start[row + 1]
-                        shift[c, k, 0] = grid.period[0]
-                        shift[c, k, 1] = sy
-                        shift[c, k, 2] = sz
-                        k += 1
+                    if cx - 1 < 0:  # the last cell of the row, seen one period to the left
+                        k = _put(rng, shift, c, k, start[row + nx - 1], start[row + nx], -grid.period[0], sy, sz)
+                    if cx + 1 > nx - 1:  # the first cell of the row, one period to the right
+                        k = _put(rng, shift, c, k, start[row], start[row + 1], grid.period[0], sy, sz)
         nrng[c] = k
     return rng, shift, nrng
 
