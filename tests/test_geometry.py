@@ -1,0 +1,67 @@
+"""Shapes at dp: the interface convention, fillbox flood fill, circles, cylinders, polygons."""
+import math
+
+import numpy as np
+import pytest
+
+from sphcore.geometry import shapes
+from sphcore.geometry.build import build_particles
+from sphcore.scene import scene_from_dict
+
+TANK = {"dim": 2, "dp": 0.1, "domain": {"min": [-0.5, -0.5], "max": [2.5, 2.5]},
+        "time": {"tmax": 0.1}, "sph": {"coefh": 1.0}}
+
+
+def test_box_walls_sit_half_dp_outside_the_interface():
+    w = shapes.box_walls([0, 0, 0], [1, 1, 0], 0.1, 2, 2, ["xmin", "xmax", "ymin"])
+    assert np.isclose(w[:, 1].min(), -0.15) and np.isclose(w[:, 0].min(), -0.15)
+    assert w[:, 1].max() < 1.0  # open top: no rim above the box
+    # bottom: x from -0.15 to 1.15 in steps of dp (14 columns), 2 layers; sides: 10 rows x 2 layers x 2
+    assert len(w) == 14 * 2 + 10 * 2 * 2
+
+
+def test_fillbox_fills_exactly_what_the_walls_enclose():
+    d = dict(TANK, geometry=[
+        {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
+        {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},  # a block on the floor
+        {"type": "fillbox", "seed": [0.3, 1.5], "min": [0, 0], "max": [2, 2]}])
+    parts = build_particles(scene_from_dict(d))
+    fluid = parts.pos[parts.kind == 0]
+    # the 20 x 20 lattice minus the block's 4 x 10 points: the block's particles sit dp/2 inside its
+    # outline and the fluid dp/2 outside it, so both touch at exactly dp
+    assert len(fluid) == 400 - 40
+    bound = parts.pos[parts.kind != 0]
+    d = np.sqrt(((fluid[:, None, :2] - bound[None, :, :2]) ** 2).sum(-1)).min()
+    assert d == pytest.approx(0.1)
+    assert fluid[:, :2].min() > 0 and fluid[:, :2].max() < 2
+
+
+def test_fillbox_seed_on_a_wall_is_refused():
+    d = dict(TANK, geometry=[
+        {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
+        {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},
+        {"type": "fillbox", "seed": [1.0, 0.5], "min": [0, 0], "max": [2, 2]}])
+    with pytest.raises(Exception, match="seed"):
+        build_particles(scene_from_dict(d))
+
+
+def test_disc_rings_and_fluid_area():
+    ring = shapes.disc((0.0, 0.0), 1.0, 0.05, "boundary", layers=2)
+    r = np.hypot(ring[:, 0], ring[:, 1])
+    assert np.allclose(sorted(set(np.round(r, 9))), [0.925, 0.975])
+    fluid = shapes.disc((0.0, 0.0), 1.0, 0.05, "fluid")
+    assert len(fluid) * 0.05**2 == pytest.approx(math.pi, rel=0.01)
+
+
+def test_cylinder_stacks_the_section():
+    c = shapes.cylinder((0.0, 0.0, 0.0), 0.2, 0.5, "z", 0.05, "boundary", layers=1)
+    assert len(np.unique(np.round(c[:, 2], 9))) == 10
+    assert np.allclose(np.hypot(c[:, 0], c[:, 1]), 0.175)
+
+
+def test_polygon_layers_and_fill():
+    tri = [[0, 0], [2, 0], [0, 2]]
+    full = shapes.polygon(tri, 0.05, "fluid")
+    assert len(full) * 0.05**2 == pytest.approx(2.0, rel=0.05)
+    shell = shapes.polygon(tri, 0.05, "boundary", layers=2)
+    assert 0 < len(shell) < len(full)
