@@ -32,17 +32,8 @@ def test_hydrostatic_tank_dbc(tmp_path):
     print(f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
           f"gap {gap / 0.045:.3f} dp, KE/mass {ke_per_mass / (G * H):.2e} gH")
     assert abs(err_mid) < 0.03
-    assert ke_per_mass < 2e-4 * G * H
+    assert ke_per_mass < 1e-4 * G * H
     assert sum(s.excluded.values()) == 0
-
-
-@pytest.mark.xfail(strict=True, reason="measured 1.3e-4 gH at 5 sqrt(H/g) (surface-layer settling "
-                   "motion, decaying); the issue's gate of 1e-4 gH is not met yet")
-def test_hydrostatic_kinetic_energy_gate(tmp_path):
-    H = 0.9
-    t_end = 5 * math.sqrt(H / G)
-    s, st, mon = run_scene(tmp_path, "hydrostatic_tank_2d", [f"time.tmax={t_end}"], dp=0.045)
-    assert float(mon.kinetic_energy.values[-1]) / (1000 * 2.0 * H) < 1e-4 * G * H
 
 
 def test_poiseuille_dbc(tmp_path):

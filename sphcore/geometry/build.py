@@ -87,6 +87,7 @@ def _fillbox(s, dp, dim, drawn, src, key):
     axes = [shapes._axis_points(lo[d], hi[d], dp) for d in range(dim)]
     pts = shapes._grid(axes, dim)
     shape = [len(a) for a in axes] + [1] * (3 - dim)
+    lo = [a[0] - 0.5 * dp for a in axes] + [0.0] * (3 - dim)  # the lattice face below the first point
     box_lo = [lo[d] - 2 * dp for d in range(3)]
     box_hi = [hi[d] + 2 * dp for d in range(3)]
     free = _distance_to(pts, drawn, dp, box_lo, box_hi) >= FILL_CLEARANCE * dp

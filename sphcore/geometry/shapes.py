@@ -2,18 +2,26 @@
 
 Convention: a shape's outline is the fluid/solid *interface*. Fluid particles sit at
 (i + 1/2) dp inside it and wall particles at (k + 1/2) dp outside it, so a wall and the fluid
-beside it start dp apart, the interface lies dp/2 beyond the outermost wall layer (as mDBC
-assumes), and the geometry stays the same at every dp (what a change of resolution needs).
+beside it start dp apart and the interface lies dp/2 beyond the outermost wall layer (as mDBC
+assumes). All particles lie on one global lattice (i + 1/2) dp: box outlines snap to the nearest
+lattice face i dp (a move of at most dp/2), so boxes that share an outline stay exactly dp apart
+at every dp, with no gap where a length is not a multiple of dp.
 """
 import math
 
 import numpy as np
 
 
+def snap(v, dp):
+    """The lattice face i dp nearest to v [m]."""
+    return math.floor(v / dp + 0.5) * dp
+
+
 def _axis_points(a, b, dp):
-    """Coordinates a + (i + 1/2) dp inside [a, b]."""
-    n = int(math.floor((b - a) / dp + 1e-9))
-    return a + (np.arange(n) + 0.5) * dp
+    """Lattice coordinates (i + 1/2) dp inside [a, b]."""
+    i0 = math.ceil(a / dp - 0.5 - 1e-9)
+    i1 = math.floor(b / dp - 0.5 + 1e-9)
+    return (np.arange(i0, i1 + 1) + 0.5) * dp
 
 
 def _grid(axes, dim):
@@ -25,8 +33,8 @@ def _grid(axes, dim):
 
 
 def box_solid(lo, hi, dp, dim):
-    """Lattice filling the box [lo, hi], anchored at lo."""
-    return _grid([_axis_points(lo[d], hi[d], dp) for d in range(dim)], dim)
+    """Lattice points filling the box [lo, hi] (outline snapped to the lattice)."""
+    return _grid([_axis_points(snap(lo[d], dp), snap(hi[d], dp), dp) for d in range(dim)], dim)
 
 
 def box_walls(lo, hi, dp, dim, layers, faces):
@@ -34,6 +42,8 @@ def box_walls(lo, hi, dp, dim, layers, faces):
 
     A point outside the box belongs to the walls when every face it lies beyond is walled, so
     corners between two walled faces are filled and open faces leave no rim."""
+    lo = [snap(lo[d], dp) for d in range(dim)]
+    hi = [snap(hi[d], dp) for d in range(dim)]
     axes = []
     for d in range(dim):
         out = (np.arange(layers) + 0.5) * dp
@@ -68,8 +78,8 @@ def disc(center, radius, dp, role, layers=None, inside=False):
     """2D circle of interface radius R: fluid points inside it, an obstacle of `layers` rings
     inside it (inside=False), or walls of `layers` rings around fluid inside it (inside=True)."""
     if role == "fluid":
-        lo = [c - radius for c in center[:2]]
-        hi = [c + radius for c in center[:2]]
+        lo = [c - radius - dp for c in center[:2]]
+        hi = [c + radius + dp for c in center[:2]]
         pts = box_solid(lo, hi, dp, 2)
         return pts[np.hypot(pts[:, 0] - center[0], pts[:, 1] - center[1]) < radius]
     k = np.arange(layers) + 0.5
@@ -121,9 +131,7 @@ def polygon(vertices, dp, role, layers=None):
     """2D polygon on the global lattice (i + 1/2) dp: every point inside for fluid; for a
     boundary, the points inside within `layers` dp of its edges (the interface)."""
     v = np.asarray(vertices, float)
-    lo = np.floor(v.min(0) / dp) * dp
-    hi = np.ceil(v.max(0) / dp) * dp
-    pts = box_solid(lo, hi, dp, 2)
+    pts = box_solid(v.min(0) - dp, v.max(0) + dp, dp, 2)
     x, y = pts[:, 0], pts[:, 1]
     keep = _inside_polygon(x, y, v[:, 0], v[:, 1])
     if role == "boundary":
