@@ -4,6 +4,7 @@ import sys
 from pathlib import Path
 
 from ._jit import set_threads
+from .io.netcdf import StateFileError
 from .scene import SceneError
 
 
@@ -31,12 +32,15 @@ def cmd_run(a):
                 print(f"sphcore run: {out / 'state.nc'} exists; use --force to overwrite it or "
                       f"--resume {out} to extend it", file=sys.stderr)
                 return 2
-            run = Run(scene, out, progress=not a.quiet)
+            if a.initial:
+                run = Run.from_initial(scene, a.initial, out, progress=not a.quiet)
+            else:
+                run = Run(scene, out, progress=not a.quiet)
         m = run.model
         print(f"scene {m.scene.name}: {len(run.state.rho)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
               f"c0 = {m.c0:.4g} m/s, terms: {m.terms()}, {threads} thread(s)")
         summary = run.run()
-    except SceneError as e:
+    except (SceneError, StateFileError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except Interrupted as e:
@@ -44,6 +48,38 @@ def cmd_run(a):
         return 130
     print(summary.text())
     print(f"wrote {out / 'state.nc'}, {out / 'monitors.nc'}" + (f", {out / 'vtk/particles.pvd'}" if run.vtk else ""))
+    return 0
+
+
+def cmd_init_from(a):
+    from .initial_conditions import read_source, remap, write_initial_state
+    from .scene import load_scene
+    set_threads(a.threads)
+    out = Path(a.out)
+    if out.suffix != ".nc":
+        print(f"sphcore init-from: --out names the state file to write (…/state.nc), got {out}", file=sys.stderr)
+        return 2
+    if out.exists() and not a.force:
+        print(f"sphcore init-from: {out} exists; use --force to overwrite it", file=sys.stderr)
+        return 2
+    try:
+        scene = load_scene(a.scene, a.overrides, a.dp)
+        src = read_source(a.source, a.time)
+        ic = remap(src, scene, a.mkfluid, a.kc_limit)
+        write_initial_state(ic, scene, out, picture=not a.no_picture)
+    except (SceneError, StateFileError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    r = ic.report
+    print(f"initial state from {a.source} at t = {r['source_time']:g} s, dp {r['dp_prev']:g} -> {r['dp_new']:g} m "
+          f"(ratio {r['dp_ratio']:g})")
+    print(f"  fluid: {r['fluid_created']} created, {r['removed_above_surface']} removed above the previous surface, "
+          f"{r['fluid']} kept; {r['boundary']} boundary particles")
+    print(f"  hydrostatic fallback (kernel sum < {a.kc_limit:g}): {r['hydrostatic_fallback']} particles")
+    print(f"  fluid volume {r['volume_new']:.6g} vs previous {r['volume_prev']:.6g} "
+          f"({r['volume_new'] / r['volume_prev'] - 1:+.2%}); mass {r['mass_new']:.6g} vs {r['mass_prev']:.6g} kg "
+          f"({r['mass_new'] / r['mass_prev'] - 1:+.2%})")
+    print(f"wrote {out}, {out.parent / 'vtk/particles.pvd'}" + ("" if a.no_picture else f", {out.with_suffix('.png')}"))
     return 0
 
 
@@ -81,8 +117,23 @@ def main(argv=None):
     r.add_argument("--threads", type=int, help="numba threads (default: all cores)")
     r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--initial", metavar="STATE", help="start from this state file (e.g. made by init-from)")
     _common_scene_args(r)
     r.set_defaults(func=cmd_run)
+    f = sub.add_parser("init-from", help="initial state at a new dp from a previous run")
+    f.add_argument("source", help="the previous run's state.nc")
+    f.add_argument("--scene", required=True, help="the target scene YAML")
+    f.add_argument("--out", required=True, help="the state file to write, e.g. runs/fine_ic/state.nc")
+    f.add_argument("--time", type=float, help="time of the previous snapshot to use [s] (default: the last)")
+    f.add_argument("--mkfluid", type=int, action="append", help="mk of the fluid whose surface is redrawn "
+                   "(repeatable; default: all fluid)")
+    f.add_argument("--kc-limit", type=float, default=0.2, help="smallest kernel sum for Shepard values; below it "
+                   "hydrostatic pressure and zero velocity (default 0.2)")
+    f.add_argument("--threads", type=int, help="numba threads (default: all cores)")
+    f.add_argument("--no-picture", action="store_true", help="no PNG of the surfaces")
+    f.add_argument("--force", action="store_true", help="overwrite an existing --out")
+    _common_scene_args(f)
+    f.set_defaults(func=cmd_init_from)
     i = sub.add_parser("info", help="say what a state.nc or monitors.nc holds")
     i.add_argument("file")
     i.set_defaults(func=cmd_info)

@@ -19,7 +19,7 @@ from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
 
 MAX_MOVE = 0.9  # a fluid particle moving further than this many cells in one step is excluded
-SURFACE_OFFSET = 0.5
+SURFACE_OFFSET = 0.5  # the free surface lies dp/2 above the top particle of a column
 
 
 @dataclass
@@ -89,6 +89,25 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
                  scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim)
 
 
+def column_top(pos, fluid, dp, dim, reach=0):
+    """Per particle, the top of the fluid column over it [m]: the highest fluid particle in the
+    columns (dp wide) within `reach` columns, plus dp/2 (NaN where there is none)."""
+    up = dim - 1
+    keys = np.floor(pos[:, :up] / dp).astype(np.int64)
+    tops = {}
+    for key, z in zip(map(tuple, keys[fluid]), pos[fluid, up]):
+        if z > tops.get(key, -np.inf):
+            tops[key] = z
+    offsets = [np.array(o) - reach for o in np.ndindex(*(2 * reach + 1,) * up)]
+    top = np.full(len(pos), np.nan)
+    for i, key in enumerate(keys):
+        near = [tops.get(tuple(key + o)) for o in offsets]
+        near = [z for z in near if z is not None]
+        if near:
+            top[i] = max(near) + SURFACE_OFFSET * dp
+    return top
+
+
 def initial_density(model: Model, pos, kind, mode="hydrostatic"):
     """Initial density [kg/m^3]: rho0, or hydrostatic below the top of each fluid column
     (columns dp wide). A boundary particle takes the highest fluid column within 2h of it
@@ -98,25 +117,12 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
     if mode == "uniform" or g == 0.0:
         return rho
     dim, dp = model.dim, model.dp
-    up = dim - 1
-    keys = np.floor(pos[:, :up] / dp).astype(np.int64)
     fluid = kind == FLUID
-    tops = {}
-    for key, z in zip(map(tuple, keys[fluid]), pos[fluid, up]):
-        if z > tops.get(key, -np.inf):
-            tops[key] = z
+    top = column_top(pos, fluid, dp, dim)
     reach = int(math.ceil(2.0 * model.h / dp))
-    offsets = [tuple(o) for o in np.ndindex(*(2 * reach + 1,) * up)]
-    top = np.full(len(kind), np.nan)
-    for i, key in enumerate(map(tuple, keys)):
-        if fluid[i]:
-            top[i] = tops[key]
-            continue
-        near = [tops.get(tuple(k + o - reach for k, o in zip(key, off))) for off in offsets]
-        near = [z for z in near if z is not None]
-        if near:
-            top[i] = max(near)
-    depth = top + SURFACE_OFFSET * dp - pos[:, up]
+    top[~fluid] = column_top(np.concatenate([pos[fluid], pos[~fluid]]),
+                             np.arange(len(pos)) < fluid.sum(), dp, dim, reach)[fluid.sum():]
+    depth = top - pos[:, dim - 1]
     wet = np.isfinite(depth) & (depth > 0)
     rho[wet] = hydrostatic_density(model.eos, g, depth[wet])
     return rho

@@ -30,7 +30,7 @@ from .model import Model, initial_density, make_model
 from .neighbours import sort_by_cell
 from .physics.eos import pressure
 from .physics.forces import interact
-from .scene import Scene, scene_from_dict
+from .scene import Scene, SceneError, scene_from_dict
 
 BASE_FIELDS = ("pos", "vel", "rho", "mass", "kind", "mk", "idp", "status")
 AUX_FIELDS = {"symplectic": ("pos0", "vel0", "rho_prev"), "verlet": ("vel_m1", "rho_m1")}
@@ -107,9 +107,10 @@ class Run:
     """One simulation of a scene into `out_dir` (see the module docstring)."""
 
     def __init__(self, scene: Scene, out_dir, state: State | None = None, progress=False,
-                 provenance: dict | None = None, hswl=None, _resume=None):
+                 provenance: dict | None = None, hswl=None, state_name="state.nc", _resume=None):
         self.scene = scene
         self.out = Path(out_dir)
+        self.state_name = state_name
         self.progress = progress
         self.provenance = provenance or {}
         parts = None
@@ -285,7 +286,7 @@ class Run:
                   "p": (("time", "particle"), "f8", "Pa"),
                   "status": (("time", "particle"), "i1", "")}
         attrs = self._attrs()
-        self.state_nc = Appender(self.out / "state.nc", {"particle": n, "dim": dim}, static, series,
+        self.state_nc = Appender(self.out / self.state_name, {"particle": n, "dim": dim}, static, series,
                                  attrs, resume_records=records and records[0])
         self.monitors_nc = Appender(self.out / "monitors.nc", {}, {}, self._monitor_series(), attrs,
                                     resume_records=records and records[1])
@@ -358,6 +359,39 @@ class Run:
             if final.is_file():
                 final.replace(out / (name + ".part"))
         return run
+
+    def write_initial(self, attrs=None):
+        """Write the current state alone, as a complete one-snapshot run (an initial condition)."""
+        self.out.mkdir(parents=True, exist_ok=True)
+        self._t_start = wallclock.perf_counter()
+        self._timing = False
+        self._open_outputs()
+        self.write_output()
+        for f in (self.state_nc, self.monitors_nc):
+            f.close(True, attrs)
+
+    @classmethod
+    def from_initial(cls, scene: Scene, path, out_dir, progress=False):
+        """A run of `scene` that starts from the last snapshot of the state file `path` (written
+        by `sphcore init-from` or by any run at the scene's dp), keeping its provenance."""
+        from .io.netcdf import read_snapshot
+        arrays, attrs, t = read_snapshot(path)
+        if int(attrs["dim"]) != scene.dim:
+            raise SceneError(scene.source, "dim", f"the scene is {scene.dim}D but {path} is {attrs['dim']}D")
+        if not math.isclose(float(attrs["dp"]), scene.dp, rel_tol=1e-9):
+            raise SceneError(scene.source, "dp", f"{path} was made at dp = {attrs['dp']:g}, the scene runs at "
+                             f"dp = {scene.dp:g}: give --dp {attrs['dp']:g}")
+        n, dim = len(arrays["kind"]), scene.dim
+        pad = np.zeros((n, 3))
+        pos, vel = pad.copy(), pad.copy()
+        pos[:, :dim], vel[:, :dim] = arrays["pos"], arrays["vel"]
+        state = State(pos, vel, arrays["rho"].astype(float), arrays["mass"].astype(float),
+                      arrays["kind"].astype(np.int32), arrays["mk"].astype(np.int32), np.arange(n, dtype=np.int64),
+                      arrays["status"].astype(np.int32), np.zeros(n))
+        prov = {k[len("provenance_"):]: v for k, v in attrs.items() if k.startswith("provenance_")}
+        prov.setdefault("source_file", str(Path(path).resolve()))
+        prov.setdefault("source_time", t)
+        return cls(scene, out_dir, state=state, progress=progress, provenance=prov, hswl=float(attrs["hswl"]))
 
     # -- the loop -----------------------------------------------------------------------------
     def _wall(self):

@@ -52,14 +52,20 @@ def _shape_points(s, dp, dim):
 
 
 @jit
-def _flood(free, seed):
-    """Cells of the boolean grid `free` (nx, ny, nz) connected to `seed` through faces."""
+def flood(free, seeds):
+    """Cells of the boolean grid `free` (nx, ny, nz) connected through faces to any of the
+    free cells in `seeds` (k, 3)."""
     nx, ny, nz = free.shape
     filled = np.zeros(free.shape, np.bool_)
     queue = np.empty((free.size, 3), np.int64)
-    queue[0] = seed
-    filled[seed[0], seed[1], seed[2]] = True
-    head, tail = 0, 1
+    tail = 0
+    for s in range(seeds.shape[0]):
+        i, j, k = seeds[s, 0], seeds[s, 1], seeds[s, 2]
+        if free[i, j, k] and not filled[i, j, k]:
+            filled[i, j, k] = True
+            queue[tail] = (i, j, k)
+            tail += 1
+    head = 0
     while head < tail:
         i, j, k = queue[head]
         head += 1
@@ -72,8 +78,8 @@ def _flood(free, seed):
     return filled
 
 
-def _distance_to(points, others, dp, lo, hi):
-    """Distance from each point to the nearest of `others`, capped at 2 dp."""
+def distance_to(points, others, dp, lo, hi):
+    """Distance from each point to the nearest of `others` (both (n, 3) [m]), capped at 2 dp."""
     if len(others) == 0 or len(points) == 0:
         return np.full(len(points), np.inf)
     grid = make_grid(lo, hi, 2.0 * dp)
@@ -81,23 +87,34 @@ def _distance_to(points, others, dp, lo, hi):
     return nearest_distance(points, others[order], cells, grid, 2.0 * dp)
 
 
-def _fillbox(s, dp, dim, drawn, src, key):
-    pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
-    lo, hi = pad(s["min"]), pad(s["max"])
+def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
+    """Lattice points of the box [lo, hi] that are at least FILL_CLEARANCE dp from every particle
+    in `drawn` (and, if given, for which allowed(points) is True) and connected to a seed point
+    (k, 3) through such points. Returns (points, ok): ok says per seed whether it lay on one."""
     axes = [shapes._axis_points(lo[d], hi[d], dp) for d in range(dim)]
     pts = shapes._grid(axes, dim)
     shape = [len(a) for a in axes] + [1] * (3 - dim)
-    lo = [a[0] - 0.5 * dp for a in axes] + [0.0] * (3 - dim)  # the lattice face below the first point
+    base = [a[0] - 0.5 * dp for a in axes] + [0.0] * (3 - dim)  # the face below the first point
     box_lo = [lo[d] - 2 * dp for d in range(3)]
     box_hi = [hi[d] + 2 * dp for d in range(3)]
-    free = _distance_to(pts, drawn, dp, box_lo, box_hi) >= FILL_CLEARANCE * dp
+    free = distance_to(pts, drawn, dp, box_lo, box_hi) >= FILL_CLEARANCE * dp
+    if allowed is not None:
+        free[free] = allowed(pts[free])
     free = free.reshape(shape)
-    seed = [int(np.clip(np.floor((s["seed"][d] - lo[d]) / dp), 0, shape[d] - 1)) for d in range(dim)]
-    seed += [0] * (3 - dim)
-    if not free[tuple(seed)]:
+    seeds = np.atleast_2d(np.asarray(seeds, float))
+    idx = np.zeros((len(seeds), 3), np.int64)
+    for d in range(dim):
+        idx[:, d] = np.clip(np.floor((seeds[:, d] - base[d]) / dp), 0, shape[d] - 1)
+    ok = free[idx[:, 0], idx[:, 1], idx[:, 2]]
+    return pts[flood(free, idx).ravel()], ok
+
+
+def _fillbox(s, dp, dim, drawn, src, key):
+    pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
+    pts, ok = fill_lattice(pad(s["min"]), pad(s["max"]), dp, dim, drawn, [pad(s["seed"])])
+    if not ok[0]:
         raise SceneError(src, f"{key}.seed", f"the seed {s['seed']} lies on or next to a wall at dp = {dp:g}")
-    filled = _flood(free, np.array(seed, np.int64)).ravel()
-    return pts[filled]
+    return pts
 
 
 def build_particles(scene: Scene) -> Particles:
@@ -144,7 +161,7 @@ def check_particles(scene: Scene, parts: Particles):
                          f"{lo[:dim].tolist()} .. {hi[:dim].tolist()}")
     bound = ~fluid
     if bound.any():
-        d = _distance_to(parts.pos[fluid], parts.pos[bound], dp, lo - 2 * dp, hi + 2 * dp)
+        d = distance_to(parts.pos[fluid], parts.pos[bound], dp, lo - 2 * dp, hi + 2 * dp)
         bad = d < OVERLAP * dp
         if bad.any():
             i = int(parts.shape[fluid][np.argmax(bad)])

@@ -79,3 +79,45 @@ class Appender:
         self.ds.close()
         if complete:
             finish(self.path)
+
+
+class StateFileError(ValueError):
+    """A file that cannot serve as a state: the message names it and what is wrong."""
+
+
+STATE_VARS = ("pos", "vel", "rho", "p", "status", "kind", "mk", "idp", "mass")
+
+
+def read_snapshot(path, time=None):
+    """One snapshot of a state.nc: (arrays by particle id, attrs, time [s]).
+
+    time None takes the last record; otherwise the record nearest to it, which must lie within
+    half the spacing of the records (or 1e-9 s for a single record)."""
+    path = Path(path)
+    if not path.is_file():
+        raise StateFileError(f"{path}: no such file")
+    try:
+        ds = netCDF4.Dataset(path)
+    except OSError as e:
+        raise StateFileError(f"{path}: not a netCDF file ({e})") from None
+    with ds:
+        missing = [v for v in STATE_VARS if v not in ds.variables]
+        if missing or "dim" not in ds.ncattrs():
+            raise StateFileError(f"{path}: not an sphcore state (missing {', '.join(missing) or 'attribute dim'})")
+        times = np.asarray(ds["time"][:], float)
+        if times.size == 0:
+            raise StateFileError(f"{path}: holds no snapshot")
+        if time is None:
+            k = times.size - 1
+        else:
+            k = int(np.argmin(abs(times - time)))
+            tol = 0.5 * np.min(np.diff(times)) if times.size > 1 else 1e-9
+            if abs(times[k] - time) > tol:
+                raise StateFileError(f"{path}: no snapshot at t = {time:g} s (it holds {times.size} from "
+                                     f"{times[0]:g} to {times[-1]:g} s)")
+        arrays = {}
+        for v in STATE_VARS:
+            var = ds[v]
+            arrays[v] = np.asarray(var[k] if var.dimensions[0] == "time" else var[:])
+        attrs = {a: ds.getncattr(a) for a in ds.ncattrs()}
+    return arrays, attrs, float(times[k])

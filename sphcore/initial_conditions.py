@@ -1,0 +1,274 @@
+"""Initial conditions from a previous run at a new particle spacing (DESIGN.md §6).
+
+Given a previous state (a snapshot of its state.nc), a target scene and a new dp:
+1. the target's boundaries and fluid shapes are drawn at the new dp, and the region the walls
+   enclose is flood-filled at the new dp from the previous fluid (so fluid that moved away from
+   the initial shapes is found again);
+2. the previous free surface eta(x) (2D) or eta(x, y) (3D) is found per column by the kernel-sum
+   threshold (0.4 in 2D, 0.5 in 3D) and new fluid particles of the chosen mkfluid above
+   eta - dp_new/2 are removed (the surface is redrawn);
+3. pressure and velocity are Shepard-interpolated from the previous fluid with the previous h,
+       F_i = sum_j F_j V_j W_ij / sum_j V_j W_ij,
+   and density follows from the pressure through the new run's EOS (a new c0 causes no jump).
+   The pressure is interpolated as its non-hydrostatic part p - rho0 |g| (top - z), top being
+   the top of the fluid column (top particle + dp/2) in the previous and in the new particles,
+   and the hydrostatic part is added back exactly at the new positions: Shepard's first-order
+   error, largest where the pressure gradient is steepest, then leaves still water still.
+   Where sum_j V_j W_ij < kc_limit: hydrostatic pressure, zero velocity (counted);
+4. the result is a state.nc of one snapshot with provenance, from which `sphcore run --initial`
+   restarts.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .analysis.gauges import ELEVATION_THRESHOLD, elevation_columns, shepard_sums
+from .constants import ACTIVE, FLUID
+from .geometry.build import Particles, build_particles, check_particles, fill_lattice
+from .io.netcdf import StateFileError, read_snapshot
+from .kernels import make_kernel
+from .model import column_top, initial_density, make_model
+from .neighbours import make_grid, sort_by_cell
+from .physics.eos import density
+from .scene import Scene, SceneError
+
+KC_LIMIT = 0.2  # Shepard needs some kernel support; below this the hydrostatic fallback is used
+
+
+@dataclass
+class Source:
+    """The previous run's active fluid at one time, sorted by cell, with its cell list."""
+
+    path: str
+    time: float
+    dim: int
+    dp: float
+    h: float
+    pos: np.ndarray
+    vel: np.ndarray
+    p: np.ndarray
+    rho: np.ndarray
+    mass: np.ndarray
+    kind: np.ndarray
+    mk: np.ndarray
+    kernel: tuple
+    grid: tuple
+    cells: tuple
+    volume: float  # sum m/rho of the fluid [m^dim]
+    fluid_mass: float  # [kg]
+
+
+def read_source(path, time=None) -> Source:
+    """The active fluid of a state.nc at `time` (default: the last snapshot)."""
+    arrays, attrs, t = read_snapshot(path, time)
+    dim = int(attrs["dim"])
+    keep = (arrays["kind"] == FLUID) & (arrays["status"] == ACTIVE)
+    if not keep.any():
+        raise StateFileError(f"{path}: no active fluid at t = {t:g} s")
+    pos = np.zeros((int(keep.sum()), 3))
+    pos[:, :dim] = arrays["pos"][keep]
+    vel = np.zeros_like(pos)
+    vel[:, :dim] = arrays["vel"][keep]
+    h = float(attrs["h"])
+    lo = pos.min(0) - 2 * h
+    hi = pos.max(0) + 2 * h
+    if dim == 2:
+        lo[2] = hi[2] = 0.0
+    grid = make_grid(lo, hi, 2.0 * h)
+    order, cells = sort_by_cell(pos, np.ones(len(pos), bool), grid)
+    rho = arrays["rho"][keep][order]
+    mass = arrays["mass"][keep][order]
+    return Source(str(path), t, dim, float(attrs["dp"]), h, pos[order], vel[order], arrays["p"][keep][order],
+                  rho, mass, np.full(len(pos), FLUID, np.int32), arrays["mk"][keep][order],
+                  make_kernel(str(attrs["kernel"]), h, dim), grid, cells,
+                  float(np.sum(mass / rho)), float(mass.sum()))
+
+
+def shepard(points, src: Source, field=None):
+    """Kernel sum, a scalar field (default: pressure [Pa]) and velocity [m/s] at points (M, 3),
+    Shepard-normalised (NaN where the kernel sum is zero)."""
+    ksum, psum, vsum = shepard_sums(points, src.pos, src.vel, src.p if field is None else field, src.rho,
+                                    src.mass, src.kind, src.cells, src.grid, src.kernel)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return ksum, psum / ksum, vsum / ksum[:, None]
+
+
+def free_surface(src: Source, columns, z_lo, z_hi):
+    """Previous free-surface height [m] above horizontal positions (M, dim-1); NaN where dry.
+
+    Sampled every dp_prev/2 along the vertical. A dry column within dp_prev of a wet one takes
+    its neighbour's height: outlines snap to each run's own lattice, so a wall of the new run can
+    stand up to (dp_prev + dp_new)/2 from where the previous run had it."""
+    columns = np.atleast_2d(np.asarray(columns, float))
+    eta = elevation_columns(columns, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi,
+                            0.5 * src.dp, ELEVATION_THRESHOLD[src.dim])
+    dry = np.isnan(eta)
+    if dry.any():
+        shifted = []
+        for d in range(src.dim - 1):
+            for sign in (-1.0, 1.0):
+                c = columns[dry].copy()
+                c[:, d] += sign * src.dp
+                shifted.append(elevation_columns(c, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi,
+                                                 0.5 * src.dp, ELEVATION_THRESHOLD[src.dim]))
+        eta[dry] = np.fmax.reduce(np.vstack(shifted), axis=0) if shifted else np.nan
+    return eta
+
+
+def surface_of_points(src: Source, pts, dp, z_lo, z_hi):
+    """free_surface() over the columns (dp wide) of points (M, 3), per point."""
+    up = src.dim - 1
+    cols, inv = np.unique(np.round(pts[:, :up] / dp * 2).astype(np.int64), axis=0, return_inverse=True)
+    return free_surface(src, cols * dp / 2, z_lo, z_hi)[inv.ravel()]
+
+
+def target_particles(scene: Scene, src: Source) -> Particles:
+    """The target scene drawn at its dp, plus the region under the previous free surface
+    flood-filled at the new dp from the previous particles, clear of the walls (the surface
+    bounds the fill, so it cannot spill over a wall); the new points take the previous fluid's
+    most common mk."""
+    parts = build_particles(scene)
+    dim, dp = scene.dim, scene.dp
+    up = dim - 1
+    bound = parts.kind != FLUID
+    lo = list(scene.domain_min)
+    hi = list(scene.domain_max)
+
+    def wet(pts):
+        return pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - 0.5 * dp
+
+    fill, _ = fill_lattice(lo, hi, dp, dim, parts.pos[bound], src.pos, allowed=wet)
+    # drop fill points that the scene's own fluid shapes already hold (same global lattice)
+    have = {tuple(k) for k in np.round(parts.pos[~bound] / dp * 2).astype(np.int64)}
+    new = np.array([tuple(k) not in have for k in np.round(fill / dp * 2).astype(np.int64)], bool)
+    fill = fill[new]
+    if len(fill) == 0:
+        return parts
+    mk = np.bincount(src.mk).argmax()
+    n = len(fill)
+    return Particles(np.concatenate([parts.pos, fill]), np.concatenate([parts.vel, np.zeros((n, 3))]),
+                     np.concatenate([parts.kind, np.full(n, FLUID, np.int32)]),
+                     np.concatenate([parts.mk, np.full(n, mk, np.int32)]),
+                     np.concatenate([parts.shape, np.full(n, -1, np.int32)]))
+
+
+@dataclass
+class InitialState:
+    """The new particles with their fields, the model they were made for and the counts."""
+
+    parts: Particles
+    rho: np.ndarray
+    hswl: float
+    report: dict
+
+
+def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> InitialState:
+    """Initial state of `scene` at its dp from the previous run `src` (module docstring)."""
+    if scene.dim != src.dim:
+        raise SceneError(scene.source, "dim", f"the scene is {scene.dim}D but {src.path} is {src.dim}D")
+    parts = target_particles(scene, src)
+    dim, dp = scene.dim, scene.dp
+    up = dim - 1
+    fluid = parts.kind == FLUID
+    created = int(fluid.sum())
+    # 2. redraw the free surface
+    eta = surface_of_points(src, parts.pos, dp, scene.domain_min[up], scene.domain_max[up])
+    chosen = fluid if mkfluid is None else fluid & np.isin(parts.mk, np.atleast_1d(mkfluid))
+    above = chosen & ~(parts.pos[:, up] <= eta - 0.5 * dp)  # also removes fluid over dry columns
+    keep = ~above
+    parts = Particles(parts.pos[keep], parts.vel[keep], parts.kind[keep], parts.mk[keep], parts.shape[keep])
+    eta, fluid = eta[keep], fluid[keep]
+    check_particles(scene, parts)
+    # 3. Shepard pressure (its non-hydrostatic part) and velocity with the previous h
+    model = make_model(scene, parts.pos, parts.kind)
+    g = float(np.linalg.norm(scene.gravity))
+    src_top = column_top(src.pos, np.ones(len(src.pos), bool), src.dp, dim)
+    p_dyn = src.p - scene.rho0 * g * (src_top - src.pos[:, up])
+    ksum, p, vel = shepard(parts.pos[fluid], src, p_dyn)
+    fallback = ~(ksum >= kc_limit)
+    p[fallback] = 0.0
+    vel[fallback] = 0.0
+    new_top = column_top(parts.pos, fluid, dp, dim)[fluid]
+    p += scene.rho0 * g * (new_top - parts.pos[fluid, up])
+    parts.vel[fluid] = vel
+    rho = initial_density(model, parts.pos, parts.kind, scene.initial["density"])  # walls as a fresh run
+    rho[fluid] = density(model.eos, p)
+    mass_new = model.mass * fluid.sum()
+    volume_new = float(np.sum(model.mass / rho[fluid]))
+    report = {"source_file": str(Path(src.path).resolve()), "source_time": src.time, "dp_prev": src.dp,
+              "dp_new": dp, "dp_ratio": dp / src.dp, "fluid_created": created,
+              "removed_above_surface": int(above.sum()), "fluid": int(fluid.sum()),
+              "boundary": int((~fluid).sum()), "hydrostatic_fallback": int(fallback.sum()),
+              "volume_prev": src.volume, "volume_new": volume_new, "mass_prev": src.fluid_mass,
+              "mass_new": float(mass_new)}
+    return InitialState(parts, rho, model.hswl, report)
+
+
+def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
+    """Write the initial state as `out_path` (a state.nc of one snapshot, with monitors.nc and
+    VTK beside it) and, with `picture`, a PNG comparing the previous and the new free surface."""
+    from .solver import Run, State
+    out_path = Path(out_path)
+    parts = ic.parts
+    n = len(parts)
+    state = State(parts.pos.copy(), parts.vel.copy(), ic.rho.copy(), np.full(n, scene.rho0 * scene.dp**scene.dim),
+                  parts.kind.astype(np.int32), parts.mk.astype(np.int32), np.arange(n, dtype=np.int64),
+                  np.zeros(n, np.int32), np.zeros(n))
+    prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
+    counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
+    run = Run(scene, out_path.parent, state=state, provenance=prov, hswl=ic.hswl, state_name=out_path.name)
+    run.write_initial(counts)
+    if picture:
+        surface_picture(ic, scene, out_path.with_suffix(".png"))
+    return run
+
+
+def surface_picture(ic: InitialState, scene: Scene, path):
+    """PNG: previous fluid, new particles, and the two free surfaces (2D; 3D: a mid-y slice)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    src = read_source(ic.report["source_file"], ic.report["source_time"])
+    dim, up = scene.dim, scene.dim - 1
+    fig, ax = plt.subplots(figsize=(10, 5), dpi=110)
+    sel_src = np.ones(len(src.pos), bool)
+    parts = ic.parts
+    sel_new = np.ones(len(parts), bool)
+    if dim == 3:  # a slice one dp_prev thick through the middle of the fluid in y
+        ymid = float(np.median(src.pos[:, 1]))
+        sel_src = abs(src.pos[:, 1] - ymid) < 0.5 * src.dp
+        sel_new = abs(parts.pos[:, 1] - ymid) < 0.5 * scene.dp
+    fl = (parts.kind == FLUID) & sel_new
+    ax.scatter(parts.pos[~fl & sel_new, 0], parts.pos[~fl & sel_new, up], s=2, c="0.5", label="new walls")
+    ax.scatter(parts.pos[fl, 0], parts.pos[fl, up], s=2, c=np.hypot(*parts.vel[fl, :dim].T), cmap="viridis",
+               label=f"new fluid (dp = {scene.dp:g}), colour |v|")
+    ax.scatter(src.pos[sel_src, 0], src.pos[sel_src, up], s=6, facecolors="none", edgecolors="tab:red",
+               linewidths=0.4, label=f"previous fluid (dp = {src.dp:g}, t = {src.time:g} s)")
+    x = np.linspace(scene.domain_min[0], scene.domain_max[0], 400)
+    cols = np.zeros((len(x), dim - 1))
+    cols[:, 0] = x
+    if dim == 3:
+        cols[:, 1] = ymid
+    eta = free_surface(src, cols, scene.domain_min[up], scene.domain_max[up])
+    ax.plot(x, eta, "r-", lw=1.2, label="previous free surface (kernel-sum threshold)")
+    top = np.full(len(x), np.nan)
+    xf, zf = parts.pos[fl, 0], parts.pos[fl, up]
+    bins = np.clip(np.searchsorted(x, xf), 0, len(x) - 1)
+    np.fmax.at(top, bins, zf + 0.5 * scene.dp)
+    ok = np.isfinite(top)
+    ax.plot(x[ok], top[ok], "b.", ms=2, label="new surface (top particle + dp/2)")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("yz"[dim - 2] + " [m]")
+    r = ic.report
+    ax.set_title(f"initial condition: {r['fluid']} fluid, {r['removed_above_surface']} removed above the surface, "
+                 f"{r['hydrostatic_fallback']} hydrostatic fallback", fontsize=9)
+    ax.legend(fontsize=7, loc="upper right", markerscale=3)
+    fig.tight_layout()
+    tmp = Path(path).with_name(Path(path).stem + ".tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
