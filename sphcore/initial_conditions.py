@@ -68,22 +68,28 @@ def read_source(path, time=None) -> Source:
     keep = (arrays["kind"] == FLUID) & (arrays["status"] == ACTIVE)
     if not keep.any():
         raise StateFileError(f"{path}: no active fluid at t = {t:g} s")
-    pos = np.zeros((int(keep.sum()), 3))
-    pos[:, :dim] = arrays["pos"][keep]
-    vel = np.zeros_like(pos)
-    vel[:, :dim] = arrays["vel"][keep]
-    h = float(attrs["h"])
-    lo = pos.min(0) - 2 * h
-    hi = pos.max(0) + 2 * h
+    return make_source(arrays["pos"][keep], arrays["vel"][keep], arrays["p"][keep], arrays["rho"][keep],
+                       arrays["mass"][keep], arrays["mk"][keep], dim, float(attrs["dp"]), float(attrs["h"]),
+                       str(attrs["kernel"]), t, str(path))
+
+
+def make_source(pos, vel, p, rho, mass, mk, dim, dp, h, kernel="wendland", time=0.0, path="<arrays>") -> Source:
+    """A Source from fluid arrays (pos, vel: (n, dim)), sorted by cell."""
+    n = len(p)
+    pos3 = np.zeros((n, 3))
+    pos3[:, :dim] = pos
+    vel3 = np.zeros((n, 3))
+    vel3[:, :dim] = vel
+    lo = pos3.min(0) - 2 * h
+    hi = pos3.max(0) + 2 * h
     if dim == 2:
         lo[2] = hi[2] = 0.0
     grid = make_grid(lo, hi, 2.0 * h)
-    order, cells = sort_by_cell(pos, np.ones(len(pos), bool), grid)
-    rho = arrays["rho"][keep][order]
-    mass = arrays["mass"][keep][order]
-    return Source(str(path), t, dim, float(attrs["dp"]), h, pos[order], vel[order], arrays["p"][keep][order],
-                  rho, mass, np.full(len(pos), FLUID, np.int32), arrays["mk"][keep][order],
-                  make_kernel(str(attrs["kernel"]), h, dim), grid, cells,
+    order, cells = sort_by_cell(pos3, np.ones(n, bool), grid)
+    rho, mass = np.asarray(rho, float)[order], np.asarray(mass, float)[order]
+    return Source(path, float(time), dim, float(dp), float(h), pos3[order], vel3[order],
+                  np.asarray(p, float)[order], rho, mass, np.full(n, FLUID, np.int32),
+                  np.asarray(mk, np.int32)[order], make_kernel(kernel, h, dim), grid, cells,
                   float(np.sum(mass / rho)), float(mass.sum()))
 
 
@@ -99,12 +105,13 @@ def shepard(points, src: Source, field=None):
 def free_surface(src: Source, columns, z_lo, z_hi):
     """Previous free-surface height [m] above horizontal positions (M, dim-1); NaN where dry.
 
-    Sampled every dp_prev/2 along the vertical. A dry column within dp_prev of a wet one takes
+    Sampled every dp_prev/2 along the vertical, the threshold taken relative to each column's
+    largest kernel sum (see elevation_columns) so that columns beside a wall read true. A dry column within dp_prev of a wet one takes
     its neighbour's height: outlines snap to each run's own lattice, so a wall of the new run can
     stand up to (dp_prev + dp_new)/2 from where the previous run had it."""
     columns = np.atleast_2d(np.asarray(columns, float))
     eta = elevation_columns(columns, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi,
-                            0.5 * src.dp, ELEVATION_THRESHOLD[src.dim])
+                            0.5 * src.dp, ELEVATION_THRESHOLD[src.dim], per_column=True)
     dry = np.isnan(eta)
     if dry.any():
         shifted = []
@@ -113,7 +120,7 @@ def free_surface(src: Source, columns, z_lo, z_hi):
                 c = columns[dry].copy()
                 c[:, d] += sign * src.dp
                 shifted.append(elevation_columns(c, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi,
-                                                 0.5 * src.dp, ELEVATION_THRESHOLD[src.dim]))
+                                                 0.5 * src.dp, ELEVATION_THRESHOLD[src.dim], per_column=True))
         eta[dry] = np.fmax.reduce(np.vstack(shifted), axis=0) if shifted else np.nan
     return eta
 

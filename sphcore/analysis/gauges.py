@@ -57,8 +57,13 @@ def point_values(points, state, cells, grid, kernel, kclimit):
     return p, v
 
 
-def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, threshold=None):
-    """Free-surface height [m] above each horizontal position (M, dim-1); NaN for a dry column."""
+def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, threshold=None,
+                      per_column=False):
+    """Free-surface height [m] above each horizontal position (M, dim-1); NaN for a dry column.
+
+    per_column: compare the kernel sum with threshold x the column's own largest kernel sum
+    rather than with the threshold itself; in open water the two agree (the largest is 1), but
+    beside a wall, whose side of the kernel holds no fluid, the absolute rule reads low."""
     threshold = ELEVATION_THRESHOLD[dim] if threshold is None else threshold
     zs = np.arange(z_lo, z_hi + 0.5 * dz, dz)
     columns = np.atleast_2d(np.asarray(columns, float))
@@ -70,13 +75,14 @@ def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, 
                         cells, grid, kernel)[0].reshape(m, nz)
     out = np.full(m, np.nan)
     for a in range(m):
-        wet = np.nonzero(ksum[a] >= threshold)[0]
+        thr = threshold * min(ksum[a].max(), 1.0) if per_column else threshold
+        wet = np.nonzero((ksum[a] >= thr) & (ksum[a] > 0))[0]
         if len(wet) == 0:
             continue
         k = wet[-1]
         if k + 1 < nz:  # interpolate the crossing between the last wet and the next sample
             k0, k1 = ksum[a, k], ksum[a, k + 1]
-            out[a] = zs[k] + dz * (k0 - threshold) / (k0 - k1)
+            out[a] = zs[k] + dz * (k0 - thr) / (k0 - k1)
         else:
             out[a] = zs[k]
     return out

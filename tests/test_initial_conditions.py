@@ -1,0 +1,215 @@
+"""Initial conditions from a previous run (issue 4; DESIGN.md §6): Shepard exactness, the
+redrawn surface, volume, quiescence of the restart, a flowing channel, and bad input."""
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphcore.initial_conditions import make_source, read_source, remap, shepard, write_initial_state
+from sphcore.kernels import evaluate, make_kernel
+from sphcore.scene import SceneError, load_scene
+from sphcore.solver import Run
+
+from .conftest import SCENES, run_scene
+
+G = 9.81
+
+
+def lattice_2d(x0, x1, y0, y1, dp):
+    x = np.arange(x0 + dp / 2, x1, dp)
+    y = np.arange(y0 + dp / 2, y1, dp)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    return np.column_stack([X.ravel(), Y.ravel()])
+
+
+def source_of(pos, p, vel=None, dp=0.02, coefh=1.0, rho=1000.0):
+    n = len(pos)
+    vel = np.zeros((n, 2)) if vel is None else vel
+    return make_source(pos, vel, p, np.full(n, rho), np.full(n, rho * dp**2), np.zeros(n), 2, dp,
+                       coefh * math.sqrt(2) * dp)
+
+
+def test_shepard_constant_field_is_exact():
+    dp = 0.02
+    pos = lattice_2d(0, 1, 0, 1, dp) + np.random.default_rng(0).normal(0, 0.1 * dp, (2500, 2))
+    src = source_of(pos, np.full(len(pos), 1234.5))
+    pts = np.zeros((500, 3))
+    pts[:, :2] = np.random.default_rng(1).random((500, 2))
+    ksum, p, v = shepard(pts, src)
+    assert np.nanmax(abs(p / 1234.5 - 1)) < 1e-12 and np.nanmax(abs(v)) == 0.0
+
+
+def test_shepard_linear_field_is_first_order_in_the_interior():
+    errs = []
+    for dp in (0.04, 0.02, 0.01):
+        pos = lattice_2d(0, 1, 0, 1, dp)
+        src = source_of(pos, 1000 + 500 * pos[:, 0] + 200 * pos[:, 1], dp=dp)
+        pts = np.zeros((400, 3))
+        pts[:, :2] = 0.3 + 0.4 * np.random.default_rng(2).random((400, 2))
+        _, p, _ = shepard(pts, src)
+        errs.append(np.max(abs(p - (1000 + 500 * pts[:, 0] + 200 * pts[:, 1]))))
+    print("Shepard linear-field max error per dp 0.04, 0.02, 0.01:", errs)
+    # O(dp): the error (a lattice-offset effect) is below the field change over one dp
+    for dp, e in zip((0.04, 0.02, 0.01), errs):
+        assert e < 500 * dp
+
+
+def test_one_source_particle_gives_the_kernel_shape():
+    src = source_of(np.array([[0.5, 0.5]]), np.array([7.0]))
+    r = np.linspace(0, 0.06, 13)
+    pts = np.zeros((13, 3))
+    pts[:, 0] = 0.5 + r
+    pts[:, 1] = 0.5
+    ksum, p, _ = shepard(pts, src)
+    w, _ = evaluate(make_kernel("wendland", src.h, 2), r)
+    np.testing.assert_allclose(ksum, 0.02**2 * w, rtol=1e-12)  # V_j W(r)
+    assert np.allclose(p[w > 0], 7.0)
+
+
+@pytest.fixture(scope="module")
+def coarse_tank(tmp_path_factory):
+    """The hydrostatic tank at dp = 0.06 (H/15), run to rest (1 s)."""
+    tmp = tmp_path_factory.mktemp("coarse")
+    s, st, mon = run_scene(tmp, "hydrostatic_tank_2d", ["time.tmax=1.0", "time.output_interval=0.1"], dp=0.06)
+    return tmp / "run" / "state.nc", mon
+
+
+def fine_scene(dp=0.03, *overrides):
+    return load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", *overrides], dp=dp)
+
+
+def surface_height(parts, dp, dim=2):
+    fl = parts.kind == 0
+    x = np.floor(parts.pos[fl, 0] / dp).astype(int)
+    tops = {}
+    for k, z in zip(x, parts.pos[fl, dim - 1]):
+        tops[k] = max(tops.get(k, -1e9), z)
+    return np.array(list(tops.values())) + dp / 2
+
+
+def test_still_tank_to_half_dp(coarse_tank):
+    path, _ = coarse_tank
+    src = read_source(path)
+    ic = remap(src, fine_scene())
+    r = ic.report
+    top = surface_height(ic.parts, 0.03)
+    print("still tank remap:", r)
+    # new surface within dp_new of the previous one (0.9 m); volume within 1% plus one dp layer
+    assert abs(top - 0.9).max() <= 0.03
+    assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + 0.03 * 2.0 / r["volume_prev"]
+    assert r["hydrostatic_fallback"] == 0 and r["dp_ratio"] == 0.5
+    # pressure: hydrostatic to within 3% of rho g H at mid-depth
+    fl = ic.parts.kind == 0
+    mid = fl & (abs(ic.parts.pos[:, 1] - 0.45) < 0.02) & (abs(ic.parts.pos[:, 0] - 1.0) < 0.5)
+    B = (20 * math.sqrt(G * 0.9)) ** 2 * 1000 / 7  # the fine run's EOS: c0 = 20 sqrt(g H)
+    p = B * ((ic.rho[mid] / 1000) ** 7 - 1)
+    assert abs(p.mean() / (1000 * G * 0.45) - 1) < 0.03
+
+
+def test_tilted_surface_is_reproduced():
+    # a sloshing-like snapshot: still-water lattice under the line z = 0.5 + 0.1 (x - 1)
+    dp_prev = 0.02
+    pos = lattice_2d(0, 2, 0, 0.75, dp_prev)
+    line = 0.5 + 0.1 * (pos[:, 0] - 1.0)
+    pos = pos[pos[:, 1] < line]
+    p = 1000 * G * np.maximum(0.5 + 0.1 * (pos[:, 0] - 1.0) - pos[:, 1], 0)
+    src = source_of(pos, p, dp=dp_prev)
+    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", "geometry[1].max=[2.0, 0.3]"],
+                    dp=dp_prev / 2)
+    ic = remap(src, sc)
+    fl = ic.parts.kind == 0
+    x = ic.parts.pos[fl, 0]
+    z = ic.parts.pos[fl, 1]
+    err = []
+    for xc in np.arange(0.2, 1.8, 0.1):
+        col = abs(x - xc) < 0.006
+        err.append(z[col].max() + 0.005 - (0.5 + 0.1 * (xc - 1.0)))
+    print("tilted surface: new minus previous surface per column, max |.|", max(map(abs, err)))
+    assert max(map(abs, err)) <= dp_prev / 2
+
+
+def test_restart_is_quiescent(coarse_tank, tmp_path):
+    path, _ = coarse_tank
+    sc = fine_scene(0.03, "time.tmax=0.5", "time.output_interval=0.01")
+    ic = remap(read_source(path), sc)
+    write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)
+    Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart").run()
+    Run(sc, tmp_path / "fresh_hydro").run()
+    Run(fine_scene(0.03, "time.tmax=0.5", "time.output_interval=0.01", "initial.density=uniform"),
+        tmp_path / "fresh_uniform").run()
+    ke = {k: float(xr.open_dataset(tmp_path / k / "monitors.nc").kinetic_energy.mean())
+          for k in ("restart", "fresh_hydro", "fresh_uniform")}
+    print("mean kinetic energy over the first 0.5 s [J/m]:", ke)
+    assert ke["restart"] < 0.01 * ke["fresh_uniform"]  # the issue's gate
+    assert ke["restart"] < ke["fresh_hydro"]  # and quieter than a fresh hydrostatic fill
+    st = xr.open_dataset(tmp_path / "restart" / "state.nc")
+    assert st.attrs["provenance_source_file"] == str(path.resolve()) and st.attrs["provenance_dp_ratio"] == 0.5
+
+
+def test_channel_at_steady_state_keeps_its_flow(tmp_path):
+    # Poiseuille at L/20 run to steady state, remapped to L/40 and restarted for 1 s; the restart
+    # must sit on the fine steady state (a direct L/40 run), within 2% in mean velocity
+    s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.1"], dp=5e-5, name="coarse")
+    sc = load_scene(SCENES / "poiseuille_2d.yaml", ["output.vtk=false", "time.output_interval=0.1"])
+    ic = remap(read_source(tmp_path / "coarse" / "state.nc"), sc)
+    write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)
+    Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart").run()
+    Run(sc, tmp_path / "direct").run()
+
+    def mean_u(name, k=-1):
+        d = xr.open_dataset(tmp_path / name / "state.nc")
+        fl = (d.kind.values == 0) & (d.status.values[k] == 0)
+        return float(d.vel.values[k, fl, 0].mean())
+
+    u_ic, u_restart, u_direct = mean_u("ic"), mean_u("restart"), mean_u("direct")
+    print(f"channel: mean u at remap {u_ic:.4g}, after 1 s of restart {u_restart:.4g}, direct fine {u_direct:.4g}")
+    assert abs(u_restart / u_direct - 1) < 0.02
+    assert ic.report["hydrostatic_fallback"] == 0
+
+
+def sphcore(*args):
+    return subprocess.run([sys.executable, "-m", "sphcore", *args], capture_output=True, text=True)
+
+
+def test_bad_input_is_refused_and_nothing_is_written(coarse_tank, tmp_path):
+    path, _ = coarse_tank
+    scene2d = str(SCENES / "hydrostatic_tank_2d.yaml")
+    cases = {
+        "missing file": ([str(tmp_path / "nope.nc"), "--scene", scene2d], "no such file"),
+        "time not in file": ([str(path), "--scene", scene2d, "--time", "15"], "no snapshot at t = 15"),
+        "not a state": ([str(path.parent / "monitors.nc"), "--scene", scene2d], "not an sphcore state"),
+        "not netCDF": ([scene2d, "--scene", scene2d], "not a netCDF file"),
+        "other dimension": ([str(path), "--scene", str(SCENES / "dambreak_3d.yaml")], "3D"),
+        "dp without particles": ([str(path), "--scene", scene2d, "--dp", "2.0"], "dp"),
+    }
+    for name, (args, what) in cases.items():
+        out = tmp_path / name.replace(" ", "_") / "state.nc"
+        r = sphcore("init-from", *args, "--out", str(out))
+        print(name, "->", r.stderr.strip())
+        assert r.returncode == 2 and "error" in r.stderr and what in r.stderr, (name, r.stderr)
+        assert not out.parent.exists(), name
+
+
+def test_cli_round_trip(coarse_tank, tmp_path):
+    path, _ = coarse_tank
+    out = tmp_path / "ic" / "state.nc"
+    r = sphcore("init-from", str(path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03",
+                "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "removed above the previous surface" in r.stdout and out.with_suffix(".png").is_file()
+    assert (out.parent / "vtk" / "particles.pvd").is_file()
+    r = sphcore("run", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03", "--initial", str(out), "--out",
+                str(tmp_path / "fine"), "--set", "time.tmax=0.01", "--set", "time.output_interval=0.01", "--quiet")
+    assert r.returncode == 0, r.stderr
+    r = sphcore("run", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.02", "--initial", str(out), "--out",
+                str(tmp_path / "wrongdp"), "--quiet")
+    assert r.returncode == 2 and "--dp 0.03" in r.stderr and not (tmp_path / "wrongdp").exists()
+
+
+def test_scene_error_for_other_dimension(coarse_tank):
+    path, _ = coarse_tank
+    with pytest.raises(SceneError, match="3D"):
+        remap(read_source(path), load_scene(SCENES / "dambreak_3d.yaml"))
