@@ -128,8 +128,16 @@ def free_surface(src: Source, columns, z_lo, z_hi):
 def surface_of_points(src: Source, pts, dp, z_lo, z_hi):
     """free_surface() over the columns (dp wide) of points (M, 3), per point."""
     up = src.dim - 1
-    cols, inv = np.unique(np.round(pts[:, :up] / dp * 2).astype(np.int64), axis=0, return_inverse=True)
-    return free_surface(src, cols * dp / 2, z_lo, z_hi)[inv.ravel()]
+    ij = np.floor(pts[:, :up] / dp).astype(np.int64)
+    key = ij[:, 0] if up == 1 else ij[:, 0] * (ij[:, 1].max() - ij[:, 1].min() + 1) + (ij[:, 1] - ij[:, 1].min())
+    _, first, inv = np.unique(key, return_index=True, return_inverse=True)
+    return free_surface(src, (ij[first] + 0.5) * dp, z_lo, z_hi)[inv.ravel()]
+
+
+def lattice_key(pos, dp):
+    """One integer per global lattice point (i + 1/2) dp of the positions (n, 3)."""
+    ijk = np.floor(pos / dp).astype(np.int64) + (1 << 20)
+    return (ijk[:, 0] << 42) | (ijk[:, 1] << 21) | ijk[:, 2]
 
 
 def target_particles(scene: Scene, src: Source) -> Particles:
@@ -149,9 +157,7 @@ def target_particles(scene: Scene, src: Source) -> Particles:
 
     fill, _ = fill_lattice(lo, hi, dp, dim, parts.pos[bound], src.pos, allowed=wet)
     # drop fill points that the scene's own fluid shapes already hold (same global lattice)
-    have = {tuple(k) for k in np.round(parts.pos[~bound] / dp * 2).astype(np.int64)}
-    new = np.array([tuple(k) not in have for k in np.round(fill / dp * 2).astype(np.int64)], bool)
-    fill = fill[new]
+    fill = fill[~np.isin(lattice_key(fill, dp), lattice_key(parts.pos[~bound], dp))]
     if len(fill) == 0:
         return parts
     mk = np.bincount(src.mk).argmax()

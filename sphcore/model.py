@@ -94,17 +94,17 @@ def column_top(pos, fluid, dp, dim, reach=0):
     columns (dp wide) within `reach` columns, plus dp/2 (NaN where there is none)."""
     up = dim - 1
     keys = np.floor(pos[:, :up] / dp).astype(np.int64)
-    tops = {}
-    for key, z in zip(map(tuple, keys[fluid]), pos[fluid, up]):
-        if z > tops.get(key, -np.inf):
-            tops[key] = z
-    offsets = [np.array(o) - reach for o in np.ndindex(*(2 * reach + 1,) * up)]
-    top = np.full(len(pos), np.nan)
-    for i, key in enumerate(keys):
-        near = [tops.get(tuple(key + o)) for o in offsets]
-        near = [z for z in near if z is not None]
-        if near:
-            top[i] = max(near) + SURFACE_OFFSET * dp
+    idx = keys - keys.min(0) + reach
+    tops = np.full(tuple(idx.max(0) + 1 + reach), -np.inf)
+    np.maximum.at(tops, tuple(idx[fluid].T), pos[fluid, up])
+    if reach:  # the largest over the (2 reach + 1)^(dim-1) neighbouring columns
+        near = tops.copy()
+        padded = np.pad(tops, reach, constant_values=-np.inf)
+        for off in np.ndindex(*(2 * reach + 1,) * up):
+            near = np.maximum(near, padded[tuple(slice(o, o + n) for o, n in zip(off, tops.shape))])
+        tops = near
+    top = tops[tuple(idx.T)] + SURFACE_OFFSET * dp
+    top[~np.isfinite(top)] = np.nan
     return top
 
 
