@@ -208,3 +208,10 @@ def nearest_distance(points, pos, cells, grid, rmax):
                 best = min(best, dx * dx + dy * dy + dz * dz)
         out[a] = np.sqrt(best)
     return out
+
+
+@pjit
+def gather_rows(order, src, dst):
+    """dst[k] = src[order[k]] for a 1D or 2D array (rows), in parallel."""
+    for k in prange(order.size):
+        dst[k] = src[order[k]]

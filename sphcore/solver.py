@@ -27,7 +27,7 @@ from .io import checkpoint as ckpt
 from .io.netcdf import Appender
 from .io.vtk import Series
 from .model import Model, initial_density, make_model
-from .neighbours import sort_by_cell
+from .neighbours import gather_rows, sort_by_cell
 from .physics.eos import pressure
 from .physics.forces import interact
 from .scene import Scene, SceneError, scene_from_dict
@@ -59,10 +59,22 @@ class State:
         return {**{k: getattr(self, k) for k in BASE_FIELDS}, **self.aux}
 
     def permute(self, order):
-        for k in BASE_FIELDS:
-            setattr(self, k, getattr(self, k)[order])
-        self.aux = {k: v[order] for k, v in self.aux.items()}
-        self.p = self.p[order]
+        """Reorder every per-particle array by `order`, through reused buffers (no allocation
+        after the first call)."""
+        if not hasattr(self, "_spare"):
+            self._spare = {}
+        for k in BASE_FIELDS + ("p",):
+            self._swap(k, getattr(self, k), order, lambda v, k=k: setattr(self, k, v))
+        for k in list(self.aux):
+            self._swap("aux_" + k, self.aux[k], order, lambda v, k=k: self.aux.__setitem__(k, v))
+
+    def _swap(self, key, a, order, put):
+        spare = self._spare.get(key)
+        if spare is None or spare.shape != a.shape or spare.dtype != a.dtype:
+            spare = np.empty_like(a)
+        gather_rows(order, a, spare)
+        self._spare[key] = a
+        put(spare)
 
     def by_id(self, a):
         """Array `a` (in solver order) reordered by particle id."""
