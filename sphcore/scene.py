@@ -136,6 +136,7 @@ class Scene:
     checkpoint: dict
     output: dict
     raw: dict = field(repr=False)
+    steady: dict | None = None
 
     @property
     def h(self) -> float:
@@ -302,6 +303,14 @@ def _check(d: dict, src):
             vec(gsp["point"], f"{key}.point")
         if AXES.index(gsp["axis"]) >= dim:
             raise SceneError(src, f"{key}.axis", f"axis {gsp['axis']!r} does not exist in {dim}D")
+    if "steady" in d:
+        known = {"kinetic_energy", "max_speed", "mean_density", "fluid_count"}
+        for gsp in d["gauges"]:
+            known |= ({f"{gsp['name']}_{a}" for a in AXES[:dim]} if gsp["type"] == "velocity" else {gsp["name"]})
+        for j, q in enumerate(d["steady"]["quantities"]):
+            if q not in known:
+                raise SceneError(src, f"steady.quantities[{j}]", f"{q!r} is not a monitor of this scene; "
+                                 f"choose from {', '.join(sorted(known))}")
     t = d["time"]
     if t["output_interval"] is not None and t["output_interval"] > t["tmax"]:
         raise SceneError(src, "time.output_interval", f"{t['output_interval']} exceeds tmax = {t['tmax']}")
@@ -348,4 +357,5 @@ def _build(d: dict, src) -> Scene:
         checkpoint=d["checkpoint"],
         output=d["output"],
         raw=d,
+        steady=d.get("steady"),
     )

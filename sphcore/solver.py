@@ -36,6 +36,23 @@ BASE_FIELDS = ("pos", "vel", "rho", "mass", "kind", "mk", "idp", "status")
 AUX_FIELDS = {"symplectic": ("pos0", "vel0", "rho_prev"), "verlet": ("vel_m1", "rho_m1")}
 
 
+def is_steady(history, spec) -> bool:
+    """True when every quantity of spec varies by at most rtol |mean| (or atol) over the last
+    spec['window'] seconds of the (t, monitors) history, after spec['min_time']."""
+    t_now = history[-1][0]
+    t0 = t_now - spec["window"]
+    if t0 < max(spec["min_time"], history[0][0]) - 1e-12:
+        return False
+    for q in spec["quantities"]:
+        v = np.array([m[q] for t, m in history if t >= t0 - 1e-12])
+        if len(v) < 3 or not np.isfinite(v).all():
+            return False
+        spread = v.max() - v.min()
+        if not (spread <= spec["rtol"] * abs(v.mean()) or spread <= spec["atol"]):
+            return False
+    return True
+
+
 class Interrupted(RuntimeError):
     """The run was stopped by a signal after writing a checkpoint."""
 
@@ -106,12 +123,14 @@ class Summary:
     timers: dict
     dt_min_hits: int
     complete: bool
+    t_steady: float | None = None
 
     def text(self) -> str:
         ex = ", ".join(f"{n} {why}" for why, n in self.excluded.items() if n) or "none"
+        steady = f"steady at t = {self.t_steady:.4g} s; " if self.t_steady is not None else ""
         return (f"{self.particles} particles ({self.fluid} fluid, {self.boundary} boundary), "
-                f"{self.steps} steps to t = {self.t_end:.4g} s in {self.wall_s:.1f} s wall "
-                f"(first step incl. compilation {self.startup_s:.1f} s); "
+                f"{self.steps} steps to t = {self.t_end:.4g} s in {self.wall_s:.1f} s wall ({steady}"
+                f"first step incl. compilation {self.startup_s:.1f} s); "
                 f"{self.particle_steps_per_s:.3g} particle-steps/s; excluded: {ex}")
 
 
@@ -156,6 +175,8 @@ class Run:
         self.cells = None
         self._stop = None
         self._resume = _resume
+        self.history = []  # (t, monitors) of every output, for the steady-state test
+        self.t_steady = None
 
     # -- one step ---------------------------------------------------------------------------
     def _tick(self, name, t0):
@@ -318,6 +339,7 @@ class Run:
         rho, p, status = st.by_id(st.rho), st.by_id(st.p), st.by_id(st.status)
         self.state_nc.append(self.t, pos=pos, vel=vel, rho=rho, p=p, status=status.astype(np.int8))
         self.monitors_nc.append(self.t, **mon)
+        self.history.append((self.t, mon))
         if self.vtk is not None:
             self.vtk.add(self.t, pos, vel=vel, rho=rho, p=p, kind=st.by_id(st.kind),
                          mk=st.by_id(st.mk), idp=np.arange(len(rho)), status=status)
@@ -449,6 +471,9 @@ class Run:
                     self._tick("output", t0)
                     if not math.isfinite(mon["kinetic_energy"]):
                         raise FloatingPointError(f"non-finite kinetic energy at t = {self.t:.6g} s")
+                    if sc.steady and is_steady(self.history, sc.steady):
+                        self.t_steady = self.t
+                        break
                 now = wallclock.perf_counter()
                 if (every_steps and self.step % every_steps == 0) or (every_s and now - last_ckpt > every_s):
                     self.write_checkpoint()
@@ -470,6 +495,8 @@ class Run:
                 bar.close()
             summary = self.summary(complete, steps0, t_loop0)
             final = {"wall_time_s": summary.wall_s, "steps": self.step, "startup_s": self.startup_s,
+                     "steady": int(self.t_steady is not None),
+                     "time_to_steady_s": self.t_steady if self.t_steady is not None else -1.0,
                      "particle_steps_per_s": summary.particle_steps_per_s, "complete": int(complete),
                      "dt_min_hits": self.dt_min_hits,
                      **{f"timer_{k}_s": v for k, v in self.timers.items()},
@@ -495,4 +522,5 @@ class Run:
         excluded = {STATUS_NAMES[k]: 0 for k in STATUS_NAMES if k != ACTIVE}
         excluded.update(self.excluded)
         return Summary(n, nf, n - nf, self.step, self.t, self.wall_before + self._wall(),
-                       self.startup_s, rate, excluded, dict(self.timers), self.dt_min_hits, complete)
+                       self.startup_s, rate, excluded, dict(self.timers), self.dt_min_hits, complete,
+                       self.t_steady)

@@ -41,7 +41,8 @@ def test_poiseuille_dbc(tmp_path):
     s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.02"])
     L, umax, dp = 1e-3, 1.25e-5, 2.5e-5
     fluid = st.kind.values == 0
-    for tau, col in ((0.2, "tau_0.2"), (1.0, "tau_inf")):
+    assert st.attrs["steady"] == 1  # the run stopped itself at steady state (scene's steady block)
+    for tau, col in ((0.2, "tau_0.2"), (st.time.values[-1], "tau_inf")):
         k = int(np.argmin(abs(st.time.values - tau)))
         assert abs(st.time.values[k] - tau) < 1e-3
         y = st.pos.values[k, fluid, 1] / L

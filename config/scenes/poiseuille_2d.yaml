@@ -16,6 +16,7 @@ geometry:
   - {type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [5.0e-4, 1.0e-3], hollow: true, faces: [ymin, ymax]}
   - {type: box, role: fluid, mk: 0, min: [0.0, 0.0], max: [5.0e-4, 1.0e-3]}
 initial: {density: uniform}
-time: {tmax: 1.0, output_interval: 0.0225}
+time: {tmax: 1.5, output_interval: 0.0225}
+steady: {quantities: [u_centre_x], window: 0.2, rtol: 0.002}
 gauges:
   - {name: u_centre, type: velocity, point: [2.5e-4, 5.0e-4]}

@@ -218,6 +218,17 @@ properties:
         point: {type: array, items: {type: number}, minItems: 1, maxItems: 3, description: "pressure/velocity: the point [m]; elevation: the column's horizontal position [m] (1 number in 2D, 2 in 3D)"}
         axis: {description: "front: the axis", enum: [x, y, z], default: x}
         kclimit: {description: "smallest kernel sum for a valid point value (else NaN)", type: number, minimum: 0, default: 0.5}
+  steady:
+    description: "stop the run once it is steady: every listed monitor varies by at most rtol (relative to its mean, or atol) over the last `window` seconds"
+    type: object
+    additionalProperties: false
+    required: [quantities]
+    properties:
+      quantities: {description: "monitors.nc variables to watch (kinetic_energy, max_speed, a gauge name, ...)", type: array, minItems: 1, items: {type: string}}
+      window: {description: "time window [s] over which they must hold", type: number, exclusiveMinimum: 0, default: 0.5}
+      rtol: {description: "largest (max - min) / |mean| over the window", type: number, exclusiveMinimum: 0, default: 0.01}
+      atol: {description: "or largest max - min over the window, in the quantity's units (0: off)", type: number, minimum: 0, default: 0.0}
+      min_time: {description: "no detection before this time [s]", type: number, minimum: 0, default: 0.0}
   checkpoint:
     description: HDF5 checkpoints for --resume (also written on SIGTERM / SIGINT)
     type: object

@@ -1,0 +1,124 @@
+"""The Snakemake workflow: lint, dry runs of every shipped config, a tiny study end to end
+(outputs, report, cost table), no-op second run, reruns limited to what a change touches, and
+config errors before any job."""
+import csv
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from .conftest import ROOT
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
+
+TINY = {"threads": 2, "vtk": False, "studies": {"tiny": {
+    "scene": "config/scenes/poiseuille_2d.yaml",
+    "coarse": {"dp": 5e-5, "tmax": 1.5},
+    "fine": {"dp": [2.5e-5], "restart_tmax": 0.2, "direct_tmax": 1.5},
+    "steady": {"quantities": ["u_centre_x"], "window": 0.2, "rtol": 0.002},
+    "reference": {"kind": "steady_value", "quantity": "u_centre_x", "value": 1.25e-5}}}}
+
+
+def smk(workdir, *args, config=None):
+    cmd = [*SNAKEMAKE, "--directory", str(workdir)]
+    if config is not None:
+        cmd += ["--configfile", str(config)]
+    return subprocess.run(cmd + list(args), capture_output=True, text=True)
+
+
+def write(path, data):
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_lint_only_the_accepted_warning():
+    r = subprocess.run([*SNAKEMAKE, "--lint", "--directory", str(ROOT)], capture_output=True, text=True)
+    lints = [ln.strip() for ln in (r.stdout + r.stderr).splitlines() if ln.strip().startswith("* ")]
+    # accepted (README): no conda/container per rule, the workflow runs in the pip-installed env
+    assert lints and all("conda environment or container" in ln for ln in lints), lints
+
+
+@pytest.mark.parametrize("config", [None] + sorted(p.name for p in (ROOT / "config" / "studies").glob("*.yaml")))
+def test_dry_run_of_shipped_configs(tmp_path, config):
+    cfg = None if config is None else ROOT / "config" / "studies" / config
+    if cfg is None:  # the default config is read relative to the working directory
+        (tmp_path / "config").mkdir()
+        (tmp_path / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
+    r = smk(tmp_path, "-n", config=cfg)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "analyse" in r.stdout
+
+
+@pytest.fixture(scope="module")
+def tiny_study(tmp_path_factory):
+    work = tmp_path_factory.mktemp("study")
+    cfg = write(work / "tiny.yaml", TINY)
+    r = smk(work, "--cores", "2", config=cfg)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    return work, cfg
+
+
+def test_tiny_study_end_to_end(tiny_study):
+    work, cfg = tiny_study
+    res = work / "results" / "tiny"
+    for f in ("cost.tsv", "chain_saving.tsv", "accuracy_vs_cost.png", "monitors.png"):
+        assert (res / f).is_file(), f
+    run = res / "poiseuille_2d"
+    for stage, dp in (("coarse", "dp5em05"), ("ic", "dp2p5em05"), ("restart", "dp2p5em05"), ("direct", "dp2p5em05")):
+        assert (run / dp / "base" / stage / "state.nc").is_file(), stage
+    rows = list(csv.DictReader((res / "cost.tsv").open(), delimiter="\t"))
+    assert sorted(r["stage"] for r in rows) == ["coarse", "direct", "ic", "restart"]  # one row per run
+    assert all(float(r["cost_s"]) > 0 for r in rows)
+    coarse = next(r for r in rows if r["stage"] == "coarse")
+    assert coarse["steady"] == "1" and 0 < float(coarse["time_to_steady_s"]) < 1.5
+    saving = next(csv.DictReader((res / "chain_saving.tsv").open(), delimiter="\t"))
+    print("tiny study:", dict(saving))
+    # a 0.2 s restart has not fully relaxed from the coarse (L/20) to the fine (L/40) steady state,
+    # but it moved from the coarse value towards the direct fine run's
+    direct = next(r for r in rows if r["stage"] == "direct")
+    coarse_diff = float(coarse["steady_quantity"]) / float(direct["steady_quantity"]) - 1
+    assert abs(float(saving["relative_difference"])) < 0.75 * abs(coarse_diff)
+    assert not list(work.rglob("*.part"))
+    r = smk(work, "--report", str(work / "report.html"), config=cfg)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert (work / "report.html").stat().st_size > 10000
+
+
+def test_second_run_is_a_noop(tiny_study):
+    work, cfg = tiny_study
+    r = smk(work, "-n", config=cfg)
+    assert r.returncode == 0 and "Nothing to be done" in (r.stdout + r.stderr)
+
+
+def test_new_fine_dp_reruns_only_what_depends_on_it(tiny_study, tmp_path):
+    work, _ = tiny_study
+    data = yaml.safe_load(yaml.safe_dump(TINY))
+    data["studies"]["tiny"]["fine"]["dp"] = [2.5e-5, 4e-5]
+    r = smk(work, "-n", config=write(tmp_path / "changed.yaml", data))
+    assert r.returncode == 0, r.stderr
+    jobs = {}
+    for line in r.stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            jobs[parts[0]] = int(parts[1])
+    assert jobs.get("coarse") is None  # the coarse run is reused
+    assert jobs["initial_conditions"] == 1 and jobs["restart"] == 1 and jobs["direct"] == 1 and jobs["analyse"] == 1
+
+
+BAD = {
+    "unknown key": (lambda s: s.update(colour="red"), "colour"),
+    "missing scene": (lambda s: s.update(scene="config/scenes/nope.yaml"), "no such scene file"),
+    "empty dp list": (lambda s: s["fine"].update(dp=[]), "dp"),
+    "fine coarser than coarse": (lambda s: s["fine"].update(dp=[1e-4]), "not finer than the coarse dp"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_config_fails_before_any_job(tmp_path, case):
+    fn, what = BAD[case]
+    data = yaml.safe_load(yaml.safe_dump(TINY))
+    fn(data["studies"]["tiny"])
+    r = smk(tmp_path, "-n", config=write(tmp_path / "bad.yaml", data))
+    assert r.returncode != 0 and what in (r.stdout + r.stderr), r.stdout + r.stderr
+    assert not (tmp_path / "results").exists()

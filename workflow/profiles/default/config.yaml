@@ -1,0 +1,5 @@
+# Local runs: snakemake --workflow-profile workflow/profiles/default
+cores: 2                  # this machine's cores; each simulation takes config `threads` of them
+rerun-incomplete: true    # a killed job's outputs are rebuilt, never trusted
+printshellcmds: true
+keep-going: false

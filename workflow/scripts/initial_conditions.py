@@ -1,0 +1,15 @@
+"""Snakemake adaptor: initial conditions at the fine dp from the coarse run's last snapshot."""
+import sys
+
+sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
+
+from sphcore._jit import set_threads  # noqa: E402
+from sphcore.initial_conditions import read_source, remap, write_initial_state  # noqa: E402
+from sphcore.scene import load_scene  # noqa: E402
+
+sm = snakemake  # noqa: F821
+set_threads(sm.threads)
+scene = load_scene(sm.input.scene, sm.params.overrides, sm.params.dp)
+ic = remap(read_source(sm.input.coarse), scene)
+write_initial_state(ic, scene, sm.output.state, picture=True)
+print(ic.report)
