@@ -8,6 +8,6 @@ studies:
   channel:
     scene: config/scenes/poiseuille_2d.yaml
     coarse: {dp: 2.5e-5, tmax: 1.5}
-    fine: {dp: [1.25e-5], restart_tmax: 0.3, direct_tmax: 1.5}
+    fine: {dp: [1.25e-5], restart_tmax: 0.2, direct_tmax: 1.5}
     steady: {quantities: [u_centre_x], window: 0.2, rtol: 0.002}
     reference: {kind: steady_value, quantity: u_centre_x, value: 1.25e-5}   # u_max = F L^2/(8 nu)
