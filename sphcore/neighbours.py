@@ -87,6 +87,20 @@ def _counting_sort(cidx, nbins):
 
 
 @jit(inline="always")
+def _adjacent(c, o, n, period):
+    """Cell c + o along an axis of n cells: (index, image shift, exists). Off the grid it exists
+    only on a periodic axis, wrapped, with its shift; a one-cell axis has no neighbours."""
+    if n == 1 and o != 0:
+        return 0, 0.0, False
+    a = c + o
+    if 0 <= a < n:
+        return a, 0.0, True
+    if period == 0.0:
+        return 0, 0.0, False
+    return a % n, (period if a >= n else -period), True
+
+
+@jit(inline="always")
 def _put(rng, shift, c, k, first, end, sx, sy, sz):
     """Store range k of cell c with its image shift; returns k + 1."""
     rng[c, k, 0] = first
@@ -112,25 +126,13 @@ def _neighbour_ranges(start, grid):
         cz = c // (nx * ny)
         k = 0
         for oz in range(-1, 2):
-            z = cz + oz
-            sz = 0.0
-            if z < 0 or z >= nz:
-                if grid.period[2] == 0.0:
-                    continue
-                sz = grid.period[2] if z >= nz else -grid.period[2]
-                z = z % nz
-            if nz == 1 and oz != 0:
+            z, sz, ok = _adjacent(cz, oz, nz, grid.period[2])
+            if not ok:
                 continue
             for oy in range(-1, 2):
-                if ny == 1 and oy != 0:
+                y, sy, ok = _adjacent(cy, oy, ny, grid.period[1])
+                if not ok:
                     continue
-                y = cy + oy
-                sy = 0.0
-                if y < 0 or y >= ny:
-                    if grid.period[1] == 0.0:
-                        continue
-                    sy = grid.period[1] if y >= ny else -grid.period[1]
-                    y = y % ny
                 row = nx * (y + ny * z)
                 # the row's x cells: merge the non-wrapped ones into one range
                 x0 = max(cx - 1, 0)
