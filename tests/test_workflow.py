@@ -122,3 +122,29 @@ def test_bad_config_fails_before_any_job(tmp_path, case):
     r = smk(tmp_path, "-n", config=write(tmp_path / "bad.yaml", data))
     assert r.returncode != 0 and what in (r.stdout + r.stderr), r.stdout + r.stderr
     assert not (tmp_path / "results").exists()
+
+
+def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
+    import os
+    import signal
+    import time
+    cfg = write(tmp_path / "tiny.yaml", TINY)
+    proc = subprocess.Popen([*SNAKEMAKE, "--directory", str(tmp_path), "--configfile", str(cfg), "--cores", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    direct = tmp_path / "results/tiny/poiseuille_2d/dp2p5em05/base/direct"
+    deadline = time.time() + 120
+    while not (direct / "monitors.nc.part").exists():  # the direct fine run (~5 s) is under way
+        assert proc.poll() is None and time.time() < deadline, "the study ended before it could be stopped"
+        time.sleep(0.05)
+    time.sleep(0.3)
+    os.killpg(proc.pid, signal.SIGKILL)  # the machine went down: Snakemake and its job die at once
+    proc.communicate(timeout=60)
+    assert not (direct / "state.nc").exists()  # nothing that looks complete
+    assert smk(tmp_path, "--unlock", config=cfg).returncode == 0
+    r = smk(tmp_path, "--cores", "2", "--rerun-incomplete", config=cfg)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    assert (tmp_path / "results/tiny/cost.tsv").is_file()
+    assert not list(tmp_path.rglob("*.part"))
+    import xarray as xr
+    with xr.open_dataset(direct / "state.nc") as ds:
+        assert ds.attrs["complete"] == 1 and ds.attrs["steady"] == 1
