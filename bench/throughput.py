@@ -67,18 +67,23 @@ def main():
               f"cached start-up (first step, second process): {warm['startup_s']:.2f} s")
         print(f"{'dp':>6} {'thr':>3} {'particles':>9} {'steps':>6} {'steps/s':>8} {'p-steps/s':>10} "
               f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'vs DualSPHysics':>15}")
+        mem = {}
         for dp, threads in ((0.02, 1), (0.02, 2), (0.01, 1)):
             runs = [child(dp, threads, a.tmax, cache) for _ in range(a.repeat)]
             rate = statistics.median(r["rate"] for r in runs)
             r = runs[0]
             loop_s = r["particles"] * (r["steps"] - 1) / r["rate"]
-            mem = r["mem_kb"] * 1024 / r["particles"]
+            mem[dp] = (r["particles"], r["mem_kb"] * 1024)
             ratio = rate / DUALSPHYSICS[(dp, threads)]
             print(f"{dp:>6} {threads:>3} {r['particles']:>9} {r['steps']:>6} {r['steps'] / loop_s:>8.0f} "
-                  f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} {mem:>7.0f} "
+                  f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} "
+                  f"{mem[dp][1] / mem[dp][0]:>7.0f} "
                   f"{ratio:>14.2f}x")
             print("       per-term seconds:", {k: round(v, 2) for k, v in r["timers"].items()})
-    print("B/part: peak resident memory above the process's size after imports, per particle.")
+    (n1, b1), (n2, b2) = mem[0.02], mem[0.01]
+    print("B/part: peak resident memory above the process's size after imports, per particle "
+          "(fixed library and compiled-code memory included).")
+    print(f"marginal memory per particle (slope between {n1} and {n2} particles): {(b2 - b1) / (n2 - n1):.0f} B")
 
 
 if __name__ == "__main__":
