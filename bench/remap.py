@@ -1,11 +1,11 @@
 """Remap cost: 1e6 target particles from 2e5 source particles in 3D (issue 4: under 60 s on 2
-cores). A still 3D tank at rest is the source; the target is the same tank at dp/1.71 (8^(1/3)/1.17
-gives ~5x the particles). Prints the time of each stage and the total, median over --repeat.
+cores). A still 3D tank (hydrostatic pressure) is the source; the target is the same tank at
+dp / 5^(1/3), five times the particles. Prints the remap time (median over --repeat; the
+first, compiling call is not timed) against the 60 s target.
 
     python bench/remap.py [--repeat 3]
 """
 import argparse
-import math
 import statistics
 import tempfile
 import time
