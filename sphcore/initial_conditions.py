@@ -106,7 +106,9 @@ def free_surface(src: Source, columns, z_lo, z_hi):
     """Previous free-surface height [m] above horizontal positions (M, dim-1); NaN where dry.
 
     Sampled every dp_prev/2 along the vertical, the threshold taken relative to each column's
-    largest kernel sum (see elevation_columns) so that columns beside a wall read true. A dry column within dp_prev of a wet one takes
+    largest kernel sum (see elevation_columns) so that columns beside a wall read true. That rule
+    cannot tell a free vertical face (a dam-break column) from a wall: beyond such a face up to
+    2h_prev reads wet, and the fill grows by that much. A dry column within dp_prev of a wet one takes
     its neighbour's height: outlines snap to each run's own lattice, so a wall of the new run can
     stand up to (dp_prev + dp_new)/2 from where the previous run had it."""
     columns = np.atleast_2d(np.asarray(columns, float))

@@ -213,3 +213,42 @@ def test_scene_error_for_other_dimension(coarse_tank):
     path, _ = coarse_tank
     with pytest.raises(SceneError, match="3D"):
         remap(read_source(path), load_scene(SCENES / "dambreak_3d.yaml"))
+
+
+@pytest.mark.parametrize("dp_new", [0.06, 0.075])
+def test_equal_and_coarser_dp(coarse_tank, dp_new):
+    path, _ = coarse_tank
+    ic = remap(read_source(path), fine_scene(dp_new, "geometry[0].layers=2"))  # 2 layers fit the domain
+    r = ic.report
+    top = surface_height(ic.parts, dp_new)
+    print(f"remap 0.06 -> {dp_new}: surface {top.min():.4f}..{top.max():.4f}, volume "
+          f"{r['volume_new'] / r['volume_prev'] - 1:+.4f}")
+    assert abs(top - 0.9).max() <= dp_new + 1e-9
+    assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + dp_new * 2.0 / r["volume_prev"]
+    assert r["hydrostatic_fallback"] <= 0.001 * r["fluid"]  # a few corner particles
+
+
+def test_3d_remap():
+    # a 3D still layer filling the tank floor (hydrostatic), remapped from dp 0.05 to 0.04. (A
+    # free vertical face, as the dam-break column has, is over-filled by up to 2h_prev: the
+    # per-column surface threshold cannot tell it from a wall; see initial_conditions.py.)
+    layer = ["output.vtk=false", "geometry[1].max=[1.6, 0.67, 0.3]"]
+    from sphcore.geometry.build import build_particles
+    from sphcore.model import initial_density, make_model
+    from sphcore.physics.eos import pressure
+    sc = load_scene(SCENES / "dambreak_3d.yaml", layer, dp=0.05)
+    parts = build_particles(sc)
+    model = make_model(sc, parts.pos, parts.kind)
+    fl = parts.kind == 0
+    rho = initial_density(model, parts.pos, parts.kind)[fl]
+    src = make_source(parts.pos[fl], np.zeros((fl.sum(), 3)), pressure(model.eos, rho, np.empty_like(rho)), rho,
+                      np.full(fl.sum(), model.mass), np.zeros(fl.sum()), 3, 0.05, model.h)
+    ic = remap(src, load_scene(SCENES / "dambreak_3d.yaml", layer, dp=0.04))
+    r = ic.report
+    z = ic.parts.pos[ic.parts.kind == 0, 2]
+    print("3D remap:", {k: r[k] for k in ("fluid", "removed_above_surface", "hydrostatic_fallback")},
+          f"volume {r['volume_new'] / r['volume_prev'] - 1:+.4f}, top {z.max() + 0.02:.3f}")
+    assert abs(z.max() + 0.02 - 0.3) <= 0.04  # the column's surface (0.3 m) within dp_new
+    # within 1% plus one dp_new layer (the tank outline snaps to each lattice)
+    assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + 0.04 * 1.6 * 0.67 / r["volume_prev"]
+    assert r["hydrostatic_fallback"] <= 0.001 * r["fluid"]  # a few corner particles
