@@ -178,6 +178,7 @@ class InitialState:
     rho: np.ndarray
     hswl: float
     report: dict
+    source: Source  # the previous run it was made from (for the picture)
 
 
 def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> InitialState:
@@ -219,7 +220,7 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
               "boundary": int((~fluid).sum()), "hydrostatic_fallback": int(fallback.sum()),
               "volume_prev": src.volume, "volume_new": volume_new, "mass_prev": src.fluid_mass,
               "mass_new": float(mass_new)}
-    return InitialState(parts, rho, model.hswl, report)
+    return InitialState(parts, rho, model.hswl, report, src)
 
 
 def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
@@ -246,7 +247,7 @@ def surface_picture(ic: InitialState, scene: Scene, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    src = read_source(ic.report["source_file"], ic.report["source_time"])
+    src = ic.source
     dim, up = scene.dim, scene.dim - 1
     fig, ax = plt.subplots(figsize=(10, 5), dpi=110)
     sel_src = np.ones(len(src.pos), bool)

@@ -9,6 +9,7 @@ Timers exclude the first step, which carries numba's compilation (reported as `s
 """
 from __future__ import annotations
 
+import ast
 import math
 import signal
 import time as wallclock
@@ -17,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from . import __version__
 from .analysis import gauges as gauge_ops
@@ -30,10 +32,11 @@ from .model import Model, initial_density, make_model
 from .neighbours import gather_rows, sort_by_cell
 from .physics.eos import pressure
 from .physics.forces import interact
-from .scene import Scene, SceneError, scene_from_dict
+from .scene import Scene, SceneError, apply_override, scene_from_dict
 
 BASE_FIELDS = ("pos", "vel", "rho", "mass", "kind", "mk", "idp", "status")
 AUX_FIELDS = {"symplectic": ("pos0", "vel0", "rho_prev"), "verlet": ("vel_m1", "rho_m1")}
+AUX_START = {"pos0": "pos", "vel0": "vel", "rho_prev": "rho", "vel_m1": "vel", "rho_m1": "rho"}  # initial copies
 
 
 def is_steady(history, spec) -> bool:
@@ -158,8 +161,7 @@ class Run:
         n = len(self.state.rho)
         for k in AUX_FIELDS[self.integrator]:
             if k not in self.state.aux:
-                src = {"pos0": self.state.pos, "vel0": self.state.vel, "vel_m1": self.state.vel}.get(k, self.state.rho)
-                self.state.aux[k] = src.copy()
+                self.state.aux[k] = getattr(self.state, AUX_START[k]).copy()
         self.ace = np.zeros((n, 3))
         self.drho = np.zeros(n)
         self.vdt = np.zeros(n)
@@ -362,11 +364,6 @@ class Run:
     @classmethod
     def resume(cls, out_dir, overrides=(), progress=False):
         """Continue the run in out_dir from its checkpoint (tmax may be raised by overrides)."""
-        import ast
-
-        import yaml
-
-        from .scene import apply_override
         out = Path(out_dir)
         path = out / "checkpoint.h5"
         if not path.is_file():
