@@ -1,4 +1,4 @@
-"""Command line: `sphcore run | info` (one command per workflow step)."""
+"""Command line: `sphcore run | init-from | normals | info` (one command per workflow step)."""
 import argparse
 import sys
 from pathlib import Path
@@ -83,6 +83,31 @@ def cmd_init_from(a):
     return 0
 
 
+def cmd_normals(a):
+    from .geometry.build import build_particles
+    from .normals_report import analyse, report, write_normals_files
+    from .scene import load_scene
+    try:
+        scene = load_scene(a.scene, a.overrides, a.dp)
+        parts = build_particles(scene)
+    except SceneError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    mode, nopen, normal, dist, chk = analyse(scene, parts, scene.h)
+    needs = mode > 0
+    out = Path(a.out) if a.out else Path(a.scene).parent
+    files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk,
+                                picture=not a.no_picture)
+    print(report(scene, parts, mode, nopen, normal, dist, chk, needs))
+    print("wrote " + ", ".join(map(str, files)))
+    fatal = any(needs[getattr(chk, k)].any() for k in chk.PROBLEMS)
+    if fatal:
+        print("error: the mDBC set-up cannot run (see the problems above; the VTK array 'problem' marks them)",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
 def cmd_info(a):
     import xarray as xr
     path = Path(a.file)
@@ -134,6 +159,13 @@ def main(argv=None):
     f.add_argument("--force", action="store_true", help="overwrite an existing --out")
     _common_scene_args(f)
     f.set_defaults(func=cmd_init_from)
+    nm = sub.add_parser("normals", help="boundary normals and conditions: VTK files, a picture and a check")
+    nm.add_argument("scene", help="scene YAML file")
+    nm.add_argument("--out", help="directory for SCENE_bound.vtk, SCENE_fluid.vtk, SCENE_normals.png "
+                    "(default: the scene's directory)")
+    nm.add_argument("--no-picture", action="store_true", help="no PNG")
+    _common_scene_args(nm)
+    nm.set_defaults(func=cmd_normals)
     i = sub.add_parser("info", help="say what a state.nc or monitors.nc holds")
     i.add_argument("file")
     i.set_defaults(func=cmd_info)

@@ -7,6 +7,9 @@ Symplectic (position Verlet), forces at n then at n+1/2:
 Verlet: v^{n+1} = v^{n-1} + 2 dt (a^n + g), x^{n+1} = x^n + dt v^n + dt²/2 (a^n + g),
         rho^{n+1} = rho^{n-1} + 2 dt D^n; every `verlet_steps`-th step the Euler form.
 Boundary particles (DBC) integrate density only, clamped at >= rho0; fixed ones keep v = 0.
+With mDBC no-penetration, a velocity component the pair loop corrected (npen[i, d] not NaN,
+notes §3.5) is replaced in the corrector / Verlet update by v^n_d + npen[i, d], and the particle
+moves by dt times that velocity along it (the force-based update of that component is dropped).
 After each full step fluid particles are excluded (status set, velocity zeroed) when their
 density leaves [rho_min, rho_max], they leave the domain or they move over 0.9 cell.
 """
@@ -64,8 +67,9 @@ def symplectic_predict(dt, n, pos, vel, rho, kind, ace, drho, lim, pos0, vel0, r
 
 
 @pjit
-def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0):
-    """Advance the first n particles from n to n+1 with the forces at n+1/2; exclude."""
+def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen):
+    """Advance the first n particles from n to n+1 with the forces at n+1/2; exclude.
+    npen: no-penetration corrections (N, 3) or None."""
     for i in prange(n):
         eps = -drho[i] / rho[i] * dt
         r = rho0[i] * (2.0 - eps) / (2.0 + eps)
@@ -75,6 +79,9 @@ def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
             for d in range(3):
                 v = vel0[i, d] + dt * (ace[i, d] + lim.g[d])
                 dx = 0.5 * dt * (vel0[i, d] + v)
+                if npen is not None and not np.isnan(npen[i, d]):
+                    v = vel0[i, d] + npen[i, d]
+                    dx = dt * v
                 pos[i, d] = pos0[i, d] + dx
                 vel[i, d] = v
                 move2 += dx * dx
@@ -84,8 +91,9 @@ def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
 
 
 @pjit
-def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1):
-    """One Verlet step of the first n particles (Euler form when `euler`); exclude."""
+def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen):
+    """One Verlet step of the first n particles (Euler form when `euler`); exclude.
+    npen: no-penetration corrections (N, 3) or None."""
     for i in prange(n):
         if euler:
             r = rho[i] + dt * drho[i]
@@ -99,6 +107,9 @@ def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m
                 a = ace[i, d] + lim.g[d]
                 dx = dt * vel[i, d] + 0.5 * dt * dt * a
                 v = vel[i, d] + dt * a if euler else vel_m1[i, d] + 2.0 * dt * a
+                if npen is not None and not np.isnan(npen[i, d]):
+                    v = vel[i, d] + npen[i, d]
+                    dx = dt * v
                 vel_m1[i, d] = vel[i, d]
                 vel[i, d] = v
                 pos[i, d] += dx

@@ -14,7 +14,9 @@ from .kernels import evaluate, make_kernel
 from .neighbours import Grid, make_grid
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, hydrostatic_density, make_tait
+from .boundaries import uses_mdbc
 from .physics.forces import Tensile
+from .physics.mdbc import Mdbc
 from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
 
@@ -40,13 +42,17 @@ class Model:
     dt_min: float  # [s] floor: dt_min_coef x the smallest limit at rest (h/c0, viscous)
     dt_visc: float  # [s] viscous stability limit (inf without laminar viscosity)
     mass: float  # particle mass rho0 dp^dim [kg]
+    mdbc: tuple | None = None  # Mdbc constants when any mkbound uses mDBC
+    moving: bool = False  # some boundary mk has a prescribed motion
 
     def terms(self) -> dict:
         """The enabled terms by name (what the run computes), for outputs and reports."""
         return {"kernel": type(self.kernel).__name__,
                 "viscosity": type(self.visc).__name__ if self.visc else "none",
                 "density_diffusion": type(self.ddt).__name__ if self.ddt else "none",
-                "tensile_correction": "on" if self.tensile else "off"}
+                "tensile_correction": "on" if self.tensile else "off",
+                "mdbc": "on" if self.mdbc else "off",
+                "moving_boundaries": "on" if self.moving else "off"}
 
 
 def fluid_height(pos, kind, dim, dp):
@@ -85,8 +91,10 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
                     scene.exclusion["rho_min"], scene.exclusion["rho_max"],
                     MAX_MOVE * float(np.min(grid.cs[:dim])))
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
+    mdbc = Mdbc(dp, c0, scene.rho0, np.array(scene.gravity)) if uses_mdbc(scene) else None
     return Model(scene, dim, dp, h, c0, hswl, eos, kernel, visc, ddt, tensile, grid, limits,
-                 scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim)
+                 scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim,
+                 mdbc, bool(scene.motion))
 
 
 def column_top(pos, fluid, dp, dim, reach=0):

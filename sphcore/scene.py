@@ -129,6 +129,7 @@ class Scene:
     body_force: tuple
     geometry: list
     boundary: dict
+    motion: list
     initial: dict
     time: dict
     exclusion: dict
@@ -311,6 +312,7 @@ def _check(d: dict, src):
             if q not in known:
                 raise SceneError(src, f"steady.quantities[{j}]", f"{q!r} is not a monitor of this scene; "
                                  f"choose from {', '.join(sorted(known))}")
+    _check_boundary(d, src)
     t = d["time"]
     if t["output_interval"] is not None and t["output_interval"] > t["tmax"]:
         raise SceneError(src, "time.output_interval", f"{t['output_interval']} exceeds tmax = {t['tmax']}")
@@ -320,6 +322,63 @@ def _check(d: dict, src):
     hi = ex["rho_max"] if ex["rho_max"] is not None else 1.3 * rho0
     if not lo < rho0 < hi:
         raise SceneError(src, "exclusion", f"need rho_min < rho0 < rho_max, got {lo} < {rho0} < {hi}")
+
+
+def _check_boundary(d: dict, src):
+    """Fill each boundary condition's defaults and check the conditions against the geometry."""
+    dim = d["dim"]
+
+    def vec(v, key):
+        if len(v) != dim:
+            raise SceneError(src, key, f"expected {dim} numbers (dim = {dim}), got {len(v)}: {v}")
+
+    bound_mk = {s.get("mk", 0) for s in d["geometry"] if s.get("role") == "boundary"}
+    cond_defaults = {k: v["default"] for k, v in SCHEMA["$defs"]["condition"]["properties"].items() if "default" in v}
+    named = {}
+    for name, c in d["boundary"].items():
+        key = f"boundary.{name}"
+        for k, v in cond_defaults.items():
+            c.setdefault(k, copy.deepcopy(v))
+        if name == "default":
+            if "mk" in c:
+                raise SceneError(src, f"{key}.mk", "the default condition is for every mk not named: give it no mk")
+        else:
+            for j, m in enumerate(c["mk"]):
+                if m not in bound_mk:
+                    raise SceneError(src, f"{key}.mk[{j}]", f"no boundary shape has mk {m} (boundary mk: "
+                                     f"{sorted(bound_mk) or 'none'})")
+                if m in named:
+                    raise SceneError(src, f"{key}.mk[{j}]", f"mk {m} already has a condition in boundary.{named[m]}")
+                named[m] = name
+        if c["method"] == "dbc" and (c["slip"] != 1 or c["no_penetration"]):
+            raise SceneError(src, key, "slip and no_penetration are mdbc settings; this condition is dbc")
+        if c["no_penetration"] and c["slip"] == 1:
+            raise SceneError(src, f"{key}.no_penetration", "no-penetration needs slip 2, 3 or 11")
+    d["boundary"].setdefault("default", dict(cond_defaults))
+    moving = {}
+    for i, mo in enumerate(d["motion"]):
+        key = f"motion[{i}]"
+        for j, m in enumerate(mo["mk"]):
+            if m not in bound_mk:
+                raise SceneError(src, f"{key}.mk[{j}]", f"no boundary shape has mk {m}")
+            if m in moving:
+                raise SceneError(src, f"{key}.mk[{j}]", f"mk {m} already moves by motion[{moving[m]}]")
+            moving[m] = i
+        for k in ("velocity", "amplitude", "center") if mo["type"] != "rotation" else ("center",):
+            if k in mo:
+                vec(mo[k], f"{key}.{k}")
+        if mo["type"] == "rotation" and dim == 3 and "axis" not in mo:
+            raise SceneError(src, f"{key}.axis", "a 3D rotation needs its axis")
+        if mo["type"] == "rotation" and dim == 2 and "axis" in mo:
+            raise SceneError(src, f"{key}.axis", "2D rotations are about z: give no axis")
+        if mo["type"] == "table":
+            if len(mo["time"]) != len(mo["displacement"]):
+                raise SceneError(src, f"{key}.displacement", f"{len(mo['displacement'])} displacements for "
+                                 f"{len(mo['time'])} times")
+            if any(b <= a for a, b in zip(mo["time"], mo["time"][1:])):
+                raise SceneError(src, f"{key}.time", "times must increase")
+            for j, v in enumerate(mo["displacement"]):
+                vec(v, f"{key}.displacement[{j}]")
 
 
 def _build(d: dict, src) -> Scene:
@@ -349,6 +408,7 @@ def _build(d: dict, src) -> Scene:
         body_force=pad3(d["physics"].get("body_force", [0.0] * dim)),
         geometry=d["geometry"],
         boundary=d["boundary"],
+        motion=d["motion"],
         initial=d["initial"],
         time=d["time"],
         exclusion={"rho_min": d["exclusion"]["rho_min"] or 0.7 * fl["rho0"],

@@ -22,8 +22,10 @@ import yaml
 
 from . import __version__
 from .analysis import gauges as gauge_ops
-from .constants import ACTIVE, FLUID, STATUS_NAMES
+from . import boundaries, motion
+from .constants import ACTIVE, FLUID, MOVING, STATUS_NAMES
 from .geometry.build import Particles, build_particles
+from .geometry.normals import check_normals, compute_normals
 from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
 from .io import checkpoint as ckpt
 from .io.netcdf import Appender
@@ -31,7 +33,8 @@ from .io.vtk import Series
 from .model import Model, initial_density, make_model
 from .neighbours import gather_rows, sort_by_cell
 from .physics.eos import pressure
-from .physics.forces import interact
+from .physics.forces import NoPen, Walls, interact
+from .physics.mdbc import mdbc_update
 from .scene import Scene, SceneError, apply_override, scene_from_dict
 
 BASE_FIELDS = ("pos", "vel", "rho", "mass", "kind", "mk", "idp", "status")
@@ -179,6 +182,66 @@ class Run:
         self._resume = _resume
         self.history = []  # (t, monitors) of every output, for the steady-state test
         self.t_steady = None
+        self._setup_boundaries(fresh=_resume is None)
+
+    # -- boundaries ------------------------------------------------------------------------------
+    def _setup_boundaries(self, fresh):
+        """Per-particle boundary arrays the scene's terms need (none for plain fixed DBC walls)."""
+        st, m, sc = self.state, self.model, self.scene
+        n = len(st.rho)
+        if m.mdbc:
+            st.aux["bmode"], st.aux["nopen"] = boundaries.boundary_arrays(sc, st.mk, st.kind)
+            if "normal" not in st.aux:
+                st.aux["normal"], st.aux["normal_dist"] = compute_normals(sc, st.pos, st.kind, 2.0 * m.h)
+            if fresh:
+                self._check_normals()
+            self.walls = Walls(np.zeros((n, 3)), np.zeros(n, bool))
+            self.npen = np.full((n, 3), np.nan) if st.aux["nopen"].any() else None
+        if m.moving and "pos_ref" not in st.aux:
+            st.aux["pos_ref"] = st.pos.copy()
+            st.aux["wall_acc"] = np.zeros((n, 3))
+            if m.mdbc:
+                st.aux["normal_ref"] = st.aux["normal"].copy()
+            self._move(self.t)
+
+    def _check_normals(self):
+        """Refuse an mDBC set-up whose normals cannot run (DESIGN.md §5), naming what to open."""
+        st, m = self.state, self.model
+        a = st.aux
+        chk = check_normals(self.scene, st.pos, st.kind, a["normal"], a["normal_dist"], m.h, a["bmode"] > 0)
+        if chk.ok:
+            return
+        from .normals_report import write_normals_files
+        files = write_normals_files(self.out / "normals", self.scene, st.pos, st.kind, st.mk, a["normal"],
+                                    a["normal_dist"], a["bmode"], chk, picture=False)
+        what = "; ".join(f"{k} {chk.PROBLEMS[name]} (mk {sorted(set(st.mk[getattr(chk, name)].tolist()))})"
+                         for name, k in chk.count().items() if k)
+        raise SceneError(self.scene.source, "boundary", f"the mDBC normals cannot run: {what}; open {files[0]} "
+                         "in ParaView (array 'problem'), or run `sphcore normals` on the scene")
+
+    def _walls(self, with_mode1):
+        """mDBC: wall densities, pressures and slip velocities from the ghost nodes."""
+        st, m = self.state, self.model
+        a = st.aux
+        mdbc_update(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, a["bmode"], a["normal"], a["normal_dist"],
+                    a.get("wall_acc"), self.cells, m.grid, m.kernel, m.eos, m.mdbc, m.dim, with_mode1,
+                    self.walls.tvel, self.walls.off)
+
+    def _move(self, t):
+        """Put the moving walls where their motion has them at time t (positions, velocities,
+        accelerations, turned normals)."""
+        st, m = self.state, self.model
+        a = st.aux
+        moving = st.kind == MOVING
+        for spec in self.scene.motion:
+            sel = np.flatnonzero(moving & np.isin(st.mk, spec["mk"]))
+            pos, vel, acc, R = motion.kinematics(spec, a["pos_ref"][sel], t)
+            st.pos[sel], st.vel[sel], a["wall_acc"][sel] = pos, vel, acc
+            if "normal_ref" in a:
+                a["normal"][sel] = a["normal_ref"][sel] @ R.T
+        for d in range(3):
+            if m.grid.period[d]:
+                st.pos[:, d] = m.grid.lo[d] + np.mod(st.pos[:, d] - m.grid.lo[d], m.grid.period[d])
 
     # -- one step ---------------------------------------------------------------------------
     def _tick(self, name, t0):
@@ -193,10 +256,20 @@ class Run:
         st.permute(order)
         pressure(m.eos, st.rho, st.p)
 
-    def _interact(self):
+    def _interact(self, with_mode1=True):
         st, m = self.state, self.model
+        walls = nopen = None
+        if m.mdbc:
+            self._walls(with_mode1)
+            walls = self.walls
+            if self.npen is not None:
+                a = st.aux
+                nopen = NoPen(m.dp, a["nopen"], a["normal"], a["normal_dist"], self.npen)
         interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, m.kernel, m.visc,
-                 m.ddt, m.tensile, self.ace, self.drho, self.vdt)
+                 m.ddt, m.tensile, walls, nopen, self.ace, self.drho, self.vdt)
+
+    def _npen(self):
+        return self.npen if self.model.mdbc else None
 
     def _n_active(self):
         return int(self.cells.start[-2])
@@ -227,19 +300,23 @@ class Run:
             a = st.aux
             symplectic_predict(dt, n, st.pos, st.vel, st.rho, st.kind, self.ace, self.drho,
                                m.limits, a["pos0"], a["vel0"], a["rho_prev"])
+            if m.moving:
+                self._move(self.t + 0.5 * dt)
             t0 = self._tick("integration", t0)
             self._sort()
             t0 = self._tick("neighbours", t0)
-            self._interact()
+            self._interact(with_mode1=False)
             t0 = self._tick("forces", t0)
             a = st.aux
             symplectic_correct(dt, self._n_active(), st.pos, st.vel, st.rho, st.kind, st.status,
-                               self.ace, self.drho, m.limits, a["pos0"], a["vel0"], a["rho_prev"])
+                               self.ace, self.drho, m.limits, a["pos0"], a["vel0"], a["rho_prev"], self._npen())
         else:
             euler = (self.step + 1) % m.scene.time["verlet_steps"] == 0
             a = st.aux
             verlet_step(dt, euler, n, st.pos, st.vel, st.rho, st.kind, st.status, self.ace,
-                        self.drho, m.limits, a["vel_m1"], a["rho_m1"])
+                        self.drho, m.limits, a["vel_m1"], a["rho_m1"], self._npen())
+        if m.moving:
+            self._move(self.t + dt)
         self._tick("integration", t0)
         self.dt = dt
         self.t += dt
@@ -250,6 +327,8 @@ class Run:
         """Energy, extremes, counts and gauges of the current state (sorts it first)."""
         st, m = self.state, self.model
         self._sort()
+        if m.mdbc:  # the walls' densities and pressures as the next step will see them
+            self._walls(True)
         fl = (st.kind == FLUID) & (st.status == ACTIVE)
         v2 = (st.vel[fl] ** 2).sum(1)
         out = {"kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
@@ -301,7 +380,8 @@ class Run:
         return {"title": f"sphcore run of scene {m.scene.name}", "Conventions": "CF-1.10",
                 "scene_name": m.scene.name, "scene": m.scene.yaml(), "dim": m.dim, "dp": m.dp,
                 "h": m.h, "c0": m.c0, "B": m.eos.B, "rho0": m.eos.rho0, "gamma": m.eos.gamma,
-                "hswl": m.hswl, "kernel": m.scene.kernel, "boundary_modes": "dbc",
+                "hswl": m.hswl, "kernel": m.scene.kernel,
+                "boundary_modes": boundaries.describe(m.scene, self.state.mk, self.state.kind),
                 "integrator": self.integrator, "sphcore_version": __version__,
                 **{f"term_{k}": v for k, v in m.terms().items()},
                 **{f"provenance_{k}": v for k, v in self.provenance.items()}}
@@ -313,8 +393,9 @@ class Run:
                   "mk": (("particle",), st.by_id(st.mk), ""),
                   "idp": (("particle",), np.arange(n, dtype=np.int64), ""),
                   "mass": (("particle",), st.by_id(st.mass), "kg"),
-                  "normal": (("particle", "dim"), np.zeros((n, dim)), "1"),
-                  "normal_dist": (("particle",), np.zeros(n), "m")}
+                  "normal": (("particle", "dim"), st.by_id(st.aux["normal"])[:, :dim] if m.mdbc
+                             else np.zeros((n, dim)), "1"),
+                  "normal_dist": (("particle",), st.by_id(st.aux["normal_dist"]) if m.mdbc else np.zeros(n), "m")}
         series = {"pos": (("time", "particle", "dim"), "f8", "m"),
                   "vel": (("time", "particle", "dim"), "f8", "m/s"),
                   "rho": (("time", "particle"), "f8", "kg/m^3"),

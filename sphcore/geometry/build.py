@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._jit import jit
-from ..constants import FIXED, FLUID
+from ..constants import FIXED, FLUID, MOVING
 from ..neighbours import make_grid, nearest_distance, sort_by_cell
 from ..scene import Scene, SceneError
 from . import shapes
@@ -136,7 +136,8 @@ def build_particles(scene: Scene) -> Particles:
             v[:, :dim] = s["velocity"]
         pos.append(p)
         vel.append(v)
-        kind.append(np.full(len(p), FLUID if fluid else FIXED, np.int32))
+        moves = any(s.get("mk", 0) in mo["mk"] for mo in scene.motion)
+        kind.append(np.full(len(p), FLUID if fluid else (MOVING if moves else FIXED), np.int32))
         mk.append(np.full(len(p), s.get("mk", 0), np.int32))
         idx.append(np.full(len(p), i, np.int32))
     parts = Particles(np.concatenate(pos), np.concatenate(vel), np.concatenate(kind),

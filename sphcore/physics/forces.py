@@ -10,6 +10,14 @@ Fluid particle a (notes §1.4, §1.5):
     drho_a/dt =  rho_a sum_b V_b (v_ab . r_ab) F_ab + D_a
 DBC boundary particle a (fluid neighbours only): drho_a/dt = rho_a sum_j V_j (v_aj . r_aj) F_aj.
 Also per particle: vdt_a = max_b h |v_ab . r_ab| / (r^2 + eta^2) for the time step [1/s].
+
+mDBC walls (physics/mdbc.py) enter through `walls` (None without mDBC): a wall particle that is
+off exerts no force, and the viscous terms see its slip velocity tvel instead of its own
+(continuity keeps the wall's real velocity). `nopen` (None unless a wall asks for it) collects
+the no-penetration correction of notes §3.5, dp-normalised: for fluid a within 1.25 dp of a
+first-layer wall particle b (2d < 1.75 dp) and within 0.75 (2d) of it along n, each axis k with
+|n_k| > 1e-3 on which a approaches the wall gets dv_k = -(3 - 4 max(r.n/dp, 0.25)) u_k n_k^2
+(averaged over the walls), u = v_a - v_b; NaN where nothing applies.
 """
 from collections import namedtuple
 
@@ -24,10 +32,16 @@ from .viscosity import viscous_accel
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(dp)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
+# mDBC walls: tvel (N, 3) velocity seen by the viscous terms [m/s], off (N,) bool no force
+Walls = namedtuple("Walls", ["tvel", "off"])
+# no-penetration: dp [m], flag (N,) bool wall asks for it, normal (N, 3), ndist (N,) [m],
+# dv (N, 3) the correction per fluid particle [m/s] (NaN: none)
+NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist", "dv"])
 
 
 @pjit
-def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ace, drho, vdt):
+def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, walls, nopen, ace, drho,
+             vdt):
     """Fill ace [m/s^2] (gravity excluded), drho [kg/m^3/s] and vdt [1/s] of the sorted active
     particles. pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int."""
     start, cellof, rng, shift, nrng = cells
@@ -52,6 +66,9 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
         near_bound = False
         if tensile is not None:
             R_i = (0.01 if p_i > 0.0 else -0.2) * p_i * irho_i * irho_i
+        if nopen is not None:
+            npx, npy, npz = 0.0, 0.0, 0.0
+            ncx, ncy, ncz = 0, 0, 0
         for k in range(nrng[c]):
             sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
             for j in range(rng[c, k, 0], rng[c, k, 1]):
@@ -64,6 +81,8 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
                 fluid_j = kind[j] == FLUID
                 if not (fluid_i or fluid_j):
                     continue  # no boundary-boundary interaction
+                if walls is not None and not fluid_j and walls.off[j]:
+                    continue  # a dry mDBC wall particle
                 r = np.sqrt(r2)
                 F = kernel_f(kernel, r)
                 dvx = ui - vel[j, 0]
@@ -92,11 +111,35 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
                 ay += gx * dy
                 az += gx * dz
                 if visc is not None:
+                    if walls is not None and not fluid_j:
+                        dvx = ui - walls.tvel[j, 0]
+                        dvy = vi - walls.tvel[j, 1]
+                        dvz = wi - walls.tvel[j, 2]
                     vx, vy, vz = viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F,
                                                rho_i, rho_j)
                     ax += m_j * vx
                     ay += m_j * vy
                     az += m_j * vz
+                if nopen is not None and not fluid_j and nopen.flag[j]:
+                    dp = nopen.dp
+                    nx, ny, nz = nopen.normal[j, 0], nopen.normal[j, 1], nopen.normal[j, 2]
+                    rn = dx * nx + dy * ny + dz * nz
+                    d2 = 2.0 * nopen.ndist[j]
+                    if r2 < (1.25 * dp) ** 2 and d2 < 1.75 * dp and rn < 0.75 * d2:
+                        factor = 3.0 - 4.0 * max(abs(rn) / dp, 0.25)
+                        ux = ui - vel[j, 0]
+                        uy = vi - vel[j, 1]
+                        uz = wi - vel[j, 2]
+                        if factor > 0.0:
+                            if abs(nx) > 1e-3 and ux * nx < 0.0:
+                                npx -= factor * ux * nx * nx
+                                ncx += 1
+                            if abs(ny) > 1e-3 and uy * ny < 0.0:
+                                npy -= factor * uy * ny * ny
+                                ncy += 1
+                            if abs(nz) > 1e-3 and uz * nz < 0.0:
+                                npz -= factor * uz * nz * nz
+                                ncz += 1
                 if ddt is not None:
                     if fluid_j:
                         dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, V_j)
@@ -105,6 +148,10 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, ac
         ace[i, 0] = ax
         ace[i, 1] = ay
         ace[i, 2] = az
+        if nopen is not None:
+            nopen.dv[i, 0] = npx / ncx if ncx else np.nan
+            nopen.dv[i, 1] = npy / ncy if ncy else np.nan
+            nopen.dv[i, 2] = npz / ncz if ncz else np.nan
         if ddt is not None:
             if near_bound and cancels_near_boundary(ddt):
                 dd = 0.0

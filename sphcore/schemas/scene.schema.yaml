@@ -28,6 +28,15 @@ $defs:
   velocity:
     description: initial velocity of the shape's fluid particles [m/s]
     $ref: "#/$defs/vec"
+  condition:
+    description: a boundary condition
+    type: object
+    additionalProperties: false
+    properties:
+      mk: {description: "the boundary mk this condition is for", type: array, minItems: 1, items: {type: integer, minimum: 0}}
+      method: {description: "dbc (dynamic boundary condition) | mdbc (modified DBC, English et al. 2022)", enum: [dbc, mdbc], default: dbc}
+      slip: {description: "mdbc only: 1 density extrapolated, wall velocity | 2 no-slip | 3 free slip | 11 pressure clone with wall velocity", enum: [1, 2, 3, 11], default: 1}
+      no_penetration: {description: "mdbc slip 2, 3, 11 only: correct the normal velocity of fluid about to cross the wall", type: boolean, default: false}
 properties:
   name:
     description: name of the scene (defaults to the file name)
@@ -166,17 +175,69 @@ properties:
               layers: {$ref: "#/$defs/layers"}
               velocity: {$ref: "#/$defs/velocity"}
   boundary:
-    description: boundary condition per mkbound
+    description: "boundary condition per mkbound: `default` for every boundary mk not named, and any number of named entries {mk: [...], method, ...}"
     type: object
     default: {}
     properties:
       default:
         description: condition of every boundary mk not named otherwise
-        type: object
-        additionalProperties: false
+        $ref: "#/$defs/condition"
         default: {}
-        properties:
-          method: {description: "dbc (dynamic boundary condition)", enum: [dbc], default: dbc}
+    additionalProperties:
+      description: a named condition for the listed boundary mk
+      allOf:
+        - $ref: "#/$defs/condition"
+        - required: [mk]
+  motion:
+    description: prescribed motion of boundary mk (their particles become moving walls)
+    type: array
+    default: []
+    items:
+      type: object
+      required: [mk, type]
+      properties:
+        type: {description: "linear (constant velocity) | sinusoidal (translation) | rotation (sinusoidal angle about an axis) | table (displacement over time)", enum: [linear, sinusoidal, rotation, table]}
+        mk: {description: "boundary mk that move together", type: array, minItems: 1, items: {type: integer, minimum: 0}}
+      allOf:
+        - if: {properties: {type: {const: linear}}}
+          then:
+            additionalProperties: false
+            required: [mk, type, velocity]
+            properties:
+              type: true
+              mk: true
+              velocity: {$ref: "#/$defs/vec", description: "constant velocity [m/s]"}
+        - if: {properties: {type: {const: sinusoidal}}}
+          then:
+            additionalProperties: false
+            required: [mk, type, amplitude, frequency]
+            properties:
+              type: true
+              mk: true
+              amplitude: {$ref: "#/$defs/vec", description: "displacement amplitude A [m]: x = x0 + A sin(2 pi f t + phase)"}
+              frequency: {description: "f [Hz]", type: number, exclusiveMinimum: 0}
+              phase: {description: "phase [rad]", type: number, default: 0.0}
+        - if: {properties: {type: {const: rotation}}}
+          then:
+            additionalProperties: false
+            required: [mk, type, center, amplitude, frequency]
+            properties:
+              type: true
+              mk: true
+              center: {$ref: "#/$defs/vec", description: "a point of the rotation axis [m]"}
+              axis: {description: "3D only: direction of the rotation axis (2D rotates about z)", type: array, items: {type: number}, minItems: 3, maxItems: 3}
+              amplitude: {description: "angle amplitude [rad]: theta = amplitude sin(2 pi f t + phase), anticlockwise about the axis", type: number}
+              frequency: {description: "f [Hz]", type: number, exclusiveMinimum: 0}
+              phase: {description: "phase [rad]", type: number, default: 0.0}
+        - if: {properties: {type: {const: table}}}
+          then:
+            additionalProperties: false
+            required: [mk, type, time, displacement]
+            properties:
+              type: true
+              mk: true
+              time: {description: "increasing times [s]; before the first and after the last the displacement is held", type: array, minItems: 2, items: {type: number}}
+              displacement: {description: "displacement from the initial position at each time [m], one vector per time (linear in between)", type: array, minItems: 2, items: {$ref: "#/$defs/vec"}}
   initial:
     description: initial state
     type: object

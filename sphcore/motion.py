@@ -1,0 +1,62 @@
+"""Prescribed motion of boundary mk (scene `motion`): position, velocity and acceleration of each
+moving particle at time t from its initial position x0 [m, m/s, m/s^2].
+
+    linear      x = x0 + U t
+    sinusoidal  x = x0 + A sin(w t + phase),  w = 2 pi f
+    rotation    x = c + R(theta) (x0 - c),  theta = amplitude sin(w t + phase), about `axis`
+                (z in 2D), right-handed; normals turn with R(theta)
+    table       x = x0 + D(t), D linear between the listed times (held outside them); the
+                acceleration is the central difference of the velocity over the shortest interval
+"""
+import math
+
+import numpy as np
+
+
+def _rotation_matrix(axis, theta):
+    """Rodrigues' rotation about the unit vector axis by theta [rad]; also returns K (axis cross)."""
+    k = np.asarray(axis, float) / np.linalg.norm(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + math.sin(theta) * K + (1 - math.cos(theta)) * K @ K, K
+
+
+def _pad(v):
+    return np.array(list(v) + [0.0] * (3 - len(v)), float)
+
+
+def kinematics(spec, x0, t):
+    """(pos, vel, acc, R) of the particles with initial positions x0 (n, 3) at time t [s];
+    R (3, 3) rotates their normals (identity for translations)."""
+    kind = spec["type"]
+    eye = np.eye(3)
+    if kind == "linear":
+        u = _pad(spec["velocity"])
+        return x0 + u * t, np.broadcast_to(u, x0.shape).copy(), np.zeros_like(x0), eye
+    if kind == "sinusoidal":
+        A = _pad(spec["amplitude"])
+        w = 2 * math.pi * spec["frequency"]
+        ph = w * t + spec["phase"]
+        return (x0 + A * math.sin(ph), np.broadcast_to(A * w * math.cos(ph), x0.shape).copy(),
+                np.broadcast_to(-A * w * w * math.sin(ph), x0.shape).copy(), eye)
+    if kind == "rotation":
+        c = _pad(spec["center"])
+        w = 2 * math.pi * spec["frequency"]
+        ph = w * t + spec["phase"]
+        a = spec["amplitude"]
+        theta, om, al = a * math.sin(ph), a * w * math.cos(ph), -a * w * w * math.sin(ph)
+        R, K = _rotation_matrix(spec.get("axis", (0.0, 0.0, 1.0)), theta)
+        r = (x0 - c) @ R.T
+        kr = r @ K.T  # axis x r
+        return c + r, om * kr, al * kr + om * om * (kr @ K.T), R
+    if kind == "table":
+        times = np.asarray(spec["time"], float)
+        D = np.array([_pad(v) for v in spec["displacement"]])
+
+        def disp(tt):
+            return np.array([np.interp(tt, times, D[:, d]) for d in range(3)])
+
+        dt = 0.5 * float(np.min(np.diff(times)))
+        v = (disp(t + 0.5 * dt) - disp(t - 0.5 * dt)) / dt
+        acc = (disp(t + dt) - 2 * disp(t) + disp(t - dt)) / (dt * dt)
+        return (x0 + disp(t), np.broadcast_to(v, x0.shape).copy(), np.broadcast_to(acc, x0.shape).copy(), eye)
+    raise ValueError(f"unknown motion type {kind!r}")

@@ -1,0 +1,104 @@
+"""`sphcore normals`: the boundary set-up made visible (notes §6.3) and checked (notes §7.1-2).
+
+Writes, for ParaView, NAME_bound.vtk (per boundary particle: mk, condition, normal, normal
+distance, ghost position, problem code) and NAME_fluid.vtk, a PNG rendered off-screen with
+pyvista (particles coloured by condition, normals as arrows, problem particles in red and
+enlarged), and returns a text report with the counts per mk and condition and per problem.
+"""
+from pathlib import Path
+
+import numpy as np
+
+from . import boundaries
+from .constants import FLUID
+from .geometry.normals import NormalCheck, check_normals, compute_normals
+from .io.vtk import write_particles
+
+CONDITION_NAMES = {-1: "fluid", 0: "dbc", 1: "mdbc slip 1", 2: "mdbc slip 2", 3: "mdbc slip 3", 11: "mdbc slip 11"}
+
+
+def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk: NormalCheck, picture=True):
+    """Write NAME_bound.vtk, NAME_fluid.vtk (and NAME_normals.png) into directory; returns the paths."""
+    d = Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    dim = scene.dim
+    b = kind != FLUID
+    problem = chk.flags(len(pos))
+    ghost = pos + 2.0 * dist[:, None] * normal
+    bound_vtk = d / f"{scene.name}_bound.vtk"
+    fluid_vtk = d / f"{scene.name}_fluid.vtk"
+    write_particles(bound_vtk, pos[b, :dim], mk=mk[b], condition=mode[b], normal=normal[b, :dim],
+                    normal_dist=dist[b], normal_vec=(dist[:, None] * normal)[b, :dim], ghost=ghost[b, :dim],
+                    problem=problem[b])
+    write_particles(fluid_vtk, pos[~b, :dim], mk=mk[~b])
+    files = [bound_vtk, fluid_vtk]
+    if picture:
+        png = d / f"{scene.name}_normals.png"
+        normals_picture(png, scene, pos, kind, normal, dist, mode, problem)
+        files.append(png)
+    return files
+
+
+def normals_picture(path, scene, pos, kind, normal, dist, mode, problem):
+    """Off-screen pyvista picture of the set-up (2D: seen along z; 3D: an oblique view)."""
+    import pyvista as pv
+    import vtk
+    vtk.vtkObject.GlobalWarningDisplayOff()  # no X server: VTK falls back off-screen, and says so
+    pl = pv.Plotter(off_screen=True, window_size=(1400, 1000))
+    pl.set_background("white")
+    fl = kind == FLUID
+    pts = pv.PolyData(pos[fl])
+    pl.add_mesh(pts, color="#9ecae1", point_size=4, render_points_as_spheres=True, label="fluid")
+    colours = {0: "#636363", 1: "#31a354", 2: "#3182bd", 3: "#e6550d", 11: "#756bb1"}
+    for m, c in colours.items():
+        sel = ~fl & (mode == m) & (problem == 0)
+        if sel.any():
+            pl.add_mesh(pv.PolyData(pos[sel]), color=c, point_size=6, render_points_as_spheres=True,
+                        label=CONDITION_NAMES[m])
+    bad = problem > 0
+    if bad.any():
+        pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True,
+                    label="problem")
+    has = dist > 0
+    if has.any():
+        arrows = pv.PolyData(pos[has])
+        arrows["vec"] = normal[has] * dist[has, None]
+        glyphs = arrows.glyph(orient="vec", scale="vec", factor=1.0, geom=pv.Arrow(shaft_radius=0.04, tip_radius=0.1))
+        pl.add_mesh(glyphs, color="black")
+    pl.add_legend(bcolor="white", size=(0.18, 0.18))
+    pl.add_text(f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)", font_size=10, color="black")
+    if scene.dim == 2:
+        pl.view_xy()
+    else:
+        pl.view_isometric()
+    pl.screenshot(str(path))
+    pl.close()
+
+
+def analyse(scene, parts, h):
+    """Normals, conditions and their check for a scene's particles (sphcore.geometry.build.Particles)."""
+    mode, nopen = boundaries.boundary_arrays(scene, parts.mk, parts.kind)
+    normal, dist = compute_normals(scene, parts.pos, parts.kind, 2.0 * h)
+    chk = check_normals(scene, parts.pos, parts.kind, normal, dist, h, None)
+    return mode, nopen, normal, dist, chk
+
+
+def report(scene, parts, mode, nopen, normal, dist, chk: NormalCheck, needs_mask) -> str:
+    """Counts per mk and condition, and per problem (fatal only for mDBC particles)."""
+    lines = [f"scene {scene.name}: {int((parts.kind == FLUID).sum())} fluid and {int((parts.kind != FLUID).sum())} "
+             f"boundary particles at dp = {scene.dp:g} m"]
+    b = parts.kind != FLUID
+    for m in np.unique(parts.mk[b]):
+        sel = b & (parts.mk == m)
+        c = int(np.unique(mode[sel])[0])
+        extra = " + no-penetration" if nopen[sel].any() else ""
+        lines.append(f"  mk {int(m)}: {int(sel.sum())} particles, {CONDITION_NAMES[c]}{extra}, "
+                     f"{int((dist[sel] > 0).sum())} with a normal (d from {dist[sel][dist[sel] > 0].min(initial=np.inf) / scene.dp:.3g} "
+                     f"to {dist[sel].max() / scene.dp:.3g} dp)")
+    for name, what in NormalCheck.PROBLEMS.items():
+        idx = getattr(chk, name)
+        fatal = idx[needs_mask[idx]] if len(idx) else idx
+        tag = "ERROR" if len(fatal) else ("warning (DBC walls only)" if len(idx) else "ok")
+        mks = sorted(set(parts.mk[idx].tolist()))
+        lines.append(f"  {what}: {len(idx)}" + (f" (mk {mks})" if len(idx) else "") + f" -- {tag}")
+    return "\n".join(lines)
