@@ -195,10 +195,11 @@ def point_cell(grid, x, y, z):
 
 
 @pjit
-def nearest_distance(points, pos, cells, grid, rmax):
+def nearest(points, pos, cells, grid, rmax):
     """Distance [m] from each point (M, 3) to the nearest sorted active particle, capped at rmax
-    (which must not exceed the grid's cell side)."""
+    (which must not exceed the grid's cell side), and that particle's sorted index (-1: none)."""
     out = np.empty(points.shape[0])
+    idx = np.full(points.shape[0], -1, np.int64)
     for a in prange(points.shape[0]):
         c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
         best = rmax * rmax
@@ -207,9 +208,17 @@ def nearest_distance(points, pos, cells, grid, rmax):
                 dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
                 dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
                 dz = points[a, 2] - pos[j, 2] - cells.shift[c, k, 2]
-                best = min(best, dx * dx + dy * dy + dz * dz)
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 < best:
+                    best = r2
+                    idx[a] = j
         out[a] = np.sqrt(best)
-    return out
+    return out, idx
+
+
+def nearest_distance(points, pos, cells, grid, rmax):
+    """Distance [m] from each point (M, 3) to the nearest sorted active particle, capped at rmax."""
+    return nearest(points, pos, cells, grid, rmax)[0]
 
 
 @pjit

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constants import FLUID
-from ..neighbours import make_grid, nearest_distance, sort_by_cell
+from ..neighbours import make_grid, nearest, sort_by_cell
 from . import shapes
 
 CLEAR = 0.52  # [dp] dp/2 beyond a valid interface point, no boundary particle is this near
@@ -92,13 +92,17 @@ def interface_primitives(scene):
     return out
 
 
-def nearest_to(points, others, reach, lo, hi):
-    """Distance [m] from each point to the nearest of `others`, capped at `reach`."""
+def nearest_to(points, others, reach, lo, hi, index=False):
+    """Distance [m] from each point to the nearest of `others`, capped at `reach` (and, with
+    index=True, which of `others` it is, -1 for none within reach)."""
     if len(others) == 0 or len(points) == 0:
-        return np.full(len(points), np.inf)
+        d, k = np.full(len(points), np.inf), np.full(len(points), -1)
+        return (d, k) if index else d
     grid = make_grid(lo - 2 * reach, hi + 2 * reach, reach)
     order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
-    return nearest_distance(np.ascontiguousarray(points), others[order], cells, grid, reach)
+    d, k = nearest(np.ascontiguousarray(points), others[order], cells, grid, reach)
+    k = np.where(k >= 0, order[np.maximum(k, 0)], -1)
+    return (d, k) if index else d
 
 
 def compute_normals(scene, pos, kind, cutoff):
@@ -150,12 +154,12 @@ class NormalCheck:
 
     missing: np.ndarray  # within 2h of the fluid, no normal
     outward: np.ndarray  # the normal points away from the nearest fluid particle
-    ghost_inside: np.ndarray  # the ghost x_b + 2 d n lies in a boundary or outside the domain
+    ghost_inside: np.ndarray  # first layer: the ghost x_b + 2 d n lies in a boundary or outside the domain
     wrong_length: np.ndarray  # x_b + d n is not on the interface (dp/2 beyond the outer layer)
 
     PROBLEMS = {"missing": "within 2h of the fluid without a normal",
                 "outward": "normal pointing away from the fluid",
-                "ghost_inside": "ghost node inside a boundary or outside the domain",
+                "ghost_inside": "first-layer ghost node inside a boundary or outside the domain",
                 "wrong_length": "normal length that does not reach the interface (dp/2 beyond the outer layer)"}
 
     def flags(self, n):
@@ -183,25 +187,27 @@ def check_normals(scene, pos, kind, normal, dist, h, needs=None):
     hi = np.array(scene.domain_max)
     xb_all = pos[~fluid]
     near_fluid = np.zeros(len(pos), bool)
-    near_fluid[~fluid] = nearest_to(pos[~fluid], pos[fluid], 2 * h, lo, hi) < 2 * h * (1 - 1e-9)
+    dist_f, k_f = nearest_to(pos[~fluid], pos[fluid], 2 * h, lo, hi, index=True)
+    near_fluid[~fluid] = dist_f < 2 * h * (1 - 1e-9)
+    to_fluid = np.zeros((len(pos), 3))
+    to_fluid[~fluid] = np.where(k_f[:, None] >= 0, pos[fluid][np.maximum(k_f, 0)] - pos[~fluid], 0.0)
     has = dist > 0
     missing = np.flatnonzero(bound & near_fluid & ~has)
     idx = np.flatnonzero(bound & has)
     nrm, d, xb = normal[idx], dist[idx], pos[idx]
-    # outward: the fluid nearest along the normal's half-space must lie on the normal's side
-    step = xb + 2.0 * d[:, None] * nrm
-    back = xb - 2.0 * d[:, None] * nrm
-    reach = 2 * h
-    fwd = nearest_to(step, pos[fluid], reach, lo, hi)
-    bwd = nearest_to(back, pos[fluid], reach, lo, hi)
-    outward = idx[near_fluid[idx] & (bwd < fwd - 1e-9 * dp)]
-    ghost = step
+    # outward: the nearest fluid particle must lie on the normal's side
+    outward = idx[near_fluid[idx] & ((to_fluid[idx] * nrm).sum(1) <= 0.0)]
+    # the ghost of a first-layer particle (2d < 1.75 dp, corners included) must land in the fluid;
+    # deeper ghosts may reach into a nearby body, where the interpolation falls back to Shepard
+    ghost = xb + 2.0 * d[:, None] * nrm
+    first = 2.0 * d < 1.75 * dp
     per = np.array(scene.periodic)
     outside = ((ghost[:, :dim] < lo[:dim]) | (ghost[:, :dim] > hi[:dim])) & ~per[:dim]
     in_bound = nearest_to(ghost, xb_all, 2 * dp, lo, hi) < 0.5 * dp
-    ghost_inside = idx[outside.any(1) | in_bound]
+    ghost_inside = idx[first & (outside.any(1) | in_bound)]
     lim = xb + d[:, None] * nrm
     to_layer = nearest_to(lim, xb_all, 2 * dp, lo, hi)
     beyond = nearest_to(lim + 0.5 * dp * nrm, xb_all, 2 * dp, lo, hi)
-    wrong = (to_layer < 0.45 * dp) | (to_layer > 0.8 * dp) | (beyond <= CLEAR * dp)
+    # on the interface: 0.5 dp (a face) to 0.87 dp (a 3D corner) from the outer layer
+    wrong = (to_layer < 0.45 * dp) | (to_layer > 0.9 * dp) | (beyond <= CLEAR * dp)
     return NormalCheck(missing, outward, ghost_inside, idx[wrong])

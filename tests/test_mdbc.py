@@ -1,0 +1,173 @@
+"""mDBC walls (English et al. 2022; notes §3): the corrected ghost interpolation, and validation
+against analytic solutions with the DBC figures printed beside.
+
+References: ../shared/validation_data (README there): hydrostatic p = rho0 g (H - y); Morris et
+al. (1997) start-up Poiseuille and Couette series.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from sphcore.constants import FLUID
+from sphcore.physics.mdbc import solve_small
+from sphcore.scene import load_scene
+from sphcore.solver import Run
+
+from .conftest import SCENES, reference, run_scene
+
+G = 9.81
+MDBC = ["boundary.default.method=mdbc"]
+
+
+def test_small_solver_matches_numpy():
+    rng = np.random.default_rng(3)
+    for n in (3, 4):
+        a = np.zeros((4, 4))
+        a[:n, :n] = rng.normal(size=(n, n)) + 3 * np.eye(n)
+        b = np.zeros(4)
+        b[:n] = rng.normal(size=n)
+        x, det, cond = solve_small(a, b, n)
+        assert np.allclose(x[:n], np.linalg.solve(a[:n, :n], b[:n]), rtol=1e-12)
+        assert math.isclose(det, np.linalg.det(a[:n, :n]), rel_tol=1e-10)
+        assert math.isclose(cond, np.linalg.cond(a[:n, :n], np.inf), rel_tol=1e-10)
+    x, det, cond = solve_small(np.zeros((4, 4)), np.ones(4), 3)
+    assert det == 0.0 and cond == math.inf
+
+
+def linear_density_run(tmp_path, slip):
+    """A still tank whose fluid density is set to a linear field rho0 (1 + 1e-3 (2 x + 5 y))."""
+    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", *MDBC, f"boundary.default.slip={slip}"],
+                    dp=0.05)
+    run = Run(sc, tmp_path / f"s{slip}")
+    st = run.state
+    field = lambda x: 1000.0 * (1 + 1e-3 * (2 * x[:, 0] + 5 * x[:, 1]))  # noqa: E731
+    fl = st.kind == FLUID
+    st.rho[fl] = field(st.pos[fl])
+    run._sort()
+    run._walls(True)
+    st = run.state
+    a = st.aux
+    floor = (st.kind != FLUID) & (a["normal_dist"] > 0) & (abs(st.pos[:, 1] + 0.025) < 1e-9) & \
+        (st.pos[:, 0] > 0.3) & (st.pos[:, 0] < 1.7)
+    ghost = st.pos + 2 * a["normal_dist"][:, None] * a["normal"]
+    return run, st, floor, field, ghost
+
+
+def test_slip1_extrapolates_a_linear_field_exactly(tmp_path):
+    run, st, floor, field, ghost = linear_density_run(tmp_path, 1)
+    err = np.abs(st.rho[floor] / field(st.pos[floor]) - 1).max()
+    print(f"slip 1 extrapolation of a linear density to the wall: max relative error {err:.2e}")
+    assert floor.sum() > 20 and err < 1e-10
+
+
+def test_slip2_clones_pressure_from_the_ghost(tmp_path):
+    # P_b = c0^2 (rho_g - rho0) + rho0 |g| 2d on a floor (n = +y), rho_g the linear field at the ghost
+    run, st, floor, field, ghost = linear_density_run(tmp_path, 2)
+    c0, rho0 = run.model.c0, 1000.0
+    d = st.aux["normal_dist"][floor]
+    want = rho0 + (c0**2 * (field(ghost[floor]) - rho0) + rho0 * G * 2 * d) / c0**2
+    err = np.abs(st.rho[floor] / want - 1).max()
+    assert err < 1e-10, err
+    assert not run.walls.off[floor].any()
+    dry = (st.kind != FLUID) & (st.aux["normal_dist"] > 0) & (st.pos[:, 1] > 1.0)  # walls above the water
+    assert dry.any() and run.walls.off[dry].all() and np.allclose(st.rho[dry], rho0)
+
+
+def tank_figures(tmp_path, name, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(0.3, 1.7)):
+    """Run a still tank for 5 sqrt(H/g); return (gap [dp], first-layer wall pressure error) over
+    the floor part at floor_y inside x_range."""
+    t_end = 5 * math.sqrt(H / G)
+    s, st, mon = run_scene(tmp_path, "hydrostatic_tank_2d", [f"time.tmax={t_end}", "time.output_interval=0.05",
+                                                             *overrides], dp=dp, name=name)
+    assert sum(s.excluded.values()) == 0
+    pos, kind = st.pos.values[-1], st.kind.values
+    x, y = pos[:, 0], pos[:, 1]
+    inner = (x > x_range[0]) & (x < x_range[1])
+    fluid = (kind == FLUID) & inner & (y > floor_y) & (y < floor_y + dp)
+    gap = (y[fluid].mean() - (floor_y - 0.5 * dp)) / dp  # outermost wall layer at floor_y - dp/2
+    wall = (kind != FLUID) & inner & (abs(y - (floor_y - 0.5 * dp)) < 1e-6)
+    # the wall's first layer sits dp/2 below the interface: p = rho0 g (H - floor_y + dp/2)
+    p_err = float(st.p.values[-1, wall].mean()) / (1000 * G * (H - floor_y + 0.5 * dp)) - 1
+    ke = float(mon.kinetic_energy.values[-1]) / float(st.mass.values[kind == FLUID].sum())
+    return gap, p_err, ke / (G * H)
+
+
+@pytest.mark.parametrize("slip", [1, 2])
+def test_hydrostatic_tank_mdbc(tmp_path, slip):
+    dbc = tank_figures(tmp_path, "dbc", [])
+    m = tank_figures(tmp_path, f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"])
+    print(f"hydrostatic tank: gap {m[0]:.3f} dp (DBC {dbc[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {dbc[1]:+.4f}), "
+          f"KE/mass {m[2]:.1e} gH (DBC {dbc[2]:.1e}) with mDBC slip {slip}")
+    assert m[0] <= 1.1
+    assert abs(m[1]) < 0.02
+    assert m[2] < 1e-4
+
+
+# a sharp corner: a step (mk 1) 0.315 m = 7 dp high stands on the floor of the right half; fluid fills the rest
+STEP = ("geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [2.0, 1.2], hollow: true, "
+        "faces: [xmin, xmax, ymin]}, {type: box, role: boundary, mk: 1, min: [0.99, 0.0], max: [2.0, 0.315]}, "
+        "{type: fillbox, seed: [0.5, 0.5], min: [0.0, 0.0], max: [2.0, 0.9]}]")
+
+
+@pytest.mark.parametrize("slip", [1, 2])
+def test_hydrostatic_stepped_bed_mdbc(tmp_path, slip):
+    figs = {name: tank_figures(tmp_path, name, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
+            for name, extra in (("dbc", []), (f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"]))}
+    m, d = figs[f"mdbc{slip}"], figs["dbc"]
+    print(f"stepped bed, step top: gap {m[0]:.3f} dp (DBC {d[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {d[1]:+.4f}), "
+          f"KE/mass {m[2]:.1e} gH (DBC {d[2]:.1e}) with mDBC slip {slip}")
+    assert m[0] <= 1.1
+    assert abs(m[1]) < 0.02
+    assert m[2] < 1e-4
+
+
+def channel_profile(st, k, L, dp, u_ref, at=(0.5,)):
+    """Mean u/u_ref of the fluid rows nearest each eta in `at` at record k."""
+    fluid = st.kind.values == FLUID
+    y = st.pos.values[k, fluid, 1] / L
+    u = st.vel.values[k, fluid, 0] / u_ref
+    return [float(u[abs(y - e) < 0.6 * dp / L].mean()) for e in at]
+
+
+def test_poiseuille_mdbc_slip_modes(tmp_path):
+    ref = reference("poiseuille_startup_series.csv")
+    L, umax, dp, F = 1e-3, 1.25e-5, 2.5e-5, 1e-4
+    for slip in (2, 11):
+        s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.0225", *MDBC,
+                                                           f"boundary.default.slip={slip}"], name=f"s{slip}")
+        assert st.attrs["steady"] == 1
+        for tau, col in ((0.1125, "tau_0.1125"), (st.time.values[-1], "tau_inf")):
+            k = int(np.argmin(abs(st.time.values - tau)))
+            got = channel_profile(st, k, L, dp, umax)[0]
+            want = float(np.interp(0.5, ref["eta"], ref[col]))
+            print(f"Poiseuille mDBC slip {slip} tau = {tau:.4g}: centreline {got:.4f} vs {want:.4f} ({got / want - 1:+.3f})")
+            # slip 2 (no-slip by the mirrored velocity) to 5%; slip 11 (u_b = wall velocity) like DBC, 10%
+            assert abs(got / want - 1) < (0.05 if slip == 2 else 0.10)
+    # free slip: no wall friction, the whole channel accelerates as a plug, u = F t
+    s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.tmax=0.2", "time.output_interval=0.05", *MDBC,
+                                                       "boundary.default.slip=3"], name="s3")
+    for k in range(1, len(st.time)):
+        t = float(st.time.values[k])
+        wall, centre = channel_profile(st, k, L, dp, F * t, at=(0.5 * dp / L, 0.5))
+        print(f"Poiseuille mDBC slip 3 t = {t:.3g}: u/(F t) at the wall layer {wall:.4f}, centre {centre:.4f}")
+        assert abs(wall - 1) < 0.05 and abs(centre - 1) < 0.05
+
+
+def test_couette_mdbc(tmp_path):
+    ref = reference("couette_startup_series.csv")
+    L, v0, dp = 1e-3, 1.25e-5, 2.5e-5
+    s, st, mon = run_scene(tmp_path, "couette_2d", [], name="s2")
+    eta = (0.25, 0.5, 0.75)
+    for tau, col in ((0.1125, "tau_0.1125"), (st.time.values[-1], "tau_inf")):
+        k = int(np.argmin(abs(st.time.values - tau)))
+        got = channel_profile(st, k, L, dp, v0, at=eta)
+        want = [float(np.interp(e, ref["eta"], ref[col])) for e in eta]
+        err = max(abs(g - w) for g, w in zip(got, want))  # relative to v0: the profile starts at 0
+        print(f"Couette mDBC slip 2 tau = {tau:.4g}: u/v0 at eta {eta} = {np.round(got, 4)} vs {np.round(want, 4)}, "
+              f"max error {err:.4f} v0")
+        assert err < 0.05
+    s, st, mon = run_scene(tmp_path, "couette_2d", ["boundary.default.slip=3", "time.tmax=0.3"], name="s3")
+    umax = float(np.abs(st.vel.values[:, st.kind.values == FLUID]).max()) / v0
+    print(f"Couette mDBC slip 3: max |u| of the fluid {umax:.2e} v0")
+    assert umax < 0.01

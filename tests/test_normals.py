@@ -1,0 +1,183 @@
+"""Boundary normals (notes §3.1, §6): analytic values on walls, corners and curves, the check that
+catches flipped, missing and wrong-length normals, and `sphcore normals`."""
+import math
+
+import numpy as np
+import pytest
+
+from sphcore.cli import main
+from sphcore.constants import FLUID
+from sphcore.geometry.build import build_particles
+from sphcore.geometry.normals import check_normals, compute_normals
+from sphcore.scene import SceneError, load_scene, scene_from_dict
+from sphcore.solver import Run
+
+from .conftest import SCENES
+
+DP = 0.05
+
+
+def scene2d(geometry, dim=2, lo=(-0.3, -0.3), hi=(1.3, 1.3), **extra):
+    return scene_from_dict({"dim": dim, "dp": DP, "domain": {"min": list(lo), "max": list(hi)},
+                            "sph": {"coefh": 1.0}, "geometry": geometry, "time": {"tmax": 0.01}, **extra})
+
+
+def normals_of(sc):
+    parts = build_particles(sc)
+    n, d = compute_normals(sc, parts.pos, parts.kind, 2 * sc.h)
+    return parts, n, d
+
+
+def at(parts, x, y, z=0.0):
+    k = int(np.argmin(np.linalg.norm(parts.pos - [x, y, z], axis=1)))
+    assert np.linalg.norm(parts.pos[k] - [x, y, z]) < 1e-9
+    return k
+
+
+TANK = [{"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True, "faces": ["xmin", "xmax", "ymin"]},
+        {"type": "box", "role": "fluid", "min": [0, 0], "max": [1, 0.5]}]
+
+
+def test_tank_walls_and_corner():
+    parts, n, d = normals_of(scene2d(TANK))
+    h = DP / 2
+    k = at(parts, 0.5 - h, -h)  # floor, first layer: up, dp/2
+    assert np.allclose(n[k], [0, 1, 0]) and math.isclose(d[k], h)
+    k = at(parts, 0.5 - h, -3 * h)  # second layer: 1.5 dp
+    assert np.allclose(n[k], [0, 1, 0]) and math.isclose(d[k], 3 * h)
+    k = at(parts, 1 + h, 0.25 - h)  # right wall: towards -x
+    assert np.allclose(n[k], [-1, 0, 0]) and math.isclose(d[k], h)
+    k = at(parts, -h, -h)  # corner: to the corner point, the ghost mirrored through it
+    assert np.allclose(n[k], [2**-0.5, 2**-0.5, 0]) and math.isclose(d[k], h * math.sqrt(2))
+    assert np.allclose(parts.pos[k] + 2 * d[k] * n[k], [h, h, 0])
+    k = at(parts, -h, -3 * h)  # off-diagonal corner particle: also through the corner
+    assert np.allclose(parts.pos[k] + 2 * d[k] * n[k], [h, 3 * h, 0])
+    # the third layer (2.5 dp) is within 2h = 2.83 dp (coefh 1): it has a normal too
+    k = at(parts, 0.5 - h, -5 * h)
+    assert math.isclose(d[k], 5 * h)
+    assert (d[parts.kind == FLUID] == 0).all()
+
+
+def test_solid_block_corner_and_circle():
+    geo = [{"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True},
+           {"type": "box", "role": "boundary", "mk": 1, "min": [0.4, 0.4], "max": [0.6, 0.6]},
+           {"type": "circle", "role": "boundary", "mk": 2, "center": [0.2, 0.8], "radius": 0.1},
+           {"type": "fillbox", "seed": [0.1, 0.1], "min": [0, 0], "max": [1, 1]}]
+    parts, n, d = normals_of(scene2d(geo))
+    h = DP / 2
+    k = at(parts, 0.4 + h, 0.4 + h)  # block corner, inside: diagonal, mirrored through (0.4, 0.4)
+    assert np.allclose(n[k], [-(2**-0.5), -(2**-0.5), 0]) and np.allclose(parts.pos[k] + 2 * d[k] * n[k], [0.4 - h, 0.4 - h, 0])
+    k = at(parts, 0.5 - h, 0.6 - h)  # block top: up
+    assert np.allclose(n[k], [0, 1, 0]) and math.isclose(d[k], h)
+    ring = np.flatnonzero(parts.mk == 2)
+    r = parts.pos[ring] - [0.2, 0.8, 0]
+    rad = np.linalg.norm(r, axis=1)
+    has = d[ring] > 0
+    assert np.allclose(n[ring][has], r[has] / rad[has, None])  # radial, outwards
+    assert np.allclose(d[ring][has], 0.1 - rad[has])
+    chk = check_normals(scene2d(geo), parts.pos, parts.kind, n, d, scene2d(geo).h)
+    assert chk.ok, chk.count()
+
+
+def test_stepped_bed_uses_no_buried_face():
+    # a step standing on the floor: its bottom face lies on the floor and must never be used
+    geo = [TANK[0], {"type": "box", "role": "boundary", "mk": 1, "min": [0.5, 0], "max": [1, 0.2]},
+           {"type": "fillbox", "seed": [0.1, 0.1], "min": [0, 0], "max": [1, 0.5]}]
+    sc = scene2d(geo)
+    parts, n, d = normals_of(sc)
+    step = parts.mk == 1
+    assert (n[step, 1] > -1e-12).all()  # nothing points down into the floor
+    h = DP / 2
+    k = at(parts, 0.5 + h, h)  # step, bottom-left: towards -x only
+    assert np.allclose(n[k], [-1, 0, 0])
+    k = at(parts, 0.5 + h, -h)  # floor under the step's foot: to the concave corner (0.5, 0)
+    assert np.allclose(parts.pos[k] + d[k] * n[k], [0.5, 0, 0])
+    assert check_normals(sc, parts.pos, parts.kind, n, d, sc.h).ok
+
+
+def test_3d_box_corner():
+    geo = [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.6], "hollow": True,
+            "faces": ["xmin", "xmax", "ymin", "ymax", "zmin"]},
+           {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.4, 0.4, 0.3]}]
+    sc = scene2d(geo, dim=3, lo=(-0.3, -0.3, -0.3), hi=(0.7, 0.7, 0.9))
+    parts, n, d = normals_of(sc)
+    h = DP / 2
+    k = at(parts, -h, -h, -h)
+    assert np.allclose(n[k], np.full(3, 3**-0.5)) and math.isclose(d[k], h * math.sqrt(3))
+    k = at(parts, 0.2 - h, 0.2 - h, -h)
+    assert np.allclose(n[k], [0, 0, 1]) and math.isclose(d[k], h)
+    assert check_normals(sc, parts.pos, parts.kind, n, d, sc.h).ok
+
+
+def test_check_catches_flipped_missing_and_wrong_length():
+    sc = scene2d(TANK)
+    parts, n, d = normals_of(sc)
+    h = DP / 2
+    flip, gone, longer = at(parts, 0.3 - h, -h), at(parts, 0.5 - h, -h), at(parts, 0.7 - h, -3 * h)
+    n[flip] *= -1
+    d[gone], n[gone] = 0.0, 0.0
+    d[longer] = 0.5 * DP  # a second-layer particle given a first-layer length
+    chk = check_normals(sc, parts.pos, parts.kind, n, d, sc.h)
+    assert gone in chk.missing and len(chk.missing) == 1
+    assert flip in chk.outward and len(chk.outward) == 1
+    # a flipped normal ends inside the wall too; both ghosts land in the wall
+    assert set(chk.wrong_length) == {flip, longer}
+    assert set(chk.ghost_inside) == {flip, longer}
+    d2 = d.copy()
+    d2[at(parts, 0.9 - h, -h)] = DP  # doubled (the ghost's length given as d)
+    assert at(parts, 0.9 - h, -h) in check_normals(sc, parts.pos, parts.kind, n, d2, sc.h).wrong_length
+
+
+THIN = [{"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True},
+        {"type": "box", "role": "boundary", "mk": 3, "min": [0.5, 0.0], "max": [0.55, 0.6]},  # one layer
+        {"type": "box", "role": "fluid", "min": [0, 0], "max": [0.5, 0.5]},
+        {"type": "box", "role": "fluid", "min": [0.55, 0], "max": [1, 0.5]}]
+
+
+def test_run_refuses_bad_mdbc_normals(tmp_path):
+    # a one-layer plate with fluid on both sides has no interface direction: no normal
+    sc = scene2d(THIN, boundary={"default": {"method": "mdbc", "slip": 2}})
+    with pytest.raises(SceneError) as e:
+        Run(sc, tmp_path / "r")
+    msg = str(e.value)
+    assert "within 2h of the fluid without a normal" in msg and "(mk [3])" in msg
+    assert (tmp_path / "r" / "normals" / f"{sc.name}_bound.vtk").is_file() and "_bound.vtk" in msg
+    assert not (tmp_path / "r" / "state.nc").exists()
+    Run(scene2d(THIN), tmp_path / "dbc")  # the same plate with DBC runs
+
+
+def test_normals_command(tmp_path, capsys):
+    code = main(["normals", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.05", "--out", str(tmp_path),
+                 "--set", "boundary.default.method=mdbc", "--set", "boundary.default.slip=2"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "mk 0: 282 particles, mdbc slip 2, 276 with a normal" in out
+    for f in ("hydrostatic_tank_2d_bound.vtk", "hydrostatic_tank_2d_fluid.vtk", "hydrostatic_tank_2d_normals.png"):
+        assert (tmp_path / f).stat().st_size > 0
+    import pyvista as pv
+    b = pv.read(tmp_path / "hydrostatic_tank_2d_bound.vtk")
+    assert {"normal", "normal_dist", "ghost", "condition", "problem", "mk"} <= set(b.point_data.keys())
+    assert (b["condition"] == 2).all() and (b["problem"] == 0).all()
+
+
+def test_normals_command_fails_on_a_bad_setup(tmp_path, capsys):
+    import yaml
+    scene = tmp_path / "thin.yaml"
+    scene.write_text(yaml.safe_dump({"dim": 2, "dp": DP, "domain": {"min": [-0.3, -0.3], "max": [1.3, 1.3]},
+                                     "sph": {"coefh": 1.0}, "geometry": THIN, "time": {"tmax": 0.01},
+                                     "boundary": {"plate": {"mk": [3], "method": "mdbc", "slip": 3}}}))
+    assert main(["normals", str(scene), "--no-picture"]) == 1
+    out = capsys.readouterr().out
+    assert "within 2h of the fluid without a normal" in out and "ERROR" in out
+
+
+def test_boundary_conditions_per_mk_are_checked():
+    base = load_scene(SCENES / "hydrostatic_tank_2d.yaml").raw
+    for bad, key in (({"walls": {"mk": [7], "method": "mdbc"}}, "boundary.walls.mk[0]"),
+                     ({"default": {"method": "dbc", "slip": 2}}, "boundary.default"),
+                     ({"default": {"method": "mdbc", "slip": 1, "no_penetration": True}}, "boundary.default.no_penetration"),
+                     ({"a": {"mk": [0], "method": "mdbc"}, "b": {"mk": [0], "method": "dbc"}}, "boundary.b.mk[0]"),
+                     ({"default": {"method": "mdbc", "slip": 4}}, "boundary.default.slip")):
+        with pytest.raises(SceneError) as e:
+            scene_from_dict({**base, "boundary": bad}, source="s.yaml")
+        assert e.value.key == key, (bad, e.value)
