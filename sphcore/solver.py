@@ -264,9 +264,9 @@ class Run:
             walls = self.walls
             if self.npen is not None:
                 a = st.aux
-                nopen = NoPen(m.dp, a["nopen"], a["normal"], a["normal_dist"], self.npen)
+                nopen = NoPen(m.dp, a["nopen"], a["normal"], a["normal_dist"])
         interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, m.kernel, m.visc,
-                 m.ddt, m.tensile, walls, nopen, self.ace, self.drho, self.vdt)
+                 m.ddt, m.tensile, walls, nopen, self._npen(), self.ace, self.drho, self.vdt)
 
     def _npen(self):
         return self.npen if self.model.mdbc else None

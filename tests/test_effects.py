@@ -52,3 +52,20 @@ def test_second_process_does_not_recompile(tmp_path):
         outs.append(r.stdout.split())
     # the second process loads the specialised pair loop from numba's cache
     assert outs[1][-3:] == ["1", "misses", "0"], outs
+
+
+def test_no_ghost_loop_and_no_motion_unless_asked(tmp_path, monkeypatch):
+    import sphcore.solver as solver
+
+    def forbidden(*a, **k):
+        raise AssertionError("called although the scene does not ask for it")
+    monkeypatch.setattr(solver, "mdbc_update", forbidden)
+    monkeypatch.setattr(solver.motion, "kinematics", forbidden)
+    r = model_of("time.tmax=0.002", "time.output_interval=0.001")
+    assert r.model.mdbc is None and not r.model.moving
+    assert not {"normal", "bmode", "pos_ref", "wall_acc"} & set(r.state.aux)
+    r.out = tmp_path / "r"
+    r.run()
+    with_mdbc = model_of("boundary.default.method=mdbc")
+    assert with_mdbc.model.mdbc is not None and with_mdbc.npen is None  # no no-penetration array
+    assert with_mdbc.model.terms()["mdbc"] == "on" and with_mdbc.model.terms()["moving_boundaries"] == "off"

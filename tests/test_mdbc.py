@@ -171,3 +171,63 @@ def test_couette_mdbc(tmp_path):
     umax = float(np.abs(st.vel.values[:, st.kind.values == FLUID]).max()) / v0
     print(f"Couette mDBC slip 3: max |u| of the fluid {umax:.2e} v0")
     assert umax < 0.01
+
+
+def test_mixed_free_slip_walls_and_no_slip_cylinder(tmp_path):
+    # without the cylinder free-slip plates let the channel accelerate as u = F t (test above);
+    # the no-slip cylinder must hold the flow back while the plates still do not slow it
+    F = 1e-4
+    s, st, mon = run_scene(tmp_path, "channel_cylinder_2d", ["time.tmax=0.5"])
+    assert st.attrs["boundary_modes"] == "mk 0: mdbc slip 3; mk 1: mdbc slip 2"
+    fl = st.kind.values == FLUID
+    for k in (2, 10):
+        t = float(st.time.values[k])
+        u, x, y = st.vel.values[k, fl, 0], st.pos.values[k, fl, 0], st.pos.values[k, fl, 1]
+        far = (x < 1e-4) | (x > 1.9e-3)  # the section half a period from the cylinder
+        ratio = u[far & (y < 2.5e-5)].mean() / u[far & (abs(y - 5e-4) < 1.25e-5)].mean()
+        print(f"channel with cylinder t = {t:.2f}: mean u/(F t) {u.mean() / (F * t):.3f}, "
+              f"far section wall-layer/centre velocity {ratio:.3f}")
+        assert u.mean() / (F * t) < 0.9  # drag
+        assert ratio > 0.97  # no wall friction
+    assert sum(s.excluded.values()) == 0
+
+
+def test_no_penetration_keeps_the_fluid_off_the_walls(tmp_path):
+    # the violent impacts of a dam break (dp = 0.04) on slip-2 walls; interfaces at x = 0, 4 and y = 0
+    dp = 0.04
+    figs = {}
+    for name, extra in (("plain", []), ("nopen", ["boundary.default.no_penetration=true"])):
+        s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=1.2", "time.output_interval=0.01", *MDBC,
+                                                         "boundary.default.slip=2", *extra], dp=dp, name=name)
+        fl = st.kind.values == FLUID
+        x, y = st.pos.values[:, fl, 0], st.pos.values[:, fl, 1]
+        active = st.status.values[:, fl] == 0
+        figs[name] = (np.where(active, y, np.inf).min() / dp, np.where(active, x, np.inf).min() / dp,
+                      (4.0 - np.where(active, x, -np.inf).max()) / dp)
+        print(f"dam break, mDBC slip 2 {name}: closest approach to the floor / left / right interface "
+              f"{figs[name][0]:+.3f} / {figs[name][1]:+.3f} / {figs[name][2]:+.3f} dp (negative: crossed)")
+    assert min(figs["nopen"]) > 0.1
+    assert min(figs["nopen"]) > min(figs["plain"])
+
+
+def test_free_sloshing_period(tmp_path):
+    # the tank at rest, the surface tilted by +-2 cm (mostly mode 1): linear theory
+    # omega^2 = g k tanh(k h), k = pi / L, L = 1 m, h = 0.5 m gives T1 = 1.1818 s
+    L, h, a = 1.0, 0.5, 0.02
+    T1 = 2 * math.pi / math.sqrt(G * math.pi / L * math.tanh(math.pi * h / L))
+    tilt = f"[[0, 0], [1, 0], [1, {h - a}], [0, {h + a}]]"
+    s, st, mon = run_scene(tmp_path, "sloshing_2d", ["motion=[]", "time.tmax=3.6", "time.output_interval=0.01",
+                                                     "fluid.coefsound=10",
+                                                     f"geometry[1]={{type: polygon, role: fluid, vertices: {tilt}}}"],
+                           dp=0.025)
+    # the centre of mass of the fluid swings with mode 1 (mode 3 weighs 1/27 in it)
+    t = st.time.values
+    x = st.pos.values[:, st.kind.values == FLUID, 0].mean(1)
+    x = x - x.mean()
+    k = np.flatnonzero(np.sign(x[:-1]) != np.sign(x[1:]))
+    crossings = t[k] - x[k] * (t[k + 1] - t[k]) / (x[k + 1] - x[k])
+    T = 2 * float(np.diff(crossings[1:]).mean())  # after the first half swing, which starts off-mode
+    print(f"free sloshing: period {T:.4f} s vs linear theory {T1:.4f} s ({T / T1 - 1:+.3f}) over "
+          f"{len(crossings) - 1} half periods")
+    assert len(crossings) >= 5
+    assert abs(T / T1 - 1) < 0.03

@@ -5,13 +5,15 @@ import numpy as np
 from .conftest import run_scene
 
 
-def check_contained(st, lo, hi, dim):
+def check_contained(st, lo, hi, dim, margin=0.0, shift=None):
+    """Active fluid within [lo - margin, hi + margin] (the walls' interfaces; margin dp/2 puts the
+    limit on the first wall layer) at every snapshot, shifted by shift (time, 3) for moving tanks."""
     active = st.status.values == 0
     fluid = st.kind.values == 0
-    pos = st.pos.values
+    pos = st.pos.values if shift is None else st.pos.values - shift[:, None, :dim]
     assert np.isfinite(pos).all() and np.isfinite(st.rho.values).all()
     for d in range(dim):
-        inside = (pos[..., d] >= lo[d]) & (pos[..., d] <= hi[d])
+        inside = (pos[..., d] >= lo[d] - margin) & (pos[..., d] <= hi[d] + margin)
         assert inside[:, fluid][active[:, fluid]].all(), f"fluid through a wall along axis {d}"
     rho = st.rho.values[:, fluid][active[:, fluid]]
     assert rho.min() >= 700 and rho.max() <= 1300
@@ -31,3 +33,29 @@ def test_dambreak_3d(tmp_path):
     check_contained(st, (0.0, 0.0, 0.0), (1.6, 0.67, 0.8), 3)
     # the front has left the column (0.4 m) and runs along the tank
     assert float(mon.front.values[-1]) > 0.9
+
+
+def test_mdbc_dambreak_to_T8(tmp_path):
+    # T = t sqrt(2 g / a) = 8 with a = 1 m: t = 1.81 s; mDBC no-slip walls (slip 2)
+    dp = 0.05
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=1.81", "time.output_interval=0.05",
+                                                     "boundary.default.method=mdbc", "boundary.default.slip=2"], dp=dp)
+    print(s.text())
+    check_contained(st, (0.0, 0.0), (4.0, 3.5), 2, margin=0.5 * dp)
+    assert np.isfinite(mon.kinetic_energy.values).all() and s.t_end >= 1.81
+
+
+def test_resonant_sloshing_tank_10_periods(tmp_path):
+    # the tank moves as x = 0.005 sin(2 pi f1 t) at its first natural frequency for 10 periods
+    dp, f, A = 0.05, 0.8462, 0.005
+    s, st, mon = run_scene(tmp_path, "sloshing_2d", ["time.output_interval=0.05", "fluid.coefsound=10"], dp=dp)
+    print(s.text())
+    shift = np.zeros((len(st.time), 3))
+    shift[:, 0] = A * np.sin(2 * np.pi * f * st.time.values)
+    check_contained(st, (0.0, 0.0), (1.0, 1.0), 2, margin=0.5 * dp, shift=shift)
+    T1 = 1 / f
+    swing = [float(np.ptp(mon.eta_left.values[(mon.time.values >= k * T1) & (mon.time.values < (k + 1) * T1)]))
+             for k in range(10)]
+    print("sloshing: elevation swing at x = 0.05 m per period [m]", np.round(swing, 3))
+    assert swing[-1] > 3 * swing[0]  # the resonance builds up
+    assert sum(s.excluded.values()) == 0

@@ -17,7 +17,7 @@ off exerts no force, and the viscous terms see its slip velocity tvel instead of
 the no-penetration correction of notes §3.5, dp-normalised: for fluid a within 1.25 dp of a
 first-layer wall particle b (2d < 1.75 dp) and within 0.75 (2d) of it along n, each axis k with
 |n_k| > 1e-3 on which a approaches the wall gets dv_k = -(3 - 4 max(r.n/dp, 0.25)) u_k n_k^2
-(averaged over the walls), u = v_a - v_b; NaN where nothing applies.
+(averaged over the walls), u = v_a - v_b, into npen; NaN where nothing applies.
 """
 from collections import namedtuple
 
@@ -34,16 +34,18 @@ from .viscosity import viscous_accel
 Tensile = namedtuple("Tensile", ["inv_wdp"])
 # mDBC walls: tvel (N, 3) velocity seen by the viscous terms [m/s], off (N,) bool no force
 Walls = namedtuple("Walls", ["tvel", "off"])
-# no-penetration: dp [m], flag (N,) bool wall asks for it, normal (N, 3), ndist (N,) [m],
-# dv (N, 3) the correction per fluid particle [m/s] (NaN: none)
-NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist", "dv"])
+# no-penetration gates: dp [m], flag (N,) bool wall asks for it, normal (N, 3), ndist (N,) [m].
+# Its output npen is a separate argument: numba's parallel loops do not write back into
+# arrays reached through a tuple argument (checked with numba 0.6x).
+NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist"])
 
 
 @pjit
-def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, walls, nopen, ace, drho,
-             vdt):
+def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, walls, nopen, npen, ace,
+             drho, vdt):
     """Fill ace [m/s^2] (gravity excluded), drho [kg/m^3/s] and vdt [1/s] of the sorted active
-    particles. pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int."""
+    particles, and with `nopen` the no-penetration corrections npen (N, 3) [m/s] (NaN: none).
+    pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int."""
     start, cellof, rng, shift, nrng = cells
     n_active = start[start.size - 2]
     h = kernel.h
@@ -149,9 +151,9 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
         ace[i, 1] = ay
         ace[i, 2] = az
         if nopen is not None:
-            nopen.dv[i, 0] = npx / ncx if ncx else np.nan
-            nopen.dv[i, 1] = npy / ncy if ncy else np.nan
-            nopen.dv[i, 2] = npz / ncz if ncz else np.nan
+            npen[i, 0] = npx / ncx if ncx else np.nan
+            npen[i, 1] = npy / ncy if ncy else np.nan
+            npen[i, 2] = npz / ncz if ncz else np.nan
         if ddt is not None:
             if near_bound and cancels_near_boundary(ddt):
                 dd = 0.0
