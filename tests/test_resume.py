@@ -58,3 +58,20 @@ def test_t_plus_t_resumed_equals_2t(tmp_path):
     r = sphcore("run", "--resume", str(one), "--threads", "2", "--quiet", "--set", "time.tmax=0.1")
     assert r.returncode == 0, r.stderr
     same(two / "state.nc", one / "state.nc")
+
+
+def test_resume_with_mdbc_and_moving_walls(tmp_path):
+    # the sloshing tank: mDBC slip 2 + no-penetration, the tank in motion; its normals, reference
+    # positions and wall accelerations travel in the checkpoint
+    scene = str(SCENES / "sloshing_2d.yaml")
+    args = ["--dp", "0.05", "--threads", "2", "--quiet", "--set", "time.output_interval=0.02",
+            "--set", "boundary.default.no_penetration=true"]
+    two = tmp_path / "two"
+    r = sphcore("run", scene, "--out", str(two), *args, "--set", "time.tmax=0.2")
+    assert r.returncode == 0, r.stderr
+    one = tmp_path / "one"
+    assert sphcore("run", scene, "--out", str(one), *args, "--set", "time.tmax=0.1").returncode == 0
+    r = sphcore("run", "--resume", str(one), "--threads", "2", "--quiet", "--set", "time.tmax=0.2")
+    assert r.returncode == 0, r.stderr
+    same(two / "state.nc", one / "state.nc")
+    same(two / "monitors.nc", one / "monitors.nc")

@@ -59,3 +59,20 @@ def test_resonant_sloshing_tank_10_periods(tmp_path):
     print("sloshing: elevation swing at x = 0.05 m per period [m]", np.round(swing, 3))
     assert swing[-1] > 3 * swing[0]  # the resonance builds up
     assert sum(s.excluded.values()) == 0
+
+
+def test_piston_wavemaker_makes_waves(tmp_path):
+    # the piston (mk 1, x = 0.03 sin(2 pi 0.8 t)) pushes waves down the flume towards the beach
+    dp = 0.04
+    s, st, mon = run_scene(tmp_path, "wavemaker_2d", ["time.tmax=4.0", "time.output_interval=0.05"], dp=dp)
+    print(s.text())
+    fl = st.kind.values == 0
+    active = st.status.values[:, fl] == 0
+    x = st.pos.values[:, fl, 0]
+    face = st.pos.values[:, st.mk.values == 1, 0].max(1) + 0.5 * dp  # the piston's interface
+    assert (np.where(active, x, np.inf).min(1) > face - 0.5 * dp).all(), "fluid through the piston"
+    check_contained(st, (-0.1, 0.0), (6.0, 1.0), 2, margin=0.5 * dp)
+    late = mon.time.values > 2.0
+    swing = float(np.ptp(mon.eta_1m.values[late]))
+    print(f"wavemaker: wave height at x = 1 m after t = 2 s: {swing:.3f} m")
+    assert swing > 0.03  # the piston stroke is 0.06 m in 0.4 m of water

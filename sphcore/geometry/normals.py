@@ -139,6 +139,12 @@ def compute_normals(scene, pos, kind, cutoff):
     with np.errstate(invalid="ignore", divide="ignore"):
         un = umean / umean_len[:, None]
         along = np.where(tied, dv / (u * un[:, None, :]).sum(2), np.inf).min(1)
+    # distinct tied candidates far apart (both faces of a plate) give a long mean: take the first
+    far = has & (along > 1.5 * cutoff)
+    if far.any():
+        first = np.argmax(tied[far], axis=1)
+        un[far] = u[far, first]
+        along[far] = dv[far, first]
     nrm = np.where(has[:, None], un, 0.0)
     length = np.where(has, along, 0.0)
     bad = has & ~(np.isfinite(length) & (length > 0) & (umean_len > 1e-12))
@@ -205,9 +211,12 @@ def check_normals(scene, pos, kind, normal, dist, h, needs=None):
     outside = ((ghost[:, :dim] < lo[:dim]) | (ghost[:, :dim] > hi[:dim])) & ~per[:dim]
     in_bound = nearest_to(ghost, xb_all, 2 * dp, lo, hi) < 0.5 * dp
     ghost_inside = idx[first & (outside.any(1) | in_bound)]
+    # the end of the normal x_b + d n must be on the interface: not inside the layers (dp/2 or
+    # more from every boundary particle, and clear of them dp/2 further out) and not reaching
+    # into the fluid (on sloping lattice walls the layers lie 0.5-1.5 dp from the interface)
     lim = xb + d[:, None] * nrm
     to_layer = nearest_to(lim, xb_all, 2 * dp, lo, hi)
     beyond = nearest_to(lim + 0.5 * dp * nrm, xb_all, 2 * dp, lo, hi)
-    # on the interface: 0.5 dp (a face) to 0.87 dp (a 3D corner) from the outer layer
-    wrong = (to_layer < 0.45 * dp) | (to_layer > 0.9 * dp) | (beyond <= CLEAR * dp)
+    into_fluid = nearest_to(lim, pos[fluid], 2 * dp, lo, hi) < 0.1 * dp
+    wrong = (to_layer < 0.45 * dp) | (beyond <= CLEAR * dp) | into_fluid
     return NormalCheck(missing, outward, ghost_inside, idx[wrong])

@@ -129,11 +129,13 @@ def _distance_to_edges(x, y, vx, vy):
 
 def polygon(vertices, dp, role, layers=None):
     """2D polygon on the global lattice (i + 1/2) dp: every point inside for fluid; for a
-    boundary, the points inside within `layers` dp of its edges (the interface)."""
+    boundary, the points inside between dp/2 and (layers + 1/2) dp from its edges (the interface),
+    so that on sloping edges too the interface lies at least dp/2 beyond the outer layer."""
     v = np.asarray(vertices, float)
     pts = box_solid(v.min(0) - dp, v.max(0) + dp, dp, 2)
     x, y = pts[:, 0], pts[:, 1]
     keep = _inside_polygon(x, y, v[:, 0], v[:, 1])
     if role == "boundary":
-        keep &= _distance_to_edges(x, y, v[:, 0], v[:, 1]) < layers * dp
+        dist = _distance_to_edges(x, y, v[:, 0], v[:, 1])
+        keep &= (dist >= 0.5 * dp * (1 - 1e-9)) & (dist < (layers + 0.5) * dp)
     return pts[keep]
