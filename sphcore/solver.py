@@ -260,7 +260,9 @@ class Run:
         st, m = self.state, self.model
         walls = nopen = None
         if m.mdbc:
+            t0 = wallclock.perf_counter()
             self._walls(with_mode1)
+            self._tick("mdbc", t0)
             walls = self.walls
             if self.npen is not None:
                 a = st.aux
@@ -348,7 +350,7 @@ class Run:
         if g["type"] in ("pressure", "velocity"):
             pt = np.zeros((1, 3))
             pt[0, :dim] = g["point"]
-            p, v = gauge_ops.point_values(pt, st, self.cells, m.grid, m.kernel, g["kclimit"])
+            p, v = gauge_ops.point_values(pt, st, self.cells, m.grid, m.kernel, g["kclimit"], g["of"] == "fluid")
             if g["type"] == "pressure":
                 return {name: float(p[0])}
             return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}

@@ -231,3 +231,29 @@ def test_free_sloshing_period(tmp_path):
           f"{len(crossings) - 1} half periods")
     assert len(crossings) >= 5
     assert abs(T / T1 - 1) < 0.03
+
+
+@pytest.mark.slow
+def test_colagrossi_dambreak_wall_pressure(tmp_path):
+    # Buchner (2002) probe at (5.366H, 0.2H), H = 0.6 m, dp = H/40; T = t sqrt(g/H), p/(rho g H).
+    # Free-slip walls (slip 3): with artificial viscosity (alpha 0.02 acts like nu ~ 2.5e-3 m^2/s
+    # here) no-slip walls (slip 1, 2) grow a thick boundary layer and the surge reaches the wall at
+    # T = 2.78 instead of 2.49.
+    ref = reference("buchner_p_wall_jaxsph.csv")
+    o = np.argsort(ref["T"])
+    T_ref, p_ref = ref["T"][o], ref["p_norm"][o]
+    rise_ref = float(T_ref[np.argmax(p_ref > 0.1)])
+    mean_ref = 0.548  # the issue's figure; the digitised points give 0.548 too
+    assert abs(p_ref[(T_ref > 3.3) & (T_ref < 4.5)].mean() - mean_ref) < 0.01
+    H = 0.6
+    s, st, mon = run_scene(tmp_path, "dambreak_2d_colagrossi", ["time.tmax=1.15", "time.output_interval=0.0025",
+                                                                *MDBC, "boundary.default.slip=3"])
+    T = mon.time.values * math.sqrt(G / H)
+    for name in ("p_wall", "p_probe"):  # the wall particles' pressure, and the fluid's beside it
+        p = np.nan_to_num(mon[name].values / (1000 * G * H))
+        rise = float(T[np.argmax(p > 0.1)])
+        mean = float(p[(T > 3.3) & (T < 4.5)].mean())
+        print(f"Colagrossi dam break, mDBC slip 3, {name}: rise at T = {rise:.3f} (Buchner {rise_ref:.3f}), "
+              f"mean over 3.3 < T < 4.5 {mean:.3f} vs {mean_ref} ({mean / mean_ref - 1:+.3f})")
+        assert abs(rise - 2.49) <= 0.1
+        assert abs(mean / mean_ref - 1) < 0.15

@@ -17,4 +17,5 @@ geometry:
 time: {tmax: 2.0, output_interval: 0.01, cfl: 0.2, integrator: symplectic}
 gauges:
   - {name: p_probe, type: pressure, point: [3.2196, 0.12], kclimit: 0.2}
+  - {name: p_wall, type: pressure, point: [3.2196, 0.12], kclimit: 0.2, of: boundary}  # the wall particles (mDBC)
   - {name: front, type: front, axis: x}

@@ -17,8 +17,9 @@ ELEVATION_THRESHOLD = {2: 0.4, 3: 0.5}
 
 
 @pjit
-def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel):
-    """At each point (M, 3): kernel sum sum V_j W, and the unnormalised sums of p and v.
+def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_fluid=True):
+    """At each point (M, 3): kernel sum sum V_j W, and the unnormalised sums of p and v, over
+    the fluid particles (of_fluid) or the boundary particles.
 
     Returns (ksum (M,), psum (M,), vsum (M, 3)); divide by ksum for Shepard values."""
     m = points.shape[0]
@@ -30,7 +31,7 @@ def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel):
         c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
         for k in range(cells.nrng[c]):
             for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
-                if kind[j] != FLUID:
+                if (kind[j] == FLUID) != of_fluid:
                     continue
                 dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
                 dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
@@ -46,10 +47,11 @@ def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel):
     return ksum, psum, vsum
 
 
-def point_values(points, state, cells, grid, kernel, kclimit):
-    """Shepard pressure [Pa] and velocity [m/s] at points; NaN where the kernel sum < kclimit."""
+def point_values(points, state, cells, grid, kernel, kclimit, of_fluid=True):
+    """Shepard pressure [Pa] and velocity [m/s] at points, from the fluid (or, of_fluid=False,
+    the boundary particles: the wall's own pressure); NaN where the kernel sum < kclimit."""
     ksum, psum, vsum = shepard_sums(points, state.pos, state.vel, state.p, state.rho, state.mass,
-                                    state.kind, cells, grid, kernel)
+                                    state.kind, cells, grid, kernel, of_fluid)
     ok = ksum >= kclimit
     with np.errstate(invalid="ignore", divide="ignore"):
         p = np.where(ok, psum / ksum, np.nan)

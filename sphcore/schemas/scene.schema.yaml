@@ -279,6 +279,7 @@ properties:
         point: {type: array, items: {type: number}, minItems: 1, maxItems: 3, description: "pressure/velocity: the point [m]; elevation: the column's horizontal position [m] (1 number in 2D, 2 in 3D)"}
         axis: {description: "front: the axis", enum: [x, y, z], default: x}
         kclimit: {description: "smallest kernel sum for a valid point value (else NaN)", type: number, minimum: 0, default: 0.5}
+        of: {description: "pressure/velocity: interpolate the fluid, or the boundary particles (the wall's own pressure; meaningful with mDBC walls)", enum: [fluid, boundary], default: fluid}
   steady:
     description: "stop the run once it is steady: every listed monitor varies by at most rtol (relative to its mean, or atol) over the last `window` seconds"
     type: object
