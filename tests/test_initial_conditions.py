@@ -149,11 +149,15 @@ def test_restart_is_quiescent(coarse_tank, tmp_path):
     assert st.attrs["provenance_source_file"] == str(path.resolve()) and st.attrs["provenance_dp_ratio"] == 0.5
 
 
-def test_channel_at_steady_state_keeps_its_flow(tmp_path):
-    # Poiseuille at L/20 run to steady state, remapped to L/40 and restarted for 1 s; the restart
-    # must sit on the fine steady state (a direct L/40 run), within 2% in mean velocity
-    s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.1"], dp=5e-5, name="coarse")
-    sc = load_scene(SCENES / "poiseuille_2d.yaml", ["output.vtk=false", "time.output_interval=0.1"])
+@pytest.mark.parametrize("walls", ["dbc", "mdbc"])
+def test_channel_at_steady_state_keeps_its_flow(tmp_path, walls):
+    # Poiseuille at L/20 run to steady state, remapped to L/40 and restarted until steady; the
+    # restart must sit on the fine steady state (a direct L/40 run), within 2% in mean velocity.
+    # With mDBC (slip 2) the normals are regenerated at the new dp.
+    over = ["time.output_interval=0.1"] + (["boundary.default.method=mdbc", "boundary.default.slip=2"]
+                                            if walls == "mdbc" else [])
+    s, st, mon = run_scene(tmp_path, "poiseuille_2d", over, dp=5e-5, name="coarse")
+    sc = load_scene(SCENES / "poiseuille_2d.yaml", ["output.vtk=false", *over])
     ic = remap(read_source(tmp_path / "coarse" / "state.nc"), sc)
     write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)
     Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart").run()
@@ -165,7 +169,7 @@ def test_channel_at_steady_state_keeps_its_flow(tmp_path):
         return float(d.vel.values[k, fl, 0].mean())
 
     u_ic, u_restart, u_direct = mean_u("ic"), mean_u("restart"), mean_u("direct")
-    print(f"channel: mean u at remap {u_ic:.4g}, after 1 s of restart {u_restart:.4g}, direct fine {u_direct:.4g}")
+    print(f"channel ({walls}): mean u at remap {u_ic:.4g}, after the restart {u_restart:.4g}, direct fine {u_direct:.4g}")
     assert abs(u_restart / u_direct - 1) < 0.02
     assert ic.report["hydrostatic_fallback"] == 0
 
