@@ -1,7 +1,9 @@
 # Config validation, study bookkeeping and path helpers shared by the rules.
 import json
 import os
+from functools import lru_cache
 from pathlib import Path
+from types import SimpleNamespace
 
 from snakemake.utils import validate
 
@@ -67,6 +69,29 @@ def overrides(w, stage):
 def dp_of(w):
     """The dp [m] of a run from its path tag."""
     return STUDIES[w.study]["tags"][w.dp]
+
+
+@lru_cache(maxsize=None)
+def _estimate(study, dp, variant, stage):
+    """sphcore.estimate of one job (built once per job while the DAG is made)."""
+    from sphcore.estimate import estimate
+    from sphcore.scene import load_scene
+
+    w = SimpleNamespace(study=study, dp=dp, variant=variant)
+    s = STUDIES[study]
+    if stage == "initial_conditions":  # the target particles; no time stepping
+        return estimate(load_scene(s["scene_path"], ic_overrides(w), dp_of(w)), tmax=0.0)
+    return estimate(load_scene(s["scene_path"], overrides(w, stage), dp_of(w)))
+
+
+def job_resources(stage):
+    """Rule resources estimated from the scene at the job's dp, doubled on each retry."""
+    from sphcore.estimate import job_resources as sized
+
+    def pick(k):
+        return lambda w, attempt: sized(_estimate(w.study, w.dp, w.variant, stage), config["threads"],
+                                        config["resources"], attempt)[k]
+    return {"mem_mb": pick(0), "runtime": pick(1)}
 
 
 def runs_of(study):

@@ -14,11 +14,13 @@ rule initial_conditions:
         dp=dp_of,
         overrides=lambda w: ic_overrides(w),
     threads: config["threads"]
+    resources:
+        **job_resources("initial_conditions"),
     log:
         "logs/initial_conditions/{study}/{scene}/{dp}/{variant}.log",
     benchmark:
         "benchmarks/initial_conditions/{study}/{scene}/{dp}/{variant}.tsv"
     message:
-        "initial conditions of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from the coarse run"
+        "initial conditions of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from the coarse run [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:
         "../scripts/initial_conditions.py"

@@ -12,12 +12,14 @@ rule coarse:
         dp=dp_of,
         overrides=lambda w: overrides(w, "coarse"),
     threads: config["threads"]
+    resources:
+        **job_resources("coarse"),
     log:
         "logs/coarse/{study}/{scene}/{dp}/{variant}.log",
     benchmark:
         "benchmarks/coarse/{study}/{scene}/{dp}/{variant}.tsv"
     message:
-        "coarse run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) until steady state"
+        "coarse run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) until steady state [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:
         "../scripts/run.py"
 
@@ -32,12 +34,14 @@ rule direct:
         dp=dp_of,
         overrides=lambda w: overrides(w, "direct"),
     threads: config["threads"]
+    resources:
+        **job_resources("direct"),
     log:
         "logs/direct/{study}/{scene}/{dp}/{variant}.log",
     benchmark:
         "benchmarks/direct/{study}/{scene}/{dp}/{variant}.tsv"
     message:
-        "direct fine run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from rest"
+        "direct fine run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from rest [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:
         "../scripts/run.py"
 
@@ -53,11 +57,13 @@ rule restart:
         dp=dp_of,
         overrides=lambda w: overrides(w, "restart"),
     threads: config["threads"]
+    resources:
+        **job_resources("restart"),
     log:
         "logs/restart/{study}/{scene}/{dp}/{variant}.log",
     benchmark:
         "benchmarks/restart/{study}/{scene}/{dp}/{variant}.tsv"
     message:
-        "fine restart of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from the coarse state"
+        "fine restart of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from the coarse state [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:
         "../scripts/run.py"
