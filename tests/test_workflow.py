@@ -2,6 +2,8 @@
 (outputs, report, cost table), no-op second run, reruns limited to what a change touches, and
 config errors before any job."""
 import csv
+import os
+import re
 import subprocess
 import sys
 
@@ -148,3 +150,46 @@ def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
     import xarray as xr
     with xr.open_dataset(direct / "state.nc") as ds:
         assert ds.attrs["complete"] == 1 and ds.attrs["steady"] == 1
+
+
+def test_slurm_profile_lints_and_sizes_jobs_by_dp(tmp_path):
+    # the dam-break convergence study (four direct runs, dp 0.08 .. 0.025) dry-run with the
+    # SLURM profile: each job prints what it will ask for; finer runs must ask for more
+    profile = ["--workflow-profile", str(ROOT / "workflow" / "profiles" / "slurm")]
+    study = ROOT / "config" / "studies" / "dambreak_convergence.yaml"
+    r = subprocess.run([*SNAKEMAKE, "--lint", "--directory", str(ROOT), *profile, "--configfile", str(study)],
+                       capture_output=True, text=True)
+    lints = [ln.strip() for ln in (r.stdout + r.stderr).splitlines() if ln.strip().startswith("* ")]
+    assert lints and all("conda environment or container" in ln for ln in lints), lints
+    cfg = write(tmp_path / "study.yaml", {**yaml.safe_load(study.read_text()), "resources": {"min_runtime": 1}})
+    r = smk(tmp_path, "-n", *profile, config=cfg)
+    assert r.returncode == 0, r.stderr[-2000:]
+    asks = {float(dp.replace("p", ".")): (int(mb), int(mins)) for dp, mb, mins in
+            re.findall(r"direct fine run of \S+ at dp(\S+) \(base\) from rest \[\d+ threads, (\d+) MB, (\d+) min\]",
+                       r.stdout + r.stderr)}
+    assert sorted(asks) == [0.025, 0.04, 0.05, 0.08], r.stdout[-2000:]
+    mem = [asks[dp][0] for dp in sorted(asks, reverse=True)]
+    mins = [asks[dp][1] for dp in sorted(asks, reverse=True)]
+    print("dam break direct runs, dp 0.08 -> 0.025: mem_mb", mem, "runtime [min]", mins)
+    assert mem == sorted(mem) and mem[-1] > mem[0]
+    assert mins == sorted(mins) and mins[-1] > mins[0]
+
+
+def test_jobs_compiling_at_once_share_the_numba_cache(tmp_path):
+    # several jobs start at once with an empty, shared NUMBA_CACHE_DIR: numba writes every cache
+    # file under a unique temporary name and renames it (numba.core.caching._open_for_write), so
+    # concurrent compiles cannot corrupt it; a later job loads from it and gets the same answer
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    scene = str(ROOT / "config" / "scenes" / "dambreak_2d.yaml")
+    cmd = [sys.executable, "-m", "sphcore", "run", scene, "--dp", "0.05", "--threads", "1", "--quiet",
+           "--set", "time.tmax=0.01", "--set", "time.output_interval=0.005", "--set", "output.vtk=false"]
+    procs = [subprocess.Popen([*cmd, "--out", str(tmp_path / f"r{k}")], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for k in range(3)]
+    for p in procs:
+        _, err = p.communicate(timeout=600)
+        assert p.returncode == 0, err
+    r = subprocess.run([*cmd, "--out", str(tmp_path / "later")], env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    import xarray as xr
+    with xr.open_dataset(tmp_path / "r0" / "state.nc") as a, xr.open_dataset(tmp_path / "later" / "state.nc") as b:
+        assert (a.pos.values == b.pos.values).all()

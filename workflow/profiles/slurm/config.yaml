@@ -11,6 +11,7 @@ retries: 1                               # a failed job (e.g. over its memory or
 slurm-status-command: squeue             # sites without accounting: sacct fails there and the run hangs
 slurm-init-seconds-before-status-checks: 10   # first status query after submission [s]
 seconds-between-status-checks: 10        # then every this many seconds
+slurm-keep-successful-logs: true         # keep every job's SLURM log (.snakemake/slurm_logs/rule_*/), not only failed ones
 default-resources:
   slurm_partition: "main"                # your site's partition
   slurm_account: ""                      # your account ("" for none; or slurm-no-account: true)
