@@ -279,6 +279,17 @@ def _check(d: dict, src):
                 raise SceneError(src, f"{key}.type", "cylinder is 3D; use circle in 2D")
             if "length" not in s:
                 raise SceneError(src, f"{key}.length", "a cylinder needs its length")
+        if t == "mesh":
+            if dim != 3:
+                raise SceneError(src, f"{key}.type", "mesh shapes are 3D; use polygon in 2D")
+            path = Path(s["file"]) if Path(s["file"]).is_absolute() else Path(str(src)).parent / s["file"]
+            if not path.is_file():
+                raise SceneError(src, f"{key}.file", f"no such mesh file {path}")
+            from .geometry.mesh import load_surface
+            try:
+                load_surface(path)
+            except Exception as e:  # unreadable or open surfaces: say which and why
+                raise SceneError(src, f"{key}.file", str(e)) from None
         if t == "polygon":
             if dim != 2:
                 raise SceneError(src, f"{key}.type", "polygons are 2D")
@@ -289,7 +300,7 @@ def _check(d: dict, src):
         if s.get("layers") is None and s.get("role") == "boundary":
             s["layers"] = int(math.ceil(2 * h / dp - 1e-9))
         if s.get("inside") and s.get("role") != "boundary":
-            raise SceneError(src, f"{key}.inside", "inside is for boundary circles and cylinders")
+            raise SceneError(src, f"{key}.inside", "inside is for boundary circles, cylinders and meshes")
     names = set()
     for i, gsp in enumerate(d["gauges"]):
         key = f"gauges[{i}]"

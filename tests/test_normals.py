@@ -181,3 +181,62 @@ def test_boundary_conditions_per_mk_are_checked():
         with pytest.raises(SceneError) as e:
             scene_from_dict({**base, "boundary": bad}, source="s.yaml")
         assert e.value.key == key, (bad, e.value)
+
+
+def mesh_scene(tmp_path, geometry):
+    import yaml
+    path = tmp_path / "mesh_scene.yaml"
+    path.write_text(yaml.safe_dump({"dim": 3, "dp": DP, "domain": {"min": [-0.3, -0.3, -0.3], "max": [0.7, 0.7, 0.7]},
+                                    "sph": {"coefh": 0.866025}, "geometry": geometry, "time": {"tmax": 0.01}}))
+    return load_scene(path)
+
+
+def test_mesh_container_matches_the_analytic_box(tmp_path):
+    import pyvista as pv
+    pv.Box(bounds=(0, 0.4, 0, 0.4, 0, 0.4)).triangulate().save(tmp_path / "tank.stl")
+    fluid = {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.4, 0.4, 0.2]}
+    sc_mesh = mesh_scene(tmp_path, [{"type": "mesh", "role": "boundary", "file": "tank.stl", "inside": True}, fluid])
+    sc_box = mesh_scene(tmp_path, [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4],
+                                    "hollow": True}, fluid])
+    pm, nm, dm = normals_of(sc_mesh)
+    pb, nb, db = normals_of(sc_box)
+    # the same fluid, and wall particles where the box has them (minus the box's square outer
+    # corners beyond (layers + 1/2) dp of the surface), with the same normals
+    key = lambda p: [tuple(np.round(x / DP * 2).astype(int)) for x in p.pos]  # noqa: E731
+    where = {k: i for i, k in enumerate(key(pb))}
+    idx = np.array([where[k] for k in key(pm)])
+    assert (pb.kind[idx] == pm.kind).all() and (pm.kind == FLUID).sum() == (pb.kind == FLUID).sum()
+    assert np.allclose(nm, nb[idx], atol=1e-9) and np.allclose(dm, db[idx], atol=1e-9)
+    assert (db[np.setdiff1d(np.arange(len(pb.kind)), idx)] == 0).all()  # the corners left out are deep
+    assert check_normals(sc_mesh, pm.pos, pm.kind, nm, dm, sc_mesh.h).ok
+
+
+def test_mesh_sphere_obstacle_normals_are_radial(tmp_path):
+    import pyvista as pv
+    R, c = 0.15, np.array([0.2, 0.2, 0.2])
+    pv.Sphere(radius=R, center=c, theta_resolution=90, phi_resolution=90).save(tmp_path / "ball.obj")
+    sc = mesh_scene(tmp_path, [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4],
+                                "hollow": True},
+                               {"type": "mesh", "role": "boundary", "mk": 1, "file": "ball.obj"},
+                               {"type": "fillbox", "seed": [0.02, 0.02, 0.02], "min": [0, 0, 0], "max": [0.4, 0.4, 0.4]}])
+    parts, n, d = normals_of(sc)
+    ball = (parts.mk == 1) & (d > 0)
+    r = parts.pos[ball] - c
+    rad = np.linalg.norm(r, axis=1)
+    cosang = (n[ball] * r / rad[:, None]).sum(1)
+    print(f"sphere mesh: {ball.sum()} normals, worst angle to the radius {np.degrees(np.arccos(cosang.min())):.2f} deg, "
+          f"largest distance error {np.abs(d[ball] - (R - rad)).max() / DP:.4f} dp")
+    assert ball.sum() > 40  # the lattice points inside r < R - dp/2 (R = 3 dp)
+    assert cosang.min() > math.cos(math.radians(3))  # the surface is faceted (90 x 90)
+    assert np.abs(d[ball] - (R - rad)).max() < 0.02 * DP
+    assert check_normals(sc, parts.pos, parts.kind, n, d, sc.h).ok
+
+
+def test_mesh_errors_name_the_key(tmp_path):
+    import pyvista as pv
+    pv.Plane().triangulate().save(tmp_path / "open.stl")  # not closed
+    for f, what in (("missing.stl", "no such mesh file"), ("open.stl", "not a closed surface")):
+        with pytest.raises(SceneError) as e:
+            mesh_scene(tmp_path, [{"type": "mesh", "role": "boundary", "file": f},
+                                  {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1]}])
+        assert e.value.key == "geometry[0].file" and what in str(e.value)

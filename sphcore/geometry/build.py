@@ -13,7 +13,7 @@ from .._jit import jit
 from ..constants import FIXED, FLUID, MOVING
 from ..neighbours import make_grid, nearest_distance, sort_by_cell
 from ..scene import Scene, SceneError
-from . import shapes
+from . import mesh, shapes
 
 FILL_CLEARANCE = 0.9  # a fillbox point must be this many dp from any particle drawn before
 OVERLAP = 0.5  # fluid closer than this many dp to a wall particle is an error
@@ -33,7 +33,7 @@ class Particles:
         return len(self.kind)
 
 
-def _shape_points(s, dp, dim):
+def _shape_points(s, dp, dim, scene=None):
     t, role = s["type"], s.get("role", "fluid")
     pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
     if t == "box":
@@ -48,6 +48,9 @@ def _shape_points(s, dp, dim):
                                s.get("layers"), s.get("inside", False))
     if t == "polygon":
         return shapes.polygon(s["vertices"], dp, role, s.get("layers"))
+    if t == "mesh":
+        surf = mesh.load_surface(mesh.mesh_path(scene, s))
+        return mesh.mesh_points(surf, dp, role, s.get("layers"), s.get("inside", False))
     raise AssertionError(t)
 
 
@@ -127,7 +130,7 @@ def build_particles(scene: Scene) -> Particles:
         if s["type"] == "fillbox":
             p = _fillbox(s, dp, dim, drawn, src, key)
         else:
-            p = _shape_points(s, dp, dim)
+            p = _shape_points(s, dp, dim, scene)
         if len(p) == 0:
             raise SceneError(src, key, f"the shape makes no particle at dp = {dp:g}")
         fluid = s.get("role", "fluid") == "fluid"

@@ -3,7 +3,7 @@ its nearest point on the fluid/wall interface and the distance d to it [m].
 
 The interface of every boundary shape is known analytically (shapes.py draws particles so that
 it lies dp/2 beyond the outermost layer): the faces of a box, a circle or a cylinder's mantle, the
-edges of a polygon. A particle's candidates are its projections onto every such primitive of every
+edges of a polygon, the triangles of a surface mesh. A particle's candidates are its projections onto every such primitive of every
 boundary shape; a candidate counts only if the fluid side of it is free of boundary particles
 (the point dp/2 beyond it along the normal is over CLEAR dp from every boundary particle: a point
 of a buried face lands on a layer of the other shape, at most dp/2 from one of its particles), so
@@ -19,7 +19,7 @@ import numpy as np
 
 from ..constants import FLUID
 from ..neighbours import make_grid, nearest, sort_by_cell
-from . import shapes
+from . import mesh, shapes
 
 CLEAR = 0.52  # [dp] dp/2 beyond a valid interface point, no boundary particle is this near
 TIE = 1e-3  # [dp] candidates this close to the nearest one are tied
@@ -89,6 +89,8 @@ def interface_primitives(scene):
             out += _round(s, scene.dim)
         elif s["type"] == "polygon":
             out += _polygon_edges(s)
+        elif s["type"] == "mesh":
+            out.append(mesh.projector(mesh.load_surface(mesh.mesh_path(scene, s))))
     return out
 
 

@@ -137,5 +137,5 @@ def polygon(vertices, dp, role, layers=None):
     keep = _inside_polygon(x, y, v[:, 0], v[:, 1])
     if role == "boundary":
         dist = _distance_to_edges(x, y, v[:, 0], v[:, 1])
-        keep &= (dist >= 0.5 * dp * (1 - 1e-9)) & (dist < (layers + 0.5) * dp)
+        keep &= (dist >= 0.5 * dp * (1 - 1e-9)) & (dist < (layers + 0.5) * dp * (1 - 1e-6))
     return pts[keep]

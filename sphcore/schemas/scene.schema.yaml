@@ -120,7 +120,7 @@ properties:
       type: object
       required: [type]
       properties:
-        type: {description: "box | fillbox | circle | cylinder | polygon", enum: [box, fillbox, circle, cylinder, polygon]}
+        type: {description: "box | fillbox | circle | cylinder | polygon | mesh", enum: [box, fillbox, circle, cylinder, polygon, mesh]}
       allOf:
         - if: {properties: {type: {const: box}}}
           then:
@@ -161,6 +161,18 @@ properties:
               length: {description: "cylinder only: length along its axis [m]", type: number, exclusiveMinimum: 0}
               axis: {description: "cylinder only: axis direction", enum: [x, y, z], default: z}
               inside: {description: "boundary only: true = walls around fluid inside the circle, false = a solid obstacle", type: boolean, default: false}
+              layers: {$ref: "#/$defs/layers"}
+              velocity: {$ref: "#/$defs/velocity"}
+        - if: {properties: {type: {const: mesh}}}
+          then:
+            additionalProperties: false
+            required: [type, role, file]
+            properties:
+              type: true
+              role: {$ref: "#/$defs/role"}
+              mk: {$ref: "#/$defs/mk"}
+              file: {description: "3D only: a closed surface mesh (STL, OBJ, VTK, ... read by pyvista), relative to the scene file; it is the interface", type: string}
+              inside: {description: "boundary only: true = walls around fluid inside the surface (a container), false = a solid body", type: boolean, default: false}
               layers: {$ref: "#/$defs/layers"}
               velocity: {$ref: "#/$defs/velocity"}
         - if: {properties: {type: {const: polygon}}}
