@@ -36,3 +36,26 @@ def test_rotation_turns_normals_and_keeps_distances():
     c = np.array([0.5, 0.5, 0.0])
     assert np.allclose(np.linalg.norm(pos - c, axis=1), np.linalg.norm(X0 - c, axis=1))
     assert np.allclose(vel, 0.0, atol=1e-12)  # at the turning point the angular velocity is 0
+
+
+def test_moving_walls_carry_their_normals(tmp_path):
+    from sphcore.constants import MOVING
+    from sphcore.scene import load_scene
+    from sphcore.solver import Run
+
+    from .conftest import SCENES
+    sc = load_scene(SCENES / "sloshing_2d.yaml", ["output.vtk=false", "motion=[{mk: [0], type: rotation, "
+                                                  "center: [0.5, 0.0], amplitude: 0.1, frequency: 0.5}]"], dp=0.05)
+    run = Run(sc, tmp_path / "r")
+    a, st = run.state.aux, run.state
+    assert (st.kind[st.kind != 0] == MOVING).all()
+    run._move(0.5)  # theta = 0.1 sin(pi/2) = 0.1 rad, angular velocity 0
+    R = np.array([[math.cos(0.1), -math.sin(0.1), 0], [math.sin(0.1), math.cos(0.1), 0], [0, 0, 1]])
+    wall = st.kind != 0
+    assert np.allclose(a["normal"][wall], a["normal_ref"][wall] @ R.T)
+    assert np.allclose(st.pos[wall] - [0.5, 0, 0], (a["pos_ref"][wall] - [0.5, 0, 0]) @ R.T)
+    assert np.allclose(st.vel[wall], 0.0, atol=1e-12)
+    # the centripetal-free turning point: the acceleration is the angular one, -0.1 w^2 k x r
+    w = 2 * math.pi * 0.5
+    r = st.pos[wall] - [0.5, 0, 0]
+    assert np.allclose(a["wall_acc"][wall][:, :2], -0.1 * w * w * np.stack([-r[:, 1], r[:, 0]], 1))

@@ -76,3 +76,23 @@ def test_piston_wavemaker_makes_waves(tmp_path):
     swing = float(np.ptp(mon.eta_1m.values[late]))
     print(f"wavemaker: wave height at x = 1 m after t = 2 s: {swing:.3f} m")
     assert swing > 0.03  # the piston stroke is 0.06 m in 0.4 m of water
+
+
+def test_pitching_tank_rotates_walls_and_normals(tmp_path):
+    # the sloshing tank pitching about its floor centre, theta = 0.05 sin(2 pi f1 t), for 2 periods;
+    # in the tank's own frame the fluid stays inside and the walls are back where they started
+    dp, f, a = 0.05, 0.8462, 0.05
+    s, st, mon = run_scene(tmp_path, "sloshing_2d", ["time.tmax=2.4", "time.output_interval=0.05", "fluid.coefsound=10",
+                                                     f"motion=[{{mk: [0], type: rotation, center: [0.5, 0.0], "
+                                                     f"amplitude: {a}, frequency: {f}}}]"], dp=dp)
+    print(s.text())
+    theta = a * np.sin(2 * np.pi * f * st.time.values)
+    c, sn = np.cos(-theta)[:, None], np.sin(-theta)[:, None]
+    x, y = st.pos.values[..., 0] - 0.5, st.pos.values[..., 1]
+    body = st.copy()
+    body["pos"] = (("time", "particle", "dim"), np.stack([0.5 + c * x - sn * y, sn * x + c * y], axis=-1))
+    check_contained(body, (0.0, 0.0), (1.0, 1.0), 2, margin=0.5 * dp)
+    # the walls moved rigidly: in the body frame every wall particle is back at its start
+    wall = st.kind.values != 0
+    assert np.allclose(body.pos.values[:, wall], st.pos.values[0, wall][None], atol=1e-9)
+    assert sum(s.excluded.values()) == 0
