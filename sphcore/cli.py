@@ -64,7 +64,7 @@ def cmd_init_from(a):
         return 2
     try:
         scene = load_scene(a.scene, a.overrides, a.dp)
-        src = read_source(a.source, a.time)
+        src = read_source(a.source, a.time, a.field or ())
         ic = remap(src, scene, a.mkfluid, a.kc_limit)
         write_initial_state(ic, scene, out, picture=not a.no_picture)
     except (SceneError, StateFileError) as e:
@@ -154,6 +154,8 @@ def main(argv=None):
                    "(repeatable; default: all fluid)")
     f.add_argument("--kc-limit", type=float, default=0.2, help="smallest kernel sum for Shepard values; below it "
                    "hydrostatic pressure and zero velocity (default 0.2)")
+    f.add_argument("--field", action="append", metavar="NAME", help="another per-particle variable of the "
+                   "source to interpolate into the new state (repeatable; p, vel and rho always are)")
     f.add_argument("--threads", type=int, help="numba threads (default: all cores)")
     f.add_argument("--no-picture", action="store_true", help="no PNG of the surfaces")
     f.add_argument("--force", action="store_true", help="overwrite an existing --out")

@@ -7,7 +7,8 @@ Given a previous state (a snapshot of its state.nc), a target scene and a new dp
 2. the previous free surface eta(x) (2D) or eta(x, y) (3D) is found per column by the kernel-sum
    threshold (0.4 in 2D, 0.5 in 3D) and new fluid particles of the chosen mkfluid above
    eta - dp_new/2 are removed (the surface is redrawn);
-3. pressure and velocity are Shepard-interpolated from the previous fluid with the previous h,
+3. pressure, velocity and any other named per-particle field of the previous state are
+   Shepard-interpolated from the previous fluid with the previous h,
        F_i = sum_j F_j V_j W_ij / sum_j V_j W_ij,
    and density follows from the pressure through the new run's EOS (a new c0 causes no jump).
    The pressure is interpolated as its non-hydrostatic part p - rho0 |g| (top - z), top being
@@ -59,18 +60,30 @@ class Source:
     cells: tuple
     volume: float  # sum m/rho of the fluid [m^dim]
     fluid_mass: float  # [kg]
+    fields: dict = None  # more named per-particle fields: name -> (values (n,) or (n, k), units)
+    order: np.ndarray = None  # input row of each (cell-sorted) particle
 
 
-def read_source(path, time=None) -> Source:
-    """The active fluid of a state.nc at `time` (default: the last snapshot)."""
-    arrays, attrs, t = read_snapshot(path, time)
+REMAPPED = ("pos", "vel", "rho", "p", "status", "kind", "mk", "idp", "mass")  # handled as state
+
+
+def read_source(path, time=None, fields=()) -> Source:
+    """The active fluid of a state.nc at `time` (default: the last snapshot), with the named
+    extra per-particle `fields` of the file."""
+    for f in fields:
+        if f in REMAPPED:
+            raise StateFileError(f"{path}: {f!r} is part of the state and is always carried over; "
+                                 "--field names other per-particle variables")
+    arrays, attrs, t = read_snapshot(path, time, tuple(fields))
     dim = int(attrs["dim"])
     keep = (arrays["kind"] == FLUID) & (arrays["status"] == ACTIVE)
     if not keep.any():
         raise StateFileError(f"{path}: no active fluid at t = {t:g} s")
-    return make_source(arrays["pos"][keep], arrays["vel"][keep], arrays["p"][keep], arrays["rho"][keep],
-                       arrays["mass"][keep], arrays["mk"][keep], dim, float(attrs["dp"]), float(attrs["h"]),
-                       str(attrs["kernel"]), t, str(path))
+    src = make_source(arrays["pos"][keep], arrays["vel"][keep], arrays["p"][keep], arrays["rho"][keep],
+                      arrays["mass"][keep], arrays["mk"][keep], dim, float(attrs["dp"]), float(attrs["h"]),
+                      str(attrs["kernel"]), t, str(path))
+    src.fields = {f: (np.asarray(arrays[f], float)[keep][src.order], arrays["units"][f]) for f in fields}
+    return src
 
 
 def make_source(pos, vel, p, rho, mass, mk, dim, dp, h, kernel="wendland", time=0.0, path="<arrays>") -> Source:
@@ -87,10 +100,11 @@ def make_source(pos, vel, p, rho, mass, mk, dim, dp, h, kernel="wendland", time=
     grid = make_grid(lo, hi, 2.0 * h)
     order, cells = sort_by_cell(pos3, np.ones(n, bool), grid)
     rho, mass = np.asarray(rho, float)[order], np.asarray(mass, float)[order]
-    return Source(path, float(time), dim, float(dp), float(h), pos3[order], vel3[order],
-                  np.asarray(p, float)[order], rho, mass, np.full(n, FLUID, np.int32),
-                  np.asarray(mk, np.int32)[order], make_kernel(kernel, h, dim), grid, cells,
-                  float(np.sum(mass / rho)), float(mass.sum()))
+    src = Source(path, float(time), dim, float(dp), float(h), pos3[order], vel3[order],
+                 np.asarray(p, float)[order], rho, mass, np.full(n, FLUID, np.int32),
+                 np.asarray(mk, np.int32)[order], make_kernel(kernel, h, dim), grid, cells,
+                 float(np.sum(mass / rho)), float(mass.sum()), {}, order)
+    return src
 
 
 def shepard(points, src: Source, field=None):
@@ -179,6 +193,7 @@ class InitialState:
     hswl: float
     report: dict
     source: Source  # the previous run it was made from (for the picture)
+    fields: dict = None  # the source's named fields on the new particles: name -> (values, units)
 
 
 def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> InitialState:
@@ -210,6 +225,15 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
     new_top = column_top(parts.pos, fluid, dp, dim)[fluid]
     p += scene.rho0 * g * (new_top - parts.pos[fluid, up])
     parts.vel[fluid] = vel
+    fields = {}
+    for name, (values, units) in src.fields.items():  # Shepard as for p and v; NaN on walls and fallbacks
+        cols = values.reshape(len(values), -1)
+        out = np.full((len(parts), cols.shape[1]), np.nan)
+        for c in range(cols.shape[1]):
+            f = shepard(parts.pos[fluid], src, np.ascontiguousarray(cols[:, c]))[1]
+            f[fallback] = np.nan
+            out[fluid, c] = f
+        fields[name] = (out.reshape((len(parts),) + values.shape[1:]), units)
     rho = initial_density(model, parts.pos, parts.kind, scene.initial["density"])  # walls as a fresh run
     rho[fluid] = density(model.eos, p)
     mass_new = model.mass * fluid.sum()
@@ -220,7 +244,7 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
               "boundary": int((~fluid).sum()), "hydrostatic_fallback": int(fallback.sum()),
               "volume_prev": src.volume, "volume_new": volume_new, "mass_prev": src.fluid_mass,
               "mass_new": float(mass_new)}
-    return InitialState(parts, rho, model.hswl, report, src)
+    return InitialState(parts, rho, model.hswl, report, src, fields)
 
 
 def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
@@ -236,6 +260,8 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
     counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
     run = Run(scene, out_path.parent, state=state, provenance=prov, hswl=ic.hswl, state_name=out_path.name)
+    run.extra_static = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units)
+                        for name, (v, units) in (ic.fields or {}).items()}
     run.write_initial(counts)
     if picture:
         surface_picture(ic, scene, out_path.with_suffix(".png"))

@@ -403,6 +403,7 @@ class Run:
                   "rho": (("time", "particle"), "f8", "kg/m^3"),
                   "p": (("time", "particle"), "f8", "Pa"),
                   "status": (("time", "particle"), "i1", "")}
+        static.update(getattr(self, "extra_static", {}))  # named fields of an initial state
         attrs = self._attrs()
         self.state_nc = Appender(self.out / self.state_name, {"particle": n, "dim": dim}, static, series,
                                  attrs, resume_records=records and records[0])

@@ -256,3 +256,35 @@ def test_3d_remap():
     # within 1% plus one dp_new layer (the tank outline snaps to each lattice)
     assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + 0.04 * 1.6 * 0.67 / r["volume_prev"]
     assert r["hydrostatic_fallback"] <= 0.001 * r["fluid"]  # a few corner particles
+
+
+def test_named_fields_are_carried_over(coarse_tank, tmp_path):
+    # a per-particle tracer in the source (here: each particle's initial height, units m) is
+    # Shepard-interpolated like p and v; a linear field comes back to O(dp) in the interior
+    import shutil
+
+    import netCDF4
+    path, _ = coarse_tank
+    src_path = tmp_path / "with_tracer.nc"
+    shutil.copy(path, src_path)
+    with netCDF4.Dataset(src_path, "a") as ds:
+        v = ds.createVariable("height0", "f8", ("time", "particle"))
+        v.units = "m"
+        v[:] = np.broadcast_to(ds["pos"][0, :, 1], ds["p"].shape)
+    out = tmp_path / "ic" / "state.nc"
+    r = sphcore("init-from", str(src_path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03",
+                "--field", "height0", "--no-picture", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    with xr.open_dataset(out) as ds:
+        assert ds["height0"].attrs["units"] == "m"
+        fl = ds.kind.values == 0
+        h0, y = ds["height0"].values[fl], ds.pos.values[0, fl, 1]
+        interior = (y > 0.12) & (y < 0.7)
+        err = np.abs(h0[interior] - y[interior]).max()  # the still tank has not moved since
+        print(f"named field: tracer error in the interior {err / 0.03:.3f} dp_new")
+        assert err < 0.5 * 0.03
+        assert np.isnan(ds["height0"].values[~fl]).all()
+    r = sphcore("init-from", str(src_path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03",
+                "--field", "salinity", "--out", str(tmp_path / "bad" / "state.nc"))
+    assert r.returncode == 2 and "no per-particle variable 'salinity'" in r.stderr
+    assert not (tmp_path / "bad").exists()

@@ -88,11 +88,12 @@ class StateFileError(ValueError):
 STATE_VARS = ("pos", "vel", "rho", "p", "status", "kind", "mk", "idp", "mass")
 
 
-def read_snapshot(path, time=None):
+def read_snapshot(path, time=None, extra=()):
     """One snapshot of a state.nc: (arrays by particle id, attrs, time [s]).
 
     time None takes the last record; otherwise the record nearest to it, which must lie within
-    half the spacing of the records (or 1e-9 s for a single record)."""
+    half the spacing of the records (or 1e-9 s for a single record). `extra` names more
+    per-particle variables to read; their units are returned as arrays["units"][name]."""
     path = Path(path)
     if not path.is_file():
         raise StateFileError(f"{path}: no such file")
@@ -115,9 +116,14 @@ def read_snapshot(path, time=None):
             if abs(times[k] - time) > tol:
                 raise StateFileError(f"{path}: no snapshot at t = {time:g} s (it holds {times.size} from "
                                      f"{times[0]:g} to {times[-1]:g} s)")
-        arrays = {}
-        for v in STATE_VARS:
+        arrays = {"units": {}}
+        for v in extra:
+            if v not in ds.variables or "particle" not in ds[v].dimensions:
+                have = sorted(n for n in ds.variables if "particle" in ds[n].dimensions)
+                raise StateFileError(f"{path}: no per-particle variable {v!r} (it holds {', '.join(have)})")
+        for v in (*STATE_VARS, *extra):
             var = ds[v]
             arrays[v] = np.asarray(var[k] if var.dimensions[0] == "time" else var[:])
+            arrays["units"][v] = getattr(var, "units", "")
         attrs = {a: ds.getncattr(a) for a in ds.ncattrs()}
     return arrays, attrs, float(times[k])
