@@ -257,3 +257,24 @@ def test_colagrossi_dambreak_wall_pressure(tmp_path):
               f"mean over 3.3 < T < 4.5 {mean:.3f} vs {mean_ref} ({mean / mean_ref - 1:+.3f})")
         assert abs(rise - 2.49) <= 0.1
         assert abs(mean / mean_ref - 1) < 0.15
+
+
+def test_3d_slip1_extrapolates_a_linear_field_exactly(tmp_path):
+    # the 4x4 system of 3D: a linear density in the fluid of a small 3D tank comes back exactly
+    # at the first-layer floor particles (ghosts in the interior, away from the side walls)
+    sc = load_scene(SCENES / "dambreak_3d.yaml", ["output.vtk=false", *MDBC, "boundary.default.slip=1"], dp=0.05)
+    run = Run(sc, tmp_path / "r")
+    st = run.state
+    field = lambda x: 1000.0 * (1 + 1e-3 * (2 * x[:, 0] - 3 * x[:, 1] + 5 * x[:, 2]))  # noqa: E731
+    fl = st.kind == FLUID
+    st.rho[fl] = field(st.pos[fl])
+    run._sort()
+    run._walls(True)
+    st, a = run.state, run.state.aux
+    xf = st.pos[st.kind == FLUID]
+    lo, hi = xf.min(0) + 0.1, xf.max(0) - 0.1
+    floor = (st.kind != FLUID) & (abs(st.pos[:, 2] + 0.025) < 1e-9) & (a["normal_dist"] > 0) & \
+        (st.pos[:, 0] > lo[0]) & (st.pos[:, 0] < hi[0]) & (st.pos[:, 1] > lo[1]) & (st.pos[:, 1] < hi[1])
+    err = np.abs(st.rho[floor] / field(st.pos[floor]) - 1).max()
+    print(f"3D slip 1 extrapolation of a linear density: {floor.sum()} floor particles, max relative error {err:.2e}")
+    assert floor.sum() > 10 and err < 1e-10
