@@ -240,3 +240,29 @@ def test_mesh_errors_name_the_key(tmp_path):
             mesh_scene(tmp_path, [{"type": "mesh", "role": "boundary", "file": f},
                                   {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1]}])
         assert e.value.key == "geometry[0].file" and what in str(e.value)
+
+
+def test_round_walls_from_inside_and_3d_cylinder():
+    # a circular tank (walls outside the circle, fluid in it): normals point to the centre
+    geo = [{"type": "circle", "role": "boundary", "center": [0.5, 0.5], "radius": 0.4, "inside": True},
+           {"type": "circle", "role": "fluid", "center": [0.5, 0.5], "radius": 0.4}]
+    sc = scene2d(geo)
+    parts, n, d = normals_of(sc)
+    b = (parts.kind != FLUID) & (d > 0)
+    r = parts.pos[b] - [0.5, 0.5, 0]
+    rad = np.linalg.norm(r, axis=1)
+    assert np.allclose(n[b], -r / rad[:, None]) and np.allclose(d[b], rad - 0.4)
+    assert check_normals(sc, parts.pos, parts.kind, n, d, sc.h).ok
+    # a 3D cylinder obstacle (axis z, no caps) standing in a box: radial normals on its mantle
+    geo3 = [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4], "hollow": True},
+            {"type": "cylinder", "role": "boundary", "mk": 1, "center": [0.2, 0.2, 0.0], "radius": 0.08,
+             "length": 0.4, "axis": "z"},
+            {"type": "fillbox", "seed": [0.02, 0.02, 0.02], "min": [0, 0, 0], "max": [0.4, 0.4, 0.4]}]
+    sc3 = scene2d(geo3, dim=3, lo=(-0.3, -0.3, -0.3), hi=(0.7, 0.7, 0.7))
+    parts, n, d = normals_of(sc3)
+    mantle = (parts.mk == 1) & (d > 0) & (parts.pos[:, 2] > 0.1) & (parts.pos[:, 2] < 0.3)
+    r = parts.pos[mantle] - [0.2, 0.2, 0]
+    r[:, 2] = 0
+    rad = np.linalg.norm(r, axis=1)
+    assert mantle.sum() > 20
+    assert np.allclose(n[mantle], r / rad[:, None]) and np.allclose(d[mantle], 0.08 - rad)
