@@ -7,6 +7,8 @@ import numpy as np
 
 from .constants import FLUID
 
+MODE_NAMES = {0: "dbc", 1: "mdbc slip 1", 2: "mdbc slip 2", 3: "mdbc slip 3", 11: "mdbc slip 11"}
+
 
 def condition_of(scene, mk: int) -> dict:
     """The condition dict that applies to boundary mk."""
@@ -29,16 +31,16 @@ def boundary_arrays(scene, mk, kind):
     return mode, nopen
 
 
+def condition_name(c: dict) -> str:
+    """'dbc', 'mdbc slip 2', 'mdbc slip 3 + no-penetration', ... of a condition dict."""
+    text = MODE_NAMES[c["slip"] if c["method"] == "mdbc" else 0]
+    return text + (" + no-penetration" if c["no_penetration"] else "")
+
+
 def describe(scene, mk, kind) -> str:
     """'mk 0: mdbc slip 2 + no-penetration; mk 1: dbc' for the boundary mk present."""
-    out = []
-    for m in np.unique(mk[kind != FLUID]):
-        c = condition_of(scene, int(m))
-        text = "dbc" if c["method"] == "dbc" else f"mdbc slip {c['slip']}"
-        if c["no_penetration"]:
-            text += " + no-penetration"
-        out.append(f"mk {int(m)}: {text}")
-    return "; ".join(out) or "none"
+    return "; ".join(f"mk {int(m)}: {condition_name(condition_of(scene, int(m)))}"
+                     for m in np.unique(mk[kind != FLUID])) or "none"
 
 
 def uses_mdbc(scene) -> bool:

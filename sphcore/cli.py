@@ -93,12 +93,12 @@ def cmd_normals(a):
     except SceneError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    mode, nopen, normal, dist, chk = analyse(scene, parts, scene.h)
+    mode, normal, dist, chk = analyse(scene, parts, scene.h)
     needs = mode > 0
     out = Path(a.out) if a.out else Path(a.scene).parent
     files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk,
                                 picture=not a.no_picture)
-    print(report(scene, parts, mode, nopen, normal, dist, chk, needs))
+    print(report(scene, parts, normal, dist, chk, needs))
     print("wrote " + ", ".join(map(str, files)))
     fatal = any(needs[getattr(chk, k)].any() for k in chk.PROBLEMS)
     if fatal:

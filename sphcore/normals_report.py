@@ -14,8 +14,6 @@ from .constants import FLUID
 from .geometry.normals import NormalCheck, check_normals, compute_normals
 from .io.vtk import write_particles
 
-CONDITION_NAMES = {-1: "fluid", 0: "dbc", 1: "mdbc slip 1", 2: "mdbc slip 2", 3: "mdbc slip 3", 11: "mdbc slip 11"}
-
 
 def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk: NormalCheck, picture=True):
     """Write NAME_bound.vtk, NAME_fluid.vtk (and NAME_normals.png) into directory; returns the paths."""
@@ -54,7 +52,7 @@ def normals_picture(path, scene, pos, kind, normal, dist, mode, problem):
         sel = ~fl & (mode == m) & (problem == 0)
         if sel.any():
             pl.add_mesh(pv.PolyData(pos[sel]), color=c, point_size=6, render_points_as_spheres=True,
-                        label=CONDITION_NAMES[m])
+                        label=boundaries.MODE_NAMES[m])
     bad = problem > 0
     if bad.any():
         pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True,
@@ -76,23 +74,22 @@ def normals_picture(path, scene, pos, kind, normal, dist, mode, problem):
 
 
 def analyse(scene, parts, h):
-    """Normals, conditions and their check for a scene's particles (sphcore.geometry.build.Particles)."""
-    mode, nopen = boundaries.boundary_arrays(scene, parts.mk, parts.kind)
+    """Modes, normals and their check for a scene's particles (sphcore.geometry.build.Particles)."""
+    mode = boundaries.boundary_arrays(scene, parts.mk, parts.kind)[0]
     normal, dist = compute_normals(scene, parts.pos, parts.kind, 2.0 * h)
     chk = check_normals(scene, parts.pos, parts.kind, normal, dist, h, None)
-    return mode, nopen, normal, dist, chk
+    return mode, normal, dist, chk
 
 
-def report(scene, parts, mode, nopen, normal, dist, chk: NormalCheck, needs_mask) -> str:
+def report(scene, parts, normal, dist, chk: NormalCheck, needs_mask) -> str:
     """Counts per mk and condition, and per problem (fatal only for mDBC particles)."""
     lines = [f"scene {scene.name}: {int((parts.kind == FLUID).sum())} fluid and {int((parts.kind != FLUID).sum())} "
              f"boundary particles at dp = {scene.dp:g} m"]
     b = parts.kind != FLUID
     for m in np.unique(parts.mk[b]):
         sel = b & (parts.mk == m)
-        c = int(np.unique(mode[sel])[0])
-        extra = " + no-penetration" if nopen[sel].any() else ""
-        lines.append(f"  mk {int(m)}: {int(sel.sum())} particles, {CONDITION_NAMES[c]}{extra}, "
+        cond = boundaries.condition_name(boundaries.condition_of(scene, int(m)))
+        lines.append(f"  mk {int(m)}: {int(sel.sum())} particles, {cond}, "
                      f"{int((dist[sel] > 0).sum())} with a normal (d from {dist[sel][dist[sel] > 0].min(initial=np.inf) / scene.dp:.3g} "
                      f"to {dist[sel].max() / scene.dp:.3g} dp)")
     for name, what in NormalCheck.PROBLEMS.items():

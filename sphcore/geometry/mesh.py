@@ -6,6 +6,7 @@ inside): a solid body takes -(layers + 1/2) dp < s <= -dp/2, walls around fluid 
 surface take dp/2 <= s < (layers + 1/2) dp, fluid takes s <= -dp/2. The interface therefore lies
 at least dp/2 beyond the outer layer, and normals project onto the surface itself.
 """
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,14 @@ def mesh_path(scene, s) -> Path:
 
 
 def load_surface(path):
-    """A triangulated, outward-oriented closed surface; ValueError if it is not closed."""
+    """A triangulated, outward-oriented closed surface; ValueError if it is not closed. Read once
+    per file version (the scene check, the particles and the normals all need it)."""
+    p = Path(path)
+    return _load_surface(str(p.resolve()), p.stat().st_mtime_ns)
+
+
+@lru_cache(maxsize=16)
+def _load_surface(path, mtime_ns):
     import pyvista as pv
     data = pv.read(str(path))
     surf = (data if isinstance(data, pv.PolyData) else data.extract_surface(algorithm="dataset_surface")).triangulate().clean()

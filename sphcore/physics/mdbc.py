@@ -29,7 +29,6 @@ from ..kernels import kernel_f, kernel_w
 from ..neighbours import point_cell
 from .eos import pressure_of
 
-MODES = (1, 2, 3, 11)
 DET_MIN = 1e-3
 COND_MAX = 50.0
 KSUM_MIN = 0.1
