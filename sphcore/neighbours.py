@@ -216,9 +216,17 @@ def nearest(points, pos, cells, grid, rmax):
     return out, idx
 
 
-def nearest_distance(points, pos, cells, grid, rmax):
-    """Distance [m] from each point (M, 3) to the nearest sorted active particle, capped at rmax."""
-    return nearest(points, pos, cells, grid, rmax)[0]
+def nearest_to(points, others, reach, lo, hi, index=False):
+    """Distance [m] from each point (M, 3) to the nearest of `others` (n, 3), capped at `reach`,
+    over the box [lo, hi] (and, with index=True, which of `others` it is, -1 for none in reach)."""
+    if len(others) == 0 or len(points) == 0:
+        d, k = np.full(len(points), np.inf), np.full(len(points), -1)
+        return (d, k) if index else d
+    grid = make_grid(np.asarray(lo) - 2 * reach, np.asarray(hi) + 2 * reach, reach)
+    order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
+    d, k = nearest(np.ascontiguousarray(points), others[order], cells, grid, reach)
+    k = np.where(k >= 0, order[np.maximum(k, 0)], -1)
+    return (d, k) if index else d
 
 
 @pjit

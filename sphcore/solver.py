@@ -31,7 +31,7 @@ from .io import checkpoint as ckpt
 from .io.netcdf import Appender
 from .io.vtk import Series
 from .model import Model, initial_density, make_model
-from .neighbours import gather_rows, sort_by_cell
+from .neighbours import gather_rows, sort_by_cell, wrap_periodic
 from .physics.eos import pressure
 from .physics.forces import NoPen, Walls, interact
 from .physics.mdbc import mdbc_update
@@ -189,6 +189,7 @@ class Run:
         """Per-particle boundary arrays the scene's terms need (none for plain fixed DBC walls)."""
         st, m, sc = self.state, self.model, self.scene
         n = len(st.rho)
+        self.npen = None  # no-penetration corrections, only when a wall asks for them
         if m.mdbc:
             st.aux["bmode"], st.aux["nopen"] = boundaries.boundary_arrays(sc, st.mk, st.kind)
             if "normal" not in st.aux:
@@ -236,12 +237,10 @@ class Run:
         for spec in self.scene.motion:
             sel = np.flatnonzero(moving & np.isin(st.mk, spec["mk"]))
             pos, vel, acc, R = motion.kinematics(spec, a["pos_ref"][sel], t)
+            wrap_periodic(pos, m.grid)
             st.pos[sel], st.vel[sel], a["wall_acc"][sel] = pos, vel, acc
             if "normal_ref" in a:
                 a["normal"][sel] = a["normal_ref"][sel] @ R.T
-        for d in range(3):
-            if m.grid.period[d]:
-                st.pos[:, d] = m.grid.lo[d] + np.mod(st.pos[:, d] - m.grid.lo[d], m.grid.period[d])
 
     # -- one step ---------------------------------------------------------------------------
     def _tick(self, name, t0):
@@ -268,10 +267,7 @@ class Run:
                 a = st.aux
                 nopen = NoPen(m.dp, a["nopen"], a["normal"], a["normal_dist"])
         interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, m.kernel, m.visc,
-                 m.ddt, m.tensile, walls, nopen, self._npen(), self.ace, self.drho, self.vdt)
-
-    def _npen(self):
-        return self.npen if self.model.mdbc else None
+                 m.ddt, m.tensile, walls, nopen, self.npen, self.ace, self.drho, self.vdt)
 
     def _n_active(self):
         return int(self.cells.start[-2])
@@ -311,12 +307,12 @@ class Run:
             t0 = self._tick("forces", t0)
             a = st.aux
             symplectic_correct(dt, self._n_active(), st.pos, st.vel, st.rho, st.kind, st.status,
-                               self.ace, self.drho, m.limits, a["pos0"], a["vel0"], a["rho_prev"], self._npen())
+                               self.ace, self.drho, m.limits, a["pos0"], a["vel0"], a["rho_prev"], self.npen)
         else:
             euler = (self.step + 1) % m.scene.time["verlet_steps"] == 0
             a = st.aux
             verlet_step(dt, euler, n, st.pos, st.vel, st.rho, st.kind, st.status, self.ace,
-                        self.drho, m.limits, a["vel_m1"], a["rho_m1"], self._npen())
+                        self.drho, m.limits, a["vel_m1"], a["rho_m1"], self.npen)
         if m.moving:
             self._move(self.t + dt)
         self._tick("integration", t0)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from sphcore.neighbours import count_neighbours, make_grid, nearest_distance, sort_by_cell
+from sphcore.neighbours import count_neighbours, make_grid, nearest, sort_by_cell
 
 
 def brute_force(pos, support, period):
@@ -52,7 +52,7 @@ def test_nearest_distance():
     grid = make_grid((0, 0, 0), (1, 1, 0), 0.2)
     order, cells = sort_by_cell(pos, np.ones(2, bool), grid)
     pts = np.array([[0.5, 0.6, 0.0], [0.9, 0.9, 0.0]])
-    d = nearest_distance(pts, pos[order], cells, grid, 0.2)
+    d = nearest(pts, pos[order], cells, grid, 0.2)[0]
     assert d[0] == pytest.approx(0.1) and d[1] == pytest.approx(0.2)
 
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from .._jit import jit
 from ..constants import FIXED, FLUID, MOVING
-from ..neighbours import make_grid, nearest_distance, sort_by_cell
+from ..neighbours import nearest_to
 from ..scene import Scene, SceneError
 from . import mesh, shapes
 
@@ -81,15 +81,6 @@ def flood(free, seeds):
     return filled
 
 
-def distance_to(points, others, dp, lo, hi):
-    """Distance from each point to the nearest of `others` (both (n, 3) [m]), capped at 2 dp."""
-    if len(others) == 0 or len(points) == 0:
-        return np.full(len(points), np.inf)
-    grid = make_grid(lo, hi, 2.0 * dp)
-    order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
-    return nearest_distance(points, others[order], cells, grid, 2.0 * dp)
-
-
 def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
     """Lattice points of the box [lo, hi] that are at least FILL_CLEARANCE dp from every particle
     in `drawn` (and, if given, for which allowed(points) is True) and connected to a seed point
@@ -100,7 +91,7 @@ def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
     base = [a[0] - 0.5 * dp for a in axes] + [0.0] * (3 - dim)  # the face below the first point
     box_lo = [lo[d] - 2 * dp for d in range(3)]
     box_hi = [hi[d] + 2 * dp for d in range(3)]
-    free = distance_to(pts, drawn, dp, box_lo, box_hi) >= FILL_CLEARANCE * dp
+    free = nearest_to(pts, drawn, 2 * dp, box_lo, box_hi) >= FILL_CLEARANCE * dp
     if allowed is not None:
         free[free] = allowed(pts[free])
     free = free.reshape(shape)
@@ -165,7 +156,7 @@ def check_particles(scene: Scene, parts: Particles):
                          f"{lo[:dim].tolist()} .. {hi[:dim].tolist()}")
     bound = ~fluid
     if bound.any():
-        d = distance_to(parts.pos[fluid], parts.pos[bound], dp, lo - 2 * dp, hi + 2 * dp)
+        d = nearest_to(parts.pos[fluid], parts.pos[bound], 2 * dp, lo, hi)
         bad = d < OVERLAP * dp
         if bad.any():
             i = int(parts.shape[fluid][np.argmax(bad)])

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constants import FLUID
-from ..neighbours import make_grid, nearest, sort_by_cell
+from ..neighbours import nearest_to
 from . import mesh, shapes
 
 CLEAR = 0.52  # [dp] dp/2 beyond a valid interface point, no boundary particle is this near
@@ -92,19 +92,6 @@ def interface_primitives(scene):
         elif s["type"] == "mesh":
             out.append(mesh.projector(mesh.load_surface(mesh.mesh_path(scene, s))))
     return out
-
-
-def nearest_to(points, others, reach, lo, hi, index=False):
-    """Distance [m] from each point to the nearest of `others`, capped at `reach` (and, with
-    index=True, which of `others` it is, -1 for none within reach)."""
-    if len(others) == 0 or len(points) == 0:
-        d, k = np.full(len(points), np.inf), np.full(len(points), -1)
-        return (d, k) if index else d
-    grid = make_grid(lo - 2 * reach, hi + 2 * reach, reach)
-    order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
-    d, k = nearest(np.ascontiguousarray(points), others[order], cells, grid, reach)
-    k = np.where(k >= 0, order[np.maximum(k, 0)], -1)
-    return (d, k) if index else d
 
 
 def compute_normals(scene, pos, kind, cutoff):
