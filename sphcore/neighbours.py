@@ -216,13 +216,19 @@ def nearest(points, pos, cells, grid, rmax):
     return out, idx
 
 
-def nearest_to(points, others, reach, lo, hi, index=False):
-    """Distance [m] from each point (M, 3) to the nearest of `others` (n, 3), capped at `reach`,
-    over the box [lo, hi] (and, with index=True, which of `others` it is, -1 for none in reach)."""
+def nearest_to(points, others, reach, index=False):
+    """Distance [m] from each point (M, 3) to the nearest of `others` (n, 3), capped at `reach`
+    (and, with index=True, which of `others` it is, -1 for none in reach).
+
+    The grid spans the bounding box of `others` grown by `reach` on the axes where they spread
+    (a point outside it has none in reach); an axis on which they all sit at one coordinate,
+    such as z in 2D, keeps a single cell, so 2D queries cost a 2D grid."""
     if len(others) == 0 or len(points) == 0:
         d, k = np.full(len(points), np.inf), np.full(len(points), -1)
         return (d, k) if index else d
-    grid = make_grid(np.asarray(lo) - 2 * reach, np.asarray(hi) + 2 * reach, reach)
+    lo, hi = others.min(0), others.max(0)
+    pad = np.where(hi > lo, reach, 0.0)
+    grid = make_grid(lo - pad, hi + pad, reach)
     order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
     d, k = nearest(np.ascontiguousarray(points), others[order], cells, grid, reach)
     k = np.where(k >= 0, order[np.maximum(k, 0)], -1)

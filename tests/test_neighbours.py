@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from sphcore.neighbours import count_neighbours, make_grid, nearest, sort_by_cell
+from sphcore.neighbours import count_neighbours, make_grid, nearest, nearest_to, sort_by_cell
 
 
 def brute_force(pos, support, period):
@@ -54,6 +54,28 @@ def test_nearest_distance():
     pts = np.array([[0.5, 0.6, 0.0], [0.9, 0.9, 0.0]])
     d = nearest(pts, pos[order], cells, grid, 0.2)[0]
     assert d[0] == pytest.approx(0.1) and d[1] == pytest.approx(0.2)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_nearest_to_matches_brute_force(dim):
+    """Distances and indices of nearest_to equal brute force, for query points inside, beside
+    and far outside the cloud; in 2D z is flat (one cell), in 3D the cloud is a flat plate
+    queried from above and below."""
+    rng = np.random.default_rng(3)
+    others = np.zeros((500, 3))
+    others[:, :2] = rng.random((500, 2))
+    pts = np.zeros((800, 3))
+    pts[:, :2] = rng.random((800, 2)) * 1.6 - 0.3
+    if dim == 3:
+        pts[:, 2] = rng.random(800) * 0.2 - 0.1
+    reach = 0.05
+    d, k = nearest_to(pts, others, reach, index=True)
+    r = np.sqrt(((pts[:, None, :] - others[None, :, :]) ** 2).sum(-1))
+    near = r.min(1) < reach
+    assert np.allclose(d[near], r.min(1)[near], rtol=0, atol=1e-15)
+    assert (k[near] == r.argmin(1)[near]).all()
+    assert (d[~near] == reach).all() and (k[~near] == -1).all()
+    assert 100 < near.sum() < 700  # both kinds of point are tested
 
 
 def test_short_periodic_axis_is_refused():

@@ -89,9 +89,7 @@ def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
     pts = shapes._grid(axes, dim)
     shape = [len(a) for a in axes] + [1] * (3 - dim)
     base = [a[0] - 0.5 * dp for a in axes] + [0.0] * (3 - dim)  # the face below the first point
-    box_lo = [lo[d] - 2 * dp for d in range(3)]
-    box_hi = [hi[d] + 2 * dp for d in range(3)]
-    free = nearest_to(pts, drawn, 2 * dp, box_lo, box_hi) >= FILL_CLEARANCE * dp
+    free = nearest_to(pts, drawn, 2 * dp) >= FILL_CLEARANCE * dp
     if allowed is not None:
         free[free] = allowed(pts[free])
     free = free.reshape(shape)
@@ -156,7 +154,7 @@ def check_particles(scene: Scene, parts: Particles):
                          f"{lo[:dim].tolist()} .. {hi[:dim].tolist()}")
     bound = ~fluid
     if bound.any():
-        d = nearest_to(parts.pos[fluid], parts.pos[bound], 2 * dp, lo, hi)
+        d = nearest_to(parts.pos[fluid], parts.pos[bound], 2 * dp)
         bad = d < OVERLAP * dp
         if bad.any():
             i = int(parts.shape[fluid][np.argmax(bad)])

@@ -106,7 +106,6 @@ def compute_normals(scene, pos, kind, cutoff):
     if len(bound) == 0 or not prims:
         return normal, dist
     xb = pos[bound]
-    lo, hi = xb.min(0), xb.max(0)
     k = len(prims)
     proj = np.stack([p(xb) for p in prims], axis=1)  # (m, k, 3)
     vec = proj - xb[:, None, :]
@@ -116,7 +115,7 @@ def compute_normals(scene, pos, kind, cutoff):
     probe = (proj + 0.5 * dp * u).reshape(-1, 3)
     ok = np.isfinite(probe).all(1)
     clear = np.zeros(len(probe), bool)
-    clear[ok] = nearest_to(probe[ok], xb, 2 * dp, lo, hi) >= CLEAR * dp
+    clear[ok] = nearest_to(probe[ok], xb, 2 * dp) >= CLEAR * dp
     valid = clear.reshape(-1, k) & (d > 1e-9 * dp) & (d <= cutoff)
     dv = np.where(valid, d, np.inf)
     dmin = dv.min(1)
@@ -182,7 +181,7 @@ def check_normals(scene, pos, kind, normal, dist, h, needs=None):
     hi = np.array(scene.domain_max)
     xb_all = pos[~fluid]
     near_fluid = np.zeros(len(pos), bool)
-    dist_f, k_f = nearest_to(pos[~fluid], pos[fluid], 2 * h, lo, hi, index=True)
+    dist_f, k_f = nearest_to(pos[~fluid], pos[fluid], 2 * h, index=True)
     near_fluid[~fluid] = dist_f < 2 * h * (1 - 1e-9)
     to_fluid = np.zeros((len(pos), 3))
     to_fluid[~fluid] = np.where(k_f[:, None] >= 0, pos[fluid][np.maximum(k_f, 0)] - pos[~fluid], 0.0)
@@ -198,14 +197,14 @@ def check_normals(scene, pos, kind, normal, dist, h, needs=None):
     first = 2.0 * d < 1.75 * dp
     per = np.array(scene.periodic)
     outside = ((ghost[:, :dim] < lo[:dim]) | (ghost[:, :dim] > hi[:dim])) & ~per[:dim]
-    in_bound = nearest_to(ghost, xb_all, 2 * dp, lo, hi) < 0.5 * dp
+    in_bound = nearest_to(ghost, xb_all, 2 * dp) < 0.5 * dp
     ghost_inside = idx[first & (outside.any(1) | in_bound)]
     # the end of the normal x_b + d n must be on the interface: not inside the layers (dp/2 or
     # more from every boundary particle, and clear of them dp/2 further out) and not reaching
     # into the fluid (on sloping lattice walls the layers lie 0.5-1.5 dp from the interface)
     lim = xb + d[:, None] * nrm
-    to_layer = nearest_to(lim, xb_all, 2 * dp, lo, hi)
-    beyond = nearest_to(lim + 0.5 * dp * nrm, xb_all, 2 * dp, lo, hi)
-    into_fluid = nearest_to(lim, pos[fluid], 2 * dp, lo, hi) < 0.1 * dp
+    to_layer = nearest_to(lim, xb_all, 2 * dp)
+    beyond = nearest_to(lim + 0.5 * dp * nrm, xb_all, 2 * dp)
+    into_fluid = nearest_to(lim, pos[fluid], 2 * dp) < 0.1 * dp
     wrong = (to_layer < 0.45 * dp) | (beyond <= CLEAR * dp) | into_fluid
     return NormalCheck(missing, outward, ghost_inside, idx[wrong])
