@@ -16,9 +16,9 @@ from numba.extending import overload
 from ._jit import jit
 
 # W = ad (1 - q/2)^4 (2q + 1),  F = fc (1 - q/2)^3 with fc = -5 ad / h^2
-Wendland = namedtuple("Wendland", ["h", "ad", "fc"])
+Wendland = namedtuple("Wendland", ["h", "ih", "ad", "fc"])
 # W = ad [1 - 1.5 q^2 + 0.75 q^3] (q <= 1), (ad/4)(2 - q)^3 (1 < q <= 2)
-CubicSpline = namedtuple("CubicSpline", ["h", "ad"])
+CubicSpline = namedtuple("CubicSpline", ["h", "ih", "ad"])
 
 KERNELS = ("wendland", "cubic")
 
@@ -27,10 +27,10 @@ def make_kernel(name: str, h: float, dim: int):
     """Kernel constants for smoothing length h [m] in dim = 2 or 3 dimensions."""
     if name == "wendland":
         ad = 7.0 / (4.0 * math.pi * h**2) if dim == 2 else 21.0 / (16.0 * math.pi * h**3)
-        return Wendland(float(h), ad, -5.0 * ad / h**2)
+        return Wendland(float(h), 1.0 / h, ad, -5.0 * ad / h**2)
     if name == "cubic":
         ad = 10.0 / (7.0 * math.pi * h**2) if dim == 2 else 1.0 / (math.pi * h**3)
-        return CubicSpline(float(h), ad)
+        return CubicSpline(float(h), 1.0 / h, ad)
     raise ValueError(f"unknown kernel {name!r}; expected one of {KERNELS}")
 
 
@@ -50,7 +50,7 @@ def kernel_f(k, r):
 def _kernel_w(k, r):
     if _is(k, Wendland):
         def w_wendland(k, r):
-            q = r / k.h
+            q = r * k.ih
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
@@ -58,7 +58,7 @@ def _kernel_w(k, r):
         return w_wendland
     if _is(k, CubicSpline):
         def w_cubic(k, r):
-            q = r / k.h
+            q = r * k.ih
             if q >= 2.0:
                 return 0.0
             if q <= 1.0:
@@ -72,7 +72,7 @@ def _kernel_w(k, r):
 def _kernel_f(k, r):
     if _is(k, Wendland):
         def f_wendland(k, r):
-            q = r / k.h
+            q = r * k.ih
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
@@ -80,13 +80,13 @@ def _kernel_f(k, r):
         return f_wendland
     if _is(k, CubicSpline):
         def f_cubic(k, r):
-            q = r / k.h
+            q = r * k.ih
             if q >= 2.0:
                 return 0.0
             if q <= 1.0:
-                return k.ad / (k.h * k.h) * (-3.0 + 2.25 * q)
+                return k.ad * k.ih * k.ih * (-3.0 + 2.25 * q)
             t = 2.0 - q
-            return -0.75 * k.ad / k.h * t * t / r
+            return -0.75 * k.ad * k.ih * t * t / r
         return f_cubic
 
 
