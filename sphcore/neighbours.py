@@ -20,8 +20,9 @@ from ._jit import jit, pjit
 Grid = namedtuple("Grid", ["lo", "cs", "n", "period"])
 # start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
 # cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c,
-# shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used.
-Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng"])
+# shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used;
+# most: the largest number of candidates (particles in all ranges) of any cell.
+Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most"])
 
 
 def make_grid(lo, hi, support, periodic=(False, False, False)):
@@ -147,6 +148,17 @@ def _neighbour_ranges(start, grid):
     return rng, shift, nrng
 
 
+@jit
+def _most_candidates(rng, nrng):
+    most = 0
+    for c in range(nrng.size):
+        m = 0
+        for k in range(nrng[c]):
+            m += rng[c, k, 1] - rng[c, k, 0]
+        most = max(most, m)
+    return most
+
+
 def sort_by_cell(pos, active, grid):
     """Permutation that sorts particles by cell (inactive last), and the cell ranges.
 
@@ -156,7 +168,7 @@ def sort_by_cell(pos, active, grid):
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     order, start = _counting_sort(cidx, nc + 1)
     rng, shift, nrng = _neighbour_ranges(start, grid)
-    return order, Cells(start, cidx[order], rng, shift, nrng)
+    return order, Cells(start, cidx[order], rng, shift, nrng, _most_candidates(rng, nrng))
 
 
 def wrap_periodic(pos, grid):
@@ -164,6 +176,32 @@ def wrap_periodic(pos, grid):
     for d in range(3):
         if grid.period[d] != 0.0:
             pos[:, d] = grid.lo[d] + np.mod(pos[:, d] - grid.lo[d], grid.period[d])
+
+
+@jit(inline="always")
+def within(x, y, z, skip, pos, cells, c, s2, idx, rel):
+    """Collect the particles closer than sqrt(s2) [m] to the point (x, y, z) among the candidates
+    of cell c, except particle `skip` (-1: none): their indices into idx and, per row of rel,
+    (dx, dy, dz, r^2) with d = point - particle image. Returns how many; idx and rel need
+    cells.most entries.
+
+    Without a branch: every candidate is written and the count moves on only for the ones
+    inside, since about two in three candidates are outside and that test mispredicts."""
+    m = 0
+    for k in range(cells.nrng[c]):
+        sx, sy, sz = cells.shift[c, k, 0], cells.shift[c, k, 1], cells.shift[c, k, 2]
+        for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+            dx = x - pos[j, 0] - sx
+            dy = y - pos[j, 1] - sy
+            dz = z - pos[j, 2] - sz
+            r2 = dx * dx + dy * dy + dz * dz
+            idx[m] = j
+            rel[m, 0] = dx
+            rel[m, 1] = dy
+            rel[m, 2] = dz
+            rel[m, 3] = r2
+            m += (r2 < s2) & (j != skip)
+    return m
 
 
 @pjit

@@ -1,7 +1,9 @@
 """The fused pair loop: momentum, continuity and density diffusion for every active particle.
 
 Gather form over the cell list: each particle sums its own neighbours, so the loop runs in
-parallel without atomics and gives the same bits for the same inputs. The terms that are on
+parallel without atomics and gives the same bits for the same inputs, whatever the thread count.
+The parallel loop runs over blocks of CHUNK particles that share one neighbour buffer: a particle
+first collects its neighbours without a branch (`neighbours.within`), then sums over them. The terms that are on
 arrive as namedtuples, the ones that are off as None; numba prunes `is not None` branches at
 compile time, so a scene pays only for the terms it uses.
 
@@ -27,8 +29,9 @@ from numba import prange
 from .._jit import pjit
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
+from ..neighbours import within
 from .density_diffusion import cancels_near_boundary, ddt_pair
-from .viscosity import viscous_accel
+from .viscosity import acts_along_velocity, viscous_scalars
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(dp)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
@@ -39,6 +42,8 @@ Walls = namedtuple("Walls", ["tvel", "off"])
 # arrays reached through a tuple argument (checked with numba 0.6x).
 NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist"])
 
+CHUNK = 64  # particles per task of the parallel loop (one neighbour buffer each)
+
 
 @pjit
 def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, walls, nopen, npen, ace,
@@ -46,45 +51,41 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
     """Fill ace [m/s^2] (gravity excluded), drho [kg/m^3/s] and vdt [1/s] of the sorted active
     particles, and with `nopen` the no-penetration corrections npen (N, 3) [m/s] (NaN: none).
     pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int."""
-    start, cellof, rng, shift, nrng = cells
-    n_active = start[start.size - 2]
+    n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
     eta2 = 0.01 * h * h
-    for i in prange(n_active):
-        c = cellof[i]
-        xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
-        ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
-        rho_i = rho[i]
-        irho_i = 1.0 / rho_i
-        p_i = p[i]
-        fluid_i = kind[i] == FLUID
-        ax = 0.0
-        ay = 0.0
-        az = 0.0
-        dr = 0.0
-        dd = 0.0
-        vmax = 0.0
-        near_bound = False
-        if tensile is not None:
-            R_i = (0.01 if p_i > 0.0 else -0.2) * p_i * irho_i * irho_i
-        if nopen is not None:
-            npx, npy, npz = 0.0, 0.0, 0.0
-            ncx, ncy, ncz = 0, 0, 0
-        for k in range(nrng[c]):
-            sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
-            for j in range(rng[c, k, 0], rng[c, k, 1]):
-                dx = xi - pos[j, 0] - sx
-                dy = yi - pos[j, 1] - sy
-                dz = zi - pos[j, 2] - sz
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 >= s2 or j == i:
-                    continue
+    for block in prange((n_active + CHUNK - 1) // CHUNK):
+        nb = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * CHUNK, min(n_active, (block + 1) * CHUNK)):
+            xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
+            m = within(xi, yi, zi, i, pos, cells, cells.cell[i], s2, nb, rel)
+            ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
+            rho_i = rho[i]
+            irho_i = 1.0 / rho_i
+            p_i = p[i]
+            fluid_i = kind[i] == FLUID
+            ax = 0.0
+            ay = 0.0
+            az = 0.0
+            dr = 0.0
+            dd = 0.0
+            vmax = 0.0
+            near_bound = False
+            if tensile is not None:
+                R_i = (0.01 if p_i > 0.0 else -0.2) * p_i * irho_i * irho_i
+            if nopen is not None:
+                npx, npy, npz = 0.0, 0.0, 0.0
+                ncx, ncy, ncz = 0, 0, 0
+            for q in range(m):
+                j = nb[q]
                 fluid_j = kind[j] == FLUID
                 if not (fluid_i or fluid_j):
                     continue  # no boundary-boundary interaction
                 if walls is not None and not fluid_j and walls.off[j]:
                     continue  # a dry mDBC wall particle
+                dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
                 r = np.sqrt(r2)
                 F = kernel_f(kernel, r)
                 dvx = ui - vel[j, 0]
@@ -97,9 +98,7 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
                 ir = 1.0 / (r2 + eta2)
                 V_j = m_j * irho_j
                 dr += V_j * vr * F
-                mu = h * abs(vr) * ir
-                if mu > vmax:
-                    vmax = mu
+                vmax = max(vmax, h * abs(vr) * ir)
                 if not fluid_i:
                     continue
                 pij = (p_i + p[j]) * irho_i * irho_j
@@ -108,20 +107,25 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
                     fab = kernel_w(kernel, r) * tensile.inv_wdp
                     fab2 = fab * fab
                     pij += (R_i + R_j) * fab2 * fab2
-                gx = -m_j * pij * F
-                ax += gx * dx
-                ay += gx * dy
-                az += gx * dz
+                s = -pij * F  # acceleration per unit m_j along r_ab
                 if visc is not None:
                     if walls is not None and not fluid_j:
                         dvx = ui - walls.tvel[j, 0]
                         dvy = vi - walls.tvel[j, 1]
                         dvz = wi - walls.tvel[j, 2]
-                    vx, vy, vz = viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F,
-                                               rho_i, rho_j)
-                    ax += m_j * vx
-                    ay += m_j * vy
-                    az += m_j * vz
+                        s_r, s_v = viscous_scalars(visc, dvx * dx + dvy * dy + dvz * dz, r2, ir, F,
+                                                   rho_i, rho_j)
+                    else:
+                        s_r, s_v = viscous_scalars(visc, vr, r2, ir, F, rho_i, rho_j)
+                    s += s_r
+                    if acts_along_velocity(visc):
+                        ax += m_j * s_v * dvx
+                        ay += m_j * s_v * dvy
+                        az += m_j * s_v * dvz
+                s *= m_j
+                ax += s * dx
+                ay += s * dy
+                az += s * dz
                 if nopen is not None and not fluid_j and nopen.flag[j]:
                     dp = nopen.dp
                     nx, ny, nz = nopen.normal[j, 0], nopen.normal[j, 1], nopen.normal[j, 2]
@@ -147,18 +151,18 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
                         dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, V_j)
                     else:
                         near_bound = True
-        ace[i, 0] = ax
-        ace[i, 1] = ay
-        ace[i, 2] = az
-        if nopen is not None:
-            npen[i, 0] = npx / ncx if ncx else np.nan
-            npen[i, 1] = npy / ncy if ncy else np.nan
-            npen[i, 2] = npz / ncz if ncz else np.nan
-        if ddt is not None:
-            if near_bound and cancels_near_boundary(ddt):
-                dd = 0.0
-            dr = rho_i * dr + dd
-        else:
-            dr = rho_i * dr
-        drho[i] = dr
-        vdt[i] = vmax
+            ace[i, 0] = ax
+            ace[i, 1] = ay
+            ace[i, 2] = az
+            if nopen is not None:
+                npen[i, 0] = npx / ncx if ncx else np.nan
+                npen[i, 1] = npy / ncy if ncy else np.nan
+                npen[i, 2] = npz / ncz if ncz else np.nan
+            if ddt is not None:
+                if near_bound and cancels_near_boundary(ddt):
+                    dd = 0.0
+                dr = rho_i * dr + dd
+            else:
+                dr = rho_i * dr
+            drho[i] = dr
+            vdt[i] = vmax

@@ -91,7 +91,7 @@ def mdbc_update(pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cel
     for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag. mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
     symplectic corrector, where mode 1 keeps its integrated density (notes §3.3)."""
-    start, cellof, rng, shift, nrng = cells
+    start, cellof, rng, shift, nrng, _ = cells
     n_active = start[start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h

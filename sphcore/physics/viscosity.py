@@ -29,23 +29,38 @@ def make_viscosity(spec: dict, c0: float, h: float):
     raise ValueError(f"unknown viscosity model {model!r}")
 
 
-def viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
-    """Viscous acceleration of a due to b per unit m_b, ir = 1/(r^2 + eta^2) -> (ax, ay, az)."""
+def viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
+    """Viscous acceleration of a due to b per unit m_b as (s_r, s_v): s_r r_ab + s_v v_ab, with
+    vr = v_ab . r_ab and ir = 1/(r^2 + eta^2) (jitted code only). s_r joins the pressure term's
+    scalar, so the pair loop accumulates one vector along r_ab."""
 
 
-@overload(viscous_accel, inline="always")
-def _viscous_accel(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
-    if isinstance(visc, types.BaseNamedTuple) and visc.instance_class is Artificial:
-        def artificial(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
-            vr = dvx * dx + dvy * dy + dvz * dz
-            if vr >= 0.0:
-                return 0.0, 0.0, 0.0
-            # -Pi_ab F r_ab with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab)
-            s = 2.0 * visc.alpha_c0_h * vr * F * ir / (rho_a + rho_b)
-            return s * dx, s * dy, s * dz
+def acts_along_velocity(visc):
+    """True when the model has an s_v part (jitted code only; a compile-time constant)."""
+
+
+def _cls(t):
+    return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
+
+
+@overload(viscous_scalars, inline="always")
+def _viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
+    if _cls(visc) is Artificial:
+        def artificial(visc, vr, r2, ir, F, rho_a, rho_b):
+            # -Pi_ab F with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab), approaching pairs
+            # only: min() rather than a test that the pair loop would mispredict half the time
+            return 2.0 * visc.alpha_c0_h * min(vr, 0.0) * F * ir / (rho_a + rho_b), 0.0
         return artificial
-    if isinstance(visc, types.BaseNamedTuple) and visc.instance_class is Laminar:
-        def laminar(visc, dx, dy, dz, dvx, dvy, dvz, r2, ir, F, rho_a, rho_b):
-            s = visc.nu4 * F * r2 * ir / (rho_a + rho_b)
-            return s * dvx, s * dvy, s * dvz
+    if _cls(visc) is Laminar:
+        def laminar(visc, vr, r2, ir, F, rho_a, rho_b):
+            return 0.0, visc.nu4 * F * r2 * ir / (rho_a + rho_b)
         return laminar
+
+
+@overload(acts_along_velocity, inline="always")
+def _acts_along_velocity(visc):
+    along = _cls(visc) is Laminar
+
+    def impl(visc):
+        return along
+    return impl
