@@ -28,22 +28,47 @@ DUALSPHYSICS = {(0.02, 1): 1.41e6, (0.02, 2): 2.49e6, (0.01, 1): 1.31e6}  # part
 CHILD = r"""
 import json, resource, sys, time
 t0 = time.perf_counter()
+import numpy as np
 from sphcore._jit import set_threads
 set_threads(int(sys.argv[2]))
 from sphcore.scene import load_scene
 from sphcore.solver import Run
 from sphcore.neighbours import count_neighbours
-sets = json.loads(sys.argv[4])
-base_kb = int(open("/proc/self/statm").read().split()[1]) * resource.getpagesize() // 1024
-sc = load_scene(sys.argv[1], sets + [f"time.tmax={sys.argv[5]}", f"time.output_interval={sys.argv[5]}"],
-                dp=float(sys.argv[3]))
-run = Run(sc, sys.argv[6])
+sets, tmax, out = json.loads(sys.argv[4]), sys.argv[5], sys.argv[6]
+
+
+def status_kb(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key + ":"):
+            return int(line.split()[1])
+
+
+def make(dp, tmax, sub):
+    sc = load_scene(sys.argv[1], sets + [f"time.tmax={tmax}", f"time.output_interval={tmax}"], dp=dp)
+    return Run(sc, f"{out}/{sub}")
+
+
+# a short run at the coarsest dp loads every compiled function and library first, so that the
+# peak measured next is what the particles cost; then the kernel's peak-RSS mark is reset
+first = make(0.04, 0.002, "warm").run()
+ready_s = time.perf_counter() - t0  # imports, scene, particles, compile or cache load, a few steps
+try:
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")
+    base_kb, peak = status_kb("VmRSS"), lambda: status_kb("VmHWM")
+except OSError:  # no reset available: the process's lifetime peak, compiled code included
+    base_kb, peak = 0, lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+run = make(float(sys.argv[3]), tmax, "run")
 s = run.run()
+mem_kb = peak() - base_kb
+st = run.state
+arrays = sum(a.nbytes for a in [st.p, *st.fields().values(), *st._spare.values(), run.ace, run.drho, run.vdt,
+                                *run.cells] if isinstance(a, np.ndarray))
 run._sort()
 nb = count_neighbours(run.state.pos, run.cells, 2 * run.model.h)[: run._n_active()].mean()
 print(json.dumps({"particles": s.particles, "steps": s.steps, "rate": s.particle_steps_per_s,
-                  "startup_s": s.startup_s, "import_s": t0, "wall_s": s.wall_s, "neighbours": float(nb),
-                  "timers": s.timers, "mem_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - base_kb}))
+                  "startup_s": first.startup_s, "ready_s": ready_s, "wall_s": s.wall_s, "neighbours": float(nb),
+                  "timers": s.timers, "mem_kb": mem_kb, "array_bytes": arrays}))
 """
 
 
@@ -63,27 +88,23 @@ def main():
     with tempfile.TemporaryDirectory() as cache:
         cold = child(0.02, 1, 0.001, cache)  # empty numba cache: compiles everything
         warm = child(0.02, 1, 0.001, cache)  # second process: loads from the cache
-        print(f"first-run compile (first step, empty cache): {cold['startup_s']:.1f} s; "
-              f"cached start-up (first step, second process): {warm['startup_s']:.2f} s")
+        for name, r in (("first-run compile (empty cache)", cold), ("cached start-up (second process)", warm)):
+            print(f"{name}: first step {r['startup_s']:.2f} s; imports to first steps done {r['ready_s']:.2f} s")
         print(f"{'dp':>6} {'thr':>3} {'particles':>9} {'steps':>6} {'steps/s':>8} {'p-steps/s':>10} "
-              f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'vs DualSPHysics':>15}")
-        mem = {}
+              f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'arrays':>7} {'vs DualSPHysics':>15}")
         for dp, threads in ((0.02, 1), (0.02, 2), (0.01, 1)):
             runs = [child(dp, threads, a.tmax, cache) for _ in range(a.repeat)]
             rate = statistics.median(r["rate"] for r in runs)
             r = runs[0]
             loop_s = r["particles"] * (r["steps"] - 1) / r["rate"]
-            mem[dp] = (r["particles"], r["mem_kb"] * 1024)
+            peak = statistics.median(r["mem_kb"] for r in runs) * 1024 / r["particles"]
             ratio = rate / DUALSPHYSICS[(dp, threads)]
             print(f"{dp:>6} {threads:>3} {r['particles']:>9} {r['steps']:>6} {r['steps'] / loop_s:>8.0f} "
-                  f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} "
-                  f"{mem[dp][1] / mem[dp][0]:>7.0f} "
-                  f"{ratio:>14.2f}x")
+                  f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} {peak:>7.0f} "
+                  f"{r['array_bytes'] / r['particles']:>7.0f} {ratio:>14.2f}x")
             print("       per-term seconds:", {k: round(v, 2) for k, v in r["timers"].items()})
-    (n1, b1), (n2, b2) = mem[0.02], mem[0.01]
-    print("B/part: peak resident memory above the process's size after imports, per particle "
-          "(fixed library and compiled-code memory included).")
-    print(f"marginal memory per particle (slope between {n1} and {n2} particles): {(b2 - b1) / (n2 - n1):.0f} B")
+    print("B/part: peak resident memory of building and running the case, above the process after a "
+          "warm-up run (compiled code and libraries loaded), per particle; arrays: the solver's own arrays.")
 
 
 if __name__ == "__main__":

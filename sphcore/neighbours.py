@@ -23,6 +23,7 @@ Grid = namedtuple("Grid", ["lo", "cs", "n", "period"])
 # shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used;
 # most: the largest number of candidates (particles in all ranges) of any cell.
 Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most"])
+BLOCK = 64  # sorted particles per task of a parallel loop that gathers with `within` (one buffer each)
 
 
 def make_grid(lo, hi, support, periodic=(False, False, False)):
@@ -210,18 +211,11 @@ def count_neighbours(pos, cells, support):
     n = cells.start[cells.start.size - 2]
     out = np.zeros(pos.shape[0], np.int64)
     s2 = support * support
-    for i in prange(n):
-        c = cells.cell[i]
-        m = 0
-        for k in range(cells.nrng[c]):
-            for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
-                dx = pos[i, 0] - pos[j, 0] - cells.shift[c, k, 0]
-                dy = pos[i, 1] - pos[j, 1] - cells.shift[c, k, 1]
-                dz = pos[i, 2] - pos[j, 2] - cells.shift[c, k, 2]
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 < s2 and j != i:
-                    m += 1
-        out[i] = m
+    for block in prange((n + BLOCK - 1) // BLOCK):
+        idx = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n, (block + 1) * BLOCK)):
+            out[i] = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, idx, rel)
     return out
 
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from sphcore.neighbours import count_neighbours, make_grid, nearest, nearest_to, sort_by_cell
+from sphcore.neighbours import count_neighbours, make_grid, nearest, nearest_to, sort_by_cell, within
 
 
 def brute_force(pos, support, period):
@@ -31,6 +31,29 @@ def test_counts_match_brute_force(dim, periodic):
     want = brute_force(p, support, np.array(grid.period))
     assert (got == want).all()
     assert got.mean() > 5  # the test has neighbours to find
+
+
+def test_within_gives_each_neighbour_with_its_image_offset():
+    """within() returns exactly the brute-force neighbours of a particle (periodic on x) and, per
+    neighbour, d = x_a - (image of x_b) and r^2 to 1e-15 m, the rows the pair loop sums over."""
+    rng = np.random.default_rng(4)
+    n = 600
+    pos = np.zeros((n, 3))
+    pos[:, :2] = rng.random((n, 2)) * [1.0, 0.7]
+    support = 0.12
+    grid = make_grid((0, 0, 0), (1.0, 0.7, 0), support, (True, False, False))
+    order, cells = sort_by_cell(pos, np.ones(n, bool), grid)
+    p = pos[order]
+    idx, rel = np.empty(cells.most, np.int64), np.empty((cells.most, 4))
+    for i in range(0, n, 7):
+        m = within(p[i, 0], p[i, 1], p[i, 2], i, p, cells, cells.cell[i], support**2, idx, rel)
+        d = p[i] - p
+        d[:, 0] -= np.round(d[:, 0])  # period 1 m on x
+        r2 = (d**2).sum(1)
+        want = np.flatnonzero((r2 < support**2) & (np.arange(n) != i))
+        assert sorted(idx[:m]) == list(want)
+        assert np.allclose(rel[:m, :3], d[idx[:m]], rtol=0, atol=1e-15)
+        assert np.allclose(rel[:m, 3], r2[idx[:m]], rtol=0, atol=1e-15)
 
 
 def test_inactive_particles_are_never_neighbours():

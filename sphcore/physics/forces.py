@@ -2,10 +2,10 @@
 
 Gather form over the cell list: each particle sums its own neighbours, so the loop runs in
 parallel without atomics and gives the same bits for the same inputs, whatever the thread count.
-The parallel loop runs over blocks of CHUNK particles that share one neighbour buffer: a particle
-first collects its neighbours without a branch (`neighbours.within`), then sums over them. The terms that are on
-arrive as namedtuples, the ones that are off as None; numba prunes `is not None` branches at
-compile time, so a scene pays only for the terms it uses.
+The parallel loop runs over blocks of BLOCK particles that share one neighbour buffer: a
+particle first collects its neighbours without a branch (`neighbours.within`), then sums over
+them. The terms that are on arrive as namedtuples, the ones that are off as None; numba prunes
+`is not None` branches at compile time, so a scene pays only for the terms it uses.
 
 Fluid particle a (notes §1.4, §1.5):
     dv_a/dt   = -sum_b m_b [(p_a + p_b)/(rho_a rho_b) + tensile_ab] F_ab r_ab + viscous_a
@@ -29,7 +29,7 @@ from numba import prange
 from .._jit import pjit
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
-from ..neighbours import within
+from ..neighbours import BLOCK, within
 from .density_diffusion import cancels_near_boundary, ddt_pair
 from .viscosity import acts_along_velocity, viscous_scalars
 
@@ -42,8 +42,6 @@ Walls = namedtuple("Walls", ["tvel", "off"])
 # arrays reached through a tuple argument (checked with numba 0.6x).
 NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist"])
 
-CHUNK = 64  # particles per task of the parallel loop (one neighbour buffer each)
-
 
 @pjit
 def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, walls, nopen, npen, ace,
@@ -55,10 +53,10 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
     h = kernel.h
     s2 = 4.0 * h * h
     eta2 = 0.01 * h * h
-    for block in prange((n_active + CHUNK - 1) // CHUNK):
+    for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
         rel = np.empty((cells.most, 4))
-        for i in range(block * CHUNK, min(n_active, (block + 1) * CHUNK)):
+        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
             m = within(xi, yi, zi, i, pos, cells, cells.cell[i], s2, nb, rel)
             ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
