@@ -21,8 +21,8 @@ properties:
     properties:
       safety: {description: "factor on both estimates", type: number, minimum: 1, default: 2.0}
       mem_base_mb: {description: "memory of a process before particles (Python, numba, libraries) [MB]", type: number, minimum: 0, default: 600}
-      kb_per_particle: {description: "memory per particle [KB] (bench/throughput.py measures about 1.2)", type: number, exclusiveMinimum: 0, default: 2.0}
-      particle_steps_per_s: {description: "throughput per thread (bench/throughput.py measures about 1.2e6)", type: number, exclusiveMinimum: 0, default: 500000.0}
+      kb_per_particle: {description: "memory per particle [KB] (bench/throughput.py measures about 0.7 at peak)", type: number, exclusiveMinimum: 0, default: 2.0}
+      particle_steps_per_s: {description: "throughput per thread (bench/throughput.py measures about 1.8e6)", type: number, exclusiveMinimum: 0, default: 500000.0}
       min_runtime: {description: "shortest runtime asked for [min]", type: number, minimum: 1, default: 5}
   studies:
     description: the studies, by name (used in the results paths)
