@@ -33,7 +33,7 @@ from .io.vtk import Series
 from .model import Model, initial_density, make_model
 from .neighbours import gather_rows, sort_by_cell, wrap_periodic
 from .physics.eos import pressure
-from .physics.forces import NoPen, Walls, interact
+from .physics.forces import NoPen, Walls, count_fluid, interact
 from .physics.mdbc import mdbc_update
 from .scene import Scene, SceneError, apply_override, scene_from_dict
 
@@ -168,6 +168,7 @@ class Run:
         self.ace = np.zeros((n, 3))
         self.drho = np.zeros(n)
         self.vdt = np.zeros(n)
+        self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
         self.t = 0.0
         self.step = 0
         self.dt = 0.0
@@ -253,6 +254,7 @@ class Run:
         st, m = self.state, self.model
         order, self.cells = sort_by_cell(st.pos, st.status == ACTIVE, m.grid)
         st.permute(order)
+        count_fluid(st.kind, self.nfluid)
         pressure(m.eos, st.rho, st.p)
 
     def _interact(self, with_mode1=True):
@@ -266,7 +268,7 @@ class Run:
             if self.npen is not None:
                 a = st.aux
                 nopen = NoPen(m.dp, a["nopen"], a["normal"], a["normal_dist"])
-        interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, m.kernel, m.visc,
+        interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, self.nfluid, m.kernel, m.visc,
                  m.ddt, m.tensile, walls, nopen, self.npen, self.ace, self.drho, self.vdt)
 
     def _n_active(self):

@@ -10,7 +10,9 @@ them. The terms that are on arrive as namedtuples, the ones that are off as None
 Fluid particle a (notes §1.4, §1.5):
     dv_a/dt   = -sum_b m_b [(p_a + p_b)/(rho_a rho_b) + tensile_ab] F_ab r_ab + viscous_a
     drho_a/dt =  rho_a sum_b V_b (v_ab . r_ab) F_ab + D_a
-DBC boundary particle a (fluid neighbours only): drho_a/dt = rho_a sum_j V_j (v_aj . r_aj) F_aj.
+DBC boundary particle a (fluid neighbours only): drho_a/dt = rho_a sum_j V_j (v_aj . r_aj) F_aj;
+one with no fluid among its candidates (most of a dry or thick 3D wall) is not gathered at all,
+found from `nfluid` (count_fluid) without looking at the candidates.
 Also per particle: vdt_a = max_b h |v_ab . r_ab| / (r^2 + eta^2) for the time step [1/s].
 
 mDBC walls (physics/mdbc.py) enter through `walls` (None without mDBC): a wall particle that is
@@ -26,7 +28,7 @@ from collections import namedtuple
 import numpy as np
 from numba import prange
 
-from .._jit import pjit
+from .._jit import jit, pjit
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, within
@@ -43,12 +45,29 @@ Walls = namedtuple("Walls", ["tvel", "off"])
 NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist"])
 
 
+@jit
+def count_fluid(kind, nfluid):
+    """nfluid[k] = number of fluid particles among the sorted particles 0 .. k-1 (nfluid: N + 1)."""
+    nfluid[0] = 0
+    for k in range(kind.size):
+        nfluid[k + 1] = nfluid[k] + (kind[k] == FLUID)
+
+
+@jit(inline="always")
+def _fluid_candidates(cells, c, nfluid):
+    """True when some neighbour range of cell c holds a fluid particle."""
+    for k in range(cells.nrng[c]):
+        if nfluid[cells.rng[c, k, 1]] > nfluid[cells.rng[c, k, 0]]:
+            return True
+    return False
+
+
 @pjit
-def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, walls, nopen, npen, ace,
-             drho, vdt):
+def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, nopen, npen,
+             ace, drho, vdt):
     """Fill ace [m/s^2] (gravity excluded), drho [kg/m^3/s] and vdt [1/s] of the sorted active
     particles, and with `nopen` the no-penetration corrections npen (N, 3) [m/s] (NaN: none).
-    pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int."""
+    pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int; nfluid: (N + 1,) from count_fluid."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
@@ -57,13 +76,16 @@ def interact(pos, vel, rho, p, mass, kind, cells, kernel, visc, ddt, tensile, wa
         nb = np.empty(cells.most, np.int64)
         rel = np.empty((cells.most, 4))
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+            fluid_i = kind[i] == FLUID
             xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
-            m = within(xi, yi, zi, i, pos, cells, cells.cell[i], s2, nb, rel)
+            if fluid_i or _fluid_candidates(cells, cells.cell[i], nfluid):
+                m = within(xi, yi, zi, i, pos, cells, cells.cell[i], s2, nb, rel)
+            else:
+                m = 0  # a boundary particle sees fluid only: none in reach
             ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
             rho_i = rho[i]
             irho_i = 1.0 / rho_i
             p_i = p[i]
-            fluid_i = kind[i] == FLUID
             ax = 0.0
             ay = 0.0
             az = 0.0
