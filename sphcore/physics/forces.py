@@ -78,8 +78,9 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             fluid_i = kind[i] == FLUID
             xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
-            if fluid_i or _fluid_candidates(cells, cells.cell[i], nfluid):
-                m = within(xi, yi, zi, i, pos, cells, cells.cell[i], s2, nb, rel)
+            c = cells.cell[i]
+            if fluid_i or _fluid_candidates(cells, c, nfluid):
+                m = within(xi, yi, zi, i, pos, cells, c, s2, nb, rel)
             else:
                 m = 0  # a boundary particle sees fluid only: none in reach
             ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
@@ -129,14 +130,13 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
                     pij += (R_i + R_j) * fab2 * fab2
                 s = -pij * F  # acceleration per unit m_j along r_ab
                 if visc is not None:
-                    if walls is not None and not fluid_j:
+                    vr_visc = vr
+                    if walls is not None and not fluid_j:  # the wall's slip velocity
                         dvx = ui - walls.tvel[j, 0]
                         dvy = vi - walls.tvel[j, 1]
                         dvz = wi - walls.tvel[j, 2]
-                        s_r, s_v = viscous_scalars(visc, dvx * dx + dvy * dy + dvz * dz, r2, ir, F,
-                                                   rho_i, rho_j)
-                    else:
-                        s_r, s_v = viscous_scalars(visc, vr, r2, ir, F, rho_i, rho_j)
+                        vr_visc = dvx * dx + dvy * dy + dvz * dz
+                    s_r, s_v = viscous_scalars(visc, vr_visc, r2, ir, F, rho_i, rho_j)
                     s += s_r
                     if acts_along_velocity(visc):
                         ax += m_j * s_v * dvx
