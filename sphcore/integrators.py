@@ -1,4 +1,4 @@
-"""Time integration (notes §1.7) and the variable time step (notes §1.8).
+"""Time integration (docs/physics.md §6) and the variable time step (§7).
 
 Symplectic (position Verlet), forces at n then at n+1/2:
     predictor  rho^½ = rho^n + dt/2 D^n,  v^½ = v^n + dt/2 (a^n + g),  x^½ = x^n + dt/2 v^n
@@ -8,10 +8,13 @@ Verlet: v^{n+1} = v^{n-1} + 2 dt (a^n + g), x^{n+1} = x^n + dt v^n + dt²/2 (a^n
         rho^{n+1} = rho^{n-1} + 2 dt D^n; every `verlet_steps`-th step the Euler form.
 Boundary particles (DBC) integrate density only, clamped at >= rho0; fixed ones keep v = 0.
 With mDBC no-penetration, a velocity component the pair loop corrected (npen[i, d] not NaN,
-notes §3.5) is replaced in the corrector / Verlet update by v^n_d + npen[i, d], and the particle
+docs/physics.md §10) is replaced in the corrector / Verlet update by v^n_d + npen[i, d], and the particle
 moves by dt times that velocity along it (the force-based update of that component is dropped).
 After each full step fluid particles are excluded (status set, velocity zeroed) when their
-density leaves [rho_min, rho_max], they leave the domain or they move over 0.9 cell.
+density leaves [rho_min, rho_max], they leave the domain or they move over 0.9 cell; the
+symplectic predictor already excludes a particle whose half-step density leaves the limits.
+Symplectic time step (as DualSPHysics' ComputeStep_Sym): dt is computed from the forces of the
+predictor and from those of the corrector, and the next step uses the smaller of the two.
 """
 from collections import namedtuple
 
@@ -24,6 +27,14 @@ from .constants import ACTIVE, FLUID, OUT_MOVE, OUT_POS, OUT_RHO
 # body acceleration (gravity + body force) g*, domain box lo/hi, periods (0: not periodic),
 # density limits and the largest move allowed in one step: arrays of 3 and scalars.
 Limits = namedtuple("Limits", ["g", "lo", "hi", "period", "rho0", "rho_min", "rho_max", "max_move"])
+
+
+@jit(inline="always")
+def _exclude(i, vel, status, code):
+    status[i] = code
+    vel[i, 0] = 0.0
+    vel[i, 1] = 0.0
+    vel[i, 2] = 0.0
 
 
 @jit
@@ -42,15 +53,13 @@ def _finish(i, pos, vel, rho, status, lim, move2):
         if move2 > lim.max_move * lim.max_move:
             code = OUT_MOVE
     if code != ACTIVE:
-        status[i] = code
-        vel[i, 0] = 0.0
-        vel[i, 1] = 0.0
-        vel[i, 2] = 0.0
+        _exclude(i, vel, status, code)
 
 
 @pjit
-def symplectic_predict(dt, n, pos, vel, rho, kind, ace, drho, lim, pos0, vel0, rho0):
-    """Store the state at n in pos0, vel0, rho0 and advance the first n particles to n+1/2."""
+def symplectic_predict(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0):
+    """Store the state at n in pos0, vel0, rho0 and advance the first n particles to n+1/2;
+    fluid whose half-step density leaves the limits is excluded where it stands."""
     hdt = 0.5 * dt
     for i in prange(n):
         rho0[i] = rho[i]
@@ -60,6 +69,10 @@ def symplectic_predict(dt, n, pos, vel, rho, kind, ace, drho, lim, pos0, vel0, r
             for d in range(3):
                 pos0[i, d] = pos[i, d]
                 vel0[i, d] = vel[i, d]
+            if r < lim.rho_min or r > lim.rho_max:
+                _exclude(i, vel, status, OUT_RHO)
+                continue
+            for d in range(3):
                 pos[i, d] += hdt * vel[i, d]
                 vel[i, d] += hdt * (ace[i, d] + lim.g[d])
         else:
@@ -135,7 +148,8 @@ def step_maxima(n, kind, ace, vel, vdt):
 
 def variable_dt(n, kind, ace, vel, vdt, h, c0, cfl, dt_visc):
     """CFL time step [s]: cfl min(sqrt(h/max|a|), h/(max(c0, 10 vmax) + h max vdt)), capped by
-    the viscous limit dt_visc (inf when there is none)."""
+    the viscous limit dt_visc (inf when there is none). vdt [1/s] is the pair loop's
+    max_b |v_ab . r_ab| / (r^2 + eta^2) per particle, a excludes gravity, vmax is over fluid."""
     amax, vmax, cmax = step_maxima(n, kind, ace, vel, vdt)
     dt_f = np.sqrt(h / amax) if amax > 0.0 else np.inf
     dt_cv = h / (max(c0, 10.0 * vmax) + h * cmax)

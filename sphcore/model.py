@@ -1,7 +1,7 @@
 """The numerical model of a scene: constants (h, c0, B), the enabled terms, grid and limits.
 
 Everything the time loop needs is decided here, before it starts: each physics term is a
-namedtuple when the scene switches it on and None when it is off (DESIGN.md §4).
+namedtuple when the scene switches it on and None when it is off (the effects rule: a term that is off is never computed).
 """
 import math
 from dataclasses import dataclass
@@ -22,6 +22,7 @@ from .scene import Scene, SceneError
 
 MAX_MOVE = 0.9  # a fluid particle moving further than this many cells in one step is excluded
 SURFACE_OFFSET = 0.5  # the free surface lies dp/2 above the top particle of a column
+TENSILE_Q_REF = 1.5  # the tensile correction's reference spacing is h / 1.5 (dp when h = 1.5 dp)
 
 
 @dataclass
@@ -77,9 +78,9 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
     visc = make_viscosity(scene.viscosity, c0, h)
     ddt = make_ddt(scene.density_diffusion, h, c0, eos, g)
     tensile = None
-    if scene.tensile:
-        w_dp = float(evaluate(kernel, np.array([dp]))[0][0])
-        tensile = Tensile(1.0 / w_dp)
+    if scene.tensile:  # Monaghan (2000): f_ab = W(r) / W(dp'), dp' = h / 1.5 as in DualSPHysics
+        w_ref = float(evaluate(kernel, np.array([h / TENSILE_Q_REF]))[0][0])
+        tensile = Tensile(1.0 / w_ref)
     lo, hi = np.array(scene.domain_min), np.array(scene.domain_max)
     # 2D: the grid is one cell thick in z
     try:
@@ -87,11 +88,12 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
     except ValueError as e:
         raise SceneError(scene.source, "domain.periodic", str(e)) from None
     period = np.array(grid.period)
-    limits = Limits(g + np.array(scene.body_force), lo, hi, period, scene.rho0,
+    g_body = g + np.array(scene.body_force)  # the imposed acceleration g*
+    limits = Limits(g_body, lo, hi, period, scene.rho0,
                     scene.exclusion["rho_min"], scene.exclusion["rho_max"],
                     MAX_MOVE * float(np.min(grid.cs[:dim])))
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
-    mdbc = Mdbc(dp, c0, scene.rho0, np.array(scene.gravity)) if uses_mdbc(scene) else None
+    mdbc = Mdbc(dp, c0, scene.rho0, g_body) if uses_mdbc(scene) else None
     return Model(scene, dim, dp, h, c0, hswl, eos, kernel, visc, ddt, tensile, grid, limits,
                  scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim,
                  mdbc, bool(scene.motion))

@@ -219,6 +219,18 @@ def count_neighbours(pos, cells, support):
     return out
 
 
+@jit(inline="always")
+def wrap_point(grid, x, y, z):
+    """The point (x, y, z) [m] brought into the box along periodic axes."""
+    if grid.period[0] != 0.0:
+        x = grid.lo[0] + (x - grid.lo[0]) % grid.period[0]
+    if grid.period[1] != 0.0:
+        y = grid.lo[1] + (y - grid.lo[1]) % grid.period[1]
+    if grid.period[2] != 0.0:
+        z = grid.lo[2] + (z - grid.lo[2]) % grid.period[2]
+    return x, y, z
+
+
 @jit
 def point_cell(grid, x, y, z):
     """Cell number of an arbitrary point (clamped into the grid)."""

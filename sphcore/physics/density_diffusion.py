@@ -1,12 +1,14 @@
-"""Density diffusion terms (DDT) added to the continuity equation (notes §1.6).
+"""Density diffusion terms (DDT) added to the continuity equation (docs/physics.md §5).
 
 Molteni & Colagrossi (2009):
     D_a = delta 2h c0 sum_b (rho_a - rho_b) F_ab r^2/(r^2 + eta^2) V_b
 Fourtakas et al. (2019), the hydrostatic part removed:
     D_a = -delta 2h c0 sum_b [(rho_b - rho_a) - rho^H_ab] F_ab r^2/(r^2 + eta^2) V_b
     rho^H_ab = rho0 [(1 - rho0 (g . r_ab)/B)^(1/gamma) - 1]   (g . r_ab = -|g| z_ab)
-With DBC walls the sum runs over fluid neighbours only; `molteni` and `fourtakas` cancel the whole
-term of a fluid particle that has any boundary neighbour, `fourtakas_full` keeps it (notes §1.6).
+Boundary neighbours (DualSPHysics 5.4, `JSphCpu::InteractionForcesFluid`): `fourtakas` cancels the
+whole term of a fluid particle that has any boundary neighbour within 2h, dry or not;
+`fourtakas_full` skips boundary neighbours and keeps the fluid sum; `molteni` cancels it next to a
+DBC wall but sums mDBC walls like fluid, with their ghost-interpolated density.
 """
 from collections import namedtuple
 
@@ -25,11 +27,12 @@ MODELS = ("none", "molteni", "fourtakas", "fourtakas_full")
 
 
 def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
-    """DDT term from the scene's `physics.density_diffusion` block, or None when switched off."""
-    model = spec.get("model", "none")
-    if model == "none":
+    """DDT term from the scene's `physics.density_diffusion` block, or None when switched off or
+    when delta is zero (a term that vanishes costs nothing)."""
+    model = spec["model"]
+    if model == "none" or float(spec["delta"]) == 0.0:
         return None
-    c = float(spec.get("delta", 0.1)) * 2.0 * h * c0
+    c = float(spec["delta"]) * 2.0 * h * c0
     if model == "molteni":
         return MolteniColagrossi(c)
     g = [float(v) for v in gravity] + [0.0] * (3 - len(gravity))
@@ -43,13 +46,13 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
 
 @jit(inline="always")
 def pow1m(x, a):
-    """(1 + x)^a - 1. Here |x| = rho0 |g| |z_ab| / B is ~1e-3 (B ~ 100 rho0 g hswl), where four
-    terms of the binomial series give it to < 1e-9 relative (|x| <= 1e-2) at a fraction of
-    the cost of pow."""
+    """(1 + x)^a - 1. Here |x| = rho0 |g| |z_ab| / B is ~1e-3 (B ~ 100 rho0 g hswl), where five
+    terms of the binomial series give it to < 2e-11 relative (|x| <= 1e-2; four terms would
+    leave 1.5e-9 at a = 1/7) at a fraction of the cost of pow."""
     if abs(x) > 1e-2:
         return (1.0 + x) ** a - 1.0
-    return a * x * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0)
-                                                  * (1.0 + (a - 3.0) * x * 0.25)))
+    return a * x * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0) * (
+        1.0 + (a - 3.0) * x * 0.25 * (1.0 + (a - 4.0) * x * 0.2))))
 
 
 def _cls(t):
@@ -84,4 +87,17 @@ def _cancels_near_boundary(ddt):
 
     def impl(ddt):
         return cancel
+    return impl
+
+
+def sums_mdbc_walls(ddt):
+    """True when mDBC wall neighbours enter the sum like fluid ones (jitted only)."""
+
+
+@overload(sums_mdbc_walls, inline="always")
+def _sums_mdbc_walls(ddt):
+    sums = _cls(ddt) is MolteniColagrossi
+
+    def impl(ddt):
+        return sums
     return impl

@@ -7,21 +7,31 @@ particle first collects its neighbours without a branch (`neighbours.within`), t
 them. The terms that are on arrive as namedtuples, the ones that are off as None; numba prunes
 `is not None` branches at compile time, so a scene pays only for the terms it uses.
 
-Fluid particle a (notes §1.4, §1.5):
+Fluid particle a (docs/physics.md §3-4):
     dv_a/dt   = -sum_b m_b [(p_a + p_b)/(rho_a rho_b) + tensile_ab] F_ab r_ab + viscous_a
     drho_a/dt =  rho_a sum_b V_b (v_ab . r_ab) F_ab + D_a
 DBC boundary particle a (fluid neighbours only): drho_a/dt = rho_a sum_j V_j (v_aj . r_aj) F_aj;
 one with no fluid among its candidates (most of a dry or thick 3D wall) is not gathered at all,
 found from `nfluid` (count_fluid) without looking at the candidates.
-Also per particle: vdt_a = max_b h |v_ab . r_ab| / (r^2 + eta^2) for the time step [1/s].
+Also per particle: vdt_a = max_b |v_ab . r_ab| / (r^2 + eta^2) [1/s], the viscous part of the
+CFL time step (integrators.variable_dt multiplies it by h).
 
-mDBC walls (physics/mdbc.py) enter through `walls` (None without mDBC): a wall particle that is
-off exerts no force, and the viscous terms see its slip velocity tvel instead of its own
-(continuity keeps the wall's real velocity). `nopen` (None unless a wall asks for it) collects
-the no-penetration correction of notes §3.5, dp-normalised: for fluid a within 1.25 dp of a
-first-layer wall particle b (2d < 1.75 dp) and within 0.75 (2d) of it along n, each axis k with
-|n_k| > 1e-3 on which a approaches the wall gets dv_k = -(3 - 4 max(r.n/dp, 0.25)) u_k n_k^2
-(averaged over the walls), u = v_a - v_b, into npen; NaN where nothing applies.
+mDBC walls (physics/mdbc.py) enter through `walls` (None without mDBC). A wall particle that is
+off (dry) has its mass set to zero, as DualSPHysics does: it exerts no force and no continuity or
+Molteni term, but it still counts as a boundary neighbour (the DDT cancellation) and still
+corrects penetration. The viscous terms see a wall's slip velocity tvel instead of its own
+(continuity keeps the wall's real velocity). Density diffusion across walls: with DBC walls
+`molteni` and `fourtakas` cancel the whole term of a fluid particle with a boundary neighbour;
+with mDBC walls (`ghost`) Molteni sums them with their ghost-interpolated density (Fourtakas
+still cancels); `fourtakas_full` skips boundary neighbours.
+`nopen` (None unless a wall asks for it) collects the no-penetration correction (English et
+al. 2022, as in DualSPHysics 5.4), dp-normalised: for fluid a within 1.25 dp of a first-layer
+wall particle b (2d < 1.75 dp) whose normal distance r_ab . n is below 0.75 (2d), each axis k
+with |n_k| > 1e-3 on which a approaches the wall gets
+    dv_k = -(3 - 4 max(r_ab . n / dp, 0.25)) u_k n_k^2,   u = v_a - v_b,
+averaged over the walls, into npen (NaN where nothing applies). The factor grows from 0 at
+0.75 dp to 2 (a reflection) at 0.25 dp and stays 2 deeper in the gap and behind the wall
+particle (r_ab . n < 0), so the deeper a particle is, the harder it is pushed back.
 """
 from collections import namedtuple
 
@@ -32,13 +42,14 @@ from .._jit import jit, pjit
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, within
-from .density_diffusion import cancels_near_boundary, ddt_pair
+from .density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
 from .viscosity import acts_along_velocity, viscous_scalars
 
-# Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(dp)
+# Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
-# mDBC walls: tvel (N, 3) velocity seen by the viscous terms [m/s], off (N,) bool no force
-Walls = namedtuple("Walls", ["tvel", "off"])
+# mDBC walls: tvel (N, 3) velocity seen by the viscous terms [m/s], off (N,) bool dry (mass 0),
+# ghost (N,) bool density from a ghost node (an mDBC wall with a normal)
+Walls = namedtuple("Walls", ["tvel", "off", "ghost"])
 # no-penetration gates: dp [m], flag (N,) bool wall asks for it, normal (N, 3), ndist (N,) [m].
 # Its output npen is a separate argument: numba's parallel loops do not write back into
 # arrays reached through a tuple argument (checked with numba 0.6x).
@@ -104,8 +115,6 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
                 fluid_j = kind[j] == FLUID
                 if not (fluid_i or fluid_j):
                     continue  # no boundary-boundary interaction
-                if walls is not None and not fluid_j and walls.off[j]:
-                    continue  # a dry mDBC wall particle
                 dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
                 r = np.sqrt(r2)
                 F = kernel_f(kernel, r)
@@ -114,12 +123,13 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
                 dvz = wi - vel[j, 2]
                 vr = dvx * dx + dvy * dy + dvz * dz
                 m_j = mass[j]
+                if walls is not None and not fluid_j and walls.off[j]:
+                    m_j = 0.0  # a dry mDBC wall particle exerts nothing
                 rho_j = rho[j]
                 irho_j = 1.0 / rho_j
                 ir = 1.0 / (r2 + eta2)
-                V_j = m_j * irho_j
-                dr += V_j * vr * F
-                vmax = max(vmax, h * abs(vr) * ir)
+                dr += m_j * irho_j * vr * F
+                vmax = max(vmax, abs(vr) * ir)
                 if not fluid_i:
                     continue
                 pij = (p_i + p[j]) * irho_i * irho_j
@@ -152,23 +162,22 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
                     rn = dx * nx + dy * ny + dz * nz
                     d2 = 2.0 * nopen.ndist[j]
                     if r2 < (1.25 * dp) ** 2 and d2 < 1.75 * dp and rn < 0.75 * d2:
-                        factor = 3.0 - 4.0 * max(abs(rn) / dp, 0.25)
+                        factor = 3.0 - 4.0 * max(rn / dp, 0.25)  # > 0 inside the gate
                         ux = ui - vel[j, 0]
                         uy = vi - vel[j, 1]
                         uz = wi - vel[j, 2]
-                        if factor > 0.0:
-                            if abs(nx) > 1e-3 and ux * nx < 0.0:
-                                npx -= factor * ux * nx * nx
-                                ncx += 1
-                            if abs(ny) > 1e-3 and uy * ny < 0.0:
-                                npy -= factor * uy * ny * ny
-                                ncy += 1
-                            if abs(nz) > 1e-3 and uz * nz < 0.0:
-                                npz -= factor * uz * nz * nz
-                                ncz += 1
+                        if abs(nx) > 1e-3 and ux * nx < 0.0:
+                            npx -= factor * ux * nx * nx
+                            ncx += 1
+                        if abs(ny) > 1e-3 and uy * ny < 0.0:
+                            npy -= factor * uy * ny * ny
+                            ncy += 1
+                        if abs(nz) > 1e-3 and uz * nz < 0.0:
+                            npz -= factor * uz * nz * nz
+                            ncz += 1
                 if ddt is not None:
-                    if fluid_j:
-                        dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, V_j)
+                    if fluid_j or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[j]):
+                        dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
                     else:
                         near_bound = True
             ace[i, 0] = ax

@@ -1,4 +1,4 @@
-"""Modified dynamic boundary condition, mDBC (English et al. 2022; notes §3, DESIGN.md §5).
+"""Modified dynamic boundary condition, mDBC (English et al. 2022; docs/physics.md §10).
 
 For each wall particle b with a normal (unit n, distance d to the interface), the ghost node
 x_g = x_b + 2 d n lies mirrored in the fluid. Over the fluid particles j within 2h of x_g, with
@@ -6,17 +6,27 @@ V_j = m_j / rho_j, W = W(x_g - x_j) and y_j = (x_j - x_g) / dp (dp-scaled, so th
 thresholds below do not depend on units):
     A = sum_j V_j [ W, W y_j^T ; dp grad W, dp grad W y_j^T ],  c = sum_j m_j [ W ; dp grad W ],
     A [rho_g ; dp grad rho_g] = c   (3x3 in 2D, 4x4 in 3D; Shepard rho_g = c_0 / A_00 fallback).
-Slip modes (notes §3.3-3.4):
+Slip modes (English et al. 2022; DualSPHysics 5.4's mDBC2):
     1   rho_b = rho_g + grad rho_g . (x_b - x_g) when |det A| >= 1e-3, else Shepard (rho0 when
         no fluid is near); the wall keeps its velocity; DBC continuity runs on top.
     2, 3, 11  submersion S = -sum_j V_j (x_g - x_j) . grad W; S <= 0 switches the particle off
         (no force on the fluid). Else rho_g from the corrected system when A_00 >= 0.1,
         |det A| >= 1e-3 and the condition number ||A|| ||A^-1|| <= 50 (Shepard otherwise, at least
         rho0 when A_00 < 0.1), then the pressure clone
-            P_b = P_g + rho0 [(g - a_b) . n] [(x_b - x_g) . n],  P = c0^2 (rho - rho0) (linearised)
+            P_b = P_g + rho0 [(g* - a_b) . n] [(x_b - x_g) . n],  P = c0^2 (rho - rho0) (linearised)
+        with g* the imposed body acceleration (gravity + body force) and a_b the wall's own,
         and the velocity the fluid sees in its viscous terms, tangential part of
             u_b = 2 U - u_g (2, no-slip),  u_g (3, free slip),  U (11),
         with u_g the Shepard velocity at the ghost and U the wall's own velocity.
+A ghost node that falls across a periodic edge is wrapped into the box; its neighbours are then
+found with their periodic images, as for a particle there.
+
+The condition number is that of the dp-scaled matrix above, so the limit 50 means the same at any
+dp and in any unit. DualSPHysics builds A in metres and scales its condition number by dp^2
+(kappa = dp^2 ||A|| ||A^-1||). Its rows mix units (1, m, 1/m), so the row-sum norms are
+dominated by different entries at different dp and h/dp, and one fixed dp^2 factor does not
+cancel that: a case can pass the test at one resolution and fall back to Shepard at another.
+Scaling the system itself makes every entry dimensionless and the test scale-free.
 """
 from collections import namedtuple
 
@@ -26,14 +36,14 @@ from numba import prange
 from .._jit import jit, pjit
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
-from ..neighbours import point_cell
+from ..neighbours import point_cell, wrap_point
 from .eos import pressure_of
 
 DET_MIN = 1e-3
 COND_MAX = 50.0
 KSUM_MIN = 0.1
 
-# dp [m], c0 [m/s], rho0 [kg/m^3], g (3,) gravity [m/s^2]
+# dp [m], c0 [m/s], rho0 [kg/m^3], g (3,) imposed body acceleration, gravity + body force [m/s^2]
 Mdbc = namedtuple("Mdbc", ["dp", "c0", "rho0", "g"])
 
 
@@ -85,12 +95,13 @@ def solve_small(a, b, n):
 
 @pjit
 def mdbc_update(pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, grid, kernel, eos,
-                md, dim, with_mode1, tvel, off):
+                md, dim, with_mode1, tvel, off, ghost):
     """Set rho [kg/m^3] and p [Pa] (Tait) of every sorted active wall particle with an mDBC mode
     and a normal, and
-    for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag. mode: (N,) int (0 = DBC);
+    for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
+    takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
-    symplectic corrector, where mode 1 keeps its integrated density (notes §3.3)."""
+    symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics)."""
     start, cellof, rng, shift, nrng, _ = cells
     n_active = start[start.size - 2]
     h = kernel.h
@@ -103,13 +114,12 @@ def mdbc_update(pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cel
             continue
         tvel[b, 0], tvel[b, 1], tvel[b, 2] = vel[b, 0], vel[b, 1], vel[b, 2]
         off[b] = False
-        if mb == 0 or ndist[b] <= 0.0 or (mb == 1 and not with_mode1):
+        ghost[b] = mb != 0 and ndist[b] > 0.0
+        if not ghost[b] or (mb == 1 and not with_mode1):
             continue
         nx, ny, nz = normal[b, 0], normal[b, 1], normal[b, 2]
         d2 = 2.0 * ndist[b]
-        gx = pos[b, 0] + d2 * nx
-        gy = pos[b, 1] + d2 * ny
-        gz = pos[b, 2] + d2 * nz
+        gx, gy, gz = wrap_point(grid, pos[b, 0] + d2 * nx, pos[b, 1] + d2 * ny, pos[b, 2] + d2 * nz)
         c = point_cell(grid, gx, gy, gz)
         a = np.zeros((4, 4))
         rhs = np.zeros(4)

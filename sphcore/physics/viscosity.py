@@ -1,4 +1,4 @@
-"""Viscous terms of the momentum equation (notes §1.4); the model's type selects the formula.
+"""Viscous terms of the momentum equation (docs/physics.md §3); the model's type selects the formula.
 
 Artificial (Monaghan 1992), applied to approaching pairs only (v_ab . r_ab < 0):
     dv_a/dt += -sum_b m_b Pi_ab grad_a W_ab,  Pi_ab = -alpha c0 mu_ab / rhobar_ab,
@@ -15,12 +15,14 @@ Artificial = namedtuple("Artificial", ["alpha_c0_h"])  # alpha c0 h [m^2/s]
 Laminar = namedtuple("Laminar", ["nu4"])  # 4 nu [m^2/s]
 
 MODELS = ("none", "artificial", "laminar")
+COEFFICIENT = {"artificial": "alpha", "laminar": "nu"}  # the scene key that scales each model
 
 
 def make_viscosity(spec: dict, c0: float, h: float):
-    """Viscosity term from the scene's `physics.viscosity` block, or None when switched off."""
-    model = spec.get("model", "none")
-    if model == "none":
+    """Viscosity term from the scene's `physics.viscosity` block, or None when switched off or
+    when its coefficient (alpha, nu) is zero: a term that vanishes costs nothing."""
+    model = spec["model"]
+    if model == "none" or float(spec[COEFFICIENT[model]]) == 0.0:
         return None
     if model == "artificial":
         return Artificial(float(spec["alpha"]) * c0 * h)

@@ -1,0 +1,72 @@
+"""Every switchable term is time-stepped: a 0.1 s dam break at coarse dp per row of a matrix
+over the scene options (each value at least once, each integrator with each wall condition;
+TrixiParticles' style of covering options). Each row must stay finite with no exclusion, and
+its pair forces must be antisymmetric: over the fluid alone, sum_a m_a dv_a/dt = 0."""
+import numpy as np
+import pytest
+
+from sphcore.constants import ACTIVE, FLUID
+from sphcore.neighbours import sort_by_cell
+from sphcore.physics.forces import count_fluid, interact
+
+
+WALLS = {"dbc": [], "mdbc1": ["boundary.default.method=mdbc", "boundary.default.slip=1"],
+         "mdbc2": ["boundary.default.method=mdbc", "boundary.default.slip=2"],
+         "mdbc3": ["boundary.default.method=mdbc", "boundary.default.slip=3"],
+         "mdbc11": ["boundary.default.method=mdbc", "boundary.default.slip=11"],
+         "mdbc2_nopen": ["boundary.default.method=mdbc", "boundary.default.slip=2",
+                         "boundary.default.no_penetration=true"]}
+VISC = {"artificial": ["physics.viscosity.model=artificial", "physics.viscosity.alpha=0.02"],
+        "laminar": ["physics.viscosity.model=laminar", "physics.viscosity.nu=1.0e-4"],
+        "none": ["physics.viscosity.model=none"]}
+DDT = {k: [f"physics.density_diffusion.model={k}"] for k in ("none", "molteni", "fourtakas", "fourtakas_full")}
+KERNEL = {"wendland": ["sph.kernel=wendland"], "cubic": ["sph.kernel=cubic"],
+          "cubic_tensile": ["sph.kernel=cubic", "sph.tensile_correction=true"]}
+# integrator x wall condition in full; the other options cycle so that each value occurs
+ROWS = [(integ, wall, list(VISC)[k % 3], list(DDT)[k % 4], list(KERNEL)[(k // 2) % 3])
+        for k, (integ, wall) in enumerate((i, w) for w in WALLS for i in ("symplectic", "verlet"))]
+
+
+def test_the_matrix_covers_every_value():
+    for col, values in ((2, VISC), (3, DDT), (4, KERNEL)):
+        assert {r[col] for r in ROWS} == set(values)
+    assert len({(r[0], r[1]) for r in ROWS}) == 2 * len(WALLS)
+
+
+def internal_force(run):
+    """sum_a m_a dv_a/dt over the active fluid alone (walls removed) and sum_a m_a |dv_a/dt|."""
+    st, m = run.state, run.model
+    keep = (st.kind == FLUID) & (st.status == ACTIVE)
+    pos, vel, rho, p, mass, kind = (a[keep].copy() for a in (st.pos, st.vel, st.rho, st.p, st.mass, st.kind))
+    order, cells = sort_by_cell(pos, np.ones(len(rho), bool), m.grid)
+    pos, vel, rho, p, mass, kind = (a[order] for a in (pos, vel, rho, p, mass, kind))
+    n = len(rho)
+    nfluid = np.zeros(n + 1, np.int64)
+    count_fluid(kind, nfluid)
+    ace, drho, vdt = np.zeros((n, 3)), np.zeros(n), np.zeros(n)
+    interact(pos, vel, rho, p, mass, kind, cells, nfluid, m.kernel, m.visc, m.ddt, m.tensile, None, None, None,
+             ace, drho, vdt)
+    f = mass[:, None] * ace
+    return f.sum(0), np.abs(f).sum(0)
+
+
+@pytest.mark.parametrize("integ, wall, visc, ddt, kernel", ROWS, ids=["-".join(r) for r in ROWS])
+def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, kernel):
+    from sphcore.scene import load_scene
+    from sphcore.solver import Run
+    from .conftest import SCENES
+    sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false", "time.tmax=0.1", "time.output_interval=0.05",
+                                                 f"time.integrator={integ}", *WALLS[wall], *VISC[visc], *DDT[ddt],
+                                                 *KERNEL[kernel]], dp=0.1)
+    run = Run(sc, tmp_path / "r")
+    s = run.run()
+    terms = run.model.terms()
+    assert terms["viscosity"] == {"artificial": "Artificial", "laminar": "Laminar", "none": "none"}[visc]
+    assert (terms["mdbc"] == "on") == (wall != "dbc")
+    assert sum(s.excluded.values()) == 0, s.excluded
+    st = run.state
+    assert np.isfinite(st.pos).all() and np.isfinite(st.vel).all() and np.isfinite(st.rho).all()
+    assert float(np.abs(st.vel[st.kind == FLUID]).max()) > 0.5  # the column has started to collapse
+    net, scale = internal_force(run)
+    print(f"{integ}/{wall}/{visc}/{ddt}/{kernel}: {s.steps} steps; net internal force {net[:2]} of {scale[:2]}")
+    assert (np.abs(net) <= 1e-12 * scale.max()).all()
