@@ -4,8 +4,28 @@ import sys
 from pathlib import Path
 
 from ._jit import set_threads
+from .constants import FLUID
+from .io.lock import RunLocked, refuse_if_locked
 from .io.netcdf import StateFileError
 from .scene import SceneError
+
+ERRORS = (SceneError, StateFileError, RunLocked)  # bad input: one line, exit status 2
+
+
+def positive_int(text):
+    """argparse type: a whole number >= 1."""
+    try:
+        v = int(text)
+    except ValueError:
+        v = 0
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return v
+
+
+def _fail(e) -> int:
+    print(f"error: {e}", file=sys.stderr)
+    return 2
 
 
 def _common_scene_args(p):
@@ -20,29 +40,30 @@ def cmd_run(a):
     threads = set_threads(a.threads)
     try:
         if a.resume:
+            refuse_if_locked(a.resume)
             run = Run.resume(a.resume, a.overrides, progress=not a.quiet)
             out = Path(a.resume)
         else:
             if not a.scene or not a.out:
                 print("sphcore run: give SCENE and --out DIR (or --resume DIR)", file=sys.stderr)
                 return 2
-            scene = load_scene(a.scene, a.overrides, a.dp)
             out = Path(a.out)
+            refuse_if_locked(out)
+            scene = load_scene(a.scene, a.overrides, a.dp)
             if (out / "state.nc").exists() and not a.force:
                 print(f"sphcore run: {out / 'state.nc'} exists; use --force to overwrite it or "
                       f"--resume {out} to extend it", file=sys.stderr)
                 return 2
             if a.initial:
-                run = Run.from_initial(scene, a.initial, out, progress=not a.quiet)
+                run = Run.from_initial(scene, a.initial, out, progress=not a.quiet, time_origin=a.time_origin)
             else:
                 run = Run(scene, out, progress=not a.quiet)
         m = run.model
         print(f"scene {m.scene.name}: {len(run.state.rho)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
               f"c0 = {m.c0:.4g} m/s, terms: {m.terms()}, {threads} thread(s)")
         summary = run.run()
-    except (SceneError, StateFileError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    except ERRORS as e:
+        return _fail(e)
     except Interrupted as e:
         print(f"interrupted: {e}", file=sys.stderr)
         return 130
@@ -67,9 +88,8 @@ def cmd_init_from(a):
         src = read_source(a.source, a.time, a.field or ())
         ic = remap(src, scene, a.mkfluid, a.kc_limit)
         write_initial_state(ic, scene, out, picture=not a.no_picture)
-    except (SceneError, StateFileError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    except ERRORS as e:
+        return _fail(e)
     r = ic.report
     print(f"initial state from {a.source} at t = {r['source_time']:g} s, dp {r['dp_prev']:g} -> {r['dp_new']:g} m "
           f"(ratio {r['dp_ratio']:g})")
@@ -90,9 +110,11 @@ def cmd_normals(a):
     try:
         scene = load_scene(a.scene, a.overrides, a.dp)
         parts = build_particles(scene)
-    except SceneError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+        if not (parts.kind != FLUID).any():
+            raise SceneError(scene.source, "geometry", "no boundary particles: there are no walls whose "
+                             "normals and conditions could be shown")
+    except ERRORS as e:
+        return _fail(e)
     mode, normal, dist, chk = analyse(scene, parts, scene.h)
     needs = mode > 0
     out = Path(a.out) if a.out else Path(a.scene).parent
@@ -112,9 +134,12 @@ def cmd_info(a):
     import xarray as xr
     path = Path(a.file)
     if not path.is_file():
-        print(f"sphcore info: {path}: no such file", file=sys.stderr)
-        return 2
-    with xr.open_dataset(path) as ds:
+        return _fail(StateFileError(f"{path}: no such file"))
+    try:
+        ds = xr.open_dataset(path)
+    except (OSError, ValueError) as e:
+        return _fail(StateFileError(f"{path}: not a netCDF file sphcore can read ({str(e).splitlines()[0]})"))
+    with ds:
         at = ds.attrs
         print(f"{path}: {at.get('title', 'netCDF file')}")
         dims = ", ".join(f"{k} = {v}" for k, v in ds.sizes.items())
@@ -139,10 +164,13 @@ def main(argv=None):
     r.add_argument("scene", nargs="?", help="scene YAML file")
     r.add_argument("--out", help="output directory (state.nc, monitors.nc, vtk/)")
     r.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoint")
-    r.add_argument("--threads", type=int, help="numba threads (default: all cores)")
+    r.add_argument("--threads", type=positive_int, help="numba threads (default: all cores)")
     r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
-    r.add_argument("--initial", metavar="STATE", help="start from this state file (e.g. made by init-from)")
+    r.add_argument("--initial", metavar="STATE", help="start from this state file (e.g. made by init-from); the "
+                   "clock continues from its time")
+    r.add_argument("--time-origin", type=float, metavar="T", help="with --initial: start the clock at T [s] "
+                   "instead of the state's time (prescribed motion restarts at that phase)")
     _common_scene_args(r)
     r.set_defaults(func=cmd_run)
     f = sub.add_parser("init-from", help="initial state at a new dp from a previous run")
@@ -156,7 +184,7 @@ def main(argv=None):
                    "hydrostatic pressure and zero velocity (default 0.2)")
     f.add_argument("--field", action="append", metavar="NAME", help="another per-particle variable of the "
                    "source to interpolate into the new state (repeatable; p, vel and rho always are)")
-    f.add_argument("--threads", type=int, help="numba threads (default: all cores)")
+    f.add_argument("--threads", type=positive_int, help="numba threads (default: all cores)")
     f.add_argument("--no-picture", action="store_true", help="no PNG of the surfaces")
     f.add_argument("--force", action="store_true", help="overwrite an existing --out")
     _common_scene_args(f)

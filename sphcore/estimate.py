@@ -17,11 +17,13 @@ class Estimate:
 
 
 def estimate(scene, tmax=None) -> Estimate:
-    """Particles and steps of a run of `scene` to tmax [s] (default: the scene's)."""
+    """Particles and steps of a run of `scene` over tmax [s] (default: the scene's duration, or
+    its tmax)."""
     parts = build_particles(scene)
     m = make_model(scene, parts.pos, parts.kind)
     dt = min(scene.time["cfl"] * m.h / m.c0, m.dt_visc)
-    steps = int(math.ceil((tmax if tmax is not None else scene.time["tmax"]) / dt))
+    span = tmax if tmax is not None else (scene.time["duration"] or scene.time["tmax"])
+    steps = int(math.ceil(span / dt))
     return Estimate(len(parts), steps, float(len(parts)) * steps)
 
 

@@ -1,4 +1,4 @@
-"""Initial conditions from a previous run at a new particle spacing (DESIGN.md §6).
+"""Initial conditions from a previous run at a new particle spacing (docs/physics.md §11).
 
 Given a previous state (a snapshot of its state.nc), a target scene and a new dp:
 1. the target's boundaries and fluid shapes are drawn at the new dp, and the region the walls
@@ -259,7 +259,9 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
                   np.zeros(n, np.int32), np.zeros(n))
     prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
     counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
-    run = Run(scene, out_path.parent, state=state, provenance=prov, hswl=ic.hswl, state_name=out_path.name)
+    # the new state carries the source's time (moving walls put where their motion has them then)
+    run = Run(scene, out_path.parent, state=state, provenance=prov, hswl=ic.hswl, state_name=out_path.name,
+              time=ic.report["source_time"])
     run.extra_static = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units)
                         for name, (v, units) in (ic.fields or {}).items()}
     run.write_initial(counts)

@@ -60,3 +60,10 @@ def kinematics(spec, x0, t):
         acc = (disp(t + dt) - 2 * disp(t) + disp(t - dt)) / (dt * dt)
         return (x0 + disp(t), np.broadcast_to(v, x0.shape).copy(), np.broadcast_to(acc, x0.shape).copy(), eye)
     raise ValueError(f"unknown motion type {kind!r}")
+
+
+def reference_positions(spec, pos, t):
+    """Initial positions x0 (n, 3) of particles that the motion has brought to `pos` at time t:
+    every motion is x = R(t) x0 + b(t), so x0 = R^T (x - b)."""
+    b, _, _, R = kinematics(spec, np.zeros((1, 3)), t)
+    return (pos - b[0]) @ R

@@ -1,7 +1,7 @@
 """The time loop: sort, interact, step, exclude, measure, write, checkpoint.
 
 `Run` owns one simulation of a scene into an output directory:
-    state.nc     snapshots (DESIGN.md §3), written as state.nc.part until complete
+    state.nc     snapshots (README, 'What a run writes'), written as state.nc.part until complete
     monitors.nc  per output: energy, max |v|, mean density, counts, dt, gauges
     vtk/         particles_XXXX.vtp + particles.pvd for ParaView
     checkpoint.h5  what `--resume` needs to continue bit for bit
@@ -28,7 +28,8 @@ from .geometry.build import Particles, build_particles
 from .geometry.normals import check_normals, compute_normals
 from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
 from .io import checkpoint as ckpt
-from .io.netcdf import Appender
+from .io.lock import RunLock
+from .io.netcdf import Appender, StateFileError, read_snapshot
 from .io.vtk import Series
 from .model import Model, initial_density, make_model
 from .neighbours import gather_rows, sort_by_cell, wrap_periodic
@@ -144,7 +145,11 @@ class Run:
     """One simulation of a scene into `out_dir` (see the module docstring)."""
 
     def __init__(self, scene: Scene, out_dir, state: State | None = None, progress=False,
-                 provenance: dict | None = None, hswl=None, state_name="state.nc", _resume=None):
+                 provenance: dict | None = None, hswl=None, state_name="state.nc", _resume=None,
+                 time=0.0, walls_time=None):
+        """A run that starts at `time` [s]. Moving walls in `state` stand at their scene (t = 0)
+        positions, or with walls_time [s] where their motion has them at that time (a snapshot
+        of an earlier run); either way they are moved to `time`."""
         self.scene = scene
         self.out = Path(out_dir)
         self.state_name = state_name
@@ -169,10 +174,12 @@ class Run:
         self.drho = np.zeros(n)
         self.vdt = np.zeros(n)
         self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
-        self.t = 0.0
+        self.t = float(time)
+        self.t_start = self.t  # where this run's clock started (a restart: the source's time)
         self.step = 0
         self.dt = 0.0
-        self.next_out = 0.0
+        self.dt_next = None  # symplectic: the dt of the next step, min of predictor and corrector
+        self.next_out = self.t
         self.excluded = Counter()
         self.dt_min_hits = 0
         self.timers = Counter()
@@ -183,31 +190,45 @@ class Run:
         self._resume = _resume
         self.history = []  # (t, monitors) of every output, for the steady-state test
         self.t_steady = None
-        self._setup_boundaries(fresh=_resume is None)
+        self._setup_boundaries(fresh=_resume is None, walls_time=walls_time)
 
     # -- boundaries ------------------------------------------------------------------------------
-    def _setup_boundaries(self, fresh):
-        """Per-particle boundary arrays the scene's terms need (none for plain fixed DBC walls)."""
+    def _setup_boundaries(self, fresh, walls_time):
+        """Per-particle boundary arrays the scene's terms need (none for plain fixed DBC walls).
+        Normals are computed with the moving walls at their reference (t = 0) positions, then
+        the walls are moved to the run's time."""
         st, m, sc = self.state, self.model, self.scene
         n = len(st.rho)
         self.npen = None  # no-penetration corrections, only when a wall asks for them
+        setup_motion = m.moving and "pos_ref" not in st.aux
+        if setup_motion:
+            st.aux["pos_ref"] = st.pos.copy()
+            st.aux["wall_acc"] = np.zeros((n, 3))
+            if walls_time is not None:
+                for spec, sel in self._moving_sets():
+                    st.aux["pos_ref"][sel] = motion.reference_positions(spec, st.pos[sel], walls_time)
         if m.mdbc:
             st.aux["bmode"], st.aux["nopen"] = boundaries.boundary_arrays(sc, st.mk, st.kind)
             if "normal" not in st.aux:
-                st.aux["normal"], st.aux["normal_dist"] = compute_normals(sc, st.pos, st.kind, 2.0 * m.h)
-            if fresh:
-                self._check_normals()
-            self.walls = Walls(np.zeros((n, 3)), np.zeros(n, bool))
-            self.npen = np.full((n, 3), np.nan) if st.aux["nopen"].any() else None
-        if m.moving and "pos_ref" not in st.aux:
-            st.aux["pos_ref"] = st.pos.copy()
-            st.aux["wall_acc"] = np.zeros((n, 3))
-            if m.mdbc:
+                ref = st.aux["pos_ref"] if m.moving else st.pos
+                st.aux["normal"], st.aux["normal_dist"] = compute_normals(sc, ref, st.kind, 2.0 * m.h)
+            if setup_motion:
                 st.aux["normal_ref"] = st.aux["normal"].copy()
+            self.walls = Walls(np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool))
+            self.npen = np.full((n, 3), np.nan) if st.aux["nopen"].any() else None
+        if setup_motion:
             self._move(self.t)
+        if m.mdbc and fresh:
+            self._check_normals()
+
+    def _moving_sets(self):
+        """(motion spec, indices of its particles) for each motion of the scene."""
+        st = self.state
+        moving = st.kind == MOVING
+        return [(spec, np.flatnonzero(moving & np.isin(st.mk, spec["mk"]))) for spec in self.scene.motion]
 
     def _check_normals(self):
-        """Refuse an mDBC set-up whose normals cannot run (DESIGN.md §5), naming what to open."""
+        """Refuse an mDBC set-up whose normals cannot run (docs/physics.md §10), naming what to open."""
         st, m = self.state, self.model
         a = st.aux
         chk = check_normals(self.scene, st.pos, st.kind, a["normal"], a["normal_dist"], m.h, a["bmode"] > 0)
@@ -227,16 +248,14 @@ class Run:
         a = st.aux
         mdbc_update(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, a["bmode"], a["normal"], a["normal_dist"],
                     a.get("wall_acc"), self.cells, m.grid, m.kernel, m.eos, m.mdbc, m.dim, with_mode1,
-                    self.walls.tvel, self.walls.off)
+                    self.walls.tvel, self.walls.off, self.walls.ghost)
 
     def _move(self, t):
         """Put the moving walls where their motion has them at time t (positions, velocities,
         accelerations, turned normals)."""
         st, m = self.state, self.model
         a = st.aux
-        moving = st.kind == MOVING
-        for spec in self.scene.motion:
-            sel = np.flatnonzero(moving & np.isin(st.mk, spec["mk"]))
+        for spec, sel in self._moving_sets():
             pos, vel, acc, R = motion.kinematics(spec, a["pos_ref"][sel], t)
             wrap_periodic(pos, m.grid)
             st.pos[sel], st.vel[sel], a["wall_acc"][sel] = pos, vel, acc
@@ -275,14 +294,18 @@ class Run:
         return int(self.cells.start[-2])
 
     def _time_step(self):
+        """The CFL time step [s] of the forces just computed (not yet floored at dt_min)."""
         m = self.model
         dt = variable_dt(self._n_active(), self.state.kind, self.ace, self.state.vel, self.vdt,
                          m.h, m.c0, m.scene.time["cfl"], m.dt_visc)
         if not math.isfinite(dt):
             raise FloatingPointError(f"non-finite time step at t = {self.t:.6g} s (step {self.step})")
-        if dt < m.dt_min:
+        return dt
+
+    def _floored(self, dt):
+        if dt < self.model.dt_min:
             self.dt_min_hits += 1
-            dt = m.dt_min
+            return self.model.dt_min
         return dt
 
     def advance(self):
@@ -293,12 +316,14 @@ class Run:
         t0 = self._tick("neighbours", t0)
         self._interact()
         t0 = self._tick("forces", t0)
-        dt = self._time_step()
+        dt_n = self._time_step()
         t0 = self._tick("dt", t0)
         n = self._n_active()
         if self.integrator == "symplectic":
+            # the step after the first uses the smaller dt of the previous predictor and corrector
+            dt = self._floored(dt_n if self.dt_next is None else self.dt_next)
             a = st.aux
-            symplectic_predict(dt, n, st.pos, st.vel, st.rho, st.kind, self.ace, self.drho,
+            symplectic_predict(dt, n, st.pos, st.vel, st.rho, st.kind, st.status, self.ace, self.drho,
                                m.limits, a["pos0"], a["vel0"], a["rho_prev"])
             if m.moving:
                 self._move(self.t + 0.5 * dt)
@@ -307,10 +332,13 @@ class Run:
             t0 = self._tick("neighbours", t0)
             self._interact(with_mode1=False)
             t0 = self._tick("forces", t0)
+            self.dt_next = min(dt_n, self._time_step())
+            t0 = self._tick("dt", t0)
             a = st.aux
             symplectic_correct(dt, self._n_active(), st.pos, st.vel, st.rho, st.kind, st.status,
                                self.ace, self.drho, m.limits, a["pos0"], a["vel0"], a["rho_prev"], self.npen)
         else:
+            dt = self._floored(dt_n)
             euler = (self.step + 1) % m.scene.time["verlet_steps"] == 0
             a = st.aux
             verlet_step(dt, euler, n, st.pos, st.vel, st.rho, st.kind, st.status, self.ace,
@@ -435,6 +463,7 @@ class Run:
         st = self.state
         arrays = {k: v for k, v in st.fields().items()}
         attrs = {"t": self.t, "step": self.step, "dt": self.dt, "next_out": self.next_out,
+                 "dt_next": -1.0 if self.dt_next is None else self.dt_next, "t_start": self.t_start,
                  "records_state": self.state_nc.n, "records_monitors": self.monitors_nc.n,
                  "dt_min_hits": self.dt_min_hits, "scene": self.scene.yaml(),
                  "scene_source": self.scene.source, "wall_s": self.wall_before + self._wall(),
@@ -449,7 +478,8 @@ class Run:
         out = Path(out_dir)
         path = out / "checkpoint.h5"
         if not path.is_file():
-            raise FileNotFoundError(f"{path}: no checkpoint to resume from")
+            raise StateFileError(f"{path}: no checkpoint to resume from (a run writes one every "
+                                 "checkpoint.every_steps steps, on SIGTERM and at its end)")
         arrays, attrs = ckpt.load(path)
         raw = yaml.safe_load(attrs["scene"])
         for a in overrides:
@@ -461,7 +491,9 @@ class Run:
         run = cls(scene, out, state=state, progress=progress, provenance=prov, hswl=float(attrs["hswl"]),
                   _resume=(int(attrs["records_state"]), int(attrs["records_monitors"])))
         run.t, run.step, run.dt = float(attrs["t"]), int(attrs["step"]), float(attrs["dt"])
+        run.dt_next = float(attrs["dt_next"]) if float(attrs.get("dt_next", -1.0)) > 0 else None
         run.next_out = float(attrs["next_out"])
+        run.t_start = float(attrs.get("t_start", 0.0))
         run.dt_min_hits = int(attrs["dt_min_hits"])
         run.excluded = Counter(ast.literal_eval(attrs["excluded"]))
         run.timers = Counter(ast.literal_eval(attrs["timers"]))
@@ -484,10 +516,11 @@ class Run:
             f.close(True, attrs)
 
     @classmethod
-    def from_initial(cls, scene: Scene, path, out_dir, progress=False):
+    def from_initial(cls, scene: Scene, path, out_dir, progress=False, time_origin=None):
         """A run of `scene` that starts from the last snapshot of the state file `path` (written
-        by `sphcore init-from` or by any run at the scene's dp), keeping its provenance."""
-        from .io.netcdf import read_snapshot
+        by `sphcore init-from` or by any run at the scene's dp), keeping its provenance. Its clock
+        continues from the snapshot's time (the source's time for init-from), so prescribed motion
+        keeps its phase, unless time_origin [s] says where to start it instead."""
         arrays, attrs, t = read_snapshot(path)
         if int(attrs["dim"]) != scene.dim:
             raise SceneError(scene.source, "dim", f"the scene is {scene.dim}D but {path} is {attrs['dim']}D")
@@ -504,9 +537,21 @@ class Run:
         prov = {k[len("provenance_"):]: v for k, v in attrs.items() if k.startswith("provenance_")}
         prov.setdefault("source_file", str(Path(path).resolve()))
         prov.setdefault("source_time", t)
-        return cls(scene, out_dir, state=state, progress=progress, provenance=prov, hswl=float(attrs["hswl"]))
+        t0 = t if time_origin is None else float(time_origin)
+        return cls(scene, out_dir, state=state, progress=progress, provenance=prov, hswl=float(attrs["hswl"]),
+                   time=t0, walls_time=t)
 
     # -- the loop -----------------------------------------------------------------------------
+    def t_end(self) -> float:
+        """The time [s] this run ends at: t_start + time.duration when given, else time.tmax."""
+        sc = self.scene
+        t_end = sc.time["tmax"] if sc.time["duration"] is None else self.t_start + sc.time["duration"]
+        if t_end <= self.t_start:
+            raise SceneError(sc.source, "time.tmax", f"the run starts at t = {self.t_start:g} s (its initial "
+                             f"state's time) and tmax = {t_end:g} s is not later: raise tmax, give "
+                             "time.duration, or start the clock elsewhere with --time-origin")
+        return t_end
+
     def _wall(self):
         return wallclock.perf_counter() - self._t_start
 
@@ -514,10 +559,15 @@ class Run:
         self._stop = signum
 
     def run(self) -> Summary:
-        """Run to the scene's tmax; returns the summary. On SIGTERM/SIGINT: checkpoint, raise."""
-        sc = self.scene
-        tmax = sc.time["tmax"]
+        """Run to the scene's tmax (or for its duration); returns the summary. On SIGTERM/SIGINT:
+        checkpoint, raise."""
+        tmax = self.t_end()
         self.out.mkdir(parents=True, exist_ok=True)
+        with RunLock(self.out):
+            return self._loop(tmax)
+
+    def _loop(self, tmax) -> Summary:
+        sc = self.scene
         self._t_start = wallclock.perf_counter()
         self._timing = False
         self._open_outputs(self._resume)

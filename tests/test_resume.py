@@ -75,3 +75,33 @@ def test_resume_with_mdbc_and_moving_walls(tmp_path):
     assert r.returncode == 0, r.stderr
     same(two / "state.nc", one / "state.nc")
     same(two / "monitors.nc", one / "monitors.nc")
+
+
+def test_restart_from_a_snapshot_continues_the_clock_of_a_forced_tank(tmp_path):
+    # the resonant sloshing tank (moving walls, x = 0.005 sin(2 pi f1 t)) stopped at t0 = 2 s and
+    # restarted from its own state.nc at the same dp: its clock, and so the tank's phase, go on
+    # from t0, and over the next period it follows the uninterrupted run (resumed from the
+    # checkpoint, bit for bit the run that never stopped) within 2% in energy and elevation
+    from sphcore.scene import load_scene
+    from sphcore.solver import Run
+    t0, T1 = 2.0, 1 / 0.8462
+    sets = ["output.vtk=false", "time.output_interval=0.05", "fluid.coefsound=10"]
+    Run(load_scene(SCENES / "sloshing_2d.yaml", [*sets, f"time.tmax={t0}"], dp=0.05), tmp_path / "a").run()
+    scene = load_scene(SCENES / "sloshing_2d.yaml", [*sets, f"time.duration={T1}"], dp=0.05)
+    restart = Run.from_initial(scene, tmp_path / "a" / "state.nc", tmp_path / "b")
+    with xr.open_dataset(tmp_path / "a" / "state.nc") as a:
+        t_src = float(a.time.values[-1])  # the step that passed t0
+    assert restart.t == t_src and t_src >= t0
+    restart.run()
+    Run.resume(tmp_path / "a", [f"time.tmax={t_src + T1}"]).run()
+    u, r = (xr.open_dataset(tmp_path / k / "monitors.nc") for k in ("a", "b"))
+    assert float(r.time.values[0]) == t_src and float(r.time.values[-1]) >= t_src + T1
+    after = u.time.values > t_src
+    tu = u.time.values[after]
+    for q in ("kinetic_energy", "eta_left", "eta_right"):
+        a = u[q].values[after]
+        b = np.interp(tu, r.time.values, r[q].values)
+        scale = np.abs(a).max() if q == "kinetic_energy" else np.ptp(a)
+        err = np.abs(b - a).max() / scale
+        print(f"restart at t0 = {t0} s: {q} within {err:.4f} of the uninterrupted run over the next period")
+        assert err < 0.02, q

@@ -263,7 +263,8 @@ properties:
     additionalProperties: false
     required: [tmax]
     properties:
-      tmax: {description: "simulated time [s]", type: number, exclusiveMinimum: 0}
+      tmax: {description: "simulated time [s] at which the run ends (a run from an initial state continues its source's clock)", type: number, exclusiveMinimum: 0}
+      duration: {description: "or: how long to run [s] from where the run starts (a restart from an initial state at t0 ends at t0 + duration); null: until tmax", type: [number, "null"], exclusiveMinimum: 0, default: null}
       output_interval: {description: "time between snapshots [s] (null: tmax/50)", type: [number, "null"], exclusiveMinimum: 0, default: null}
       cfl: {description: "CFL number of the variable time step", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
       integrator: {description: "symplectic | verlet", enum: [symplectic, verlet], default: symplectic}

@@ -58,9 +58,10 @@ def ic_overrides(w):
 def overrides(w, stage):
     """Scene overrides of a run: the study's, the variant's, its tmax, steady block, outputs."""
     s = STUDIES[w.study]
-    tmax = {"coarse": s["coarse"]["tmax"], "restart": s["fine"]["restart_tmax"],
-            "direct": s["fine"]["direct_tmax"]}[stage]
-    out = ic_overrides(w) + [f"time.tmax={tmax}"]
+    # the restart continues the coarse run's clock: it runs restart_tmax seconds from there
+    end = {"coarse": f"time.tmax={s['coarse']['tmax']}", "restart": f"time.duration={s['fine']['restart_tmax']}",
+           "direct": f"time.tmax={s['fine']['direct_tmax']}"}[stage]
+    out = ic_overrides(w) + [end]
     if "steady" in s and stage != "restart":
         out.append(f"steady={json.dumps(s['steady'])}")
     return out
