@@ -1,4 +1,4 @@
-"""`sphcore normals`: the boundary set-up made visible (notes §6.3) and checked (notes §7.1-2).
+"""`sphcore normals`: the boundary set-up made visible and checked (docs/physics.md §10).
 
 Writes, for ParaView, NAME_bound.vtk (per boundary particle: mk, condition, normal, normal
 distance, ghost position, problem code) and NAME_fluid.vtk, a PNG rendered off-screen with
@@ -32,45 +32,89 @@ def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk
     files = [bound_vtk, fluid_vtk]
     if picture:
         png = d / f"{scene.name}_normals.png"
-        normals_picture(png, scene, pos, kind, normal, dist, mode, problem)
+        normals_picture(png, scene, pos, kind, mk, normal, dist, mode, problem)
         files.append(png)
     return files
 
 
-def normals_picture(path, scene, pos, kind, normal, dist, mode, problem):
-    """Off-screen pyvista picture of the set-up (2D: seen along z; 3D: an oblique view)."""
+COLOURS = {0: "#636363", 1: "#31a354", 2: "#3182bd", 3: "#e6550d", 11: "#756bb1"}  # per condition (mode)
+
+
+def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
+    """Off-screen pyvista picture of the set-up. 2D: seen along z. 3D: only the first wall layer
+    (the particles whose normal ends within dp on the interface: the ones a user must check, not
+    the outer layers that hide everything else), each
+    condition in its colour, the fluid translucent so obstacles in it show, the camera on the
+    tank's open side; with several mDBC mk, one more view per mk, zoomed on it."""
     import pyvista as pv
     import vtk
     vtk.vtkObject.GlobalWarningDisplayOff()  # no X server: VTK falls back off-screen, and says so
-    pl = pv.Plotter(off_screen=True, window_size=(1400, 1000))
-    pl.set_background("white")
     fl = kind == FLUID
-    pts = pv.PolyData(pos[fl])
-    pl.add_mesh(pts, color="#9ecae1", point_size=4, render_points_as_spheres=True, label="fluid")
-    colours = {0: "#636363", 1: "#31a354", 2: "#3182bd", 3: "#e6550d", 11: "#756bb1"}
-    for m, c in colours.items():
-        sel = ~fl & (mode == m) & (problem == 0)
+    show = ~fl
+    views = [None]
+    if scene.dim == 3:
+        show &= (dist > 0) & (dist < scene.dp)
+        mdbc_mk = sorted(set(mk[show & (mode > 0)].tolist()))
+        if len(mdbc_mk) > 1:
+            views += mdbc_mk
+    pl = pv.Plotter(off_screen=True, window_size=(1400 * len(views) if len(views) < 3 else 2400, 1000),
+                    shape=(1, len(views)))
+    for k, focus in enumerate(views):
+        pl.subplot(0, k)
+        pl.set_background("white")
+        sel_view, fl_view = show, fl
+        if focus is not None:  # the mk and the fluid around it
+            sel_view = show & (mk == focus)
+            lo, hi = pos[sel_view].min(0) - 4 * scene.h, pos[sel_view].max(0) + 4 * scene.h
+            fl_view = fl & np.all((pos >= lo) & (pos <= hi), axis=1)
+        _draw(pl, pv, scene, pos, fl_view, sel_view, normal, dist, mode, problem)
+        title = f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)" if focus is None else \
+            f"mk {focus}: {boundaries.MODE_NAMES[int(mode[mk == focus].max())]}"
+        pl.add_text(title, font_size=10, color="black")
+        if scene.dim == 2:
+            pl.view_xy()
+        else:
+            _camera_from_open_side(pl, pos, fl, show)
+    pl.screenshot(str(path))
+    pl.close()
+
+
+def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem):
+    """Fluid (translucent in 3D), wall particles by condition, problems in red, normals as arrows."""
+    if fl.any():
+        pl.add_mesh(pv.PolyData(pos[fl]), color="#9ecae1", point_size=4 if scene.dim == 2 else 3,
+                    render_points_as_spheres=True, opacity=1.0 if scene.dim == 2 else 0.35, label="fluid")
+    for m, c in COLOURS.items():
+        sel = show & (mode == m) & (problem == 0)
         if sel.any():
             pl.add_mesh(pv.PolyData(pos[sel]), color=c, point_size=6, render_points_as_spheres=True,
-                        label=boundaries.MODE_NAMES[m])
-    bad = problem > 0
+                        lighting=False, label=boundaries.MODE_NAMES[m])
+    bad = show & (problem > 0)
     if bad.any():
         pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True,
                     label="problem")
-    has = dist > 0
+    has = show & (dist > 0)
     if has.any():
         arrows = pv.PolyData(pos[has])
         arrows["vec"] = normal[has] * dist[has, None]
         glyphs = arrows.glyph(orient="vec", scale="vec", factor=1.0, geom=pv.Arrow(shaft_radius=0.04, tip_radius=0.1))
         pl.add_mesh(glyphs, color="black")
     pl.add_legend(bcolor="white", size=(0.18, 0.18))
-    pl.add_text(f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)", font_size=10, color="black")
-    if scene.dim == 2:
-        pl.view_xy()
-    else:
-        pl.view_isometric()
-    pl.screenshot(str(path))
-    pl.close()
+
+
+def _camera_from_open_side(pl, pos, fl, walls):
+    """Look from the side of the fluid's box that has the fewest walls beyond it (the open top of
+    a tank), a little oblique so that depth shows, framing what the subplot draws."""
+    lo, hi = pos[fl].min(0), pos[fl].max(0)
+    beyond = [((pos[walls, d] < lo[d]).sum(), d, -1.0) for d in range(3)] + \
+             [((pos[walls, d] > hi[d]).sum(), d, 1.0) for d in range(3)]
+    _, axis, sign = min(beyond, key=lambda b: (b[0], -b[1]))  # ties: z, then y, then x
+    view = np.full(3, -0.5)
+    view[axis] = sign
+    up = np.zeros(3)
+    up[1 if axis == 2 else 2] = 1.0
+    pl.camera_position = [tuple(view), (0.0, 0.0, 0.0), tuple(up)]
+    pl.reset_camera()
 
 
 def analyse(scene, parts, h):

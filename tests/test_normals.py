@@ -1,4 +1,4 @@
-"""Boundary normals (notes §3.1, §6): analytic values on walls, corners and curves, the check that
+"""Boundary normals (English et al. 2022; docs/physics.md §10): analytic values on walls, corners and curves, the check that
 catches flipped, missing and wrong-length normals, and `sphcore normals`."""
 import math
 
@@ -266,3 +266,27 @@ def test_round_walls_from_inside_and_3d_cylinder():
     rad = np.linalg.norm(r, axis=1)
     assert mantle.sum() > 20
     assert np.allclose(n[mantle], r / rad[:, None]) and np.allclose(d[mantle], 0.08 - rad)
+
+
+def test_3d_picture_shows_each_mdbc_obstacle(tmp_path):
+    # a 3D dam break with DBC tank walls and two mDBC obstacles (slip 2 and slip 3) in the
+    # fluid's path: the picture must show both obstacles' colours through the tank walls and the
+    # fluid, and gives each mDBC mk a view of its own
+    import matplotlib.image as mpimg
+    from sphcore.normals_report import COLOURS
+    obstacles = ("geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0, 0.0], max: [1.6, 0.67, 0.6], "
+                 "hollow: true, faces: [xmin, xmax, ymin, ymax, zmin]}, "
+                 "{type: box, role: fluid, mk: 0, min: [0.0, 0.0, 0.0], max: [0.4, 0.67, 0.3]}, "
+                 "{type: box, role: boundary, mk: 1, min: [0.8, 0.1, 0.0], max: [0.95, 0.25, 0.2]}, "
+                 "{type: box, role: boundary, mk: 2, min: [1.1, 0.4, 0.0], max: [1.25, 0.55, 0.2]}]")
+    bc = "boundary={default: {method: dbc}, a: {mk: [1], method: mdbc, slip: 2}, b: {mk: [2], method: mdbc, slip: 3}}"
+    code = main(["normals", str(SCENES / "dambreak_3d.yaml"), "--dp", "0.04", "--out", str(tmp_path),
+                 "--set", obstacles, "--set", bc])
+    assert code == 0
+    img = mpimg.imread(tmp_path / "dambreak_3d_normals.png")[..., :3]
+    assert img.shape[1] > 2 * img.shape[0]  # three views side by side: all, mk 1, mk 2
+    for mode in (0, 2, 3):
+        rgb = np.array([int(COLOURS[mode][k:k + 2], 16) / 255 for k in (1, 3, 5)])
+        share = float((np.abs(img - rgb).max(-1) < 0.06).mean())
+        print(f"picture: {share:.4f} of the pixels in the colour of {mode}")
+        assert share > 2e-4, mode
