@@ -1,4 +1,4 @@
-"""Smoothing kernels with support 2h (DualSPHysics' definitions, notes §1.2).
+"""Smoothing kernels with support 2h (DualSPHysics' definitions, docs/physics.md §1).
 
 A kernel is a namedtuple of its constants; its *type* selects the formula at compile time, so
 the pair loops contain no runtime test of which kernel is in use.

@@ -1,4 +1,5 @@
-"""Shared helpers: paths to the shipped scenes and reference data, and a small run helper."""
+"""Shared helpers: paths to the shipped scenes and reference data, and run helpers."""
+import math
 from pathlib import Path
 
 import numpy as np
@@ -7,15 +8,16 @@ import xarray as xr
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "config" / "scenes"
-# ../shared/validation_data beside the repository (as laid out for developers and CI)
-VALIDATION = ROOT.parent / "shared" / "validation_data"
+# the reference tables shipped with the repository (sources in validation/data/README.md)
+VALIDATION = ROOT / "validation" / "data"
 
 
 def reference(name):
-    """A validation CSV as a dict of columns (comment lines start with #)."""
+    """A validation CSV as a dict of columns (comment lines start with #). A missing table is an
+    error: every validation runs on a clone of this repository alone."""
     path = VALIDATION / name
     if not path.is_file():
-        pytest.skip(f"reference data {path} not available")
+        raise FileNotFoundError(f"reference table {path} is missing (see validation/data/README.md)")
     lines = [ln for ln in path.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
     names = lines[0].split(",")
     data = np.genfromtxt(lines[1:], delimiter=",")
@@ -30,3 +32,24 @@ def run_scene(tmp_path, scene, overrides=(), dp=None, name="run"):
     out = tmp_path / name
     summary = Run(sc, out).run()
     return summary, xr.open_dataset(out / "state.nc"), xr.open_dataset(out / "monitors.nc")
+
+
+@pytest.fixture(scope="session")
+def shared_runs(tmp_path_factory):
+    """run(scene, overrides, dp) -> (summary, state, monitors), each distinct run made once per
+    test session: heavy reference runs (the DBC tank, the stepped bed) serve every test that
+    compares against them."""
+    done = {}
+
+    def run(scene, overrides=(), dp=None):
+        key = (scene, tuple(overrides), dp)
+        if key not in done:
+            done[key] = run_scene(tmp_path_factory.mktemp(scene), scene, overrides, dp)
+        return done[key]
+    return run
+
+
+def still_tank(shared_runs, overrides=(), dp=0.045, H=0.9):
+    """The still tank (hydrostatic_tank_2d, 20 layers at dp = 0.045) run for 5 sqrt(H/g)."""
+    return shared_runs("hydrostatic_tank_2d", [f"time.tmax={5 * math.sqrt(H / 9.81)}", "time.output_interval=0.01",
+                                               *overrides], dp)

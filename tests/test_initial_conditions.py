@@ -1,4 +1,4 @@
-"""Initial conditions from a previous run (issue 4; DESIGN.md §6): Shepard exactness, the
+"""Initial conditions from a previous run (docs/physics.md §11): Shepard exactness, the
 redrawn surface, volume, quiescence of the restart, a flowing channel, and bad input."""
 import math
 import subprocess
@@ -52,9 +52,10 @@ def test_shepard_linear_field_is_first_order_in_the_interior():
         _, p, _ = shepard(pts, src)
         errs.append(np.max(abs(p - (1000 + 500 * pts[:, 0] + 200 * pts[:, 1]))))
     print("Shepard linear-field max error per dp 0.04, 0.02, 0.01:", errs)
-    # O(dp): the error (a lattice-offset effect) is below the field change over one dp
-    for dp, e in zip((0.04, 0.02, 0.01), errs):
-        assert e < 500 * dp
+    # first order: the error (a lattice-offset effect) halves with dp (measured rate 1.00, 1.01)
+    rates = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert ((rates > 0.9) & (rates < 1.1)).all(), rates
+    assert errs[0] < 500 * 0.04  # and below the field change over one dp
 
 
 def test_one_source_particle_gives_the_kernel_shape():

@@ -35,7 +35,7 @@ def test_gradient_factor_is_dwdr_over_r(name, dim):
 
 
 def test_wendland_constants_match_dualsphysics():
-    # notes §1.2: alpha_D = 7/(4 pi h^2) (2D), 21/(16 pi h^3) (3D); F = -5 alpha_D (1-q/2)^3 / h^2
+    # docs/physics.md §1: alpha_D = 7/(4 pi h^2) (2D), 21/(16 pi h^3) (3D); F = -5 alpha_D (1-q/2)^3 / h^2
     h = 1.0
     k2, k3 = make_kernel("wendland", h, 2), make_kernel("wendland", h, 3)
     assert isinstance(k2, Wendland)

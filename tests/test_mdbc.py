@@ -1,20 +1,21 @@
-"""mDBC walls (English et al. 2022; notes §3): the corrected ghost interpolation, and validation
+"""mDBC walls (English et al. 2022; docs/physics.md §10): the corrected ghost interpolation, and validation
 against analytic solutions with the DBC figures printed beside.
 
-References: ../shared/validation_data (README there): hydrostatic p = rho0 g (H - y); Morris et
+References: validation/data (its README gives the sources): hydrostatic p = rho0 g (H - y); Morris et
 al. (1997) start-up Poiseuille and Couette series.
 """
 import math
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from sphcore.constants import FLUID
 from sphcore.physics.mdbc import solve_small
 from sphcore.scene import load_scene
 from sphcore.solver import Run
 
-from .conftest import SCENES, reference, run_scene
+from .conftest import SCENES, reference, run_scene, still_tank
 
 G = 9.81
 MDBC = ["boundary.default.method=mdbc"]
@@ -74,12 +75,10 @@ def test_slip2_clones_pressure_from_the_ghost(tmp_path):
     assert dry.any() and run.walls.off[dry].all() and np.allclose(st.rho[dry], rho0)
 
 
-def tank_figures(tmp_path, name, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(0.3, 1.7)):
-    """Run a still tank for 5 sqrt(H/g); return (gap [dp], first-layer wall pressure error) over
-    the floor part at floor_y inside x_range."""
-    t_end = 5 * math.sqrt(H / G)
-    s, st, mon = run_scene(tmp_path, "hydrostatic_tank_2d", [f"time.tmax={t_end}", "time.output_interval=0.05",
-                                                             *overrides], dp=dp, name=name)
+def tank_figures(shared_runs, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(0.3, 1.7)):
+    """(gap [dp], first-layer wall pressure error, KE per mass / gH) of the still tank over the
+    floor part at floor_y inside x_range."""
+    s, st, mon = still_tank(shared_runs, overrides, dp, H)
     assert sum(s.excluded.values()) == 0
     pos, kind = st.pos.values[-1], st.kind.values
     x, y = pos[:, 0], pos[:, 1]
@@ -94,9 +93,9 @@ def tank_figures(tmp_path, name, overrides, dp=0.045, H=0.9, floor_y=0.0, x_rang
 
 
 @pytest.mark.parametrize("slip", [1, 2])
-def test_hydrostatic_tank_mdbc(tmp_path, slip):
-    dbc = tank_figures(tmp_path, "dbc", [])
-    m = tank_figures(tmp_path, f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"])
+def test_hydrostatic_tank_mdbc(shared_runs, slip):
+    dbc = tank_figures(shared_runs, [])
+    m = tank_figures(shared_runs, [*MDBC, f"boundary.default.slip={slip}"])
     print(f"hydrostatic tank: gap {m[0]:.3f} dp (DBC {dbc[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {dbc[1]:+.4f}), "
           f"KE/mass {m[2]:.1e} gH (DBC {dbc[2]:.1e}) with mDBC slip {slip}")
     assert m[0] <= 1.1
@@ -111,8 +110,8 @@ STEP = ("geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [2.0
 
 
 @pytest.mark.parametrize("slip", [1, 2])
-def test_hydrostatic_stepped_bed_mdbc(tmp_path, slip):
-    figs = {name: tank_figures(tmp_path, name, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
+def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip):
+    figs = {name: tank_figures(shared_runs, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
             for name, extra in (("dbc", []), (f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"]))}
     m, d = figs[f"mdbc{slip}"], figs["dbc"]
     print(f"stepped bed, step top: gap {m[0]:.3f} dp (DBC {d[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {d[1]:+.4f}), "
@@ -278,3 +277,71 @@ def test_3d_slip1_extrapolates_a_linear_field_exactly(tmp_path):
     err = np.abs(st.rho[floor] / field(st.pos[floor]) - 1).max()
     print(f"3D slip 1 extrapolation of a linear density: {floor.sum()} floor particles, max relative error {err:.2e}")
     assert floor.sum() > 10 and err < 1e-10
+
+
+def test_pressure_clone_uses_the_body_force(tmp_path):
+    # the same still tank driven once by gravity and once by an equal body force (gravity off): at
+    # t = 0 (uniform fluid density, P_g = 0) the floor's first layer clones P_b = rho0 |g*| 2d
+    def floor_pressure(overrides):
+        sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml",
+                        ["output.vtk=false", *MDBC, "boundary.default.slip=2", "initial.density=uniform",
+                         "fluid.c0=60.0", "time.tmax=0.0001", "time.output_interval=0.0001", *overrides], dp=0.05)
+        Run(sc, tmp_path / str(len(list(tmp_path.iterdir())))).run()
+        st = xr.open_dataset(sorted(tmp_path.iterdir())[-1] / "state.nc")
+        floor = (st.kind.values != FLUID) & (abs(st.pos.values[0, :, 1] + 0.025) < 1e-9) & \
+            (abs(st.pos.values[0, :, 0] - 1.0) < 0.6)
+        return st.p.values[0, floor]
+    by_gravity = floor_pressure([])
+    by_force = floor_pressure(["fluid.gravity=[0.0, 0.0]", "physics.body_force=[0.0, -9.81]"])
+    want = 1000.0 * G * 0.05  # 2d = dp for the first layer
+    print(f"clone at t = 0: gravity {by_gravity.mean():.2f} Pa, body force {by_force.mean():.2f} Pa, "
+          f"rho0 |g| dp = {want:.2f} Pa")
+    assert np.allclose(by_gravity, want, rtol=0.01) and np.allclose(by_force, by_gravity, rtol=1e-12)
+
+
+def periodic_ghost_wall(shift):
+    """Fluid on a lattice in a periodic-x channel, density varying along x and y, and one wall
+    particle whose ghost (normal tilted towards -x) falls across the x = 0 edge; everything is
+    moved by `shift` along x (wrapped). Returns the wall particle's density."""
+    from sphcore.neighbours import make_grid, sort_by_cell
+    from sphcore.physics.eos import make_tait, pressure
+    from sphcore.physics.mdbc import Mdbc, mdbc_update
+    from sphcore.kernels import make_kernel
+    dp, L = 0.05, 1.0
+    h = 1.2 * dp
+    xs, ys = np.meshgrid(np.arange(0.01, L, dp), np.arange(dp / 2, 0.5, dp))  # 0.86 lies in the ghost's reach
+    fl = np.column_stack([xs.ravel(), ys.ravel()])
+    wall = np.array([[0.1 * dp, -0.5 * dp]])
+    pos = np.zeros((len(fl) + 1, 3))
+    pos[:, :2] = np.vstack([fl, wall])
+    pos[:, 0] = (pos[:, 0] + shift) % L
+    x0 = (pos[:, 0] - shift) % L  # the unshifted x
+    rho = 1000.0 * (1 + 1e-3 * np.sin(2 * np.pi * x0 / L) + 2e-3 * pos[:, 1])
+    kind = np.zeros(len(pos), np.int32)
+    kind[-1] = 1
+    normal = np.zeros((len(pos), 3))
+    normal[-1, :2] = (-0.8, 0.6)
+    ndist = np.zeros(len(pos))
+    ndist[-1] = 0.5 * dp
+    grid = make_grid([0.0, -0.2, 0.0], [L, 0.6, 0.0], 2 * h, (True, False, False))
+    order, cells = sort_by_cell(pos, np.ones(len(pos), bool), grid)
+    pos, rho, kind, normal, ndist = pos[order], rho[order], kind[order], normal[order], ndist[order]
+    n = len(pos)
+    eos = make_tait(1000.0, 20.0, 7.0)
+    p = pressure(eos, rho, np.empty(n))
+    mode = np.where(kind != FLUID, 1, 0).astype(np.int32)
+    tvel, off, ghost = np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool)
+    mdbc_update(pos, np.zeros((n, 3)), rho, p, np.full(n, 1000.0 * dp**2), kind, mode, normal, ndist, None, cells,
+                grid, make_kernel("wendland", h, 2), eos, Mdbc(dp, 20.0, 1000.0, np.array([0.0, -9.81, 0.0])), 2,
+                True, tvel, off, ghost)
+    b = int(np.flatnonzero(kind != FLUID)[0])
+    assert ghost[b]
+    return rho[b]
+
+
+def test_ghost_node_across_a_periodic_edge_is_wrapped():
+    # the wall particle's ghost lies at x = -0.7 dp; moved half a period along x it lies inside:
+    # the interpolated density must not depend on where the periodic edge is
+    across, inside = periodic_ghost_wall(0.0), periodic_ghost_wall(0.5)
+    print(f"slip 1 wall density with the ghost across the edge {across:.10f}, inside {inside:.10f}")
+    assert abs(across / inside - 1) < 1e-12

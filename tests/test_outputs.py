@@ -1,4 +1,4 @@
-"""Outputs: state.nc / monitors.nc as DESIGN.md §3, VTK for ParaView, `sphcore info`, no
+"""Outputs: state.nc / monitors.nc as the README describes them, VTK for ParaView, `sphcore info`, no
 overwrite without asking, conservation and determinism."""
 import subprocess
 import sys
@@ -50,11 +50,24 @@ def test_state_file(db_run):
 def test_mass_conserved(db_run):
     out, _ = db_run
     ds = xr.open_dataset(out / "state.nc")
+    mon = xr.open_dataset(out / "monitors.nc")
     fluid = ds.kind.values == 0
-    active = ds.status.values == 0
-    # every particle keeps its mass; the active fluid plus the excluded fluid is the initial fluid
-    assert (active[:, fluid].sum(1) + (~active[:, fluid]).sum(1) == fluid.sum()).all()
-    assert float(ds.mass.values[fluid].sum()) == 1000.0 * 0.05**2 * fluid.sum()
+    m = ds.mass.values[fluid]
+    m0 = 1000.0 * 0.05**2 * fluid.sum()  # rho0 dp^2 per fluid particle at the start
+    active = ds.status.values[:, fluid] == 0
+    # at every output the mass of the active fluid plus that of the excluded fluid is the initial
+    # mass, and the monitors count the same particles as the state's status
+    np.testing.assert_allclose((m * active).sum(1) + (m * ~active).sum(1), m0, rtol=1e-12)
+    assert (mon.fluid_count.values == active.sum(1)).all()
+    assert (mon.fluid_count.values + mon.excluded_count.values == fluid.sum()).all()
+    # weak compressibility: the mean density of the (closed-bottom) tank stays within the Mach^2
+    # bound of rho0 (c0 = 20 sqrt(g hswl): (v/c0)^2 ~ 1/400 at the front speed 2 sqrt(g hswl)),
+    # plus the hydrostatic mean rho0 g hswl / (2 c0^2) = 1/800
+    c0 = ds.attrs["c0"]
+    bound = (mon.max_speed.values.max() / c0) ** 2 + 9.81 * 2.0 / (2 * c0**2)
+    dev = np.abs(mon.mean_density.values / 1000.0 - 1)
+    print(f"mean density within {dev.max():.2e} of rho0 (bound {bound:.2e})")
+    assert dev.max() <= bound
 
 
 def test_monitors_file(db_run):

@@ -1,6 +1,6 @@
 # 2D dam break of Colagrossi & Landrini (2003) / Buchner (2002): H = 0.6 m, a 2H x H column in a
 # tank 5.366H long; pressure probe on the right wall at (5.366H, 0.2H).
-# Reference: ../../../shared/validation_data/buchner_p_wall_jaxsph.csv (T = t sqrt(g/H), p/(rho g H)).
+# Reference: validation/data/buchner_p_wall_jaxsph.csv (T = t sqrt(g/H), p/(rho g H)).
 name: dambreak_2d_colagrossi
 description: Colagrossi dam break, H = 0.6 m, with the Buchner wall pressure probe
 dim: 2

@@ -1,4 +1,4 @@
-"""Gauges measured from a particle state (DualSPHysics MeasureTool conventions, notes §5).
+"""Gauges measured from a particle state (DualSPHysics MeasureTool conventions, docs/physics.md §12).
 
 Point values are kernel-corrected (Shepard) sums over fluid neighbours,
     F(x) = sum_j F_j V_j W(x - x_j) / sum_j V_j W(x - x_j),   valid where sum_j V_j W >= kclimit;

@@ -1,4 +1,4 @@
-"""Boundary normals for mDBC (notes §3.1, §6): for each boundary particle, the unit vector n to
+"""Boundary normals for mDBC (English et al. 2022; docs/physics.md §10): for each boundary particle, the unit vector n to
 its nearest point on the fluid/wall interface and the distance d to it [m].
 
 The interface of every boundary shape is known analytically (shapes.py draws particles so that
@@ -10,7 +10,7 @@ of a buried face lands on a layer of the other shape, at most dp/2 from one of i
 faces buried inside the union of several shapes (a step standing on a floor) are never used.
 The nearest valid candidate wins; when several distinct ones tie (a particle on the diagonal of a
 corner of a solid), the direction is their mean and d the distance along it to the nearest of
-their planes, so the ghost x_b + 2 d n is mirrored through the corner point (notes §6.1 a-b).
+their planes, so the ghost x_b + 2 d n is mirrored through the corner point (as DualSPHysics' GenCase normals do).
 Particles with no valid candidate within `cutoff` (2h) get n = 0, d = 0: they act as DBC.
 """
 from dataclasses import dataclass
@@ -173,7 +173,7 @@ class NormalCheck:
 
 def check_normals(scene, pos, kind, normal, dist, h, needs=None):
     """Check the normals of the boundary particles `needs` (bool (N,); default all boundary) at
-    t = 0 against the fluid in `pos` (notes §6.3, §7.1-2)."""
+    t = 0 against the fluid in `pos` (docs/physics.md §10)."""
     dp, dim = scene.dp, scene.dim
     fluid = kind == FLUID
     bound = ~fluid if needs is None else needs & ~fluid

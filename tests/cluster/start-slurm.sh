@@ -1,6 +1,6 @@
 #!/bin/bash
 # Install and start a single-node SLURM cluster (munge, slurmctld, slurmd from Debian's packages;
-# no systemd, no cgroups, no accounting) on this machine, as in ../../../shared/slurm-local.md.
+# no systemd, no cgroups, no accounting) on this machine (the recipe the README's SLURM section describes).
 # Run as root on Debian 12. Idempotent: an already running cluster is left alone.
 # Stop it with tests/cluster/stop-slurm.sh (by the daemons' PID files).
 set -euo pipefail
