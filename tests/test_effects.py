@@ -25,6 +25,11 @@ def test_terms_follow_the_scene():
     assert isinstance(r.model.visc, Laminar) and isinstance(r.model.ddt, MolteniColagrossi)
     r = model_of("sph.kernel=cubic", "sph.tensile_correction=true")
     assert r.model.tensile is not None
+    # a coefficient that makes a term vanish prunes it like `none`
+    r = model_of("physics.viscosity.alpha=0.0", "physics.density_diffusion.delta=0.0")
+    assert r.model.visc is None and r.model.ddt is None
+    assert r.model.terms()["viscosity"] == "none" and r.model.terms()["density_diffusion"] == "none"
+    assert model_of("physics.viscosity.model=laminar", "physics.viscosity.nu=0.0").model.visc is None
 
 
 def test_integrator_arrays_only_for_the_integrator():

@@ -6,7 +6,7 @@ import pytest
 
 from sphcore.geometry import shapes
 from sphcore.geometry.build import build_particles
-from sphcore.scene import scene_from_dict
+from sphcore.scene import SceneError, scene_from_dict
 
 TANK = {"dim": 2, "dp": 0.1, "domain": {"min": [-0.5, -0.5], "max": [2.5, 2.5]},
         "time": {"tmax": 0.1}, "sph": {"coefh": 1.0}}
@@ -41,7 +41,7 @@ def test_fillbox_seed_on_a_wall_is_refused():
         {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
         {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},
         {"type": "fillbox", "seed": [1.0, 0.5], "min": [0, 0], "max": [2, 2]}])
-    with pytest.raises(Exception, match="seed"):
+    with pytest.raises(SceneError, match=r"geometry\[2\]\.seed"):
         build_particles(scene_from_dict(d))
 
 
@@ -60,8 +60,14 @@ def test_cylinder_stacks_the_section():
 
 
 def test_polygon_layers_and_fill():
+    # the lattice (i + 1/2) dp, dp = 0.05, inside x + y < 2: i + j <= 38, 39 * 40 / 2 = 780 points
     tri = [[0, 0], [2, 0], [0, 2]]
     full = shapes.polygon(tri, 0.05, "fluid")
-    assert len(full) * 0.05**2 == pytest.approx(2.0, rel=0.05)
+    assert len(full) == 780
+    # two layers: the points >= dp/2 from every edge (all 780) less those >= 2.5 dp from every
+    # edge (i, j >= 2 and (2 - (i + j + 1) dp) / sqrt 2 >= 2.5 dp: i + j <= 35, 32 * 33 / 2 = 528)
     shell = shapes.polygon(tri, 0.05, "boundary", layers=2)
-    assert 0 < len(shell) < len(full)
+    assert len(shell) == 780 - 528
+    x, y = shell[:, 0], shell[:, 1]
+    dist = np.minimum(np.minimum(x, y), (2 - x - y) / np.sqrt(2))
+    assert dist.min() >= 0.025 - 1e-12 and dist.max() < 0.125

@@ -1,6 +1,6 @@
 """Validation on small cases against analytic solutions and experiments (DBC walls).
 
-References: ../shared/validation_data (README there gives the sources):
+References: validation/data (its README gives the sources):
 hydrostatic p = rho0 g (H - y); Morris et al. (1997) start-up Poiseuille series;
 Martin & Moyce (1952) dam-break front.
 """
@@ -9,17 +9,19 @@ import math
 import numpy as np
 import pytest
 
-from .conftest import reference, run_scene
+from sphcore.analysis.study import front_error
+
+from .conftest import reference, run_scene, still_tank
 
 G = 9.81
 
 
-def test_hydrostatic_tank_dbc(tmp_path):
-    # dp = 0.045 puts exactly 20 layers in H = 0.9 m; 5 sqrt(H/g) = 1.51 s
-    H = 0.9
+def test_hydrostatic_tank_dbc(shared_runs):
+    # dp = 0.045 puts exactly 20 layers in H = 0.9 m; 5 sqrt(H/g) = 1.51 s (the run test_mdbc.py
+    # compares mDBC against)
+    H, dp = 0.9, 0.045
     t_end = 5 * math.sqrt(H / G)
-    s, st, mon = run_scene(tmp_path, "hydrostatic_tank_2d", [f"time.tmax={t_end}", "time.output_interval=0.01"],
-                           dp=0.045)
+    s, st, mon = still_tank(shared_runs)
     late = mon.time.values > t_end - 0.3  # average out the acoustic oscillation (period ~4H/c0)
     p_mid = float(mon.p_mid.values[late].mean())
     err_mid = p_mid / (1000 * G * (H - 0.45)) - 1
@@ -27,11 +29,14 @@ def test_hydrostatic_tank_dbc(tmp_path):
     err_bot = p_bot / (1000 * G * H) - 1
     fluid = st.kind.values == 0
     y = st.pos.values[-1, fluid, 1]
-    gap = y.min() - 0.5 * 0.045  # first fluid layer above its initial height dp/2 (wall layer at -dp/2)
+    gap = (y.min() - 0.5 * dp) / dp  # first fluid layer above its initial height dp/2 (wall layer at -dp/2)
     ke_per_mass = float(mon.kinetic_energy.values[-1]) / (1000 * 2.0 * H)
     print(f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
-          f"gap {gap / 0.045:.3f} dp, KE/mass {ke_per_mass / (G * H):.2e} gH")
+          f"gap {gap:.3f} dp above the initial layer, KE/mass {ke_per_mass / (G * H):.2e} gH")
     assert abs(err_mid) < 0.03
+    # the kernel-sum gauge on the interface reads low: half its support is wall (DBC's known gap)
+    assert -0.10 < err_bot < 0.0
+    assert 0.0 < gap < 0.5  # DBC holds the fluid off the wall: a gap, but under dp/2
     assert ke_per_mass < 1e-4 * G * H
     assert sum(s.excluded.values()) == 0
 
@@ -54,27 +59,16 @@ def test_poiseuille_dbc(tmp_path):
         assert abs(got / want - 1) < 0.10
 
 
-def front_error(mon, a=1.0, shifts=np.linspace(0.0, 0.2, 21)):
-    """Largest relative front error over 1.5 < T < 3 for the best time shift in [0, 0.2]."""
-    ref = reference("martin_moyce_front.csv")
-    T = mon.time.values * math.sqrt(2 * G / a)
-    Z = mon.front.values / a
-    sel = (ref["T"] > 1.5) & (ref["T"] < 3.0)
-    errs = [np.max(abs(np.interp(ref["T"][sel] - dT, T, Z) / ref["Z"][sel] - 1)) for dT in shifts]
-    k = int(np.argmin(errs))
-    return errs[k], shifts[k]
-
-
 def test_dambreak_front_coarse(tmp_path):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.04)
-    err, shift = front_error(mon)
-    print(f"dam break dp = 0.04: front error {err:.3f} with time shift {shift:.2f}")
+    err = front_error(mon.time.values, mon.front.values)
+    print(f"dam break dp = 0.04: front error {err:.3f} (best time shift up to T = 0.2)")
     assert err < 0.10
 
 
 @pytest.mark.slow
 def test_dambreak_front_fine(tmp_path):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.02)
-    err, shift = front_error(mon)
-    print(f"dam break dp = 0.02: front error {err:.3f} with time shift {shift:.2f}")
+    err = front_error(mon.time.values, mon.front.values)
+    print(f"dam break dp = 0.02: front error {err:.3f} (best time shift up to T = 0.2)")
     assert err < 0.10

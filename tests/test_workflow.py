@@ -49,7 +49,29 @@ def test_dry_run_of_shipped_configs(tmp_path, config):
         (tmp_path / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
     r = smk(tmp_path, "-n", config=cfg)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "analyse" in r.stdout
+    assert job_counts(r.stdout) == expected_jobs(yaml.safe_load((cfg or ROOT / "config" / "config.yaml").read_text()))
+
+
+def job_counts(stdout):
+    """{rule: count} from the first 'Job stats' table of a dry run."""
+    lines = stdout[stdout.index("Job stats:"):].splitlines()[3:]
+    rows = [ln.split() for ln in lines[:lines.index("")]] if "" in lines else [ln.split() for ln in lines]
+    return {name: int(n) for name, n in rows}
+
+
+def expected_jobs(cfg):
+    """The jobs a study config asks for: per variant one coarse run, and per fine dp a direct run,
+    plus (with the chain) initial conditions and a restart; one analyse per study, one all."""
+    jobs = {"analyse": 0, "all": 1}
+    for s in cfg["studies"].values():
+        nv, nf = max(1, len(s.get("variants", []))), len(s["fine"]["dp"])
+        chain = s.get("chain", True)
+        for rule, n in (("coarse", nv if chain else 0), ("direct", nv * nf), ("initial_conditions", nv * nf * chain),
+                        ("restart", nv * nf * chain), ("analyse", 1)):
+            if n:
+                jobs[rule] = jobs.get(rule, 0) + n
+    jobs["total"] = sum(jobs.values())
+    return jobs
 
 
 @pytest.fixture(scope="module")

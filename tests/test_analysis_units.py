@@ -1,0 +1,87 @@
+"""Units of the small functions every study figure rests on, on synthetic inputs with known
+answers: the steady-state test, the Fourtakas series (its 1e-9 claim), the Martin & Moyce front
+error, the chain saving and the cluster resource estimate."""
+import math
+
+import numpy as np
+import pytest
+from numba import njit
+
+from sphcore.analysis.study import chain_saving, front_error, martin_moyce
+from sphcore.estimate import Estimate, job_resources
+from sphcore.physics.density_diffusion import pow1m
+from sphcore.solver import is_steady
+
+SPEC = {"quantities": ["u"], "window": 0.5, "rtol": 0.01, "atol": 0.0, "min_time": 0.0}
+
+
+def history(t, u):
+    return [(float(a), {"u": float(b)}) for a, b in zip(t, u)]
+
+
+def test_is_steady():
+    t = np.linspace(0, 2, 41)  # outputs every 0.05 s
+    settling = 1 - np.exp(-t / 0.1)  # within 1% of its mean after about t = 0.5
+    assert is_steady(history(t, settling), SPEC)
+    assert not is_steady(history(t[t <= 0.4], settling[t <= 0.4]), SPEC)  # the window is not yet covered
+    assert not is_steady(history(t, 1 - np.exp(-t / 1.0)), SPEC)  # still drifting by 3% over 0.5 s
+    assert not is_steady(history(t, settling), {**SPEC, "min_time": 1.8})  # the window must start after it
+    wobble = 1e-4 * np.sin(40 * t)  # around zero: rtol cannot hold, atol does
+    assert not is_steady(history(t, wobble), SPEC)
+    assert is_steady(history(t, wobble), {**SPEC, "atol": 3e-4})
+    assert not is_steady(history(t, np.where(t > 1.9, np.nan, settling)), SPEC)
+    assert not is_steady(history([0.0, 0.6], [1.0, 1.0]), SPEC)  # fewer than 3 samples in the window
+
+
+@njit
+def _pow1m(x, a):
+    return pow1m(x, a)
+
+
+@pytest.mark.parametrize("a", [1 / 7, 1 / 1.4])
+def test_pow1m_series_meets_its_claim(a):
+    x = np.concatenate([-np.logspace(-10, -2, 200), np.logspace(-10, -2, 200)])
+    exact = np.array([math.expm1(a * math.log1p(v)) for v in x])
+    got = np.array([_pow1m(v, a) for v in x])
+    rel = np.abs(got / exact - 1)
+    print(f"pow1m, a = {a:.4f}: largest relative error {rel.max():.2e} for |x| <= 1e-2")
+    assert rel.max() < 2e-11
+    assert _pow1m(0.5, a) == (1.5) ** a - 1.0  # beyond the series' range: pow itself
+
+
+def test_front_error_against_martin_moyce():
+    T_ref, Z_ref = martin_moyce()
+    a = 1.0
+    t = np.linspace(0, 1.0, 4001)  # the front sampled like a run's monitors (resampling costs < 1e-4)
+    T = t * math.sqrt(2 * 9.81 / a)
+    exact = np.interp(T, T_ref, Z_ref)
+    assert front_error(t, exact * a) < 1e-4
+    # a run that leads the experiment by dT = 0.1: the free shift takes it out
+    assert front_error(t, np.interp(T + 0.1, T_ref, Z_ref) * a) < 1e-4
+    assert front_error(t, np.interp(T + 0.1, T_ref, Z_ref) * a, max_shift=0.0) > 0.02
+    # 5% too far everywhere: 5% without the shift; the free shift hides two thirds of it (1.6%)
+    assert front_error(t, 1.05 * exact * a, max_shift=0.0) == pytest.approx(0.05, abs=1e-4)
+    assert front_error(t, 1.05 * exact * a) < 0.02
+    assert math.isnan(front_error(t[:20], exact[:20]))  # the run ends before T = 1.5
+
+
+def test_chain_saving():
+    def rec(cost, steady=1, q=1.0, err=0.01, t_steady=-1.0):
+        return {"cost_s": cost, "steady": steady, "steady_quantity": q, "error": err, "time_to_steady_s": t_steady}
+    rows = {("coarse", "c", "base"): rec(10.0), ("ic", "f", "base"): rec(2.0),
+            ("restart", "f", "base"): rec(20.0, q=1.02, err=0.03), ("direct", "f", "base"): rec(80.0, t_steady=1.2)}
+    (s,) = chain_saving(rows, "c", "u")
+    assert s["chain_s"] == 32.0 and s["chain_over_direct"] == 0.4
+    assert s["relative_difference"] == pytest.approx(0.02, rel=1e-12)
+    assert s["restart_error"] == 0.03 and s["direct_time_to_steady_s"] == 1.2
+
+
+def test_job_resources():
+    spec = {"safety": 2.0, "mem_base_mb": 500.0, "kb_per_particle": 1.0, "particle_steps_per_s": 1e6,
+            "min_runtime": 1}
+    est = Estimate(particles=10240, steps=3000, particle_steps=10240 * 3000.0)
+    # memory 2 (500 + 10240 / 1024) = 1020 MB; time 2 x 3.072e7 / (1e6 x 2 threads) = 30.72 s -> the floor
+    assert job_resources(est, 2, spec) == (1020, 1)
+    big = Estimate(particles=10240, steps=300000, particle_steps=10240 * 300000.0)
+    assert job_resources(big, 2, spec) == (1020, 52)  # 3072 s = 51.2 min, rounded up
+    assert job_resources(big, 2, spec, attempt=2) == (2040, 103)  # a retry doubles both
