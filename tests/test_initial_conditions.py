@@ -134,12 +134,12 @@ def test_tilted_surface_is_reproduced():
 
 def test_restart_is_quiescent(coarse_tank, tmp_path):
     path, _ = coarse_tank
-    sc = fine_scene(0.03, "time.tmax=0.5", "time.output_interval=0.01")
+    sc = fine_scene(0.03, "time.duration=0.5", "time.output_interval=0.01")
     ic = remap(read_source(path), sc)
     write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)
     Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart").run()
     Run(sc, tmp_path / "fresh_hydro").run()
-    Run(fine_scene(0.03, "time.tmax=0.5", "time.output_interval=0.01", "initial.density=uniform"),
+    Run(fine_scene(0.03, "time.duration=0.5", "time.output_interval=0.01", "initial.density=uniform"),
         tmp_path / "fresh_uniform").run()
     ke = {k: float(xr.open_dataset(tmp_path / k / "monitors.nc").kinetic_energy.mean())
           for k in ("restart", "fresh_hydro", "fresh_uniform")}
@@ -207,8 +207,12 @@ def test_cli_round_trip(coarse_tank, tmp_path):
     assert "removed above the previous surface" in r.stdout and out.with_suffix(".png").is_file()
     assert (out.parent / "vtk" / "particles.pvd").is_file()
     r = sphcore("run", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03", "--initial", str(out), "--out",
-                str(tmp_path / "fine"), "--set", "time.tmax=0.01", "--set", "time.output_interval=0.01", "--quiet")
+                str(tmp_path / "fine"), "--set", "time.duration=0.01", "--set", "time.output_interval=0.01", "--quiet")
     assert r.returncode == 0, r.stderr
+    with xr.open_dataset(path) as src, xr.open_dataset(out) as ic, xr.open_dataset(tmp_path / "fine" / "state.nc") as f:
+        t_src = float(src.time.values[-1])  # the restart continues the source's clock
+        assert float(ic.time.values[0]) == t_src and float(f.time.values[0]) == t_src
+        assert float(f.time.values[-1]) >= t_src + 0.01
     r = sphcore("run", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.02", "--initial", str(out), "--out",
                 str(tmp_path / "wrongdp"), "--quiet")
     assert r.returncode == 2 and "--dp 0.03" in r.stderr and not (tmp_path / "wrongdp").exists()

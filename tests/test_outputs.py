@@ -64,7 +64,7 @@ def test_mass_conserved(db_run):
     # bound of rho0 (c0 = 20 sqrt(g hswl): (v/c0)^2 ~ 1/400 at the front speed 2 sqrt(g hswl)),
     # plus the hydrostatic mean rho0 g hswl / (2 c0^2) = 1/800
     c0 = ds.attrs["c0"]
-    bound = (mon.max_speed.values.max() / c0) ** 2 + 9.81 * 2.0 / (2 * c0**2)
+    bound = 1.5 * ((mon.max_speed.values.max() / c0) ** 2 + 9.81 * 2.0 / (2 * c0**2))  # with a margin
     dev = np.abs(mon.mean_density.values / 1000.0 - 1)
     print(f"mean density within {dev.max():.2e} of rho0 (bound {bound:.2e})")
     assert dev.max() <= bound

@@ -1,6 +1,7 @@
 """Hard cases that must stay numerically stable: no NaN, no exclusion at all, no fluid through a
-wall, densities within the limits. The open tanks get a domain top far above them, so a splash
-cannot leave the domain: any excluded particle is a failure, reported with where it went."""
+wall, densities within the limits. The open dam-break tanks get walls and a domain top far above
+the splash, so no particle can leave over them: any excluded particle is a failure, reported with
+where it went."""
 import numpy as np
 
 from .conftest import run_scene
@@ -29,11 +30,16 @@ def check_contained(st, lo, hi, dim, dp, shift=None, open_top=False):
     assert rho.min() >= 700 and rho.max() <= 1300
 
 
+# the dam-break tank's walls raised from 3 m to 6 m and the domain top to 8 m: the splash up the
+# walls (over 3 m at t = 1.7 and 2.4 s) stays in the tank
+HIGH_WALLS = ["geometry[0].max=[4.0, 6.0]", "domain.max=[4.2, 8.0]"]
+
+
 def test_violent_dambreak_2d_to_3s(tmp_path):
-    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=3.0", "time.output_interval=0.1",
-                                                     "domain.max=[4.2, 8.0]"], dp=0.05)
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=3.0", "time.output_interval=0.1", *HIGH_WALLS],
+                           dp=0.05)
     print(s.text())
-    check_contained(st, (0.0, 0.0), (4.0, 3.0), 2, 0.05, open_top=True)
+    check_contained(st, (0.0, 0.0), (4.0, 6.0), 2, 0.05, open_top=True)
     assert np.isfinite(mon.kinetic_energy.values).all()
     assert s.t_end >= 3.0 and int(mon.excluded_count.values[-1]) == 0
 
@@ -50,11 +56,10 @@ def test_dambreak_3d(tmp_path):
 def test_mdbc_dambreak_to_T8(tmp_path):
     # T = t sqrt(2 g / a) = 8 with a = 1 m: t = 1.81 s; mDBC no-slip walls (slip 2)
     dp = 0.05
-    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=1.81", "time.output_interval=0.05",
-                                                     "domain.max=[4.2, 8.0]", "boundary.default.method=mdbc",
-                                                     "boundary.default.slip=2"], dp=dp)
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=1.81", "time.output_interval=0.05", *HIGH_WALLS,
+                                                     "boundary.default.method=mdbc", "boundary.default.slip=2"], dp=dp)
     print(s.text())
-    check_contained(st, (0.0, 0.0), (4.0, 3.0), 2, dp, open_top=True)
+    check_contained(st, (0.0, 0.0), (4.0, 6.0), 2, dp, open_top=True)
     assert np.isfinite(mon.kinetic_energy.values).all() and s.t_end >= 1.81
 
 

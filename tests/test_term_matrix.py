@@ -55,7 +55,9 @@ def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, 
     from sphcore.scene import load_scene
     from sphcore.solver import Run
     from .conftest import SCENES
+    # at dp 0.1 the walls' ceil(2h/dp) layers need a wider domain than the scene's
     sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false", "time.tmax=0.1", "time.output_interval=0.05",
+                                                 "domain={min: [-0.5, -0.5], max: [4.5, 3.5]}",
                                                  f"time.integrator={integ}", *WALLS[wall], *VISC[visc], *DDT[ddt],
                                                  *KERNEL[kernel]], dp=0.1)
     run = Run(sc, tmp_path / "r")

@@ -34,9 +34,10 @@ def test_hydrostatic_tank_dbc(shared_runs):
     print(f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
           f"gap {gap:.3f} dp above the initial layer, KE/mass {ke_per_mass / (G * H):.2e} gH")
     assert abs(err_mid) < 0.03
-    # the kernel-sum gauge on the interface reads low: half its support is wall (DBC's known gap)
-    assert -0.10 < err_bot < 0.0
-    assert 0.0 < gap < 0.5  # DBC holds the fluid off the wall: a gap, but under dp/2
+    # the gauge on the interface (y = 0, fluid within its kernel sum) reads 2% low (measured -2.0%)
+    assert abs(err_bot) < 0.03
+    # the fluid stays where it was drawn, dp from the first wall layer (measured -0.0004 dp)
+    assert abs(gap) < 0.05
     assert ke_per_mass < 1e-4 * G * H
     assert sum(s.excluded.values()) == 0
 
