@@ -53,3 +53,8 @@ def still_tank(shared_runs, overrides=(), dp=0.045, H=0.9):
     """The still tank (hydrostatic_tank_2d, 20 layers at dp = 0.045) run for 5 sqrt(H/g)."""
     return shared_runs("hydrostatic_tank_2d", [f"time.tmax={5 * math.sqrt(H / 9.81)}", "time.output_interval=0.01",
                                                *overrides], dp)
+
+
+# the start-up Poiseuille channel at L/40 as the validation tests run it (DBC; mDBC no-slip)
+POISEUILLE = {"dbc": ["time.output_interval=0.02"],
+              "mdbc": ["time.output_interval=0.0225", "boundary.default.method=mdbc", "boundary.default.slip=2"]}

@@ -13,7 +13,7 @@ from sphcore.kernels import evaluate, make_kernel
 from sphcore.scene import SceneError, load_scene
 from sphcore.solver import Run
 
-from .conftest import SCENES, run_scene
+from .conftest import POISEUILLE, SCENES, run_scene
 
 G = 9.81
 
@@ -151,25 +151,24 @@ def test_restart_is_quiescent(coarse_tank, tmp_path):
 
 
 @pytest.mark.parametrize("walls", ["dbc", "mdbc"])
-def test_channel_at_steady_state_keeps_its_flow(tmp_path, walls):
+def test_channel_at_steady_state_keeps_its_flow(tmp_path, shared_runs, walls):
     # Poiseuille at L/20 run to steady state, remapped to L/40 and restarted until steady; the
-    # restart must sit on the fine steady state (a direct L/40 run), within 2% in mean velocity.
-    # With mDBC (slip 2) the normals are regenerated at the new dp.
-    over = ["time.output_interval=0.1"] + (["boundary.default.method=mdbc", "boundary.default.slip=2"]
-                                            if walls == "mdbc" else [])
+    # restart must sit on the fine steady state (the direct L/40 run the validation tests use),
+    # within 2% in mean velocity. With mDBC (slip 2) the normals are regenerated at the new dp.
+    over = POISEUILLE[walls]
     s, st, mon = run_scene(tmp_path, "poiseuille_2d", over, dp=5e-5, name="coarse")
     sc = load_scene(SCENES / "poiseuille_2d.yaml", ["output.vtk=false", *over])
     ic = remap(read_source(tmp_path / "coarse" / "state.nc"), sc)
     write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)
     Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart").run()
-    Run(sc, tmp_path / "direct").run()
+    direct = shared_runs("poiseuille_2d", over)[1]
 
-    def mean_u(name, k=-1):
-        d = xr.open_dataset(tmp_path / name / "state.nc")
+    def mean_u(d, k=-1):
         fl = (d.kind.values == 0) & (d.status.values[k] == 0)
         return float(d.vel.values[k, fl, 0].mean())
 
-    u_ic, u_restart, u_direct = mean_u("ic"), mean_u("restart"), mean_u("direct")
+    u_ic, u_restart = (mean_u(xr.open_dataset(tmp_path / n / "state.nc")) for n in ("ic", "restart"))
+    u_direct = mean_u(direct)
     print(f"channel ({walls}): mean u at remap {u_ic:.4g}, after the restart {u_restart:.4g}, direct fine {u_direct:.4g}")
     assert abs(u_restart / u_direct - 1) < 0.02
     assert ic.report["hydrostatic_fallback"] == 0

@@ -15,7 +15,7 @@ from sphcore.physics.mdbc import solve_small
 from sphcore.scene import load_scene
 from sphcore.solver import Run
 
-from .conftest import SCENES, reference, run_scene, still_tank
+from .conftest import POISEUILLE, SCENES, reference, run_scene, still_tank
 
 G = 9.81
 MDBC = ["boundary.default.method=mdbc"]
@@ -129,12 +129,12 @@ def channel_profile(st, k, L, dp, u_ref, at=(0.5,)):
     return [float(u[abs(y - e) < 0.6 * dp / L].mean()) for e in at]
 
 
-def test_poiseuille_mdbc_slip_modes(tmp_path):
+def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
     ref = reference("poiseuille_startup_series.csv")
     L, umax, dp, F = 1e-3, 1.25e-5, 2.5e-5, 1e-4
     for slip in (2, 11):
-        s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.0225", *MDBC,
-                                                           f"boundary.default.slip={slip}"], name=f"s{slip}")
+        over = POISEUILLE["mdbc"] if slip == 2 else ["time.output_interval=0.0225", *MDBC, f"boundary.default.slip={slip}"]
+        s, st, mon = shared_runs("poiseuille_2d", over)
         assert st.attrs["steady"] == 1
         for tau, col in ((0.1125, "tau_0.1125"), (st.time.values[-1], "tau_inf")):
             k = int(np.argmin(abs(st.time.values - tau)))

@@ -11,7 +11,7 @@ import pytest
 
 from sphcore.analysis.study import front_error
 
-from .conftest import reference, run_scene, still_tank
+from .conftest import POISEUILLE, reference, run_scene, still_tank
 
 G = 9.81
 
@@ -42,9 +42,9 @@ def test_hydrostatic_tank_dbc(shared_runs):
     assert sum(s.excluded.values()) == 0
 
 
-def test_poiseuille_dbc(tmp_path):
+def test_poiseuille_dbc(shared_runs):
     ref = reference("poiseuille_startup_series.csv")
-    s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.output_interval=0.02"])
+    s, st, mon = shared_runs("poiseuille_2d", POISEUILLE["dbc"])
     L, umax, dp = 1e-3, 1.25e-5, 2.5e-5
     fluid = st.kind.values == 0
     assert st.attrs["steady"] == 1  # the run stopped itself at steady state (scene's steady block)
