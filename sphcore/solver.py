@@ -563,10 +563,10 @@ class Run:
         checkpoint, raise."""
         tmax = self.t_end()
         self.out.mkdir(parents=True, exist_ok=True)
-        with RunLock(self.out):
-            return self._loop(tmax)
+        with RunLock(self.out) as lock:
+            return self._loop(tmax, lock)
 
-    def _loop(self, tmax) -> Summary:
+    def _loop(self, tmax, lock) -> Summary:
         sc = self.scene
         self._t_start = wallclock.perf_counter()
         self._timing = False
@@ -604,6 +604,7 @@ class Run:
                         self.t_steady = self.t
                         break
                 now = wallclock.perf_counter()
+                lock.beat(now)
                 if (every_steps and self.step % every_steps == 0) or (every_s and now - last_ckpt > every_s):
                     self.write_checkpoint()
                     last_ckpt = now

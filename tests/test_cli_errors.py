@@ -83,3 +83,27 @@ def test_a_second_run_into_a_busy_directory_is_refused(tmp_path):
     with xr.open_dataset(out / "state.nc") as st:
         assert st.attrs["complete"] == 1 and float(st.time.values[-1]) >= 0.4
     assert not (out / ".sphcore.lock").exists()
+
+
+def test_stale_locks_are_taken_over(tmp_path):
+    # a lock left by a killed run on this host (its process is gone), and one from another host
+    # that stopped beating more than STALE_S ago, do not block a new run; a fresh one does
+    import json
+    import os
+    from sphcore.io import lock
+    d = tmp_path / "run"
+    d.mkdir()
+    path = d / lock.NAME
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    path.write_text(json.dumps({"pid": int(dead.stdout), "host": lock.socket.gethostname(), "started": "-"}))
+    assert lock.holder(d) is None
+    path.write_text(json.dumps({"pid": 1, "host": "another-node", "started": "-"}))
+    assert lock.holder(d)["host"] == "another-node"
+    with pytest.raises(lock.RunLocked, match="another-node"):
+        lock.refuse_if_locked(d)
+    old = time.time() - lock.STALE_S - 10
+    os.utime(path, (old, old))
+    assert lock.holder(d) is None
+    with lock.RunLock(d):  # taken over
+        assert json.loads(path.read_text())["pid"] == os.getpid()
+    assert not path.exists()

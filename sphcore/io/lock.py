@@ -3,7 +3,9 @@
 `sphcore run` takes OUT/.sphcore.lock (created exclusively) before it writes anything and
 removes it when it ends; a second run into the same directory is refused at once with the
 holder's process id, host and start time. A lock whose process is gone (a killed run) is
-stale and taken over."""
+stale and taken over. The holder touches the file every BEAT_S seconds, so a lock from another
+host (a cluster job killed on another node, whose process cannot be asked) counts as stale once
+it has not been touched for STALE_S seconds."""
 import json
 import os
 import socket
@@ -11,6 +13,8 @@ import time
 from pathlib import Path
 
 NAME = ".sphcore.lock"
+BEAT_S = 30.0  # [s] wall time between touches of a held lock
+STALE_S = 300.0  # [s] a lock of another host untouched this long is stale
 
 
 class RunLocked(RuntimeError):
@@ -31,6 +35,12 @@ def holder(out_dir) -> dict | None:
             return None  # that run has died: the lock is stale
         except PermissionError:
             pass
+    else:
+        try:
+            if time.time() - path.stat().st_mtime > STALE_S:
+                return None  # another host's run that stopped beating
+        except FileNotFoundError:
+            return None  # it ended meanwhile
     return info
 
 
@@ -48,6 +58,13 @@ class RunLock:
 
     def __init__(self, out_dir):
         self.path = Path(out_dir) / NAME
+        self.last = -float("inf")
+
+    def beat(self, now):
+        """Touch the lock when BEAT_S have passed since the last touch (now: a perf_counter)."""
+        if now - self.last > BEAT_S:
+            os.utime(self.path)
+            self.last = now
 
     def __enter__(self):
         info = {"pid": os.getpid(), "host": socket.gethostname(),
