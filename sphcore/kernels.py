@@ -10,10 +10,9 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from numba import types
 from numba.extending import overload
 
-from ._jit import jit
+from ._jit import jit, term_class
 
 # W = ad (1 - q/2)^4 (2q + 1),  F = fc (1 - q/2)^3 with fc = -5 ad / h^2
 Wendland = namedtuple("Wendland", ["h", "ih", "ad", "fc"])
@@ -34,10 +33,6 @@ def make_kernel(name: str, h: float, dim: int):
     raise ValueError(f"unknown kernel {name!r}; expected one of {KERNELS}")
 
 
-def _is(k, cls):
-    return isinstance(k, types.BaseNamedTuple) and k.instance_class is cls
-
-
 def kernel_w(k, r):
     """Kernel value W(r) (jitted code only)."""
 
@@ -48,7 +43,7 @@ def kernel_f(k, r):
 
 @overload(kernel_w, inline="always")
 def _kernel_w(k, r):
-    if _is(k, Wendland):
+    if term_class(k) is Wendland:
         def w_wendland(k, r):
             q = r * k.ih
             if q >= 2.0:
@@ -56,7 +51,7 @@ def _kernel_w(k, r):
             t = 1.0 - 0.5 * q
             return k.ad * t * t * t * t * (2.0 * q + 1.0)
         return w_wendland
-    if _is(k, CubicSpline):
+    if term_class(k) is CubicSpline:
         def w_cubic(k, r):
             q = r * k.ih
             if q >= 2.0:
@@ -70,7 +65,7 @@ def _kernel_w(k, r):
 
 @overload(kernel_f, inline="always")
 def _kernel_f(k, r):
-    if _is(k, Wendland):
+    if term_class(k) is Wendland:
         def f_wendland(k, r):
             q = r * k.ih
             if q >= 2.0:
@@ -78,7 +73,7 @@ def _kernel_f(k, r):
             t = 1.0 - 0.5 * q
             return k.fc * t * t * t
         return f_wendland
-    if _is(k, CubicSpline):
+    if term_class(k) is CubicSpline:
         def f_cubic(k, r):
             q = r * k.ih
             if q >= 2.0:

@@ -12,10 +12,9 @@ DBC wall but sums mDBC walls like fluid, with their ghost-interpolated density.
 """
 from collections import namedtuple
 
-from numba import types
 from numba.extending import overload
 
-from .._jit import jit
+from .._jit import jit, term_class, type_flag
 
 # c = delta 2h c0 [m^2/s]
 MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])
@@ -55,21 +54,17 @@ def pow1m(x, a):
         1.0 + (a - 3.0) * x * 0.25 * (1.0 + (a - 4.0) * x * 0.2))))
 
 
-def _cls(t):
-    return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
-
-
 def ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     """Contribution of fluid neighbour b to D_a [kg/m^3/s], ir = 1/(r^2 + eta^2) (jitted only)."""
 
 
 @overload(ddt_pair, inline="always")
 def _ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    if _cls(ddt) is MolteniColagrossi:
+    if term_class(ddt) is MolteniColagrossi:
         def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
             return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
         return molteni
-    if _cls(ddt) in (Fourtakas, FourtakasFull):
+    if term_class(ddt) in (Fourtakas, FourtakasFull):
         def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
             x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
             rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
@@ -77,27 +72,11 @@ def _ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
         return fourtakas
 
 
+@type_flag(lambda cls: cls is not FourtakasFull)
 def cancels_near_boundary(ddt):
     """True when a boundary neighbour switches the particle's whole DDT off (jitted only)."""
 
 
-@overload(cancels_near_boundary, inline="always")
-def _cancels_near_boundary(ddt):
-    cancel = _cls(ddt) is not FourtakasFull
-
-    def impl(ddt):
-        return cancel
-    return impl
-
-
+@type_flag(lambda cls: cls is MolteniColagrossi)
 def sums_mdbc_walls(ddt):
     """True when mDBC wall neighbours enter the sum like fluid ones (jitted only)."""
-
-
-@overload(sums_mdbc_walls, inline="always")
-def _sums_mdbc_walls(ddt):
-    sums = _cls(ddt) is MolteniColagrossi
-
-    def impl(ddt):
-        return sums
-    return impl

@@ -8,8 +8,9 @@ Laminar (Lo & Shao 2002):
 """
 from collections import namedtuple
 
-from numba import types
 from numba.extending import overload
+
+from .._jit import term_class, type_flag
 
 Artificial = namedtuple("Artificial", ["alpha_c0_h"])  # alpha c0 h [m^2/s]
 Laminar = namedtuple("Laminar", ["nu4"])  # 4 nu [m^2/s]
@@ -37,32 +38,20 @@ def viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
     scalar, so the pair loop accumulates one vector along r_ab."""
 
 
-def acts_along_velocity(visc):
-    """True when the model has an s_v part (jitted code only; a compile-time constant)."""
-
-
-def _cls(t):
-    return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
-
-
 @overload(viscous_scalars, inline="always")
 def _viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
-    if _cls(visc) is Artificial:
+    if term_class(visc) is Artificial:
         def artificial(visc, vr, r2, ir, F, rho_a, rho_b):
             # -Pi_ab F with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab), approaching pairs
             # only: min() rather than a test that the pair loop would mispredict half the time
             return 2.0 * visc.alpha_c0_h * min(vr, 0.0) * F * ir / (rho_a + rho_b), 0.0
         return artificial
-    if _cls(visc) is Laminar:
+    if term_class(visc) is Laminar:
         def laminar(visc, vr, r2, ir, F, rho_a, rho_b):
             return 0.0, visc.nu4 * F * r2 * ir / (rho_a + rho_b)
         return laminar
 
 
-@overload(acts_along_velocity, inline="always")
-def _acts_along_velocity(visc):
-    along = _cls(visc) is Laminar
-
-    def impl(visc):
-        return along
-    return impl
+@type_flag(lambda cls: cls is Laminar)
+def acts_along_velocity(visc):
+    """True when the model has an s_v part (jitted code only; a compile-time constant)."""
