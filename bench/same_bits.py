@@ -1,0 +1,89 @@
+"""Do two versions of sphcore give the same bits? Runs every shipped scene briefly with this
+tree and with a git revision (checked out into a temporary worktree and imported from there),
+at the same threads, and compares every variable of state.nc and monitors.nc bit for bit.
+
+    python bench/same_bits.py REV [--tmax 0.02] [--dp-scale 2.5] [--threads 2]
+
+For a restructuring that must not change results (compare against the commit before it).
+Prints one line per scene: identical, or the variables that differ and by how much.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+ROOT = Path(__file__).resolve().parents[1]
+CHILD = r"""
+import sys
+from sphcore._jit import set_threads
+set_threads(int(sys.argv[4]))
+from sphcore.scene import load_scene
+from sphcore.solver import Run
+sc = load_scene(sys.argv[1], ["output.vtk=false", f"time.tmax={sys.argv[3]}",
+                              f"time.output_interval={float(sys.argv[3]) / 2}"], float(sys.argv[5]))
+Run(sc, sys.argv[2]).run()
+"""
+
+
+def run(code_dir, scene, out, args, dp):
+    env = dict(os.environ, PYTHONPATH=str(code_dir))
+    r = subprocess.run([sys.executable, "-c", CHILD, str(scene), str(out), str(args.tmax), str(args.threads),
+                        str(dp)], env=env, capture_output=True, text=True, cwd=code_dir)
+    if r.returncode != 0:
+        raise RuntimeError(f"{scene.name} with {code_dir}: {r.stderr.strip().splitlines()[-1]}")
+
+
+def differences(a, b):
+    """Variables of two netCDF files that differ, with the largest absolute difference."""
+    out = []
+    with xr.open_dataset(a) as x, xr.open_dataset(b) as y:
+        for v in sorted(set(x.data_vars) | set(y.data_vars)):
+            if v not in x or v not in y:
+                out.append(f"{v} (only in one)")
+            elif x[v].shape != y[v].shape:
+                out.append(f"{v} (shape {x[v].shape} vs {y[v].shape})")
+            elif not np.array_equal(x[v].values, y[v].values, equal_nan=True):
+                d = np.nanmax(np.abs(x[v].values.astype(float) - y[v].values.astype(float)))
+                out.append(f"{v} (max diff {d:.3g})")
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("rev", help="the git revision to compare against, e.g. HEAD~1")
+    ap.add_argument("--tmax", type=float, default=0.02, help="simulated time per scene [s]")
+    ap.add_argument("--dp-scale", type=float, default=2.5, help="run each scene at this times its dp")
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args()
+    import yaml
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        old = tmp / "old"
+        subprocess.run(["git", "worktree", "add", "-q", "--detach", str(old), args.rev], cwd=ROOT, check=True)
+        try:
+            same = 0
+            scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+            for scene in scenes:
+                dp = args.dp_scale * float(yaml.safe_load(scene.read_text())["dp"])
+                try:
+                    for name, code in (("new", ROOT), ("old", old)):
+                        run(code, scene, tmp / name / scene.stem, args, dp)
+                except RuntimeError as e:
+                    print(f"{scene.stem:28s} not compared: {e}")
+                    continue
+                diff = [f"{f}: {d}" for f in ("state.nc", "monitors.nc")
+                        for d in differences(tmp / "new" / scene.stem / f, tmp / "old" / scene.stem / f)]
+                same += not diff
+                print(f"{scene.stem:28s} " + ("identical" if not diff else "DIFFERS " + "; ".join(diff)))
+            print(f"{same} of {len(scenes)} scenes bit-identical to {args.rev}")
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(old)], cwd=ROOT)
+
+
+if __name__ == "__main__":
+    main()
