@@ -57,7 +57,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("rev", help="the git revision to compare against, e.g. HEAD~1")
     ap.add_argument("--tmax", type=float, default=0.02, help="simulated time per scene [s]")
-    ap.add_argument("--dp-scale", type=float, default=2.5, help="run each scene at this times its dp")
+    ap.add_argument("--dp-scale", type=float, default=2.5, help="run each scene at this times its dp (or at its "
+                    "own dp where that is refused)")
     ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args()
     import yaml
@@ -69,12 +70,16 @@ def main():
             same = 0
             scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
             for scene in scenes:
-                dp = args.dp_scale * float(yaml.safe_load(scene.read_text())["dp"])
-                try:
-                    for name, code in (("new", ROOT), ("old", old)):
-                        run(code, scene, tmp / name / scene.stem, args, dp)
-                except RuntimeError as e:
-                    print(f"{scene.stem:28s} not compared: {e}")
+                dp0 = float(yaml.safe_load(scene.read_text())["dp"])
+                for dp in (args.dp_scale * dp0, dp0):  # the scene's own dp where the coarser one is refused
+                    try:
+                        for name, code in (("new", ROOT), ("old", old)):
+                            run(code, scene, tmp / name / scene.stem, args, dp)
+                        break
+                    except RuntimeError as e:
+                        error = e
+                else:
+                    print(f"{scene.stem:28s} not compared: {error}")
                     continue
                 diff = [f"{f}: {d}" for f in ("state.nc", "monitors.nc")
                         for d in differences(tmp / "new" / scene.stem / f, tmp / "old" / scene.stem / f)]
