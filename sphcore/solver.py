@@ -9,7 +9,7 @@ Timers exclude the first step, which carries numba's compilation (reported as `s
 """
 from __future__ import annotations
 
-import ast
+import json
 import math
 import signal
 import time as wallclock
@@ -21,7 +21,6 @@ import numpy as np
 import yaml
 
 from . import __version__
-from .analysis import gauges as gauge_ops
 from . import boundaries, motion
 from .constants import ACTIVE, FLUID, MOVING, STATUS_NAMES
 from .geometry.build import Particles, build_particles
@@ -32,6 +31,7 @@ from .io.lock import RunLock
 from .io.netcdf import Appender, StateFileError, read_snapshot
 from .io.vtk import Series
 from .model import Model, initial_density, make_model
+from .monitors import measure, monitor_series
 from .neighbours import gather_rows, sort_by_cell, wrap_periodic
 from .physics.eos import pressure
 from .physics.forces import NoPen, Walls, count_fluid, interact
@@ -183,6 +183,7 @@ class Run:
         self.excluded = Counter()
         self.dt_min_hits = 0
         self.timers = Counter()
+        self._timing = False  # per-term timers run once the first (compiling) step is done
         self.startup_s = 0.0
         self.wall_before = 0.0  # wall time of the part of the run before a resume
         self.cells = None
@@ -276,19 +277,21 @@ class Run:
         count_fluid(st.kind, self.nfluid)
         pressure(m.eos, st.rho, st.p)
 
-    def _interact(self, with_mode1=True):
+    def _interact(self, t0, with_mode1=True):
+        """Forces of the sorted state from the clock reading t0; returns the clock after them.
+        The mDBC ghost update and the pair loop are timed apart (`mdbc`, `forces`)."""
         st, m = self.state, self.model
         walls = nopen = None
         if m.mdbc:
-            t0 = wallclock.perf_counter()
             self._walls(with_mode1)
-            self._tick("mdbc", t0)
+            t0 = self._tick("mdbc", t0)
             walls = self.walls
             if self.npen is not None:
                 a = st.aux
                 nopen = NoPen(m.dp, a["nopen"], a["normal"], a["normal_dist"])
         interact(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, self.cells, self.nfluid, m.kernel, m.visc,
                  m.ddt, m.tensile, walls, nopen, self.npen, self.ace, self.drho, self.vdt)
+        return self._tick("forces", t0)
 
     def _n_active(self):
         return int(self.cells.start[-2])
@@ -314,8 +317,7 @@ class Run:
         t0 = wallclock.perf_counter()
         self._sort()
         t0 = self._tick("neighbours", t0)
-        self._interact()
-        t0 = self._tick("forces", t0)
+        t0 = self._interact(t0)
         dt_n = self._time_step()
         t0 = self._tick("dt", t0)
         n = self._n_active()
@@ -330,8 +332,7 @@ class Run:
             t0 = self._tick("integration", t0)
             self._sort()
             t0 = self._tick("neighbours", t0)
-            self._interact(with_mode1=False)
-            t0 = self._tick("forces", t0)
+            t0 = self._interact(t0, with_mode1=False)
             self.dt_next = min(dt_n, self._time_step())
             t0 = self._tick("dt", t0)
             a = st.aux
@@ -352,56 +353,12 @@ class Run:
 
     # -- measurements and outputs ------------------------------------------------------------
     def monitors(self) -> dict:
-        """Energy, extremes, counts and gauges of the current state (sorts it first)."""
-        st, m = self.state, self.model
+        """The monitors of the current state (sorted first, and with mDBC the walls' densities and
+        pressures updated as the next step will see them)."""
         self._sort()
-        if m.mdbc:  # the walls' densities and pressures as the next step will see them
+        if self.model.mdbc:
             self._walls(True)
-        fl = (st.kind == FLUID) & (st.status == ACTIVE)
-        v2 = (st.vel[fl] ** 2).sum(1)
-        out = {"kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
-               "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
-               "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
-               "fluid_count": int(fl.sum()),
-               "excluded_count": int((st.status != ACTIVE).sum()),
-               "dt": self.dt, "step": self.step}
-        for g in m.scene.gauges:
-            out.update(self._gauge(g))
-        return out
-
-    def _gauge(self, g):
-        st, m = self.state, self.model
-        dim = m.dim
-        name = g["name"]
-        if g["type"] in ("pressure", "velocity"):
-            pt = np.zeros((1, 3))
-            pt[0, :dim] = g["point"]
-            p, v = gauge_ops.point_values(pt, st, self.cells, m.grid, m.kernel, g["kclimit"], g["of"] == "fluid")
-            if g["type"] == "pressure":
-                return {name: float(p[0])}
-            return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}
-        if g["type"] == "elevation":
-            z = gauge_ops.elevation_columns([g["point"]], st, self.cells, m.grid, m.kernel, dim,
-                                            m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1],
-                                            0.5 * m.dp)
-            return {name: float(z[0])}
-        ax = "xyz".index(g["axis"])
-        fl = (st.kind == FLUID) & (st.status == ACTIVE)
-        return {name: float(st.pos[fl, ax].max()) if fl.any() else math.nan}
-
-    def _monitor_series(self):
-        m = self.model
-        units = {"kinetic_energy": "J" if m.dim == 3 else "J/m", "max_speed": "m/s",
-                 "mean_density": "kg/m^3", "fluid_count": "1", "excluded_count": "1", "dt": "s", "step": "1"}
-        types = {"fluid_count": "i8", "excluded_count": "i8", "step": "i8"}
-        series = {k: (("time",), types.get(k, "f8"), u) for k, u in units.items()}
-        for g in m.scene.gauges:
-            if g["type"] == "velocity":
-                for d in range(m.dim):
-                    series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", "m/s")
-            else:
-                series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
-        return series
+        return measure(self.state, self.cells, self.model, self.dt, self.step)
 
     def _attrs(self):
         m = self.model
@@ -433,7 +390,7 @@ class Run:
         attrs = self._attrs()
         self.state_nc = Appender(self.out / self.state_name, {"particle": n, "dim": dim}, static, series,
                                  attrs, resume_records=records and records[0])
-        self.monitors_nc = Appender(self.out / "monitors.nc", {}, {}, self._monitor_series(), attrs,
+        self.monitors_nc = Appender(self.out / "monitors.nc", {}, {}, monitor_series(self.model), attrs,
                                     resume_records=records and records[1])
         self.vtk = None
         if m.scene.output["vtk"]:
@@ -467,7 +424,7 @@ class Run:
                  "records_state": self.state_nc.n, "records_monitors": self.monitors_nc.n,
                  "dt_min_hits": self.dt_min_hits, "scene": self.scene.yaml(),
                  "scene_source": self.scene.source, "wall_s": self.wall_before + self._wall(),
-                 "excluded": repr(dict(self.excluded)), "timers": repr(dict(self.timers)),
+                 "excluded": json.dumps(dict(self.excluded)), "timers": json.dumps(dict(self.timers)),
                  "startup_s": self.startup_s, "hswl": self.model.hswl,
                  **{f"provenance_{k}": v for k, v in self.provenance.items()}}
         ckpt.save(self.out / "checkpoint.h5", arrays, attrs)
@@ -495,8 +452,8 @@ class Run:
         run.next_out = float(attrs["next_out"])
         run.t_start = float(attrs.get("t_start", 0.0))
         run.dt_min_hits = int(attrs["dt_min_hits"])
-        run.excluded = Counter(ast.literal_eval(attrs["excluded"]))
-        run.timers = Counter(ast.literal_eval(attrs["timers"]))
+        run.excluded = Counter(json.loads(attrs["excluded"]))
+        run.timers = Counter(json.loads(attrs["timers"]))
         run.startup_s = float(attrs["startup_s"])
         run.wall_before = float(attrs["wall_s"])
         for name in ("state.nc", "monitors.nc"):  # a completed run being extended

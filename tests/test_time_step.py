@@ -114,3 +114,16 @@ def test_one_and_two_threads_give_the_same_bits(tmp_path):
     a, b = (xr.open_dataset(tmp_path / f"t{k}" / "state.nc") for k in (1, 2))
     for v in ("pos", "vel", "rho", "p"):
         assert np.array_equal(a[v].values, b[v].values), v
+
+
+def test_advance_works_without_run_and_timers_do_not_overlap(tmp_path):
+    # one step by hand (no run loop), then a short mDBC run whose per-term timers add up to at
+    # most the loop's wall time: the ghost update (mdbc) is no longer inside `forces`
+    sc = load_scene(SCENES / "dambreak_2d.yaml", [*SHORT, "boundary.default.method=mdbc", "boundary.default.slip=2"],
+                    dp=0.05)
+    run = Run(sc, tmp_path / "r")
+    run.advance()
+    assert run.step == 1 and run.t > 0 and not run.timers  # untimed, as the compiling first step of a run
+    s = Run(sc, tmp_path / "s").run()
+    assert {"neighbours", "mdbc", "forces", "dt", "integration"} <= set(s.timers)
+    assert sum(s.timers.values()) <= s.wall_s - s.startup_s

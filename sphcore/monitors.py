@@ -1,0 +1,66 @@
+"""What a run measures at every output (monitors.nc): pure functions of a sorted state and its
+cell list, and the description of each variable (dims, type, units). Nothing here changes the
+state; the run sorts it (and updates mDBC walls) before measuring."""
+import math
+
+import numpy as np
+
+from .analysis import gauges as gauge_ops
+from .constants import ACTIVE, FLUID
+
+# the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones
+BASE_UNITS = {"kinetic_energy": None, "max_speed": "m/s", "mean_density": "kg/m^3", "fluid_count": "1",
+              "excluded_count": "1", "dt": "s", "step": "1"}
+INTEGER = ("fluid_count", "excluded_count", "step")
+
+
+def measure(state, cells, model, dt, step) -> dict:
+    """Kinetic energy [J or J/m], max |v| [m/s], mean fluid density [kg/m^3], fluid and excluded
+    counts, the last dt [s] and step, and every gauge of the scene, of a cell-sorted state."""
+    st = state
+    fl = (st.kind == FLUID) & (st.status == ACTIVE)
+    v2 = (st.vel[fl] ** 2).sum(1)
+    out = {"kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
+           "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
+           "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
+           "fluid_count": int(fl.sum()),
+           "excluded_count": int((st.status != ACTIVE).sum()),
+           "dt": dt, "step": step}
+    for g in model.scene.gauges:
+        out.update(gauge_values(g, st, cells, model))
+    return out
+
+
+def gauge_values(g, state, cells, model) -> dict:
+    """The value(s) of one gauge: pressure [Pa], velocity components [m/s] (NAME_x, ...),
+    free-surface elevation [m] or the front (largest coordinate of the fluid along an axis) [m]."""
+    st, m = state, model
+    dim = m.dim
+    name = g["name"]
+    if g["type"] in ("pressure", "velocity"):
+        pt = np.zeros((1, 3))
+        pt[0, :dim] = g["point"]
+        p, v = gauge_ops.point_values(pt, st, cells, m.grid, m.kernel, g["kclimit"], g["of"] == "fluid")
+        if g["type"] == "pressure":
+            return {name: float(p[0])}
+        return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}
+    if g["type"] == "elevation":
+        z = gauge_ops.elevation_columns([g["point"]], st, cells, m.grid, m.kernel, dim,
+                                        m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1], 0.5 * m.dp)
+        return {name: float(z[0])}
+    ax = "xyz".index(g["axis"])
+    fl = (st.kind == FLUID) & (st.status == ACTIVE)
+    return {name: float(st.pos[fl, ax].max()) if fl.any() else math.nan}
+
+
+def monitor_series(model) -> dict:
+    """{name: (dims, netCDF type, units)} of every monitor of the model's scene."""
+    units = dict(BASE_UNITS, kinetic_energy="J" if model.dim == 3 else "J/m")
+    series = {k: (("time",), "i8" if k in INTEGER else "f8", u) for k, u in units.items()}
+    for g in model.scene.gauges:
+        if g["type"] == "velocity":
+            for d in range(model.dim):
+                series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", "m/s")
+        else:
+            series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
+    return series
