@@ -170,7 +170,7 @@ def test_cfl_time_step_of_two_particles():
     assert math.isclose(got, want, rel_tol=1e-12)
 
 
-def fluid_by_a_wall(off=False, ghost=True, wall_y=-0.5 * DP):
+def fluid_by_a_wall(off=False, ghost=True, wall_y=-0.5 * DP, ndist=0.5 * DP):
     """Fluid a at (0, 0), fluid b beside it, and a first-layer wall particle w below a with a
     normal +y at distance dp/2 from the interface."""
     s = Pairs([(0.0, 0.0), (0.9 * DP, 0.3 * DP), (0.1 * DP, wall_y)], [(0.0, -0.4), (0.0, 0.0), (0.0, 0.0)],
@@ -182,9 +182,9 @@ def fluid_by_a_wall(off=False, ghost=True, wall_y=-0.5 * DP):
     walls.ghost[iw] = ghost
     normal = np.zeros((n, 3))
     normal[iw, 1] = 1.0
-    ndist = np.zeros(n)
-    ndist[iw] = 0.5 * DP
-    return s, walls, NoPen(DP, np.array([k == iw for k in range(n)]), normal, ndist)
+    nd = np.zeros(n)
+    nd[iw] = ndist
+    return s, walls, NoPen(DP, np.array([k == iw for k in range(n)]), normal, nd)
 
 
 def test_molteni_sums_mdbc_walls_and_cancels_next_to_dbc():
@@ -229,3 +229,10 @@ def test_no_penetration_grows_with_depth(rn, factor):
     ia = s.index(0)
     npen = s.run(walls=walls, nopen=nopen)[3]
     assert math.isclose(npen[ia, 1], factor * 0.4, rel_tol=1e-12), (rn, npen[ia])
+
+
+def test_no_penetration_never_pulls_towards_a_corner_particle():
+    # a corner wall particle (d = dp / sqrt 2: its gate reaches r.n < 0.75 * 2d = 1.06 dp) with
+    # fluid at r.n = 0.9 dp: the factor 3 - 4 * 0.9 would be negative; no correction instead
+    s, walls, nopen = fluid_by_a_wall(wall_y=-0.9 * DP, ndist=DP / np.sqrt(2))
+    assert np.isnan(s.run(walls=walls, nopen=nopen)[3][s.index(0)]).all()

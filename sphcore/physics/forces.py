@@ -162,19 +162,22 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
                     rn = dx * nx + dy * ny + dz * nz
                     d2 = 2.0 * nopen.ndist[j]
                     if r2 < (1.25 * dp) ** 2 and d2 < 1.75 * dp and rn < 0.75 * d2:
-                        factor = 3.0 - 4.0 * max(rn / dp, 0.25)  # > 0 inside the gate
+                        # 2 up to 0.25 dp, 0 at 0.75 dp; a corner particle's gate (2d up to
+                        # 1.75 dp) reaches further, where the factor would turn negative
+                        factor = 3.0 - 4.0 * max(rn / dp, 0.25)
                         ux = ui - vel[j, 0]
                         uy = vi - vel[j, 1]
                         uz = wi - vel[j, 2]
-                        if abs(nx) > 1e-3 and ux * nx < 0.0:
-                            npx -= factor * ux * nx * nx
-                            ncx += 1
-                        if abs(ny) > 1e-3 and uy * ny < 0.0:
-                            npy -= factor * uy * ny * ny
-                            ncy += 1
-                        if abs(nz) > 1e-3 and uz * nz < 0.0:
-                            npz -= factor * uz * nz * nz
-                            ncz += 1
+                        if factor > 0.0:
+                            if abs(nx) > 1e-3 and ux * nx < 0.0:
+                                npx -= factor * ux * nx * nx
+                                ncx += 1
+                            if abs(ny) > 1e-3 and uy * ny < 0.0:
+                                npy -= factor * uy * ny * ny
+                                ncy += 1
+                            if abs(nz) > 1e-3 and uz * nz < 0.0:
+                                npz -= factor * uz * nz * nz
+                                ncz += 1
                 if ddt is not None:
                     if fluid_j or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[j]):
                         dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
