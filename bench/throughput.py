@@ -62,10 +62,10 @@ run = make(float(sys.argv[3]), tmax, "run")
 s = run.run()
 mem_kb = peak() - base_kb
 st = run.state
-arrays = sum(a.nbytes for a in [st.p, *st.fields().values(), *st._spare.values(), run.ace, run.drho, run.vdt,
-                                *run.cells] if isinstance(a, np.ndarray))
-run._sort()
-nb = count_neighbours(run.state.pos, run.cells, 2 * run.model.h)[: run._n_active()].mean()
+stp = run.stepper
+arrays = st.nbytes() + sum(a.nbytes for a in [*stp.rates, *stp.cells] if isinstance(a, np.ndarray))
+stp.sync()
+nb = count_neighbours(run.state.pos, stp.cells, 2 * run.model.h)[: stp.n_active()].mean()
 print(json.dumps({"particles": s.particles, "steps": s.steps, "rate": s.particle_steps_per_s,
                   "startup_s": first.startup_s, "ready_s": ready_s, "wall_s": s.wall_s, "neighbours": float(nb),
                   "timers": s.timers, "mem_kb": mem_kb, "array_bytes": arrays}))

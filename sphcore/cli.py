@@ -59,8 +59,8 @@ def cmd_run(a):
             else:
                 run = Run(scene, out, progress=not a.quiet)
         m = run.model
-        print(f"scene {m.scene.name}: {len(run.state.rho)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
-              f"c0 = {m.c0:.4g} m/s, terms: {m.terms()}, {threads} thread(s)")
+        print(f"scene {m.scene.name}: {len(run.state)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
+              f"c0 = {m.c0:.4g} m/s, terms: {m.term_names()}, {threads} thread(s)")
         summary = run.run()
     except ERRORS as e:
         return _fail(e)
@@ -68,7 +68,7 @@ def cmd_run(a):
         print(f"interrupted: {e}", file=sys.stderr)
         return 130
     print(summary.text())
-    print(f"wrote {out / 'state.nc'}, {out / 'monitors.nc'}" + (f", {out / 'vtk/particles.pvd'}" if run.vtk else ""))
+    print(f"wrote {out / 'state.nc'}, {out / 'monitors.nc'}" + (f", {out / 'vtk/particles.pvd'}" if run.files.vtk else ""))
     return 0
 
 
@@ -105,7 +105,7 @@ def cmd_init_from(a):
 
 def cmd_normals(a):
     from .geometry.build import build_particles
-    from .normals_report import analyse, report, write_normals_files
+    from .boundary.report import analyse, report, write_normals_files
     from .scene import load_scene
     try:
         scene = load_scene(a.scene, a.overrides, a.dp)

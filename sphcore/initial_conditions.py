@@ -30,11 +30,15 @@ from .analysis.gauges import ELEVATION_THRESHOLD, elevation_columns, shepard_sum
 from .constants import ACTIVE, FLUID
 from .geometry.build import Particles, build_particles, check_particles, fill_lattice
 from .io.netcdf import StateFileError, read_snapshot
+from .io.run_files import RunFiles, file_attrs
 from .kernels import make_kernel
 from .model import column_top, initial_density, make_model
+from .monitors import measure
 from .neighbours import make_grid, sort_by_cell
 from .physics.eos import density
 from .scene import Scene, SceneError
+from .state import State
+from .stepper import make_stepper
 
 KC_LIMIT = 0.2  # Shepard needs some kernel support; below this the hydrostatic fallback is used
 
@@ -249,25 +253,25 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
 
 def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     """Write the initial state as `out_path` (a state.nc of one snapshot, with monitors.nc and
-    VTK beside it) and, with `picture`, a PNG comparing the previous and the new free surface."""
-    from .solver import Run, State
+    VTK beside it) and, with `picture`, a PNG comparing the previous and the new free surface.
+    The state carries the source's time; moving walls stand where their motion has them then."""
     out_path = Path(out_path)
     parts = ic.parts
-    n = len(parts)
-    state = State(parts.pos.copy(), parts.vel.copy(), ic.rho.copy(), np.full(n, scene.rho0 * scene.dp**scene.dim),
-                  parts.kind.astype(np.int32), parts.mk.astype(np.int32), np.arange(n, dtype=np.int64),
-                  np.zeros(n, np.int32), np.zeros(n))
+    state = State.from_particles(parts.pos, parts.vel, ic.rho, scene.rho0 * scene.dp**scene.dim, parts.kind,
+                                 parts.mk)
     prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
     counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
-    # the new state carries the source's time (moving walls put where their motion has them then)
-    run = Run(scene, out_path.parent, state=state, provenance=prov, hswl=ic.hswl, state_name=out_path.name,
-              time=ic.report["source_time"])
-    run.extra_static = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units)
-                        for name, (v, units) in (ic.fields or {}).items()}
-    run.write_initial(counts)
+    stepper = make_stepper(scene, state, ic.hswl, t=ic.report["source_time"], check_dir=out_path.parent / "normals")
+    stepper.sync()
+    model = stepper.model
+    fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units)
+              for name, (v, units) in (ic.fields or {}).items()}
+    files = RunFiles(out_path.parent, model, state, file_attrs(model, state, prov), state_name=out_path.name,
+                     extra_static=fields)
+    files.write(stepper.t, state, measure(state, stepper.cells, model, stepper.dt, stepper.step))
+    files.close(True, counts)
     if picture:
         surface_picture(ic, scene, out_path.with_suffix(".png"))
-    return run
 
 
 def surface_picture(ic: InitialState, scene: Scene, path):

@@ -9,16 +9,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from .constants import FLUID
+from .geometry.build import build_particles
 from .integrators import Limits
 from .kernels import evaluate, make_kernel
 from .neighbours import Grid, make_grid
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, hydrostatic_density, make_tait
-from .boundaries import uses_mdbc
-from .physics.forces import Tensile
-from .physics.mdbc import Mdbc
+from .boundary.conditions import uses_mdbc
+from .physics.forces import Tensile, Terms
 from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
+from .state import State
 
 MAX_MOVE = 0.9  # a fluid particle moving further than this many cells in one step is excluded
 SURFACE_OFFSET = 0.5  # the free surface lies dp/2 above the top particle of a column
@@ -43,10 +44,14 @@ class Model:
     dt_min: float  # [s] floor: dt_min_coef x the smallest limit at rest (h/c0, viscous)
     dt_visc: float  # [s] viscous stability limit (inf without laminar viscosity)
     mass: float  # particle mass rho0 dp^dim [kg]
-    mdbc: tuple | None = None  # Mdbc constants when any mkbound uses mDBC
+    mdbc: bool = False  # some mkbound uses mDBC (boundary/walls.py)
     moving: bool = False  # some boundary mk has a prescribed motion
 
-    def terms(self) -> dict:
+    def pair_terms(self, walls=None) -> Terms:
+        """The terms of the pair loop, with the wall term of this step (None for DBC walls)."""
+        return Terms(self.kernel, self.visc, self.ddt, self.tensile, walls)
+
+    def term_names(self) -> dict:
         """The enabled terms by name (what the run computes), for outputs and reports."""
         return {"kernel": type(self.kernel).__name__,
                 "viscosity": type(self.visc).__name__ if self.visc else "none",
@@ -93,10 +98,9 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
                     scene.exclusion["rho_min"], scene.exclusion["rho_max"],
                     MAX_MOVE * float(np.min(grid.cs[:dim])))
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
-    mdbc = Mdbc(dp, c0, scene.rho0, g_body) if uses_mdbc(scene) else None
     return Model(scene, dim, dp, h, c0, hswl, eos, kernel, visc, ddt, tensile, grid, limits,
                  scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim,
-                 mdbc, bool(scene.motion))
+                 uses_mdbc(scene), bool(scene.motion))
 
 
 def column_top(pos, fluid, dp, dim, reach=0):
@@ -136,3 +140,12 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
     wet = np.isfinite(depth) & (depth > 0)
     rho[wet] = hydrostatic_density(model.eos, g, depth[wet])
     return rho
+
+
+def fresh_state(scene: Scene):
+    """The state of a new run: the scene's particles, at rest unless a shape gives them a
+    velocity, with the scene's initial density (hydrostatic by default)."""
+    parts = build_particles(scene)
+    model = make_model(scene, parts.pos, parts.kind)
+    rho = initial_density(model, parts.pos, parts.kind, scene.initial["density"])
+    return State.from_particles(parts.pos, parts.vel, rho, model.mass, parts.kind, parts.mk)

@@ -12,6 +12,9 @@ import math
 
 import numpy as np
 
+from .constants import MOVING
+from .neighbours import wrap_periodic
+
 
 def _rotation_matrix(axis, theta):
     """Rodrigues' rotation about the unit vector axis by theta [rad]; also returns K (axis cross)."""
@@ -67,3 +70,47 @@ def reference_positions(spec, pos, t):
     every motion is x = R(t) x0 + b(t), so x0 = R^T (x - b)."""
     b, _, _, R = kinematics(spec, np.zeros((1, 3)), t)
     return (pos - b[0]) @ R
+
+
+class Motions:
+    """The scene's prescribed motions applied to a state. The first time they meet a state they
+    store its moving walls' reference (t = 0) positions in aux['pos_ref'], from walls that stand
+    at their scene positions, or with walls_time [s] where their motion has them at that time (a
+    snapshot of an earlier run); aux['wall_acc'] holds the walls' accelerations [m/s^2]."""
+
+    def __init__(self, specs, state, walls_time=None):
+        self.specs = specs
+        a = state.aux
+        self.new = "pos_ref" not in a  # not yet met (a resumed state has them)
+        if self.new:
+            a["pos_ref"] = state.pos.copy()
+            a["wall_acc"] = np.zeros((len(state.rho), 3))
+            if walls_time is not None:
+                for spec, sel in self.sets(state):
+                    a["pos_ref"][sel] = reference_positions(spec, state.pos[sel], walls_time)
+
+    def sets(self, state):
+        """(motion spec, indices of its particles) for each motion."""
+        moving = state.kind == MOVING
+        return [(spec, np.flatnonzero(moving & np.isin(state.mk, spec["mk"]))) for spec in self.specs]
+
+    def carry_normals(self, state):
+        """Let the walls' normals (aux['normal'], given at the reference positions) turn with them."""
+        if self.new:
+            state.aux["normal_ref"] = state.aux["normal"].copy()
+
+    def move(self, state, grid, t):
+        """Put the moving walls where their motion has them at time t [s] (positions, velocities,
+        accelerations and, when carried, turned normals)."""
+        a = state.aux
+        for spec, sel in self.sets(state):
+            pos, vel, acc, R = kinematics(spec, a["pos_ref"][sel], t)
+            wrap_periodic(pos, grid)
+            state.pos[sel], state.vel[sel], a["wall_acc"][sel] = pos, vel, acc
+            if "normal_ref" in a:
+                a["normal"][sel] = a["normal_ref"][sel] @ R.T
+
+
+def make_motions(scene, state, walls_time=None):
+    """The scene's motions over `state`, or None when nothing moves."""
+    return Motions(scene.motion, state, walls_time) if scene.motion else None

@@ -10,7 +10,7 @@ from numba import njit
 from sphcore.analysis.study import chain_saving, front_error, martin_moyce
 from sphcore.estimate import Estimate, job_resources
 from sphcore.physics.density_diffusion import pow1m
-from sphcore.solver import is_steady
+from sphcore.callbacks import is_steady
 
 SPEC = {"quantities": ["u"], "window": 0.5, "rtol": 0.01, "atol": 0.0, "min_time": 0.0}
 

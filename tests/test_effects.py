@@ -28,7 +28,7 @@ def test_terms_follow_the_scene():
     # a coefficient that makes a term vanish prunes it like `none`
     r = model_of("physics.viscosity.alpha=0.0", "physics.density_diffusion.delta=0.0")
     assert r.model.visc is None and r.model.ddt is None
-    assert r.model.terms()["viscosity"] == "none" and r.model.terms()["density_diffusion"] == "none"
+    assert r.model.term_names()["viscosity"] == "none" and r.model.term_names()["density_diffusion"] == "none"
     assert model_of("physics.viscosity.model=laminar", "physics.viscosity.nu=0.0").model.visc is None
 
 
@@ -44,7 +44,7 @@ from sphcore.solver import Run
 from sphcore.physics import forces
 sc = load_scene(sys.argv[1], ["output.vtk=false", "time.tmax=0.002", "time.output_interval=0.001", "physics.viscosity.model=none"], dp=0.05)
 Run(sc, sys.argv[2]).run()
-print("hits", sum(forces.interact.stats.cache_hits.values()), "misses", sum(forces.interact.stats.cache_misses.values()))
+print("hits", sum(forces.pair_loop.stats.cache_hits.values()), "misses", sum(forces.pair_loop.stats.cache_misses.values()))
 """
 
 
@@ -60,17 +60,18 @@ def test_second_process_does_not_recompile(tmp_path):
 
 
 def test_no_ghost_loop_and_no_motion_unless_asked(tmp_path, monkeypatch):
-    import sphcore.solver as solver
+    import sphcore.boundary.walls as walls
+    import sphcore.motion as motion
 
     def forbidden(*a, **k):
         raise AssertionError("called although the scene does not ask for it")
-    monkeypatch.setattr(solver, "mdbc_update", forbidden)
-    monkeypatch.setattr(solver.motion, "kinematics", forbidden)
+    monkeypatch.setattr(walls, "mdbc_update", forbidden)
+    monkeypatch.setattr(motion, "kinematics", forbidden)
     r = model_of("time.tmax=0.002", "time.output_interval=0.001")
-    assert r.model.mdbc is None and not r.model.moving
+    assert not r.model.mdbc and not r.model.moving and r.stepper.walls is None
     assert not {"normal", "bmode", "pos_ref", "wall_acc"} & set(r.state.aux)
     r.out = tmp_path / "r"
     r.run()
     with_mdbc = model_of("boundary.default.method=mdbc")
-    assert with_mdbc.model.mdbc is not None and with_mdbc.npen is None  # no no-penetration array
-    assert with_mdbc.model.terms()["mdbc"] == "on" and with_mdbc.model.terms()["moving_boundaries"] == "off"
+    assert with_mdbc.model.mdbc and with_mdbc.stepper.walls.npen is None  # no no-penetration array
+    assert with_mdbc.model.term_names()["mdbc"] == "on" and with_mdbc.model.term_names()["moving_boundaries"] == "off"

@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from sphcore.constants import FLUID
-from sphcore.physics.mdbc import solve_small
+from sphcore.boundary.ghosts import solve_small
 from sphcore.scene import load_scene
 from sphcore.solver import Run
 
@@ -45,8 +45,7 @@ def linear_density_run(tmp_path, slip):
     field = lambda x: 1000.0 * (1 + 1e-3 * (2 * x[:, 0] + 5 * x[:, 1]))  # noqa: E731
     fl = st.kind == FLUID
     st.rho[fl] = field(st.pos[fl])
-    run._sort()
-    run._walls(True)
+    run.stepper.sync()
     st = run.state
     a = st.aux
     floor = (st.kind != FLUID) & (a["normal_dist"] > 0) & (abs(st.pos[:, 1] + 0.025) < 1e-9) & \
@@ -70,9 +69,9 @@ def test_slip2_clones_pressure_from_the_ghost(tmp_path):
     want = rho0 + (c0**2 * (field(ghost[floor]) - rho0) + rho0 * G * 2 * d) / c0**2
     err = np.abs(st.rho[floor] / want - 1).max()
     assert err < 1e-10, err
-    assert not run.walls.off[floor].any()
+    assert not run.stepper.walls.off[floor].any()
     dry = (st.kind != FLUID) & (st.aux["normal_dist"] > 0) & (st.pos[:, 1] > 1.0)  # walls above the water
-    assert dry.any() and run.walls.off[dry].all() and np.allclose(st.rho[dry], rho0)
+    assert dry.any() and run.stepper.walls.off[dry].all() and np.allclose(st.rho[dry], rho0)
 
 
 def tank_figures(shared_runs, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(0.3, 1.7)):
@@ -267,8 +266,7 @@ def test_3d_slip1_extrapolates_a_linear_field_exactly(tmp_path):
     field = lambda x: 1000.0 * (1 + 1e-3 * (2 * x[:, 0] - 3 * x[:, 1] + 5 * x[:, 2]))  # noqa: E731
     fl = st.kind == FLUID
     st.rho[fl] = field(st.pos[fl])
-    run._sort()
-    run._walls(True)
+    run.stepper.sync()
     st, a = run.state, run.state.aux
     xf = st.pos[st.kind == FLUID]
     lo, hi = xf.min(0) + 0.1, xf.max(0) - 0.1
@@ -305,7 +303,7 @@ def periodic_ghost_wall(shift):
     moved by `shift` along x (wrapped). Returns the wall particle's density."""
     from sphcore.neighbours import make_grid, sort_by_cell
     from sphcore.physics.eos import make_tait, pressure
-    from sphcore.physics.mdbc import Mdbc, mdbc_update
+    from sphcore.boundary.ghosts import Mdbc, mdbc_update
     from sphcore.kernels import make_kernel
     dp, L = 0.05, 1.0
     h = 1.2 * dp

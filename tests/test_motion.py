@@ -49,7 +49,7 @@ def test_moving_walls_carry_their_normals(tmp_path):
     run = Run(sc, tmp_path / "r")
     a, st = run.state.aux, run.state
     assert (st.kind[st.kind != 0] == MOVING).all()
-    run._move(0.5)  # theta = 0.1 sin(pi/2) = 0.1 rad, angular velocity 0
+    run.stepper.move_walls(0.5)  # theta = 0.1 sin(pi/2) = 0.1 rad, angular velocity 0
     R = np.array([[math.cos(0.1), -math.sin(0.1), 0], [math.sin(0.1), math.cos(0.1), 0], [0, 0, 1]])
     wall = st.kind != 0
     assert np.allclose(a["normal"][wall], a["normal_ref"][wall] @ R.T)

@@ -8,7 +8,7 @@ import pytest
 from sphcore.cli import main
 from sphcore.constants import FLUID
 from sphcore.geometry.build import build_particles
-from sphcore.geometry.normals import check_normals, compute_normals
+from sphcore.boundary.normals import check_normals, compute_normals
 from sphcore.scene import SceneError, load_scene, scene_from_dict
 from sphcore.solver import Run
 
@@ -273,7 +273,7 @@ def test_3d_picture_shows_each_mdbc_obstacle(tmp_path):
     # fluid's path: the picture must show both obstacles' colours through the tank walls and the
     # fluid, and gives each mDBC mk a view of its own
     import matplotlib.image as mpimg
-    from sphcore.normals_report import COLOURS
+    from sphcore.boundary.report import COLOURS
     obstacles = ("geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0, 0.0], max: [1.6, 0.67, 0.6], "
                  "hollow: true, faces: [xmin, xmax, ymin, ymax, zmin]}, "
                  "{type: box, role: fluid, mk: 0, min: [0.0, 0.0, 0.0], max: [0.4, 0.67, 0.3]}, "

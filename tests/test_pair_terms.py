@@ -15,7 +15,8 @@ from sphcore.model import make_model
 from sphcore.neighbours import make_grid, sort_by_cell
 from sphcore.physics.density_diffusion import make_ddt
 from sphcore.physics.eos import make_tait, pressure
-from sphcore.physics.forces import NoPen, Tensile, Walls, count_fluid, interact
+from sphcore.boundary.walls import Walls
+from sphcore.physics.forces import Rates, Tensile, Terms, count_fluid, interact
 from sphcore.physics.viscosity import make_viscosity
 from sphcore.scene import load_scene
 
@@ -56,12 +57,12 @@ class Pairs:
         """Sorted index of the k-th particle given."""
         return int(np.flatnonzero(self.order == k)[0])
 
-    def run(self, visc=None, ddt=None, tensile=None, walls=None, nopen=None):
+    def run(self, visc=None, ddt=None, tensile=None, walls=None, nopen=False):
+        """(ace, drho, vdt, npen) of the pair loop with these terms (npen only with nopen)."""
         n = len(self.rho)
-        ace, drho, vdt, npen = np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan)
-        interact(self.pos, self.vel, self.rho, self.p, self.mass, self.kind, self.cells, self.nfluid, self.kernel,
-                 visc, ddt, tensile, walls, nopen, npen, ace, drho, vdt)
-        return ace, drho, vdt, npen
+        rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan) if nopen else None)
+        interact(self, self.cells, self.nfluid, Terms(self.kernel, visc, ddt, tensile, walls), rates)
+        return rates
 
     def pair(self, a, b):
         """r_ab, |r|, v_ab, W, F of the given particles a and b."""
@@ -176,19 +177,17 @@ def fluid_by_a_wall(off=False, ghost=True, wall_y=-0.5 * DP, ndist=0.5 * DP):
     s = Pairs([(0.0, 0.0), (0.9 * DP, 0.3 * DP), (0.1 * DP, wall_y)], [(0.0, -0.4), (0.0, 0.0), (0.0, 0.0)],
               [1001.0, 1000.2, 1003.0], [FLUID, FLUID, FIXED])
     n = 3
-    walls = Walls(np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool))
     iw = s.index(2)
-    walls.off[iw] = off
-    walls.ghost[iw] = ghost
-    normal = np.zeros((n, 3))
-    normal[iw, 1] = 1.0
-    nd = np.zeros(n)
-    nd[iw] = ndist
-    return s, walls, NoPen(DP, np.array([k == iw for k in range(n)]), normal, nd)
+    walls = Walls(np.zeros((n, 3)), np.arange(n) == iw if off else np.zeros(n, bool),
+                  np.arange(n) == iw if ghost else np.zeros(n, bool), np.arange(n) == iw, np.zeros((n, 3)),
+                  np.zeros(n), DP)
+    walls.normal[iw, 1] = 1.0
+    walls.ndist[iw] = ndist
+    return s, walls
 
 
 def test_molteni_sums_mdbc_walls_and_cancels_next_to_dbc():
-    s, walls, _ = fluid_by_a_wall()
+    s, walls = fluid_by_a_wall()
     ddt = make_ddt({"model": "molteni", "delta": 0.1}, H, C0, EOS, G)
     ia = s.index(0)
     c = 0.1 * 2 * H * C0
@@ -205,13 +204,13 @@ def test_molteni_sums_mdbc_walls_and_cancels_next_to_dbc():
 
 
 def test_dry_wall_exerts_nothing_but_cancels_ddt_and_stops_penetration():
-    wet, walls_wet, nopen = fluid_by_a_wall()
-    dry, walls_dry, _ = fluid_by_a_wall(off=True)
+    wet, _ = fluid_by_a_wall()
+    dry, walls_dry = fluid_by_a_wall(off=True)
     ia = wet.index(0)
     fluid_only = Pairs(wet.pos[[wet.index(0), wet.index(1)], :2], wet.vel[[wet.index(0), wet.index(1)], :2],
                        [1001.0, 1000.2], [FLUID, FLUID])
     ace_f, drho_f, _, _ = fluid_only.run()
-    ace, drho, _, npen = dry.run(walls=walls_dry, nopen=nopen)
+    ace, drho, _, npen = dry.run(walls=walls_dry, nopen=True)
     np.testing.assert_allclose(ace[ia], ace_f[fluid_only.index(0)], rtol=1e-14)  # no force, no continuity
     assert math.isclose(drho[ia], drho_f[fluid_only.index(0)], rel_tol=1e-14)
     fou = make_ddt({"model": "fourtakas", "delta": 0.1}, H, C0, EOS, G)
@@ -225,14 +224,14 @@ def test_dry_wall_exerts_nothing_but_cancels_ddt_and_stops_penetration():
 @pytest.mark.parametrize("rn, factor", [(0.6, 0.6), (0.5, 1.0), (0.25, 2.0), (0.1, 2.0), (-0.3, 2.0), (-0.8, 2.0)])
 def test_no_penetration_grows_with_depth(rn, factor):
     # the wall particle sits rn dp below fluid a: rn < 0 means a is already behind it
-    s, walls, nopen = fluid_by_a_wall(wall_y=-rn * DP)
+    s, walls = fluid_by_a_wall(wall_y=-rn * DP)
     ia = s.index(0)
-    npen = s.run(walls=walls, nopen=nopen)[3]
+    npen = s.run(walls=walls, nopen=True)[3]
     assert math.isclose(npen[ia, 1], factor * 0.4, rel_tol=1e-12), (rn, npen[ia])
 
 
 def test_no_penetration_never_pulls_towards_a_corner_particle():
     # a corner wall particle (d = dp / sqrt 2: its gate reaches r.n < 0.75 * 2d = 1.06 dp) with
     # fluid at r.n = 0.9 dp: the factor 3 - 4 * 0.9 would be negative; no correction instead
-    s, walls, nopen = fluid_by_a_wall(wall_y=-0.9 * DP, ndist=DP / np.sqrt(2))
-    assert np.isnan(s.run(walls=walls, nopen=nopen)[3][s.index(0)]).all()
+    s, walls = fluid_by_a_wall(wall_y=-0.9 * DP, ndist=DP / np.sqrt(2))
+    assert np.isnan(s.run(walls=walls, nopen=True)[3][s.index(0)]).all()

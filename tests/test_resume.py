@@ -91,7 +91,7 @@ def test_restart_from_a_snapshot_continues_the_clock_of_a_forced_tank(tmp_path):
     restart = Run.from_initial(scene, tmp_path / "a" / "state.nc", tmp_path / "b")
     with xr.open_dataset(tmp_path / "a" / "state.nc") as a:
         t_src = float(a.time.values[-1])  # the step that passed t0
-    assert restart.t == t_src and t_src >= t0
+    assert restart.stepper.t == t_src and t_src >= t0
     restart.run()
     Run.resume(tmp_path / "a", [f"time.tmax={t_src + T1}"]).run()
     u, r = (xr.open_dataset(tmp_path / k / "monitors.nc") for k in ("a", "b"))

@@ -7,7 +7,8 @@ import pytest
 
 from sphcore.constants import ACTIVE, FLUID
 from sphcore.neighbours import sort_by_cell
-from sphcore.physics.forces import count_fluid, interact
+from sphcore.physics.forces import Rates, count_fluid, interact
+from sphcore.state import State
 
 
 WALLS = {"dbc": [], "mdbc1": ["boundary.default.method=mdbc", "boundary.default.slip=1"],
@@ -43,10 +44,11 @@ def internal_force(run):
     n = len(rho)
     nfluid = np.zeros(n + 1, np.int64)
     count_fluid(kind, nfluid)
-    ace, drho, vdt = np.zeros((n, 3)), np.zeros(n), np.zeros(n)
-    interact(pos, vel, rho, p, mass, kind, cells, nfluid, m.kernel, m.visc, m.ddt, m.tensile, None, None, None,
-             ace, drho, vdt)
-    f = mass[:, None] * ace
+    fluid = State.from_particles(pos, vel, rho, mass, kind, np.zeros(n))
+    fluid.p = p
+    rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), None)
+    interact(fluid, cells, nfluid, m.pair_terms(), rates)
+    f = mass[:, None] * rates.ace
     return f.sum(0), np.abs(f).sum(0)
 
 
@@ -62,7 +64,7 @@ def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, 
                                                  *KERNEL[kernel]], dp=0.1)
     run = Run(sc, tmp_path / "r")
     s = run.run()
-    terms = run.model.terms()
+    terms = run.model.term_names()
     assert terms["viscosity"] == {"artificial": "Artificial", "laminar": "Laminar", "none": "none"}[visc]
     assert (terms["mdbc"] == "on") == (wall != "dbc")
     assert sum(s.excluded.values()) == 0, s.excluded

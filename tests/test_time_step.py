@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import xarray as xr
 
-import sphcore.solver as solver
+import sphcore.stepper as stepper
 from sphcore.constants import FLUID, OUT_RHO
 from sphcore.integrators import Limits, symplectic_predict
 from sphcore.scene import load_scene, scene_from_dict
@@ -30,9 +30,9 @@ def test_symplectic_uses_the_smaller_dt_of_the_previous_predictor_and_corrector(
     def recording_predict(dt, *args):
         used.append(dt)
         return predict(dt, *args)
-    solver_dt, predict = solver.variable_dt, solver.symplectic_predict
-    monkeypatch.setattr(solver, "variable_dt", recording_dt)
-    monkeypatch.setattr(solver, "symplectic_predict", recording_predict)
+    solver_dt, predict = stepper.variable_dt, stepper.symplectic_predict
+    monkeypatch.setattr(stepper, "variable_dt", recording_dt)
+    monkeypatch.setattr(stepper, "symplectic_predict", recording_predict)
     sc = load_scene(SCENES / "dambreak_2d.yaml", SHORT, dp=0.05)
     run = Run(sc, tmp_path / "r")
     run.run()
@@ -122,8 +122,8 @@ def test_advance_works_without_run_and_timers_do_not_overlap(tmp_path):
     sc = load_scene(SCENES / "dambreak_2d.yaml", [*SHORT, "boundary.default.method=mdbc", "boundary.default.slip=2"],
                     dp=0.05)
     run = Run(sc, tmp_path / "r")
-    run.advance()
-    assert run.step == 1 and run.t > 0 and not run.timers  # untimed, as the compiling first step of a run
+    run.stepper.advance()
+    assert run.stepper.step == 1 and run.stepper.t > 0 and not run.stepper.timers  # untimed, as the compiling first step of a run
     s = Run(sc, tmp_path / "s").run()
     assert {"neighbours", "mdbc", "forces", "dt", "integration"} <= set(s.timers)
     assert sum(s.timers.values()) <= s.wall_s - s.startup_s

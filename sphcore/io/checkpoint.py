@@ -1,25 +1,45 @@
-"""HDF5 checkpoints (h5py): the exact state needed to continue a run bit for bit."""
+"""HDF5 checkpoints (h5py): the exact state needed to continue a run bit for bit.
+
+A checkpoint holds one dataset per array and one attribute, `meta`: a JSON object of everything
+else (clock, counters, scene, provenance). `save` and `load` are inverses: load(save(a, m)) gives
+back the same arrays and an equal meta.
+"""
+import json
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from .netcdf import StateFileError
 
-def save(path, arrays: dict, attrs: dict):
-    """Write arrays and scalar/str attributes to path, atomically (temporary name, rename)."""
+FORMAT = 2  # the layout above; format 1 kept every scalar as its own attribute
+
+
+def save(path, arrays: dict, meta: dict):
+    """Write arrays and the JSON-able meta to path, atomically (temporary name, rename)."""
     path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     with h5py.File(tmp, "w") as f:
         for k, v in arrays.items():
             f.create_dataset(k, data=v)
-        for k, v in attrs.items():
-            f.attrs[k] = v
+        f.attrs["format"] = FORMAT
+        f.attrs["meta"] = json.dumps(meta, default=_plain)
     tmp.replace(path)
 
 
+def _plain(v):
+    """numpy scalars and arrays (from netCDF attributes) as plain JSON values."""
+    if isinstance(v, (np.generic, np.ndarray)):
+        return v.tolist()
+    raise TypeError(f"a checkpoint cannot hold {type(v).__name__} {v!r}")
+
+
 def load(path):
-    """(arrays, attrs) of a checkpoint."""
+    """(arrays, meta) of a checkpoint written by `save`."""
     with h5py.File(path, "r") as f:
+        if int(f.attrs.get("format", 1)) != FORMAT:
+            raise StateFileError(f"{path}: a checkpoint of an older sphcore (format {f.attrs.get('format', 1)}, "
+                             f"this one reads {FORMAT}): rerun, or resume it with the version that wrote it")
         arrays = {k: np.array(f[k]) for k in f.keys()}
-        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
-    return arrays, attrs
+        meta = json.loads(f.attrs["meta"])
+    return arrays, meta

@@ -16,7 +16,10 @@ found from `nfluid` (count_fluid) without looking at the candidates.
 Also per particle: vdt_a = max_b |v_ab . r_ab| / (r^2 + eta^2) [1/s], the viscous part of the
 CFL time step (integrators.variable_dt multiplies it by h).
 
-mDBC walls (physics/mdbc.py) enter through `walls` (None without mDBC). A wall particle that is
+The terms arrive as one `Terms` tuple (kernel, viscosity, DDT, tensile, walls); `interact`
+passes its members to the jitted loop as arguments, where an absent one (None) is pruned.
+
+mDBC walls (boundary/walls.py) enter through `walls` (None without mDBC). A wall particle that is
 off (dry) has its mass set to zero, as DualSPHysics does: it exerts no force and no continuity or
 Molteni term, but it still counts as a boundary neighbour (the DDT cancellation) and still
 corrects penetration. The viscous terms see a wall's slip velocity tvel instead of its own
@@ -24,14 +27,9 @@ corrects penetration. The viscous terms see a wall's slip velocity tvel instead 
 `molteni` and `fourtakas` cancel the whole term of a fluid particle with a boundary neighbour;
 with mDBC walls (`ghost`) Molteni sums them with their ghost-interpolated density (Fourtakas
 still cancels); `fourtakas_full` skips boundary neighbours.
-`nopen` (None unless a wall asks for it) collects the no-penetration correction (English et
-al. 2022, as in DualSPHysics 5.4), dp-normalised: for fluid a within 1.25 dp of a first-layer
-wall particle b (2d < 1.75 dp) whose normal distance r_ab . n is below 0.75 (2d), each axis k
-with |n_k| > 1e-3 on which a approaches the wall gets
-    dv_k = -(3 - 4 max(r_ab . n / dp, 0.25)) u_k n_k^2,   u = v_a - v_b,
-averaged over the walls, into npen (NaN where nothing applies). The factor grows from 0 at
-0.75 dp to 2 (a reflection) at 0.25 dp and stays 2 deeper in the gap and behind the wall
-particle (r_ab . n < 0), so the deeper a particle is, the harder it is pushed back.
+The no-penetration correction (boundary/no_penetration.py) is collected into `npen` (an output
+array, None unless a wall asks for it; NaN where nothing applies): numba's parallel loops do
+not write back into arrays reached through a tuple argument (checked with numba 0.6x).
 """
 from collections import namedtuple
 
@@ -40,6 +38,7 @@ from numba import prange
 
 from .._jit import jit, pjit
 from ..constants import FLUID
+from ..boundary.no_penetration import no_penetration
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, within
 from .density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
@@ -47,13 +46,13 @@ from .viscosity import acts_along_velocity, viscous_scalars
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
-# mDBC walls: tvel (N, 3) velocity seen by the viscous terms [m/s], off (N,) bool dry (mass 0),
-# ghost (N,) bool density from a ghost node (an mDBC wall with a normal)
-Walls = namedtuple("Walls", ["tvel", "off", "ghost"])
-# no-penetration gates: dp [m], flag (N,) bool wall asks for it, normal (N, 3), ndist (N,) [m].
-# Its output npen is a separate argument: numba's parallel loops do not write back into
-# arrays reached through a tuple argument (checked with numba 0.6x).
-NoPen = namedtuple("NoPen", ["dp", "flag", "normal", "ndist"])
+# The pair terms of a run, each None when off: kernel (kernels.py), visc (viscosity.py), ddt
+# (density_diffusion.py), tensile (above), walls (boundary/walls.py). A new term adds a member
+# here and a parameter of pair_loop, in the same place.
+Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls"])
+# What the pair loop fills: ace (N, 3) [m/s^2], drho (N,) [kg/m^3/s], vdt (N,) [1/s] and npen
+# (N, 3) [m/s] (None without no-penetration)
+Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen"])
 
 
 @jit
@@ -73,12 +72,18 @@ def _fluid_candidates(cells, c, nfluid):
     return False
 
 
+def interact(state, cells, nfluid, terms: Terms, rates: Rates):
+    """Fill `rates` for the sorted active particles of `state` (pos, vel, rho, p, mass, kind):
+    ace [m/s^2] (gravity excluded), drho [kg/m^3/s], vdt [1/s] and, with npen, the
+    no-penetration corrections [m/s] (NaN: none). nfluid: (N + 1,) from count_fluid."""
+    st = state
+    pair_loop(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, cells, nfluid, *terms, *rates)
+
+
 @pjit
-def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, nopen, npen,
-             ace, drho, vdt):
-    """Fill ace [m/s^2] (gravity excluded), drho [kg/m^3/s] and vdt [1/s] of the sorted active
-    particles, and with `nopen` the no-penetration corrections npen (N, 3) [m/s] (NaN: none).
-    pos, vel: (N, 3); rho, p, mass: (N,); kind: (N,) int; nfluid: (N + 1,) from count_fluid."""
+def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, ace, drho, vdt,
+              npen):
+    """The loop of `interact` over plain arrays and the members of Terms and Rates."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
@@ -107,7 +112,7 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
             near_bound = False
             if tensile is not None:
                 R_i = (0.01 if p_i > 0.0 else -0.2) * p_i * irho_i * irho_i
-            if nopen is not None:
+            if npen is not None:
                 npx, npy, npz = 0.0, 0.0, 0.0
                 ncx, ncy, ncz = 0, 0, 0
             for q in range(m):
@@ -156,28 +161,15 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
                 ax += s * dx
                 ay += s * dy
                 az += s * dz
-                if nopen is not None and not fluid_j and nopen.flag[j]:
-                    dp = nopen.dp
-                    nx, ny, nz = nopen.normal[j, 0], nopen.normal[j, 1], nopen.normal[j, 2]
-                    rn = dx * nx + dy * ny + dz * nz
-                    d2 = 2.0 * nopen.ndist[j]
-                    if r2 < (1.25 * dp) ** 2 and d2 < 1.75 * dp and rn < 0.75 * d2:
-                        # 2 up to 0.25 dp, 0 at 0.75 dp; a corner particle's gate (2d up to
-                        # 1.75 dp) reaches further, where the factor would turn negative
-                        factor = 3.0 - 4.0 * max(rn / dp, 0.25)
-                        ux = ui - vel[j, 0]
-                        uy = vi - vel[j, 1]
-                        uz = wi - vel[j, 2]
-                        if factor > 0.0:
-                            if abs(nx) > 1e-3 and ux * nx < 0.0:
-                                npx -= factor * ux * nx * nx
-                                ncx += 1
-                            if abs(ny) > 1e-3 and uy * ny < 0.0:
-                                npy -= factor * uy * ny * ny
-                                ncy += 1
-                            if abs(nz) > 1e-3 and uz * nz < 0.0:
-                                npz -= factor * uz * nz * nz
-                                ncz += 1
+                if npen is not None and not fluid_j and walls.nopen[j]:
+                    qx, qy, qz, kx, ky, kz = no_penetration(walls, j, dx, dy, dz, r2, ui - vel[j, 0],
+                                                            vi - vel[j, 1], wi - vel[j, 2])
+                    npx += qx
+                    npy += qy
+                    npz += qz
+                    ncx += kx
+                    ncy += ky
+                    ncz += kz
                 if ddt is not None:
                     if fluid_j or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[j]):
                         dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
@@ -186,7 +178,7 @@ def interact(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, ten
             ace[i, 0] = ax
             ace[i, 1] = ay
             ace[i, 2] = az
-            if nopen is not None:
+            if npen is not None:
                 npen[i, 0] = npx / ncx if ncx else np.nan
                 npen[i, 1] = npy / ncy if ncy else np.nan
                 npen[i, 2] = npz / ncz if ncz else np.nan

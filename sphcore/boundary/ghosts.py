@@ -37,7 +37,7 @@ from .._jit import jit, pjit
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import point_cell, wrap_point
-from .eos import pressure_of
+from ..physics.eos import pressure_of
 
 DET_MIN = 1e-3
 COND_MAX = 50.0

@@ -5,7 +5,7 @@ no-penetration. A boundary mk takes the condition that names it, else `boundary.
 """
 import numpy as np
 
-from .constants import FLUID
+from ..constants import FLUID
 
 MODE_NAMES = {0: "dbc", 1: "mdbc slip 1", 2: "mdbc slip 2", 3: "mdbc slip 3", 11: "mdbc slip 11"}
 

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..constants import FLUID
 from ..neighbours import nearest_to
-from . import mesh, shapes
+from ..geometry import mesh, shapes
 
 CLEAR = 0.52  # [dp] dp/2 beyond a valid interface point, no boundary particle is this near
 TIE = 1e-3  # [dp] candidates this close to the nearest one are tied

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import boundaries
-from .constants import FLUID
-from .geometry.normals import NormalCheck, check_normals, compute_normals
-from .io.vtk import write_particles
+from . import conditions
+from ..constants import FLUID
+from .normals import NormalCheck, check_normals, compute_normals
+from ..io.vtk import write_particles
 
 
 def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk: NormalCheck, picture=True):
@@ -69,7 +69,7 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
             fl_view = fl & np.all((pos >= lo) & (pos <= hi), axis=1)
         _draw(pl, pv, scene, pos, fl_view, sel_view, normal, dist, mode, problem)
         title = f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)" if focus is None else \
-            f"mk {focus}: {boundaries.MODE_NAMES[int(mode[mk == focus].max())]}"
+            f"mk {focus}: {conditions.MODE_NAMES[int(mode[mk == focus].max())]}"
         pl.add_text(title, font_size=10, color="black")
         if scene.dim == 2:
             pl.view_xy()
@@ -88,7 +88,7 @@ def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem):
         sel = show & (mode == m) & (problem == 0)
         if sel.any():
             pl.add_mesh(pv.PolyData(pos[sel]), color=c, point_size=6, render_points_as_spheres=True,
-                        lighting=False, label=boundaries.MODE_NAMES[m])
+                        lighting=False, label=conditions.MODE_NAMES[m])
     bad = show & (problem > 0)
     if bad.any():
         pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True,
@@ -119,7 +119,7 @@ def _camera_from_open_side(pl, pos, fl, walls):
 
 def analyse(scene, parts, h):
     """Modes, normals and their check for a scene's particles (sphcore.geometry.build.Particles)."""
-    mode = boundaries.boundary_arrays(scene, parts.mk, parts.kind)[0]
+    mode = conditions.boundary_arrays(scene, parts.mk, parts.kind)[0]
     normal, dist = compute_normals(scene, parts.pos, parts.kind, 2.0 * h)
     chk = check_normals(scene, parts.pos, parts.kind, normal, dist, h, None)
     return mode, normal, dist, chk
@@ -132,7 +132,7 @@ def report(scene, parts, normal, dist, chk: NormalCheck, needs_mask) -> str:
     b = parts.kind != FLUID
     for m in np.unique(parts.mk[b]):
         sel = b & (parts.mk == m)
-        cond = boundaries.condition_name(boundaries.condition_of(scene, int(m)))
+        cond = conditions.condition_name(conditions.condition_of(scene, int(m)))
         lines.append(f"  mk {int(m)}: {int(sel.sum())} particles, {cond}, "
                      f"{int((dist[sel] > 0).sum())} with a normal (d from {dist[sel][dist[sel] > 0].min(initial=np.inf) / scene.dp:.3g} "
                      f"to {dist[sel].max() / scene.dp:.3g} dp)")

@@ -1,0 +1,159 @@
+"""What a run does between its steps, one callback each (the TrixiParticles pattern): outputs at
+every interval, the steady-state stop, the lock's heartbeat, checkpoints every N steps or
+seconds, the progress bar, and the stop on SIGTERM/SIGINT.
+
+A callback has `start(run)` (before the first step), `after_step(run)` (returns True to end the
+run as complete) and `finish(run)` (always, also after an error). The run calls them in order;
+one that ends the run skips the rest for that step.
+"""
+import math
+import signal
+import time as wallclock
+
+import numpy as np
+
+
+class Interrupted(RuntimeError):
+    """The run was stopped by a signal after writing a checkpoint."""
+
+
+class Callback:
+    def start(self, run):
+        pass
+
+    def after_step(self, run):
+        return False
+
+    def finish(self, run):
+        pass
+
+
+class Output(Callback):
+    """A snapshot and its monitors every output interval and at the end (a fresh run also at its
+    start); refuses to go on past a non-finite kinetic energy."""
+
+    def __init__(self, t_end):
+        self.t_end = t_end
+
+    def start(self, run):
+        if not run.resumed:
+            run.write_output()
+
+    def after_step(self, run):
+        t = run.stepper.t
+        if t >= run.next_out * (1 - 1e-12) or t >= self.t_end * (1 - 1e-12):
+            t0 = wallclock.perf_counter()
+            mon = run.write_output()
+            if run.stepper.timing:
+                run.stepper.timers["output"] += wallclock.perf_counter() - t0
+            if not math.isfinite(mon["kinetic_energy"]):
+                raise FloatingPointError(f"non-finite kinetic energy at t = {t:.6g} s")
+        return False
+
+
+def is_steady(history, spec) -> bool:
+    """True when every quantity of spec varies by at most rtol |mean| (or atol) over the last
+    spec['window'] seconds of the (t, monitors) history, after spec['min_time']."""
+    t_now = history[-1][0]
+    t0 = t_now - spec["window"]
+    if t0 < max(spec["min_time"], history[0][0]) - 1e-12:
+        return False
+    for q in spec["quantities"]:
+        v = np.array([m[q] for t, m in history if t >= t0 - 1e-12])
+        if len(v) < 3 or not np.isfinite(v).all():
+            return False
+        spread = v.max() - v.min()
+        if not (spread <= spec["rtol"] * abs(v.mean()) or spread <= spec["atol"]):
+            return False
+    return True
+
+
+class SteadyStop(Callback):
+    """Ends the run at the first output where the scene's `steady` test holds (run.t_steady)."""
+
+    def __init__(self, spec):
+        self.spec = spec
+        self.seen = 0
+
+    def after_step(self, run):
+        if len(run.history) == self.seen:
+            return False
+        self.seen = len(run.history)
+        if is_steady(run.history, self.spec):
+            run.t_steady = run.stepper.t
+            return True
+        return False
+
+
+class Heartbeat(Callback):
+    """Keeps the run's lock (io/lock.py) fresh."""
+
+    def __init__(self, lock):
+        self.lock = lock
+
+    def after_step(self, run):
+        self.lock.beat(wallclock.perf_counter())
+        return False
+
+
+class CheckpointEvery(Callback):
+    """A checkpoint every `steps` steps or `seconds` of wall time (0: never)."""
+
+    def __init__(self, steps, seconds):
+        self.steps, self.seconds = steps, seconds
+
+    def start(self, run):
+        self.last = wallclock.perf_counter()
+
+    def after_step(self, run):
+        now = wallclock.perf_counter()
+        if (self.steps and run.stepper.step % self.steps == 0) or (self.seconds and now - self.last > self.seconds):
+            run.write_checkpoint()
+            self.last = now
+        return False
+
+
+class Progress(Callback):
+    """A tqdm bar over simulated time, with steps and steps per second."""
+
+    def __init__(self, t_end):
+        self.t_end = t_end
+
+    def start(self, run):
+        from tqdm import tqdm
+        self.bar = tqdm(total=self.t_end, initial=run.stepper.t, unit="s sim", dynamic_ncols=True, mininterval=0.5,
+                        bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]")
+        self.t0, self.step0 = wallclock.perf_counter(), run.stepper.step
+
+    def after_step(self, run):
+        s = run.stepper
+        rate = (s.step - self.step0) / max(wallclock.perf_counter() - self.t0, 1e-9)
+        self.bar.set_postfix_str(f"{s.step} steps, {rate:.0f} steps/s", refresh=False)
+        self.bar.update(min(s.t, self.t_end) - self.bar.n)
+        return False
+
+    def finish(self, run):
+        self.bar.close()
+
+
+class SignalStop(Callback):
+    """On SIGTERM or SIGINT: finish the step, write a checkpoint, raise Interrupted."""
+
+    def start(self, run):
+        self.signum = None
+        self.old = {s: signal.signal(s, self._on_signal) for s in (signal.SIGTERM, signal.SIGINT)}
+
+    def _on_signal(self, signum, frame):
+        self.signum = signum
+
+    def after_step(self, run):
+        if self.signum is not None:
+            run.write_checkpoint()
+            s = run.stepper
+            raise Interrupted(f"stopped by signal {self.signum} at t = {s.t:.6g} s (step {s.step}); "
+                              f"continue with: sphcore run --resume {run.out}")
+        return False
+
+    def finish(self, run):
+        for s, h in self.old.items():
+            signal.signal(s, h)

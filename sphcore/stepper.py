@@ -1,0 +1,161 @@
+"""Time steps of a model over a state: sort, wall update, pair interaction, CFL step, integration.
+
+`Stepper(model, state, walls, motions).advance()` makes one full step (docs/physics.md §6-7)
+and owns what the step needs beside the state: the cell list, the rates the pair loop fills,
+the clock (t, step, dt), and per-term timers [s] that do not overlap (neighbours, mdbc, forces,
+dt, integration). `make_stepper` puts a scene's model, walls and motions together over a state.
+"""
+from __future__ import annotations
+
+import math
+import time as wallclock
+from collections import Counter
+
+import numpy as np
+
+from .boundary.walls import make_walls
+from .constants import ACTIVE
+from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
+from .model import Model, make_model
+from .motion import make_motions
+from .neighbours import sort_by_cell
+from .physics.eos import pressure
+from .physics.forces import Rates, count_fluid, interact
+
+
+class Stepper:
+    """Advances `state` under `model`; walls: None (DBC) or boundary.walls.MdbcWalls; motions:
+    None or motion.Motions. `timing` turns the per-term timers on (a run leaves the first,
+    compiling step untimed)."""
+
+    def __init__(self, model: Model, state, walls=None, motions=None, t=0.0):
+        self.model, self.state, self.walls, self.motions = model, state, walls, motions
+        self.integrator = model.scene.time["integrator"]
+        state.for_integrator(self.integrator)
+        n = len(state)
+        self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None)
+        self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
+        self.cells = None
+        self.t = float(t)
+        self.step = 0
+        self.dt = 0.0
+        self.dt_next = None  # symplectic: the dt of the next step, min of predictor and corrector
+        self.dt_min_hits = 0
+        self.timers = Counter()
+        self.timing = False
+
+    def clock(self) -> dict:
+        """What a checkpoint keeps of the stepper to continue bit for bit (JSON-able)."""
+        return {"t": self.t, "step": self.step, "dt": self.dt, "dt_next": self.dt_next,
+                "dt_min_hits": self.dt_min_hits, "timers": dict(self.timers)}
+
+    def set_clock(self, c: dict):
+        self.t, self.step, self.dt, self.dt_next = float(c["t"]), int(c["step"]), float(c["dt"]), c["dt_next"]
+        self.dt_min_hits, self.timers = int(c["dt_min_hits"]), Counter(c["timers"])
+
+    def n_active(self) -> int:
+        """Active particles (they come first in the sorted order)."""
+        return int(self.cells.start[-2])
+
+    def move_walls(self, t):
+        """Put the moving walls where their motion has them at time t [s]."""
+        self.motions.move(self.state, self.model.grid, t)
+
+    def sync(self):
+        """Sort the state into cells (pressures from densities) and update the mDBC walls, as the
+        next interaction sees them: what a measurement of the current state needs."""
+        self._sort()
+        if self.walls is not None:
+            self.walls.update(self.state, self.cells)
+
+    def _sort(self):
+        st, m = self.state, self.model
+        order, self.cells = sort_by_cell(st.pos, st.status == ACTIVE, m.grid)
+        st.permute(order)
+        count_fluid(st.kind, self.nfluid)
+        pressure(m.eos, st.rho, st.p)
+
+    def _tick(self, name, t0):
+        t1 = wallclock.perf_counter()
+        if self.timing:
+            self.timers[name] += t1 - t0
+        return t1
+
+    def _forces(self, t0, with_mode1=True):
+        """Sort, walls, pair loop from the clock reading t0; returns the clock after them."""
+        st, m = self.state, self.model
+        self._sort()
+        t0 = self._tick("neighbours", t0)
+        walls = None
+        if self.walls is not None:
+            self.walls.update(st, self.cells, with_mode1)
+            t0 = self._tick("mdbc", t0)
+            walls = self.walls.term(st)
+        interact(st, self.cells, self.nfluid, m.pair_terms(walls), self.rates)
+        return self._tick("forces", t0)
+
+    def _time_step(self):
+        """The CFL time step [s] of the forces just computed (not yet floored at dt_min)."""
+        m, r = self.model, self.rates
+        dt = variable_dt(self.n_active(), self.state.kind, r.ace, self.state.vel, r.vdt, m.h, m.c0,
+                         m.scene.time["cfl"], m.dt_visc)
+        if not math.isfinite(dt):
+            raise FloatingPointError(f"non-finite time step at t = {self.t:.6g} s (step {self.step})")
+        return dt
+
+    def _floored(self, dt):
+        if dt < self.model.dt_min:
+            self.dt_min_hits += 1
+            return self.model.dt_min
+        return dt
+
+    def advance(self):
+        """One full time step."""
+        st, m, r = self.state, self.model, self.rates
+        a = st.aux
+        t0 = self._forces(wallclock.perf_counter())
+        dt_n = self._time_step()
+        t0 = self._tick("dt", t0)
+        if self.integrator == "symplectic":
+            # the step after the first uses the smaller dt of the previous predictor and corrector
+            dt = self._floored(dt_n if self.dt_next is None else self.dt_next)
+            symplectic_predict(dt, self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho,
+                               m.limits, a["pos0"], a["vel0"], a["rho_prev"])
+            if self.motions is not None:
+                self.move_walls(self.t + 0.5 * dt)
+            t0 = self._tick("integration", t0)
+            t0 = self._forces(t0, with_mode1=False)
+            self.dt_next = min(dt_n, self._time_step())
+            t0 = self._tick("dt", t0)
+            symplectic_correct(dt, self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho,
+                               m.limits, a["pos0"], a["vel0"], a["rho_prev"], r.npen)
+        else:
+            dt = self._floored(dt_n)
+            euler = (self.step + 1) % m.scene.time["verlet_steps"] == 0
+            verlet_step(dt, euler, self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho,
+                        m.limits, a["vel_m1"], a["rho_m1"], r.npen)
+        if self.motions is not None:
+            self.move_walls(self.t + dt)
+        self._tick("integration", t0)
+        self.dt = dt
+        self.t += dt
+        self.step += 1
+
+
+def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None) -> Stepper:
+    """The stepper of `scene` over `state` at time t [s]: its model (hswl [m] of the run's start
+    when continuing one), walls and motions. Moving walls in the state stand at their scene
+    (t = 0) positions, or with walls_time [s] where their motion has them then; normals are
+    computed at those reference positions and the walls are then moved to t. With check_dir,
+    mDBC normals that cannot run are refused (the report is written there)."""
+    model = make_model(scene, state.pos, state.kind, hswl)
+    motions = make_motions(scene, state, walls_time)
+    walls = make_walls(scene, model, state, reference=state.aux["pos_ref"] if motions else None)
+    if walls is not None and motions is not None:
+        motions.carry_normals(state)
+    stepper = Stepper(model, state, walls, motions, t)
+    if motions is not None and motions.new:
+        stepper.move_walls(t)
+    if walls is not None and check_dir is not None:
+        walls.check(scene, state, check_dir)
+    return stepper
