@@ -5,8 +5,8 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
-# the default study, unless the command line names its own (--configfile replaces it)
-if not workflow.overwrite_configfiles:
+# the default study, unless the command line gives studies of its own (--configfile)
+if "studies" not in config:
 
     configfile: "config/config.yaml"
 

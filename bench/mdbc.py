@@ -5,6 +5,7 @@ its ratio to DBC (median of --repeat runs), and the share of the ghost-node upda
 
     python bench/mdbc.py [--tmax 0.5] [--repeat 3] [--threads 1]
 """
+
 import argparse
 import json
 import os
@@ -16,14 +17,22 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "config" / "scenes" / "dambreak_2d.yaml"
-SETTINGS = ["physics.viscosity.alpha=0.02", "physics.density_diffusion.model=fourtakas", "sph.coefh=1.0",
-            "fluid.coefsound=20", "time.cfl=0.2", "output.vtk=false"]
-CASES = {"dbc": [], "mdbc slip 1": ["boundary.default.method=mdbc", "boundary.default.slip=1"],
-         "mdbc slip 2": ["boundary.default.method=mdbc", "boundary.default.slip=2"],
-         "mdbc slip 3": ["boundary.default.method=mdbc", "boundary.default.slip=3"],
-         "mdbc slip 11": ["boundary.default.method=mdbc", "boundary.default.slip=11"],
-         "mdbc slip 2 + nopen": ["boundary.default.method=mdbc", "boundary.default.slip=2",
-                                 "boundary.default.no_penetration=true"]}
+SETTINGS = [
+    "physics.viscosity.alpha=0.02",
+    "physics.density_diffusion.model=fourtakas",
+    "sph.coefh=1.0",
+    "fluid.coefsound=20",
+    "time.cfl=0.2",
+    "output.vtk=false",
+]
+CASES = {
+    "dbc": [],
+    "mdbc slip 1": ["boundary.default.method=mdbc", "boundary.default.slip=1"],
+    "mdbc slip 2": ["boundary.default.method=mdbc", "boundary.default.slip=2"],
+    "mdbc slip 3": ["boundary.default.method=mdbc", "boundary.default.slip=3"],
+    "mdbc slip 11": ["boundary.default.method=mdbc", "boundary.default.slip=11"],
+    "mdbc slip 2 + nopen": ["boundary.default.method=mdbc", "boundary.default.slip=2", "boundary.default.no_penetration=true"],
+}
 
 CHILD = r"""
 import json, sys
@@ -41,8 +50,13 @@ print(json.dumps({"particles": s.particles, "steps": s.steps, "rate": s.particle
 def child(sets, threads, tmax, cache):
     env = dict(os.environ, NUMBA_CACHE_DIR=cache)
     with tempfile.TemporaryDirectory() as out:
-        r = subprocess.run([sys.executable, "-c", CHILD, str(SCENE), str(threads), json.dumps(sets), str(tmax), out],
-                           capture_output=True, text=True, env=env, check=True)
+        r = subprocess.run(
+            [sys.executable, "-c", CHILD, str(SCENE), str(threads), json.dumps(sets), str(tmax), out],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
+        )
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 

@@ -5,8 +5,11 @@ at the same threads, and compares every variable of state.nc and monitors.nc bit
     python bench/same_bits.py REV [--tmax 0.02] [--dp-scale 2.5] [--threads 2]
 
 For a restructuring that must not change results (compare against the commit before it).
-Prints one line per scene: identical, or the variables that differ and by how much.
+Prints one line per scene: identical, or the variables that differ and by how much. For the
+scenes in CHAIN it also compares `sphcore init-from` at 0.8 times the run's dp (from the same
+source run) and a run restarted from that initial state.
 """
+
 import argparse
 import os
 import subprocess
@@ -32,10 +35,44 @@ Run(sc, sys.argv[2]).run()
 
 def run(code_dir, scene, out, args, dp):
     env = dict(os.environ, PYTHONPATH=str(code_dir))
-    r = subprocess.run([sys.executable, "-c", CHILD, str(scene), str(out), str(args.tmax), str(args.threads),
-                        str(dp)], env=env, capture_output=True, text=True, cwd=code_dir)
+    r = subprocess.run(
+        [sys.executable, "-c", CHILD, str(scene), str(out), str(args.tmax), str(args.threads), str(dp)],
+        env=env,
+        capture_output=True,
+        text=True,
+        cwd=code_dir,
+    )
     if r.returncode != 0:
         raise RuntimeError(f"{scene.name} with {code_dir}: {r.stderr.strip().splitlines()[-1]}")
+
+
+CHAIN = ("dambreak_2d", "sloshing_2d")  # a free surface; moving walls (the clock carried over)
+
+
+def chain(code_dir, scene, src, out, args, dp):
+    """init-from the state file src at dp, then a short run from it, with the code in code_dir."""
+    env = dict(os.environ, PYTHONPATH=str(code_dir))
+    common = ["--dp", str(dp), "--set", "output.vtk=false", "--threads", str(args.threads)]
+    for cmd in (
+        ["init-from", str(src), "--scene", str(scene), "--out", str(out / "ic" / "state.nc"), "--no-picture", *common],
+        [
+            "run",
+            str(scene),
+            "--out",
+            str(out / "restart"),
+            "--initial",
+            str(out / "ic" / "state.nc"),
+            "--quiet",
+            "--set",
+            f"time.duration={args.tmax}",
+            "--set",
+            f"time.output_interval={args.tmax / 2}",
+            *common,
+        ],
+    ):
+        r = subprocess.run([sys.executable, "-m", "sphcore", *cmd], env=env, capture_output=True, text=True, cwd=code_dir)
+        if r.returncode != 0:
+            raise RuntimeError(f"{scene.name} {cmd[0]} with {code_dir}: {r.stderr.strip()}")
 
 
 def differences(a, b):
@@ -57,11 +94,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("rev", help="the git revision to compare against, e.g. HEAD~1")
     ap.add_argument("--tmax", type=float, default=0.02, help="simulated time per scene [s]")
-    ap.add_argument("--dp-scale", type=float, default=2.5, help="run each scene at this times its dp (or at its "
-                    "own dp where that is refused)")
+    ap.add_argument(
+        "--dp-scale", type=float, default=2.5, help="run each scene at this times its dp (or at its own dp where that is refused)"
+    )
     ap.add_argument("--threads", type=int, default=2)
     args = ap.parse_args()
     import yaml
+
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         old = tmp / "old"
@@ -81,8 +120,13 @@ def main():
                 else:
                     print(f"{scene.stem:28s} not compared: {error}")
                     continue
-                diff = [f"{f}: {d}" for f in ("state.nc", "monitors.nc")
-                        for d in differences(tmp / "new" / scene.stem / f, tmp / "old" / scene.stem / f)]
+                files = ["state.nc", "monitors.nc"]
+                if scene.stem in CHAIN:
+                    src = tmp / "new" / scene.stem / "state.nc"
+                    for name, code in (("new", ROOT), ("old", old)):
+                        chain(code, scene, src, tmp / name / f"{scene.stem}_chain", args, 0.8 * dp)
+                    files += [f"../{scene.stem}_chain/{s}/{f}" for s in ("ic", "restart") for f in files]
+                diff = [f"{f}: {d}" for f in files for d in differences(tmp / "new" / scene.stem / f, tmp / "old" / scene.stem / f)]
                 same += not diff
                 print(f"{scene.stem:28s} " + ("identical" if not diff else "DIFFERS " + "; ".join(diff)))
             print(f"{same} of {len(scenes)} scenes bit-identical to {args.rev}")

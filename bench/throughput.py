@@ -9,6 +9,7 @@ ratios to DualSPHysics' own CPU figures on this class of machine (issue 2).
 
     python bench/throughput.py [--tmax 1.0] [--repeat 3]
 """
+
 import argparse
 import json
 import os
@@ -20,9 +21,18 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENE = ROOT / "config" / "scenes" / "dambreak_2d.yaml"
-SETTINGS = ["time.integrator=verlet", "geometry[0].layers=1", "physics.viscosity.alpha=0.02",
-            "physics.density_diffusion.model=fourtakas", "physics.density_diffusion.delta=0.1",
-            "sph.coefh=1.0", "sph.kernel=wendland", "fluid.coefsound=20", "time.cfl=0.2", "output.vtk=false"]
+SETTINGS = [
+    "time.integrator=verlet",
+    "geometry[0].layers=1",
+    "physics.viscosity.alpha=0.02",
+    "physics.density_diffusion.model=fourtakas",
+    "physics.density_diffusion.delta=0.1",
+    "sph.coefh=1.0",
+    "sph.kernel=wendland",
+    "fluid.coefsound=20",
+    "time.cfl=0.2",
+    "output.vtk=false",
+]
 DUALSPHYSICS = {(0.02, 1): 1.41e6, (0.02, 2): 2.49e6, (0.01, 1): 1.31e6}  # particle-steps/s, issue 2
 
 CHILD = r"""
@@ -75,8 +85,13 @@ print(json.dumps({"particles": s.particles, "steps": s.steps, "rate": s.particle
 def child(dp, threads, tmax, cache_dir):
     env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     with tempfile.TemporaryDirectory() as out:
-        r = subprocess.run([sys.executable, "-c", CHILD, str(SCENE), str(threads), str(dp), json.dumps(SETTINGS),
-                            str(tmax), out], capture_output=True, text=True, env=env, check=True)
+        r = subprocess.run(
+            [sys.executable, "-c", CHILD, str(SCENE), str(threads), str(dp), json.dumps(SETTINGS), str(tmax), out],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=True,
+        )
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
@@ -90,8 +105,10 @@ def main():
         warm = child(0.02, 1, 0.001, cache)  # second process: loads from the cache
         for name, r in (("first-run compile (empty cache)", cold), ("cached start-up (second process)", warm)):
             print(f"{name}: first step {r['startup_s']:.2f} s; imports to first steps done {r['ready_s']:.2f} s")
-        print(f"{'dp':>6} {'thr':>3} {'particles':>9} {'steps':>6} {'steps/s':>8} {'p-steps/s':>10} "
-              f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'arrays':>7} {'vs DualSPHysics':>15}")
+        print(
+            f"{'dp':>6} {'thr':>3} {'particles':>9} {'steps':>6} {'steps/s':>8} {'p-steps/s':>10} "
+            f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'arrays':>7} {'vs DualSPHysics':>15}"
+        )
         for dp, threads in ((0.02, 1), (0.02, 2), (0.01, 1)):
             runs = [child(dp, threads, a.tmax, cache) for _ in range(a.repeat)]
             rate = statistics.median(r["rate"] for r in runs)
@@ -99,12 +116,16 @@ def main():
             loop_s = r["particles"] * (r["steps"] - 1) / r["rate"]
             peak = statistics.median(r["mem_kb"] for r in runs) * 1024 / r["particles"]
             ratio = rate / DUALSPHYSICS[(dp, threads)]
-            print(f"{dp:>6} {threads:>3} {r['particles']:>9} {r['steps']:>6} {r['steps'] / loop_s:>8.0f} "
-                  f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} {peak:>7.0f} "
-                  f"{r['array_bytes'] / r['particles']:>7.0f} {ratio:>14.2f}x")
+            print(
+                f"{dp:>6} {threads:>3} {r['particles']:>9} {r['steps']:>6} {r['steps'] / loop_s:>8.0f} "
+                f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} {peak:>7.0f} "
+                f"{r['array_bytes'] / r['particles']:>7.0f} {ratio:>14.2f}x"
+            )
             print("       per-term seconds:", {k: round(v, 2) for k, v in r["timers"].items()})
-    print("B/part: peak resident memory of building and running the case, above the process after a "
-          "warm-up run (compiled code and libraries loaded), per particle; arrays: the solver's own arrays.")
+    print(
+        "B/part: peak resident memory of building and running the case, above the process after a "
+        "warm-up run (compiled code and libraries loaded), per particle; arrays: the solver's own arrays."
+    )
 
 
 if __name__ == "__main__":

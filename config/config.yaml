@@ -1,7 +1,7 @@
 # The default study: a flow that takes long to settle (start-up Poiseuille flow, viscous time
 # L^2/nu = 1 s). The coarse run at L/40 stops itself at steady state, its last snapshot becomes
 # the initial condition at L/80, and the fine restart runs 0.3 s, against the direct L/80 run
-# from rest (which runs until it is steady). Keys: workflow/schemas/config.schema.yaml.
+# from rest (which runs until it is steady). Keys: sphcore/schemas/study.schema.yaml.
 threads: 2          # numba threads per simulation job
 vtk: false          # VTK time series for every run (large)
 studies:

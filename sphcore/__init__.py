@@ -1,4 +1,5 @@
 """sphcore: a numba weakly-compressible SPH core for coarse-to-fine studies."""
+
 from importlib.metadata import PackageNotFoundError, version
 
 try:

@@ -7,6 +7,7 @@ the pair loop): after an edit of such a helper, the pair loop would load stale m
 So the cache lives in a directory named after a digest of all of sphcore's sources,
 NUMBA_CACHE_DIR/numba-DIGEST (default ~/.cache/sphcore/numba-DIGEST): any change of the code
 starts a fresh cache, and unchanged code shares it between processes and jobs."""
+
 import functools
 import hashlib
 import os
@@ -57,6 +58,7 @@ def term_class(t):
 def type_flag(predicate):
     """Decorator for a jitted-only stub f(term): in jitted code f(term) is the constant
     predicate(term's class), so `if f(term):` is decided at compile time."""
+
     def register(stub):
         @overload(stub, inline="always")
         def _flag(term):
@@ -64,6 +66,9 @@ def type_flag(predicate):
 
             def impl(term):
                 return value
+
             return impl
+
         return stub
+
     return register

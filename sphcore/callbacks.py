@@ -6,6 +6,7 @@ A callback has `start(run)` (before the first step), `after_step(run)` (returns 
 run as complete) and `finish(run)` (always, also after an error). The run calls them in order;
 one that ends the run skips the rest for that step.
 """
+
 import math
 import signal
 import time as wallclock
@@ -52,18 +53,18 @@ class Output(Callback):
 
 
 def is_steady(history, spec) -> bool:
-    """True when every quantity of spec varies by at most rtol |mean| (or atol) over the last
-    spec['window'] seconds of the (t, monitors) history, after spec['min_time']."""
+    """True when every quantity of spec (a scene.Steady) varies by at most rtol |mean| (or atol)
+    over the last spec.window seconds of the (t, monitors) history, after spec.min_time."""
     t_now = history[-1][0]
-    t0 = t_now - spec["window"]
-    if t0 < max(spec["min_time"], history[0][0]) - 1e-12:
+    t0 = t_now - spec.window
+    if t0 < max(spec.min_time, history[0][0]) - 1e-12:
         return False
-    for q in spec["quantities"]:
+    for q in spec.quantities:
         v = np.array([m[q] for t, m in history if t >= t0 - 1e-12])
         if len(v) < 3 or not np.isfinite(v).all():
             return False
         spread = v.max() - v.min()
-        if not (spread <= spec["rtol"] * abs(v.mean()) or spread <= spec["atol"]):
+        if not (spread <= spec.rtol * abs(v.mean()) or spread <= spec.atol):
             return False
     return True
 
@@ -121,8 +122,15 @@ class Progress(Callback):
 
     def start(self, run):
         from tqdm import tqdm
-        self.bar = tqdm(total=self.t_end, initial=run.stepper.t, unit="s sim", dynamic_ncols=True, mininterval=0.5,
-                        bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]")
+
+        self.bar = tqdm(
+            total=self.t_end,
+            initial=run.stepper.t,
+            unit="s sim",
+            dynamic_ncols=True,
+            mininterval=0.5,
+            bar_format="{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]",
+        )
         self.t0, self.step0 = wallclock.perf_counter(), run.stepper.step
 
     def after_step(self, run):
@@ -150,8 +158,9 @@ class SignalStop(Callback):
         if self.signum is not None:
             run.write_checkpoint()
             s = run.stepper
-            raise Interrupted(f"stopped by signal {self.signum} at t = {s.t:.6g} s (step {s.step}); "
-                              f"continue with: sphcore run --resume {run.out}")
+            raise Interrupted(
+                f"stopped by signal {self.signum} at t = {s.t:.6g} s (step {s.step}); continue with: sphcore run --resume {run.out}"
+            )
         return False
 
     def finish(self, run):

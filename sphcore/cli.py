@@ -1,4 +1,5 @@
 """Command line: `sphcore run | init-from | normals | info` (one command per workflow step)."""
+
 import argparse
 import sys
 from pathlib import Path
@@ -30,13 +31,20 @@ def _fail(e) -> int:
 
 def _common_scene_args(p):
     p.add_argument("--dp", type=float, help="particle spacing [m] (overrides the scene's dp)")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a scene value, e.g. --set time.tmax=2 (repeatable)")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a scene value, e.g. --set time.tmax=2 (repeatable)",
+    )
 
 
 def cmd_run(a):
     from .scene import load_scene
     from .solver import Interrupted, Run
+
     threads = set_threads(a.threads)
     try:
         if a.resume:
@@ -51,16 +59,19 @@ def cmd_run(a):
             refuse_if_locked(out)
             scene = load_scene(a.scene, a.overrides, a.dp)
             if (out / "state.nc").exists() and not a.force:
-                print(f"sphcore run: {out / 'state.nc'} exists; use --force to overwrite it or "
-                      f"--resume {out} to extend it", file=sys.stderr)
+                print(
+                    f"sphcore run: {out / 'state.nc'} exists; use --force to overwrite it or --resume {out} to extend it", file=sys.stderr
+                )
                 return 2
             if a.initial:
                 run = Run.from_initial(scene, a.initial, out, progress=not a.quiet, time_origin=a.time_origin)
             else:
                 run = Run(scene, out, progress=not a.quiet)
         m = run.model
-        print(f"scene {m.scene.name}: {len(run.state)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
-              f"c0 = {m.c0:.4g} m/s, terms: {m.term_names()}, {threads} thread(s)")
+        print(
+            f"scene {m.scene.name}: {len(run.state)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
+            f"c0 = {m.c0:.4g} m/s, terms: {m.term_names()}, {threads} thread(s)"
+        )
         summary = run.run()
     except ERRORS as e:
         return _fail(e)
@@ -75,6 +86,7 @@ def cmd_run(a):
 def cmd_init_from(a):
     from .initial_conditions import read_source, remap, write_initial_state
     from .scene import load_scene
+
     set_threads(a.threads)
     out = Path(a.out)
     if out.suffix != ".nc":
@@ -91,47 +103,53 @@ def cmd_init_from(a):
     except ERRORS as e:
         return _fail(e)
     r = ic.report
-    print(f"initial state from {a.source} at t = {r['source_time']:g} s, dp {r['dp_prev']:g} -> {r['dp_new']:g} m "
-          f"(ratio {r['dp_ratio']:g})")
-    print(f"  fluid: {r['fluid_created']} created, {r['removed_above_surface']} removed above the previous surface, "
-          f"{r['fluid']} kept; {r['boundary']} boundary particles")
+    print(
+        f"initial state from {a.source} at t = {r['source_time']:g} s, dp {r['dp_prev']:g} -> {r['dp_new']:g} m (ratio {r['dp_ratio']:g})"
+    )
+    print(
+        f"  fluid: {r['fluid_created']} created, {r['removed_above_surface']} removed above the previous surface, "
+        f"{r['fluid']} kept; {r['boundary']} boundary particles"
+    )
     print(f"  hydrostatic fallback (kernel sum < {a.kc_limit:g}): {r['hydrostatic_fallback']} particles")
-    print(f"  fluid volume {r['volume_new']:.6g} vs previous {r['volume_prev']:.6g} "
-          f"({r['volume_new'] / r['volume_prev'] - 1:+.2%}); mass {r['mass_new']:.6g} vs {r['mass_prev']:.6g} kg "
-          f"({r['mass_new'] / r['mass_prev'] - 1:+.2%})")
+    print(
+        f"  fluid volume {r['volume_new']:.6g} vs previous {r['volume_prev']:.6g} "
+        f"({r['volume_new'] / r['volume_prev'] - 1:+.2%}); mass {r['mass_new']:.6g} vs {r['mass_prev']:.6g} kg "
+        f"({r['mass_new'] / r['mass_prev'] - 1:+.2%})"
+    )
     print(f"wrote {out}, {out.parent / 'vtk/particles.pvd'}" + ("" if a.no_picture else f", {out.with_suffix('.png')}"))
     return 0
 
 
 def cmd_normals(a):
-    from .geometry.build import build_particles
     from .boundary.report import analyse, report, write_normals_files
+    from .geometry.build import build_particles
     from .scene import load_scene
+
     try:
         scene = load_scene(a.scene, a.overrides, a.dp)
         parts = build_particles(scene)
         if not (parts.kind != FLUID).any():
-            raise SceneError(scene.source, "geometry", "no boundary particles: there are no walls whose "
-                             "normals and conditions could be shown")
+            raise SceneError(
+                scene.source, "geometry", "no boundary particles: there are no walls whose normals and conditions could be shown"
+            )
     except ERRORS as e:
         return _fail(e)
     mode, normal, dist, chk = analyse(scene, parts, scene.h)
     needs = mode > 0
     out = Path(a.out) if a.out else Path(a.scene).parent
-    files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk,
-                                picture=not a.no_picture)
+    files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk, picture=not a.no_picture)
     print(report(scene, parts, normal, dist, chk, needs))
     print("wrote " + ", ".join(map(str, files)))
     fatal = any(needs[getattr(chk, k)].any() for k in chk.PROBLEMS)
     if fatal:
-        print("error: the mDBC set-up cannot run (see the problems above; the VTK array 'problem' marks them)",
-              file=sys.stderr)
+        print("error: the mDBC set-up cannot run (see the problems above; the VTK array 'problem' marks them)", file=sys.stderr)
         return 1
     return 0
 
 
 def cmd_info(a):
     import xarray as xr
+
     path = Path(a.file)
     if not path.is_file():
         return _fail(StateFileError(f"{path}: no such file"))
@@ -149,11 +167,58 @@ def cmd_info(a):
             print(f"  time: {t[0]:.6g} .. {t[-1]:.6g} s ({len(t)} records)")
         for name, var in ds.data_vars.items():
             print(f"  {name}{tuple(var.dims)} [{var.attrs.get('units', '')}]")
-        keys = ["dim", "dp", "h", "c0", "B", "kernel", "integrator", "boundary_modes", "sphcore_version",
-                "wall_time_s", "steps", "particle_steps_per_s", "complete"]
+        keys = [
+            "dim",
+            "dp",
+            "h",
+            "c0",
+            "B",
+            "kernel",
+            "integrator",
+            "boundary_modes",
+            "sphcore_version",
+            "wall_time_s",
+            "steps",
+            "particle_steps_per_s",
+            "complete",
+        ]
         for k in keys + sorted(k for k in at if k.startswith(("term_", "timer_", "excluded_", "provenance_"))):
             if k in at:
                 print(f"  {k}: {at[k]}")
+    return 0
+
+
+def cmd_analyse(a):
+    from .analysis.layout import load_config, study_jobs
+    from .analysis.study import write_study
+
+    root = Path(a.workdir)
+    try:
+        config = load_config(a.config)
+    except (OSError, ValueError) as e:
+        return _fail(e)
+    names = a.study or list(config["studies"])
+    for name in names:
+        if name not in config["studies"]:
+            return _fail(ValueError(f"{a.config}: studies: no study {name!r} (it has {', '.join(config['studies'])})"))
+        study = config["studies"][name]
+        out = root / "results" / name
+        outputs = {
+            "cost": out / "cost.tsv",
+            "saving": out / "chain_saving.tsv",
+            "accuracy": out / "accuracy_vs_cost.png",
+            "monitors": out / "monitors.png",
+        }
+        try:
+            saving = write_study(study_jobs(name, study, Path(study["scene"]).stem), study, outputs, root)
+        except (OSError, KeyError) as e:
+            return _fail(StateFileError(f"study {name}: {e}"))
+        print(f"study {name}: wrote " + ", ".join(map(str, outputs.values())))
+        for row in saving:
+            print(
+                f"  dp {row['dp']:g} ({row['variant']}): chain {row['chain_s']:.1f} s vs direct "
+                f"{row['direct_s']:.1f} s ({row['chain_over_direct']:.0%})"
+            )
     return 0
 
 
@@ -167,10 +232,15 @@ def main(argv=None):
     r.add_argument("--threads", type=positive_int, help="numba threads (default: all cores)")
     r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
-    r.add_argument("--initial", metavar="STATE", help="start from this state file (e.g. made by init-from); the "
-                   "clock continues from its time")
-    r.add_argument("--time-origin", type=float, metavar="T", help="with --initial: start the clock at T [s] "
-                   "instead of the state's time (prescribed motion restarts at that phase)")
+    r.add_argument(
+        "--initial", metavar="STATE", help="start from this state file (e.g. made by init-from); the clock continues from its time"
+    )
+    r.add_argument(
+        "--time-origin",
+        type=float,
+        metavar="T",
+        help="with --initial: start the clock at T [s] instead of the state's time (prescribed motion restarts at that phase)",
+    )
     _common_scene_args(r)
     r.set_defaults(func=cmd_run)
     f = sub.add_parser("init-from", help="initial state at a new dp from a previous run")
@@ -178,12 +248,19 @@ def main(argv=None):
     f.add_argument("--scene", required=True, help="the target scene YAML")
     f.add_argument("--out", required=True, help="the state file to write, e.g. runs/fine_ic/state.nc")
     f.add_argument("--time", type=float, help="time of the previous snapshot to use [s] (default: the last)")
-    f.add_argument("--mkfluid", type=int, action="append", help="mk of the fluid whose surface is redrawn "
-                   "(repeatable; default: all fluid)")
-    f.add_argument("--kc-limit", type=float, default=0.2, help="smallest kernel sum for Shepard values; below it "
-                   "hydrostatic pressure and zero velocity (default 0.2)")
-    f.add_argument("--field", action="append", metavar="NAME", help="another per-particle variable of the "
-                   "source to interpolate into the new state (repeatable; p, vel and rho always are)")
+    f.add_argument("--mkfluid", type=int, action="append", help="mk of the fluid whose surface is redrawn (repeatable; default: all fluid)")
+    f.add_argument(
+        "--kc-limit",
+        type=float,
+        default=0.2,
+        help="smallest kernel sum for Shepard values; below it hydrostatic pressure and zero velocity (default 0.2)",
+    )
+    f.add_argument(
+        "--field",
+        action="append",
+        metavar="NAME",
+        help="another per-particle variable of the source to interpolate into the new state (repeatable; p, vel and rho always are)",
+    )
     f.add_argument("--threads", type=positive_int, help="numba threads (default: all cores)")
     f.add_argument("--no-picture", action="store_true", help="no PNG of the surfaces")
     f.add_argument("--force", action="store_true", help="overwrite an existing --out")
@@ -191,14 +268,18 @@ def main(argv=None):
     f.set_defaults(func=cmd_init_from)
     nm = sub.add_parser("normals", help="boundary normals and conditions: VTK files, a picture and a check")
     nm.add_argument("scene", help="scene YAML file")
-    nm.add_argument("--out", help="directory for SCENE_bound.vtk, SCENE_fluid.vtk, SCENE_normals.png "
-                    "(default: the scene's directory)")
+    nm.add_argument("--out", help="directory for SCENE_bound.vtk, SCENE_fluid.vtk, SCENE_normals.png (default: the scene's directory)")
     nm.add_argument("--no-picture", action="store_true", help="no PNG")
     _common_scene_args(nm)
     nm.set_defaults(func=cmd_normals)
     i = sub.add_parser("info", help="say what a state.nc or monitors.nc holds")
     i.add_argument("file")
     i.set_defaults(func=cmd_info)
+    an = sub.add_parser("analyse", help="a study's cost table, chain saving and pictures from its finished jobs")
+    an.add_argument("workdir", nargs="?", default=".", help="the workflow's directory, holding results/ and benchmarks/ (default: .)")
+    an.add_argument("--config", default="config/config.yaml", help="the study configuration the jobs ran with")
+    an.add_argument("--study", action="append", help="analyse only this study (repeatable; default: all)")
+    an.set_defaults(func=cmd_analyse)
     a = ap.parse_args(argv)
     return a.func(a)
 

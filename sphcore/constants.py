@@ -1,4 +1,5 @@
 """Particle kinds and status codes shared by the core, the I/O and the analysis."""
+
 FLUID = 0
 FIXED = 1  # fixed boundary
 MOVING = 2  # moving boundary (prescribed motion)
@@ -10,5 +11,4 @@ OUT_RHO = 1  # density left [rho_min, rho_max]
 OUT_POS = 2  # position left the domain
 OUT_MOVE = 3  # moved more than 0.9 cell in one step
 
-STATUS_NAMES = {ACTIVE: "active", OUT_RHO: "density out of limits", OUT_POS: "left the domain",
-                OUT_MOVE: "moved over 0.9 cell in one step"}
+STATUS_NAMES = {ACTIVE: "active", OUT_RHO: "density out of limits", OUT_POS: "left the domain", OUT_MOVE: "moved over 0.9 cell in one step"}

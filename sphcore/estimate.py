@@ -2,6 +2,7 @@
 the time step at rest, then memory and wall time with a safety factor. The workflow turns these
 into the resources a cluster job asks for (mem_mb, runtime), so a fine run asks for more than a
 coarse one."""
+
 import math
 from dataclasses import dataclass
 
@@ -21,8 +22,8 @@ def estimate(scene, tmax=None) -> Estimate:
     its tmax)."""
     parts = build_particles(scene)
     m = make_model(scene, parts.pos, parts.kind)
-    dt = min(scene.time["cfl"] * m.h / m.c0, m.dt_visc)
-    span = tmax if tmax is not None else (scene.time["duration"] or scene.time["tmax"])
+    dt = min(scene.time.cfl * m.h / m.c0, m.dt_visc)
+    span = tmax if tmax is not None else (scene.time.duration or scene.time.tmax)
     steps = int(math.ceil(span / dt))
     return Estimate(len(parts), steps, float(len(parts)) * steps)
 

@@ -19,6 +19,7 @@ Given a previous state (a snapshot of its state.nc), a target scene and a new dp
 4. the result is a state.nc of one snapshot with provenance, from which `sphcore run --initial`
    restarts.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -26,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .analysis import plots
 from .analysis.gauges import ELEVATION_THRESHOLD, elevation_columns, shepard_sums
 from .constants import ACTIVE, FLUID
 from .geometry.build import Particles, build_particles, check_particles, fill_lattice
@@ -76,16 +78,28 @@ def read_source(path, time=None, fields=()) -> Source:
     extra per-particle `fields` of the file."""
     for f in fields:
         if f in REMAPPED:
-            raise StateFileError(f"{path}: {f!r} is part of the state and is always carried over; "
-                                 "--field names other per-particle variables")
+            raise StateFileError(
+                f"{path}: {f!r} is part of the state and is always carried over; --field names other per-particle variables"
+            )
     arrays, attrs, t = read_snapshot(path, time, tuple(fields))
     dim = int(attrs["dim"])
     keep = (arrays["kind"] == FLUID) & (arrays["status"] == ACTIVE)
     if not keep.any():
         raise StateFileError(f"{path}: no active fluid at t = {t:g} s")
-    src = make_source(arrays["pos"][keep], arrays["vel"][keep], arrays["p"][keep], arrays["rho"][keep],
-                      arrays["mass"][keep], arrays["mk"][keep], dim, float(attrs["dp"]), float(attrs["h"]),
-                      str(attrs["kernel"]), t, str(path))
+    src = make_source(
+        arrays["pos"][keep],
+        arrays["vel"][keep],
+        arrays["p"][keep],
+        arrays["rho"][keep],
+        arrays["mass"][keep],
+        arrays["mk"][keep],
+        dim,
+        float(attrs["dp"]),
+        float(attrs["h"]),
+        str(attrs["kernel"]),
+        t,
+        str(path),
+    )
     src.fields = {f: (np.asarray(arrays[f], float)[keep][src.order], arrays["units"][f]) for f in fields}
     return src
 
@@ -104,18 +118,36 @@ def make_source(pos, vel, p, rho, mass, mk, dim, dp, h, kernel="wendland", time=
     grid = make_grid(lo, hi, 2.0 * h)
     order, cells = sort_by_cell(pos3, np.ones(n, bool), grid)
     rho, mass = np.asarray(rho, float)[order], np.asarray(mass, float)[order]
-    src = Source(path, float(time), dim, float(dp), float(h), pos3[order], vel3[order],
-                 np.asarray(p, float)[order], rho, mass, np.full(n, FLUID, np.int32),
-                 np.asarray(mk, np.int32)[order], make_kernel(kernel, h, dim), grid, cells,
-                 float(np.sum(mass / rho)), float(mass.sum()), {}, order)
+    src = Source(
+        path,
+        float(time),
+        dim,
+        float(dp),
+        float(h),
+        pos3[order],
+        vel3[order],
+        np.asarray(p, float)[order],
+        rho,
+        mass,
+        np.full(n, FLUID, np.int32),
+        np.asarray(mk, np.int32)[order],
+        make_kernel(kernel, h, dim),
+        grid,
+        cells,
+        float(np.sum(mass / rho)),
+        float(mass.sum()),
+        {},
+        order,
+    )
     return src
 
 
 def shepard(points, src: Source, field=None):
     """Kernel sum, a scalar field (default: pressure [Pa]) and velocity [m/s] at points (M, 3),
     Shepard-normalised (NaN where the kernel sum is zero)."""
-    ksum, psum, vsum = shepard_sums(points, src.pos, src.vel, src.p if field is None else field, src.rho,
-                                    src.mass, src.kind, src.cells, src.grid, src.kernel)
+    ksum, psum, vsum = shepard_sums(
+        points, src.pos, src.vel, src.p if field is None else field, src.rho, src.mass, src.kind, src.cells, src.grid, src.kernel
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
         return ksum, psum / ksum, vsum / ksum[:, None]
 
@@ -130,8 +162,9 @@ def free_surface(src: Source, columns, z_lo, z_hi):
     its neighbour's height: outlines snap to each run's own lattice, so a wall of the new run can
     stand up to (dp_prev + dp_new)/2 from where the previous run had it."""
     columns = np.atleast_2d(np.asarray(columns, float))
-    eta = elevation_columns(columns, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi,
-                            0.5 * src.dp, ELEVATION_THRESHOLD[src.dim], per_column=True)
+    eta = elevation_columns(
+        columns, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi, 0.5 * src.dp, ELEVATION_THRESHOLD[src.dim], per_column=True
+    )
     dry = np.isnan(eta)
     if dry.any():
         shifted = []
@@ -139,8 +172,21 @@ def free_surface(src: Source, columns, z_lo, z_hi):
             for sign in (-1.0, 1.0):
                 c = columns[dry].copy()
                 c[:, d] += sign * src.dp
-                shifted.append(elevation_columns(c, src, src.cells, src.grid, src.kernel, src.dim, z_lo, z_hi,
-                                                 0.5 * src.dp, ELEVATION_THRESHOLD[src.dim], per_column=True))
+                shifted.append(
+                    elevation_columns(
+                        c,
+                        src,
+                        src.cells,
+                        src.grid,
+                        src.kernel,
+                        src.dim,
+                        z_lo,
+                        z_hi,
+                        0.5 * src.dp,
+                        ELEVATION_THRESHOLD[src.dim],
+                        per_column=True,
+                    )
+                )
         eta[dry] = np.fmax.reduce(np.vstack(shifted), axis=0) if shifted else np.nan
     return eta
 
@@ -182,10 +228,13 @@ def target_particles(scene: Scene, src: Source) -> Particles:
         return parts
     mk = np.bincount(src.mk).argmax()
     n = len(fill)
-    return Particles(np.concatenate([parts.pos, fill]), np.concatenate([parts.vel, np.zeros((n, 3))]),
-                     np.concatenate([parts.kind, np.full(n, FLUID, np.int32)]),
-                     np.concatenate([parts.mk, np.full(n, mk, np.int32)]),
-                     np.concatenate([parts.shape, np.full(n, -1, np.int32)]))
+    return Particles(
+        np.concatenate([parts.pos, fill]),
+        np.concatenate([parts.vel, np.zeros((n, 3))]),
+        np.concatenate([parts.kind, np.full(n, FLUID, np.int32)]),
+        np.concatenate([parts.mk, np.full(n, mk, np.int32)]),
+        np.concatenate([parts.shape, np.full(n, -1, np.int32)]),
+    )
 
 
 @dataclass
@@ -238,16 +287,26 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
             f[fallback] = np.nan
             out[fluid, c] = f
         fields[name] = (out.reshape((len(parts),) + values.shape[1:]), units)
-    rho = initial_density(model, parts.pos, parts.kind, scene.initial["density"])  # walls as a fresh run
+    rho = initial_density(model, parts.pos, parts.kind, scene.initial.density)  # walls as a fresh run
     rho[fluid] = density(model.eos, p)
     mass_new = model.mass * fluid.sum()
     volume_new = float(np.sum(model.mass / rho[fluid]))
-    report = {"source_file": str(Path(src.path).resolve()), "source_time": src.time, "dp_prev": src.dp,
-              "dp_new": dp, "dp_ratio": dp / src.dp, "fluid_created": created,
-              "removed_above_surface": int(above.sum()), "fluid": int(fluid.sum()),
-              "boundary": int((~fluid).sum()), "hydrostatic_fallback": int(fallback.sum()),
-              "volume_prev": src.volume, "volume_new": volume_new, "mass_prev": src.fluid_mass,
-              "mass_new": float(mass_new)}
+    report = {
+        "source_file": str(Path(src.path).resolve()),
+        "source_time": src.time,
+        "dp_prev": src.dp,
+        "dp_new": dp,
+        "dp_ratio": dp / src.dp,
+        "fluid_created": created,
+        "removed_above_surface": int(above.sum()),
+        "fluid": int(fluid.sum()),
+        "boundary": int((~fluid).sum()),
+        "hydrostatic_fallback": int(fallback.sum()),
+        "volume_prev": src.volume,
+        "volume_new": volume_new,
+        "mass_prev": src.fluid_mass,
+        "mass_new": float(mass_new),
+    }
     return InitialState(parts, rho, model.hswl, report, src, fields)
 
 
@@ -257,17 +316,14 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     The state carries the source's time; moving walls stand where their motion has them then."""
     out_path = Path(out_path)
     parts = ic.parts
-    state = State.from_particles(parts.pos, parts.vel, ic.rho, scene.rho0 * scene.dp**scene.dim, parts.kind,
-                                 parts.mk)
+    state = State.from_particles(parts.pos, parts.vel, ic.rho, scene.rho0 * scene.dp**scene.dim, parts.kind, parts.mk)
     prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
     counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
     stepper = make_stepper(scene, state, ic.hswl, t=ic.report["source_time"], check_dir=out_path.parent / "normals")
     stepper.sync()
     model = stepper.model
-    fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units)
-              for name, (v, units) in (ic.fields or {}).items()}
-    files = RunFiles(out_path.parent, model, state, file_attrs(model, state, prov), state_name=out_path.name,
-                     extra_static=fields)
+    fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units) for name, (v, units) in (ic.fields or {}).items()}
+    files = RunFiles(out_path.parent, model, state, file_attrs(model, state, prov), state_name=out_path.name, extra_static=fields)
     files.write(stepper.t, state, measure(state, stepper.cells, model, stepper.dt, stepper.step))
     files.close(True, counts)
     if picture:
@@ -276,47 +332,12 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
 
 def surface_picture(ic: InitialState, scene: Scene, path):
     """PNG: previous fluid, new particles, and the two free surfaces (2D; 3D: a mid-y slice)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    src = ic.source
-    dim, up = scene.dim, scene.dim - 1
-    fig, ax = plt.subplots(figsize=(10, 5), dpi=110)
-    sel_src = np.ones(len(src.pos), bool)
-    parts = ic.parts
-    sel_new = np.ones(len(parts), bool)
-    if dim == 3:  # a slice one dp_prev thick through the middle of the fluid in y
-        ymid = float(np.median(src.pos[:, 1]))
-        sel_src = abs(src.pos[:, 1] - ymid) < 0.5 * src.dp
-        sel_new = abs(parts.pos[:, 1] - ymid) < 0.5 * scene.dp
-    fl = (parts.kind == FLUID) & sel_new
-    ax.scatter(parts.pos[~fl & sel_new, 0], parts.pos[~fl & sel_new, up], s=2, c="0.5", label="new walls")
-    ax.scatter(parts.pos[fl, 0], parts.pos[fl, up], s=2, c=np.hypot(*parts.vel[fl, :dim].T), cmap="viridis",
-               label=f"new fluid (dp = {scene.dp:g}), colour |v|")
-    ax.scatter(src.pos[sel_src, 0], src.pos[sel_src, up], s=6, facecolors="none", edgecolors="tab:red",
-               linewidths=0.4, label=f"previous fluid (dp = {src.dp:g}, t = {src.time:g} s)")
+    src, dim, up = ic.source, scene.dim, scene.dim - 1
+    ymid = float(np.median(src.pos[:, 1]))  # 3D: the slice through the middle of the fluid in y
     x = np.linspace(scene.domain_min[0], scene.domain_max[0], 400)
     cols = np.zeros((len(x), dim - 1))
     cols[:, 0] = x
     if dim == 3:
         cols[:, 1] = ymid
     eta = free_surface(src, cols, scene.domain_min[up], scene.domain_max[up])
-    ax.plot(x, eta, "r-", lw=1.2, label="previous free surface (kernel-sum threshold)")
-    top = np.full(len(x), np.nan)
-    xf, zf = parts.pos[fl, 0], parts.pos[fl, up]
-    bins = np.clip(np.searchsorted(x, xf), 0, len(x) - 1)
-    np.fmax.at(top, bins, zf + 0.5 * scene.dp)
-    ok = np.isfinite(top)
-    ax.plot(x[ok], top[ok], "b.", ms=2, label="new surface (top particle + dp/2)")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("yz"[dim - 2] + " [m]")
-    r = ic.report
-    ax.set_title(f"initial condition: {r['fluid']} fluid, {r['removed_above_surface']} removed above the surface, "
-                 f"{r['hydrostatic_fallback']} hydrostatic fallback", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right", markerscale=3)
-    fig.tight_layout()
-    tmp = Path(path).with_name(Path(path).stem + ".tmp.png")
-    fig.savefig(tmp)
-    plt.close(fig)
-    tmp.replace(path)
+    plots.initial_surfaces(ic, scene, ymid, x, eta, path)

@@ -16,6 +16,7 @@ symplectic predictor already excludes a particle whose half-step density leaves 
 Symplectic time step (as DualSPHysics' ComputeStep_Sym): dt is computed from the forces of the
 predictor and from those of the corrector, and the next step uses the smaller of the two.
 """
+
 from collections import namedtuple
 
 import numpy as np

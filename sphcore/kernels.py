@@ -6,6 +6,7 @@ the pair loops contain no runtime test of which kernel is in use.
     W(r)  kernel value                      [1/m^dim]
     F(r)  gradient factor, grad_a W_ab = F(r) r_ab, F = (dW/dr)/r < 0   [1/m^(dim+2)]
 """
+
 import math
 from collections import namedtuple
 
@@ -44,14 +45,17 @@ def kernel_f(k, r):
 @overload(kernel_w, inline="always")
 def _kernel_w(k, r):
     if term_class(k) is Wendland:
+
         def w_wendland(k, r):
             q = r * k.ih
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
             return k.ad * t * t * t * t * (2.0 * q + 1.0)
+
         return w_wendland
     if term_class(k) is CubicSpline:
+
         def w_cubic(k, r):
             q = r * k.ih
             if q >= 2.0:
@@ -60,20 +64,24 @@ def _kernel_w(k, r):
                 return k.ad * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
             t = 2.0 - q
             return 0.25 * k.ad * t * t * t
+
         return w_cubic
 
 
 @overload(kernel_f, inline="always")
 def _kernel_f(k, r):
     if term_class(k) is Wendland:
+
         def f_wendland(k, r):
             q = r * k.ih
             if q >= 2.0:
                 return 0.0
             t = 1.0 - 0.5 * q
             return k.fc * t * t * t
+
         return f_wendland
     if term_class(k) is CubicSpline:
+
         def f_cubic(k, r):
             q = r * k.ih
             if q >= 2.0:
@@ -82,6 +90,7 @@ def _kernel_f(k, r):
                 return k.ad * k.ih * k.ih * (-3.0 + 2.25 * q)
             t = 2.0 - q
             return -0.75 * k.ad * k.ih * t * t / r
+
         return f_cubic
 
 

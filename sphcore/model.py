@@ -3,11 +3,13 @@
 Everything the time loop needs is decided here, before it starts: each physics term is a
 namedtuple when the scene switches it on and None when it is off (the effects rule: a term that is off is never computed).
 """
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from .boundary.conditions import uses_mdbc
 from .constants import FLUID
 from .geometry.build import build_particles
 from .integrators import Limits
@@ -15,7 +17,6 @@ from .kernels import evaluate, make_kernel
 from .neighbours import Grid, make_grid
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, hydrostatic_density, make_tait
-from .boundary.conditions import uses_mdbc
 from .physics.forces import Tensile, Terms
 from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
@@ -53,12 +54,14 @@ class Model:
 
     def term_names(self) -> dict:
         """The enabled terms by name (what the run computes), for outputs and reports."""
-        return {"kernel": type(self.kernel).__name__,
-                "viscosity": type(self.visc).__name__ if self.visc else "none",
-                "density_diffusion": type(self.ddt).__name__ if self.ddt else "none",
-                "tensile_correction": "on" if self.tensile else "off",
-                "mdbc": "on" if self.mdbc else "off",
-                "moving_boundaries": "on" if self.moving else "off"}
+        return {
+            "kernel": type(self.kernel).__name__,
+            "viscosity": type(self.visc).__name__ if self.visc else "none",
+            "density_diffusion": type(self.ddt).__name__ if self.ddt else "none",
+            "tensile_correction": "on" if self.tensile else "off",
+            "mdbc": "on" if self.mdbc else "off",
+            "moving_boundaries": "on" if self.moving else "off",
+        }
 
 
 def fluid_height(pos, kind, dim, dp):
@@ -94,13 +97,30 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
         raise SceneError(scene.source, "domain.periodic", str(e)) from None
     period = np.array(grid.period)
     g_body = g + np.array(scene.body_force)  # the imposed acceleration g*
-    limits = Limits(g_body, lo, hi, period, scene.rho0,
-                    scene.exclusion["rho_min"], scene.exclusion["rho_max"],
-                    MAX_MOVE * float(np.min(grid.cs[:dim])))
+    limits = Limits(
+        g_body, lo, hi, period, scene.rho0, scene.exclusion.rho_min, scene.exclusion.rho_max, MAX_MOVE * float(np.min(grid.cs[:dim]))
+    )
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
-    return Model(scene, dim, dp, h, c0, hswl, eos, kernel, visc, ddt, tensile, grid, limits,
-                 scene.time["dt_min_coef"] * min(h / c0, dt_visc), dt_visc, scene.rho0 * dp**dim,
-                 uses_mdbc(scene), bool(scene.motion))
+    return Model(
+        scene,
+        dim,
+        dp,
+        h,
+        c0,
+        hswl,
+        eos,
+        kernel,
+        visc,
+        ddt,
+        tensile,
+        grid,
+        limits,
+        scene.time.dt_min_coef * min(h / c0, dt_visc),
+        dt_visc,
+        scene.rho0 * dp**dim,
+        uses_mdbc(scene),
+        bool(scene.motion),
+    )
 
 
 def column_top(pos, fluid, dp, dim, reach=0):
@@ -134,8 +154,7 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
     fluid = kind == FLUID
     top = column_top(pos, fluid, dp, dim)
     reach = int(math.ceil(2.0 * model.h / dp))
-    top[~fluid] = column_top(np.concatenate([pos[fluid], pos[~fluid]]),
-                             np.arange(len(pos)) < fluid.sum(), dp, dim, reach)[fluid.sum():]
+    top[~fluid] = column_top(np.concatenate([pos[fluid], pos[~fluid]]), np.arange(len(pos)) < fluid.sum(), dp, dim, reach)[fluid.sum() :]
     depth = top - pos[:, dim - 1]
     wet = np.isfinite(depth) & (depth > 0)
     rho[wet] = hydrostatic_density(model.eos, g, depth[wet])
@@ -147,5 +166,5 @@ def fresh_state(scene: Scene):
     velocity, with the scene's initial density (hydrostatic by default)."""
     parts = build_particles(scene)
     model = make_model(scene, parts.pos, parts.kind)
-    rho = initial_density(model, parts.pos, parts.kind, scene.initial["density"])
+    rho = initial_density(model, parts.pos, parts.kind, scene.initial.density)
     return State.from_particles(parts.pos, parts.vel, rho, model.mass, parts.kind, parts.mk)

@@ -1,6 +1,7 @@
 """What a run measures at every output (monitors.nc): pure functions of a sorted state and its
 cell list, and the description of each variable (dims, type, units). Nothing here changes the
 state; the run sorts it (and updates mDBC walls) before measuring."""
+
 import math
 
 import numpy as np
@@ -9,8 +10,15 @@ from .analysis import gauges as gauge_ops
 from .constants import ACTIVE, FLUID
 
 # the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones
-BASE_UNITS = {"kinetic_energy": None, "max_speed": "m/s", "mean_density": "kg/m^3", "fluid_count": "1",
-              "excluded_count": "1", "dt": "s", "step": "1"}
+BASE_UNITS = {
+    "kinetic_energy": None,
+    "max_speed": "m/s",
+    "mean_density": "kg/m^3",
+    "fluid_count": "1",
+    "excluded_count": "1",
+    "dt": "s",
+    "step": "1",
+}
 INTEGER = ("fluid_count", "excluded_count", "step")
 
 
@@ -20,12 +28,15 @@ def measure(state, cells, model, dt, step) -> dict:
     st = state
     fl = (st.kind == FLUID) & (st.status == ACTIVE)
     v2 = (st.vel[fl] ** 2).sum(1)
-    out = {"kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
-           "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
-           "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
-           "fluid_count": int(fl.sum()),
-           "excluded_count": int((st.status != ACTIVE).sum()),
-           "dt": dt, "step": step}
+    out = {
+        "kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
+        "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
+        "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
+        "fluid_count": int(fl.sum()),
+        "excluded_count": int((st.status != ACTIVE).sum()),
+        "dt": dt,
+        "step": step,
+    }
     for g in model.scene.gauges:
         out.update(gauge_values(g, st, cells, model))
     return out
@@ -45,8 +56,9 @@ def gauge_values(g, state, cells, model) -> dict:
             return {name: float(p[0])}
         return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}
     if g["type"] == "elevation":
-        z = gauge_ops.elevation_columns([g["point"]], st, cells, m.grid, m.kernel, dim,
-                                        m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1], 0.5 * m.dp)
+        z = gauge_ops.elevation_columns(
+            [g["point"]], st, cells, m.grid, m.kernel, dim, m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1], 0.5 * m.dp
+        )
         return {name: float(z[0])}
     ax = "xyz".index(g["axis"])
     fl = (st.kind == FLUID) & (st.status == ACTIVE)

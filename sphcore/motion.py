@@ -8,6 +8,7 @@ moving particle at time t from its initial position x0 [m, m/s, m/s^2].
     table       x = x0 + D(t), D linear between the listed times (held outside them); the
                 acceleration is the central difference of the velocity over the shortest interval
 """
+
 import math
 
 import numpy as np
@@ -39,8 +40,12 @@ def kinematics(spec, x0, t):
         A = _pad(spec["amplitude"])
         w = 2 * math.pi * spec["frequency"]
         ph = w * t + spec["phase"]
-        return (x0 + A * math.sin(ph), np.broadcast_to(A * w * math.cos(ph), x0.shape).copy(),
-                np.broadcast_to(-A * w * w * math.sin(ph), x0.shape).copy(), eye)
+        return (
+            x0 + A * math.sin(ph),
+            np.broadcast_to(A * w * math.cos(ph), x0.shape).copy(),
+            np.broadcast_to(-A * w * w * math.sin(ph), x0.shape).copy(),
+            eye,
+        )
     if kind == "rotation":
         c = _pad(spec["center"])
         w = 2 * math.pi * spec["frequency"]

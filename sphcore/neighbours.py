@@ -6,6 +6,7 @@ its own cell and the adjacent ones. Cells are numbered x fastest, so the three c
 along x are one contiguous range of sorted particles (split in two only across a periodic x edge).
 Inactive particles are sorted into an extra bin after the last cell and are never visited.
 """
+
 import math
 from collections import namedtuple
 
@@ -42,8 +43,10 @@ def make_grid(lo, hi, support, periodic=(False, False, False)):
             continue
         nd = max(1, int(math.floor(length / support)))
         if periodic[d] and nd < 3:
-            raise ValueError(f"periodic axis {'xyz'[d]} spans {length:g} m, under 3 kernel supports "
-                             f"(3 x {support:g} m): make the domain longer or dp smaller")
+            raise ValueError(
+                f"periodic axis {'xyz'[d]} spans {length:g} m, under 3 kernel supports "
+                f"(3 x {support:g} m): make the domain longer or dp smaller"
+            )
         n.append(nd)
         cs.append(length / nd)
         period.append(length if periodic[d] else 0.0)

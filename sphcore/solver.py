@@ -9,26 +9,24 @@ on signals. It writes (io/run_files.py):
     checkpoint.h5  what `--resume` needs to continue bit for bit (io/checkpoint.py)
 Timers exclude the first step, which carries numba's compilation (reported as `startup_s`).
 """
+
 from __future__ import annotations
 
-import math
 import time as wallclock
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from . import callbacks as cb
 from .constants import ACTIVE, FLUID, STATUS_NAMES
 from .io import checkpoint as ckpt
 from .io.lock import RunLock
-from .io.netcdf import StateFileError, read_snapshot
-from .io.run_files import RunFiles, file_attrs
+from .io.run_files import RunFiles, file_attrs, read_initial
 from .model import fresh_state
 from .monitors import measure
-from .scene import Scene, SceneError, apply_override, scene_from_dict
+from .scene import Scene, SceneError
 from .state import State
 from .stepper import make_stepper
 
@@ -54,19 +52,27 @@ class Summary:
     def text(self) -> str:
         ex = ", ".join(f"{n} {why}" for why, n in self.excluded.items() if n) or "none"
         steady = f"steady at t = {self.t_steady:.4g} s; " if self.t_steady is not None else ""
-        return (f"{self.particles} particles ({self.fluid} fluid, {self.boundary} boundary), "
-                f"{self.steps} steps to t = {self.t_end:.4g} s in {self.wall_s:.1f} s wall ({steady}"
-                f"first step incl. compilation {self.startup_s:.1f} s); "
-                f"{self.particle_steps_per_s:.3g} particle-steps/s; excluded: {ex}")
+        return (
+            f"{self.particles} particles ({self.fluid} fluid, {self.boundary} boundary), "
+            f"{self.steps} steps to t = {self.t_end:.4g} s in {self.wall_s:.1f} s wall ({steady}"
+            f"first step incl. compilation {self.startup_s:.1f} s); "
+            f"{self.particle_steps_per_s:.3g} particle-steps/s; excluded: {ex}"
+        )
 
     def attrs(self) -> dict:
         """The summary as the final attributes of state.nc and monitors.nc."""
-        return {"wall_time_s": self.wall_s, "steps": self.steps, "startup_s": self.startup_s,
-                "steady": int(self.t_steady is not None),
-                "time_to_steady_s": self.t_steady if self.t_steady is not None else -1.0,
-                "particle_steps_per_s": self.particle_steps_per_s, "complete": int(self.complete),
-                "dt_min_hits": self.dt_min_hits, **{f"timer_{k}_s": v for k, v in self.timers.items()},
-                **{f"excluded_{k.replace(' ', '_')}": v for k, v in self.excluded.items()}}
+        return {
+            "wall_time_s": self.wall_s,
+            "steps": self.steps,
+            "startup_s": self.startup_s,
+            "steady": int(self.t_steady is not None),
+            "time_to_steady_s": self.t_steady if self.t_steady is not None else -1.0,
+            "particle_steps_per_s": self.particle_steps_per_s,
+            "complete": int(self.complete),
+            "dt_min_hits": self.dt_min_hits,
+            **{f"timer_{k}_s": v for k, v in self.timers.items()},
+            **{f"excluded_{k.replace(' ', '_')}": v for k, v in self.excluded.items()},
+        }
 
 
 class Run:
@@ -74,14 +80,23 @@ class Run:
     from `state` (default: the scene's particles at rest). Moving walls in `state` stand at their
     scene (t = 0) positions, or with walls_time [s] where their motion had them then."""
 
-    def __init__(self, scene: Scene, out_dir, state: State | None = None, progress=False,
-                 provenance: dict | None = None, hswl=None, time=0.0, walls_time=None, resumed=False):
+    def __init__(
+        self,
+        scene: Scene,
+        out_dir,
+        state: State | None = None,
+        progress=False,
+        provenance: dict | None = None,
+        hswl=None,
+        time=0.0,
+        walls_time=None,
+        resumed=False,
+    ):
         self.scene, self.out, self.progress = scene, Path(out_dir), progress
         self.provenance = provenance or {}
         self.resumed = resumed
         state = fresh_state(scene) if state is None else state
-        self.stepper = make_stepper(scene, state, hswl, time, walls_time,
-                                    check_dir=None if resumed else self.out / "normals")
+        self.stepper = make_stepper(scene, state, hswl, time, walls_time, check_dir=None if resumed else self.out / "normals")
         self.t_start = self.next_out = float(time)  # a restart's clock starts at the source's time
         self.records = None  # (state, monitor) records of the files to continue (a resumed run)
         self.excluded, self.startup_s, self.wall_before = Counter(), 0.0, 0.0
@@ -96,33 +111,16 @@ class Run:
         init-from` or by any run at the scene's dp), keeping its provenance. Its clock continues
         from the snapshot's time (the source's time for init-from), so prescribed motion keeps its
         phase, unless time_origin [s] says where to start it instead."""
-        arrays, attrs, t = read_snapshot(path)
-        if int(attrs["dim"]) != scene.dim:
-            raise SceneError(scene.source, "dim", f"the scene is {scene.dim}D but {path} is {attrs['dim']}D")
-        if not math.isclose(float(attrs["dp"]), scene.dp, rel_tol=1e-9):
-            raise SceneError(scene.source, "dp", f"{path} was made at dp = {attrs['dp']:g}, the scene runs at "
-                             f"dp = {scene.dp:g}: give --dp {attrs['dp']:g}")
-        prov = {k[len("provenance_"):]: v for k, v in attrs.items() if k.startswith("provenance_")}
-        prov.setdefault("source_file", str(Path(path).resolve()))
-        prov.setdefault("source_time", t)
-        return cls(scene, out_dir, State.from_snapshot(arrays, scene.dim), progress, prov, float(attrs["hswl"]),
-                   time=t if time_origin is None else float(time_origin), walls_time=t)
+        state, prov, hswl, t = read_initial(scene, path)
+        t0 = t if time_origin is None else float(time_origin)
+        return cls(scene, out_dir, state, progress, prov, hswl, time=t0, walls_time=t)
 
     @classmethod
     def resume(cls, out_dir, overrides=(), progress=False):
         """Continue the run in out_dir from its checkpoint (tmax may be raised by overrides)."""
         out = Path(out_dir)
-        path = out / "checkpoint.h5"
-        if not path.is_file():
-            raise StateFileError(f"{path}: no checkpoint to resume from (a run writes one every "
-                                 "checkpoint.every_steps steps, on SIGTERM and at its end)")
-        arrays, meta = ckpt.load(path)
-        raw = yaml.safe_load(meta["scene"])
-        for a in overrides:
-            apply_override(raw, a, source=f"{path} (--set {a})")
-        scene = scene_from_dict(raw, source=meta["scene_source"])
-        run = cls(scene, out, State.from_checkpoint(arrays), progress, meta["provenance"], meta["hswl"],
-                  resumed=True)
+        scene, state, meta = ckpt.load_run(out / "checkpoint.h5", overrides)
+        run = cls(scene, out, state, progress, meta["provenance"], meta["hswl"], resumed=True)
         run.stepper.set_clock(meta["clock"])
         run.t_start, run.next_out, run.records = meta["t_start"], meta["next_out"], meta["records"]
         run.excluded, run.startup_s, run.wall_before = Counter(meta["excluded"]), meta["startup_s"], meta["wall_s"]
@@ -134,11 +132,15 @@ class Run:
     def t_end(self) -> float:
         """The time [s] this run ends at: t_start + time.duration when given, else time.tmax."""
         sc = self.scene
-        t_end = sc.time["tmax"] if sc.time["duration"] is None else self.t_start + sc.time["duration"]
+        t_end = sc.time.tmax if sc.time.duration is None else self.t_start + sc.time.duration
         if t_end <= self.t_start:
-            raise SceneError(sc.source, "time.tmax", f"the run starts at t = {self.t_start:g} s (its initial "
-                             f"state's time) and tmax = {t_end:g} s is not later: raise tmax, give "
-                             "time.duration, or start the clock elsewhere with --time-origin")
+            raise SceneError(
+                sc.source,
+                "time.tmax",
+                f"the run starts at t = {self.t_start:g} s (its initial "
+                f"state's time) and tmax = {t_end:g} s is not later: raise tmax, give "
+                "time.duration, or start the clock elsewhere with --time-origin",
+            )
         return t_end
 
     def write_output(self) -> dict:
@@ -152,17 +154,18 @@ class Run:
         return mon
 
     def write_checkpoint(self):
-        meta = {"clock": self.stepper.clock(), "t_start": self.t_start, "next_out": self.next_out,
-                "records": self.files.records, "scene": self.scene.yaml(), "scene_source": self.scene.source,
-                "wall_s": self.wall_before + wallclock.perf_counter() - self._t0, "excluded": dict(self.excluded),
-                "startup_s": self.startup_s, "hswl": self.model.hswl, "provenance": self.provenance}
+        """What --resume needs to continue bit for bit (io/checkpoint.py)."""
+        meta = dict(clock=self.stepper.clock(), t_start=self.t_start, next_out=self.next_out, records=self.files.records,
+                    scene=self.scene.yaml(), scene_source=self.scene.source, excluded=dict(self.excluded),
+                    wall_s=self.wall_before + wallclock.perf_counter() - self._t0, startup_s=self.startup_s,
+                    hswl=self.model.hswl, provenance=self.provenance)  # fmt: skip
         ckpt.save(self.out / "checkpoint.h5", self.state.fields(), meta)
 
     def callbacks(self, t_end, lock) -> list:
         """The callbacks of this run, in the order they act after each step."""
         sc = self.scene
         out = [cb.Output(t_end)] + ([cb.SteadyStop(sc.steady)] if sc.steady else [])
-        out += [cb.Heartbeat(lock), cb.CheckpointEvery(sc.checkpoint["every_steps"], sc.checkpoint["every_seconds"])]
+        out += [cb.Heartbeat(lock), cb.CheckpointEvery(sc.checkpoint.every_steps, sc.checkpoint.every_seconds)]
         return out + ([cb.Progress(t_end)] if self.progress else []) + [cb.SignalStop()]
 
     def run(self) -> Summary:
@@ -177,8 +180,7 @@ class Run:
         s = self.stepper
         self._t0 = wallclock.perf_counter()
         s.timing, complete, self._loop_from = False, False, None
-        self.files = RunFiles(self.out, self.model, self.state, file_attrs(self.model, self.state, self.provenance),
-                              records=self.records)
+        self.files = RunFiles(self.out, self.model, self.state, file_attrs(self.model, self.state, self.provenance), records=self.records)
         started = []
         try:
             for c in callbacks:
@@ -216,5 +218,6 @@ class Run:
         loop_s = wallclock.perf_counter() - t_loop0 if t_loop0 else 0.0
         rate = n * (s.step - step0) / loop_s if loop_s > 0 else 0.0
         excluded = {STATUS_NAMES[k]: 0 for k in STATUS_NAMES if k != ACTIVE} | dict(self.excluded)
-        return Summary(n, nf, n - nf, s.step, s.t, self.wall_before + wallclock.perf_counter() - self._t0,
-                       self.startup_s, rate, excluded, dict(s.timers), s.dt_min_hits, complete, self.t_steady)
+        wall_s = self.wall_before + wallclock.perf_counter() - self._t0
+        return Summary(n, nf, n - nf, s.step, s.t, wall_s, self.startup_s, rate, excluded, dict(s.timers), s.dt_min_hits, complete,
+                       self.t_steady)  # fmt: skip

@@ -9,6 +9,7 @@ Build one with a named constructor, never field by field:
 normals and modes, moving walls' reference positions): they are sorted and checkpointed with
 the rest.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -43,10 +44,17 @@ class State:
     def from_particles(cls, pos, vel, rho, mass, kind, mk) -> State:
         """A state of new particles (copies of the given arrays), ids in the given order, all active."""
         n = len(rho)
-        return cls(np.array(pos, float), np.array(vel, float), np.array(rho, float),
-                   np.broadcast_to(np.asarray(mass, float), (n,)).copy(), np.asarray(kind).astype(np.int32),
-                   np.asarray(mk).astype(np.int32), np.arange(n, dtype=np.int64), np.zeros(n, np.int32),
-                   np.zeros(n))
+        return cls(
+            np.array(pos, float),
+            np.array(vel, float),
+            np.array(rho, float),
+            np.broadcast_to(np.asarray(mass, float), (n,)).copy(),
+            np.asarray(kind).astype(np.int32),
+            np.asarray(mk).astype(np.int32),
+            np.arange(n, dtype=np.int64),
+            np.zeros(n, np.int32),
+            np.zeros(n),
+        )
 
     @classmethod
     def from_snapshot(cls, arrays: dict, dim: int) -> State:

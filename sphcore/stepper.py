@@ -5,6 +5,7 @@ and owns what the step needs beside the state: the cell list, the rates the pair
 the clock (t, step, dt), and per-term timers [s] that do not overlap (neighbours, mdbc, forces,
 dt, integration). `make_stepper` puts a scene's model, walls and motions together over a state.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,7 +31,7 @@ class Stepper:
 
     def __init__(self, model: Model, state, walls=None, motions=None, t=0.0):
         self.model, self.state, self.walls, self.motions = model, state, walls, motions
-        self.integrator = model.scene.time["integrator"]
+        self.integrator = model.scene.time.integrator
         state.for_integrator(self.integrator)
         n = len(state)
         self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None)
@@ -46,8 +47,14 @@ class Stepper:
 
     def clock(self) -> dict:
         """What a checkpoint keeps of the stepper to continue bit for bit (JSON-able)."""
-        return {"t": self.t, "step": self.step, "dt": self.dt, "dt_next": self.dt_next,
-                "dt_min_hits": self.dt_min_hits, "timers": dict(self.timers)}
+        return {
+            "t": self.t,
+            "step": self.step,
+            "dt": self.dt,
+            "dt_next": self.dt_next,
+            "dt_min_hits": self.dt_min_hits,
+            "timers": dict(self.timers),
+        }
 
     def set_clock(self, c: dict):
         self.t, self.step, self.dt, self.dt_next = float(c["t"]), int(c["step"]), float(c["dt"]), c["dt_next"]
@@ -97,8 +104,7 @@ class Stepper:
     def _time_step(self):
         """The CFL time step [s] of the forces just computed (not yet floored at dt_min)."""
         m, r = self.model, self.rates
-        dt = variable_dt(self.n_active(), self.state.kind, r.ace, self.state.vel, r.vdt, m.h, m.c0,
-                         m.scene.time["cfl"], m.dt_visc)
+        dt = variable_dt(self.n_active(), self.state.kind, r.ace, self.state.vel, r.vdt, m.h, m.c0, m.scene.time.cfl, m.dt_visc)
         if not math.isfinite(dt):
             raise FloatingPointError(f"non-finite time step at t = {self.t:.6g} s (step {self.step})")
         return dt
@@ -108,6 +114,11 @@ class Stepper:
             self.dt_min_hits += 1
             return self.model.dt_min
         return dt
+
+    def _particles(self):
+        """What every integrator takes: the active count, the particle arrays, the rates, the limits."""
+        st, r = self.state, self.rates
+        return self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho, self.model.limits
 
     def advance(self):
         """One full time step."""
@@ -119,21 +130,18 @@ class Stepper:
         if self.integrator == "symplectic":
             # the step after the first uses the smaller dt of the previous predictor and corrector
             dt = self._floored(dt_n if self.dt_next is None else self.dt_next)
-            symplectic_predict(dt, self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho,
-                               m.limits, a["pos0"], a["vel0"], a["rho_prev"])
+            symplectic_predict(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"])
             if self.motions is not None:
                 self.move_walls(self.t + 0.5 * dt)
             t0 = self._tick("integration", t0)
             t0 = self._forces(t0, with_mode1=False)
             self.dt_next = min(dt_n, self._time_step())
             t0 = self._tick("dt", t0)
-            symplectic_correct(dt, self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho,
-                               m.limits, a["pos0"], a["vel0"], a["rho_prev"], r.npen)
+            symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], r.npen)
         else:
             dt = self._floored(dt_n)
-            euler = (self.step + 1) % m.scene.time["verlet_steps"] == 0
-            verlet_step(dt, euler, self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho,
-                        m.limits, a["vel_m1"], a["rho_m1"], r.npen)
+            euler = (self.step + 1) % m.scene.time.verlet_steps == 0
+            verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], r.npen)
         if self.motions is not None:
             self.move_walls(self.t + dt)
         self._tick("integration", t0)

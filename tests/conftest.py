@@ -1,4 +1,5 @@
 """Shared helpers: paths to the shipped scenes and reference data, and run helpers."""
+
 import math
 from pathlib import Path
 
@@ -28,6 +29,7 @@ def run_scene(tmp_path, scene, overrides=(), dp=None, name="run"):
     """Run a shipped scene (no VTK) into tmp_path/name; returns (summary, state, monitors)."""
     from sphcore.scene import load_scene
     from sphcore.solver import Run
+
     sc = load_scene(SCENES / f"{scene}.yaml", ["output.vtk=false", *overrides], dp)
     out = tmp_path / name
     summary = Run(sc, out).run()
@@ -46,15 +48,17 @@ def shared_runs(tmp_path_factory):
         if key not in done:
             done[key] = run_scene(tmp_path_factory.mktemp(scene), scene, overrides, dp)
         return done[key]
+
     return run
 
 
 def still_tank(shared_runs, overrides=(), dp=0.045, H=0.9):
     """The still tank (hydrostatic_tank_2d, 20 layers at dp = 0.045) run for 5 sqrt(H/g)."""
-    return shared_runs("hydrostatic_tank_2d", [f"time.tmax={5 * math.sqrt(H / 9.81)}", "time.output_interval=0.01",
-                                               *overrides], dp)
+    return shared_runs("hydrostatic_tank_2d", [f"time.tmax={5 * math.sqrt(H / 9.81)}", "time.output_interval=0.01", *overrides], dp)
 
 
 # the start-up Poiseuille channel at L/40 as the validation tests run it (DBC; mDBC no-slip)
-POISEUILLE = {"dbc": ["time.output_interval=0.02"],
-              "mdbc": ["time.output_interval=0.0225", "boundary.default.method=mdbc", "boundary.default.slip=2"]}
+POISEUILLE = {
+    "dbc": ["time.output_interval=0.02"],
+    "mdbc": ["time.output_interval=0.0225", "boundary.default.method=mdbc", "boundary.default.slip=2"],
+}

@@ -1,6 +1,8 @@
 """Units of the small functions every study figure rests on, on synthetic inputs with known
 answers: the steady-state test, the Fourtakas series (its 1e-9 claim), the Martin & Moyce front
 error, the chain saving and the cluster resource estimate."""
+
+import dataclasses
 import math
 
 import numpy as np
@@ -8,11 +10,12 @@ import pytest
 from numba import njit
 
 from sphcore.analysis.study import chain_saving, front_error, martin_moyce
+from sphcore.callbacks import is_steady
 from sphcore.estimate import Estimate, job_resources
 from sphcore.physics.density_diffusion import pow1m
-from sphcore.callbacks import is_steady
+from sphcore.scene import Steady
 
-SPEC = {"quantities": ["u"], "window": 0.5, "rtol": 0.01, "atol": 0.0, "min_time": 0.0}
+SPEC = Steady(quantities=["u"], window=0.5, rtol=0.01, atol=0.0, min_time=0.0)
 
 
 def history(t, u):
@@ -25,10 +28,10 @@ def test_is_steady():
     assert is_steady(history(t, settling), SPEC)
     assert not is_steady(history(t[t <= 0.4], settling[t <= 0.4]), SPEC)  # the window is not yet covered
     assert not is_steady(history(t, 1 - np.exp(-t / 1.0)), SPEC)  # still drifting by 3% over 0.5 s
-    assert not is_steady(history(t, settling), {**SPEC, "min_time": 1.8})  # the window must start after it
+    assert not is_steady(history(t, settling), dataclasses.replace(SPEC, min_time=1.8))  # the window must start after it
     wobble = 1e-4 * np.sin(40 * t)  # around zero: rtol cannot hold, atol does
     assert not is_steady(history(t, wobble), SPEC)
-    assert is_steady(history(t, wobble), {**SPEC, "atol": 3e-4})
+    assert is_steady(history(t, wobble), dataclasses.replace(SPEC, atol=3e-4))
     assert not is_steady(history(t, np.where(t > 1.9, np.nan, settling)), SPEC)
     assert not is_steady(history([0.0, 0.6], [1.0, 1.0]), SPEC)  # fewer than 3 samples in the window
 
@@ -68,8 +71,13 @@ def test_front_error_against_martin_moyce():
 def test_chain_saving():
     def rec(cost, steady=1, q=1.0, err=0.01, t_steady=-1.0):
         return {"cost_s": cost, "steady": steady, "steady_quantity": q, "error": err, "time_to_steady_s": t_steady}
-    rows = {("coarse", "c", "base"): rec(10.0), ("ic", "f", "base"): rec(2.0),
-            ("restart", "f", "base"): rec(20.0, q=1.02, err=0.03), ("direct", "f", "base"): rec(80.0, t_steady=1.2)}
+
+    rows = {
+        ("coarse", "c", "base"): rec(10.0),
+        ("ic", "f", "base"): rec(2.0),
+        ("restart", "f", "base"): rec(20.0, q=1.02, err=0.03),
+        ("direct", "f", "base"): rec(80.0, t_steady=1.2),
+    }
     (s,) = chain_saving(rows, "c", "u")
     assert s["chain_s"] == 32.0 and s["chain_over_direct"] == 0.4
     assert s["relative_difference"] == pytest.approx(0.02, rel=1e-12)
@@ -77,8 +85,7 @@ def test_chain_saving():
 
 
 def test_job_resources():
-    spec = {"safety": 2.0, "mem_base_mb": 500.0, "kb_per_particle": 1.0, "particle_steps_per_s": 1e6,
-            "min_runtime": 1}
+    spec = {"safety": 2.0, "mem_base_mb": 500.0, "kb_per_particle": 1.0, "particle_steps_per_s": 1e6, "min_runtime": 1}
     est = Estimate(particles=10240, steps=3000, particle_steps=10240 * 3000.0)
     # memory 2 (500 + 10240 / 1024) = 1020 MB; time 2 x 3.072e7 / (1e6 x 2 threads) = 30.72 s -> the floor
     assert job_resources(est, 2, spec) == (1020, 1)

@@ -1,5 +1,6 @@
 """Bad input never ends in a traceback: every command x bad argument or bad file exits with
 status 2 and one line that names the file or the option, before anything is written."""
+
 import subprocess
 import sys
 import time
@@ -20,8 +21,8 @@ def files(tmp_path):
     (tmp_path / "not.nc").write_text("this is not netCDF\n")
     (tmp_path / "bad_key.yaml").write_text((SCENES / "dambreak_2d.yaml").read_text() + "\nbogus_key: 1\n")
     walls_free = (SCENES / "hydrostatic_tank_2d.yaml").read_text().split("geometry:")[0] + (
-        "geometry:\n  - {type: box, role: fluid, mk: 0, min: [0.0, 0.0], max: [2.0, 0.9]}\n"
-        "time: {tmax: 0.1}\n")
+        "geometry:\n  - {type: box, role: fluid, mk: 0, min: [0.0, 0.0], max: [2.0, 0.9]}\ntime: {tmax: 0.1}\n"
+    )
     (tmp_path / "no_walls.yaml").write_text(walls_free)
     (tmp_path / "empty_run").mkdir()
     return tmp_path
@@ -68,8 +69,22 @@ def test_bad_input_is_one_clear_line(files, capsys, argv, names):
 
 def test_a_second_run_into_a_busy_directory_is_refused(tmp_path):
     out = tmp_path / "busy"
-    cmd = [sys.executable, "-m", "sphcore", "run", DB, "--out", str(out), "--dp", "0.05", "--quiet",
-           "--set", "time.tmax=0.4", "--set", "output.vtk=false"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "sphcore",
+        "run",
+        DB,
+        "--out",
+        str(out),
+        "--dp",
+        "0.05",
+        "--quiet",
+        "--set",
+        "time.tmax=0.4",
+        "--set",
+        "output.vtk=false",
+    ]
     first = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
     while not (out / "state.nc.part").exists():
@@ -90,7 +105,9 @@ def test_stale_locks_are_taken_over(tmp_path):
     # that stopped beating more than STALE_S ago, do not block a new run; a fresh one does
     import json
     import os
+
     from sphcore.io import lock
+
     d = tmp_path / "run"
     d.mkdir()
     path = d / lock.NAME

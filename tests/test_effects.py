@@ -1,5 +1,6 @@
 """Only the effects a scene calls for: off terms are None (pruned at compile time), arrays of
 unused integrators are not allocated, and a second process starts without recompiling."""
+
 import subprocess
 import sys
 
@@ -51,8 +52,9 @@ print("hits", sum(forces.pair_loop.stats.cache_hits.values()), "misses", sum(for
 def test_second_process_does_not_recompile(tmp_path):
     outs = []
     for k in range(2):
-        r = subprocess.run([sys.executable, "-c", CHILD, str(SCENES / "dambreak_2d.yaml"), str(tmp_path / f"r{k}")],
-                           capture_output=True, text=True)
+        r = subprocess.run(
+            [sys.executable, "-c", CHILD, str(SCENES / "dambreak_2d.yaml"), str(tmp_path / f"r{k}")], capture_output=True, text=True
+        )
         assert r.returncode == 0, r.stderr
         outs.append(r.stdout.split())
     # the second process loads the specialised pair loop from numba's cache
@@ -65,6 +67,7 @@ def test_no_ghost_loop_and_no_motion_unless_asked(tmp_path, monkeypatch):
 
     def forbidden(*a, **k):
         raise AssertionError("called although the scene does not ask for it")
+
     monkeypatch.setattr(walls, "mdbc_update", forbidden)
     monkeypatch.setattr(motion, "kinematics", forbidden)
     r = model_of("time.tmax=0.002", "time.output_interval=0.001")

@@ -1,4 +1,5 @@
 """Tait EOS round trip and the hydrostatic initial density (docs/physics.md §2; validation/data/README.md §2)."""
+
 import numpy as np
 import pytest
 

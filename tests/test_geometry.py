@@ -1,4 +1,5 @@
 """Shapes at dp: the interface convention, fillbox flood fill, circles, cylinders, polygons."""
+
 import math
 
 import numpy as np
@@ -8,8 +9,7 @@ from sphcore.geometry import shapes
 from sphcore.geometry.build import build_particles
 from sphcore.scene import SceneError, scene_from_dict
 
-TANK = {"dim": 2, "dp": 0.1, "domain": {"min": [-0.5, -0.5], "max": [2.5, 2.5]},
-        "time": {"tmax": 0.1}, "sph": {"coefh": 1.0}}
+TANK = {"dim": 2, "dp": 0.1, "domain": {"min": [-0.5, -0.5], "max": [2.5, 2.5]}, "time": {"tmax": 0.1}, "sph": {"coefh": 1.0}}
 
 
 def test_box_walls_sit_half_dp_outside_the_interface():
@@ -21,10 +21,14 @@ def test_box_walls_sit_half_dp_outside_the_interface():
 
 
 def test_fillbox_fills_exactly_what_the_walls_enclose():
-    d = dict(TANK, geometry=[
-        {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
-        {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},  # a block on the floor
-        {"type": "fillbox", "seed": [0.3, 1.5], "min": [0, 0], "max": [2, 2]}])
+    d = dict(
+        TANK,
+        geometry=[
+            {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
+            {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},  # a block on the floor
+            {"type": "fillbox", "seed": [0.3, 1.5], "min": [0, 0], "max": [2, 2]},
+        ],
+    )
     parts = build_particles(scene_from_dict(d))
     fluid = parts.pos[parts.kind == 0]
     # the 20 x 20 lattice minus the block's 4 x 10 points: the block's particles sit dp/2 inside its
@@ -37,10 +41,14 @@ def test_fillbox_fills_exactly_what_the_walls_enclose():
 
 
 def test_fillbox_seed_on_a_wall_is_refused():
-    d = dict(TANK, geometry=[
-        {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
-        {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},
-        {"type": "fillbox", "seed": [1.0, 0.5], "min": [0, 0], "max": [2, 2]}])
+    d = dict(
+        TANK,
+        geometry=[
+            {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
+            {"type": "box", "role": "boundary", "min": [0.8, 0.0], "max": [1.2, 1.0]},
+            {"type": "fillbox", "seed": [1.0, 0.5], "min": [0, 0], "max": [2, 2]},
+        ],
+    )
     with pytest.raises(SceneError, match=r"geometry\[2\]\.seed"):
         build_particles(scene_from_dict(d))
 

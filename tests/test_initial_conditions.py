@@ -1,5 +1,6 @@
 """Initial conditions from a previous run (docs/physics.md §11): Shepard exactness, the
 redrawn surface, volume, quiescence of the restart, a flowing channel, and bad input."""
+
 import math
 import subprocess
 import sys
@@ -28,8 +29,7 @@ def lattice_2d(x0, x1, y0, y1, dp):
 def source_of(pos, p, vel=None, dp=0.02, coefh=1.0, rho=1000.0):
     n = len(pos)
     vel = np.zeros((n, 2)) if vel is None else vel
-    return make_source(pos, vel, p, np.full(n, rho), np.full(n, rho * dp**2), np.zeros(n), 2, dp,
-                       coefh * math.sqrt(2) * dp)
+    return make_source(pos, vel, p, np.full(n, rho), np.full(n, rho * dp**2), np.zeros(n), 2, dp, coefh * math.sqrt(2) * dp)
 
 
 def test_shepard_constant_field_is_exact():
@@ -118,8 +118,7 @@ def test_tilted_surface_is_reproduced():
     pos = pos[pos[:, 1] < line]
     p = 1000 * G * np.maximum(0.5 + 0.1 * (pos[:, 0] - 1.0) - pos[:, 1], 0)
     src = source_of(pos, p, dp=dp_prev)
-    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", "geometry[1].max=[2.0, 0.3]"],
-                    dp=dp_prev / 2)
+    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", "geometry[1].max=[2.0, 0.3]"], dp=dp_prev / 2)
     ic = remap(src, sc)
     fl = ic.parts.kind == 0
     x = ic.parts.pos[fl, 0]
@@ -139,10 +138,10 @@ def test_restart_is_quiescent(coarse_tank, tmp_path):
     write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)
     Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart").run()
     Run(sc, tmp_path / "fresh_hydro").run()
-    Run(fine_scene(0.03, "time.duration=0.5", "time.output_interval=0.01", "initial.density=uniform"),
-        tmp_path / "fresh_uniform").run()
-    ke = {k: float(xr.open_dataset(tmp_path / k / "monitors.nc").kinetic_energy.mean())
-          for k in ("restart", "fresh_hydro", "fresh_uniform")}
+    Run(fine_scene(0.03, "time.duration=0.5", "time.output_interval=0.01", "initial.density=uniform"), tmp_path / "fresh_uniform").run()
+    ke = {
+        k: float(xr.open_dataset(tmp_path / k / "monitors.nc").kinetic_energy.mean()) for k in ("restart", "fresh_hydro", "fresh_uniform")
+    }
     print("mean kinetic energy over the first 0.5 s [J/m]:", ke)
     assert ke["restart"] < 0.01 * ke["fresh_uniform"]  # the issue's gate
     assert ke["restart"] < ke["fresh_hydro"]  # and quieter than a fresh hydrostatic fill
@@ -200,20 +199,41 @@ def test_bad_input_is_refused_and_nothing_is_written(coarse_tank, tmp_path):
 def test_cli_round_trip(coarse_tank, tmp_path):
     path, _ = coarse_tank
     out = tmp_path / "ic" / "state.nc"
-    r = sphcore("init-from", str(path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03",
-                "--out", str(out))
+    r = sphcore("init-from", str(path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03", "--out", str(out))
     assert r.returncode == 0, r.stderr
     assert "removed above the previous surface" in r.stdout and out.with_suffix(".png").is_file()
     assert (out.parent / "vtk" / "particles.pvd").is_file()
-    r = sphcore("run", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03", "--initial", str(out), "--out",
-                str(tmp_path / "fine"), "--set", "time.duration=0.01", "--set", "time.output_interval=0.01", "--quiet")
+    r = sphcore(
+        "run",
+        str(SCENES / "hydrostatic_tank_2d.yaml"),
+        "--dp",
+        "0.03",
+        "--initial",
+        str(out),
+        "--out",
+        str(tmp_path / "fine"),
+        "--set",
+        "time.duration=0.01",
+        "--set",
+        "time.output_interval=0.01",
+        "--quiet",
+    )
     assert r.returncode == 0, r.stderr
     with xr.open_dataset(path) as src, xr.open_dataset(out) as ic, xr.open_dataset(tmp_path / "fine" / "state.nc") as f:
         t_src = float(src.time.values[-1])  # the restart continues the source's clock
         assert float(ic.time.values[0]) == t_src and float(f.time.values[0]) == t_src
         assert float(f.time.values[-1]) >= t_src + 0.01
-    r = sphcore("run", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.02", "--initial", str(out), "--out",
-                str(tmp_path / "wrongdp"), "--quiet")
+    r = sphcore(
+        "run",
+        str(SCENES / "hydrostatic_tank_2d.yaml"),
+        "--dp",
+        "0.02",
+        "--initial",
+        str(out),
+        "--out",
+        str(tmp_path / "wrongdp"),
+        "--quiet",
+    )
     assert r.returncode == 2 and "--dp 0.03" in r.stderr and not (tmp_path / "wrongdp").exists()
 
 
@@ -229,8 +249,7 @@ def test_equal_and_coarser_dp(coarse_tank, dp_new):
     ic = remap(read_source(path), fine_scene(dp_new, "geometry[0].layers=2"))  # 2 layers fit the domain
     r = ic.report
     top = surface_height(ic.parts, dp_new)
-    print(f"remap 0.06 -> {dp_new}: surface {top.min():.4f}..{top.max():.4f}, volume "
-          f"{r['volume_new'] / r['volume_prev'] - 1:+.4f}")
+    print(f"remap 0.06 -> {dp_new}: surface {top.min():.4f}..{top.max():.4f}, volume {r['volume_new'] / r['volume_prev'] - 1:+.4f}")
     assert abs(top - 0.9).max() <= dp_new + 1e-9
     assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + dp_new * 2.0 / r["volume_prev"]
     assert r["hydrostatic_fallback"] <= 0.001 * r["fluid"]  # a few corner particles
@@ -244,18 +263,31 @@ def test_3d_remap():
     from sphcore.geometry.build import build_particles
     from sphcore.model import initial_density, make_model
     from sphcore.physics.eos import pressure
+
     sc = load_scene(SCENES / "dambreak_3d.yaml", layer, dp=0.05)
     parts = build_particles(sc)
     model = make_model(sc, parts.pos, parts.kind)
     fl = parts.kind == 0
     rho = initial_density(model, parts.pos, parts.kind)[fl]
-    src = make_source(parts.pos[fl], np.zeros((fl.sum(), 3)), pressure(model.eos, rho, np.empty_like(rho)), rho,
-                      np.full(fl.sum(), model.mass), np.zeros(fl.sum()), 3, 0.05, model.h)
+    src = make_source(
+        parts.pos[fl],
+        np.zeros((fl.sum(), 3)),
+        pressure(model.eos, rho, np.empty_like(rho)),
+        rho,
+        np.full(fl.sum(), model.mass),
+        np.zeros(fl.sum()),
+        3,
+        0.05,
+        model.h,
+    )
     ic = remap(src, load_scene(SCENES / "dambreak_3d.yaml", layer, dp=0.04))
     r = ic.report
     z = ic.parts.pos[ic.parts.kind == 0, 2]
-    print("3D remap:", {k: r[k] for k in ("fluid", "removed_above_surface", "hydrostatic_fallback")},
-          f"volume {r['volume_new'] / r['volume_prev'] - 1:+.4f}, top {z.max() + 0.02:.3f}")
+    print(
+        "3D remap:",
+        {k: r[k] for k in ("fluid", "removed_above_surface", "hydrostatic_fallback")},
+        f"volume {r['volume_new'] / r['volume_prev'] - 1:+.4f}, top {z.max() + 0.02:.3f}",
+    )
     assert abs(z.max() + 0.02 - 0.3) <= 0.04  # the column's surface (0.3 m) within dp_new
     # within 1% plus one dp_new layer (the tank outline snaps to each lattice)
     assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + 0.04 * 1.6 * 0.67 / r["volume_prev"]
@@ -268,6 +300,7 @@ def test_named_fields_are_carried_over(coarse_tank, tmp_path):
     import shutil
 
     import netCDF4
+
     path, _ = coarse_tank
     src_path = tmp_path / "with_tracer.nc"
     shutil.copy(path, src_path)
@@ -276,8 +309,19 @@ def test_named_fields_are_carried_over(coarse_tank, tmp_path):
         v.units = "m"
         v[:] = np.broadcast_to(ds["pos"][0, :, 1], ds["p"].shape)
     out = tmp_path / "ic" / "state.nc"
-    r = sphcore("init-from", str(src_path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03",
-                "--field", "height0", "--no-picture", "--out", str(out))
+    r = sphcore(
+        "init-from",
+        str(src_path),
+        "--scene",
+        str(SCENES / "hydrostatic_tank_2d.yaml"),
+        "--dp",
+        "0.03",
+        "--field",
+        "height0",
+        "--no-picture",
+        "--out",
+        str(out),
+    )
     assert r.returncode == 0, r.stderr
     with xr.open_dataset(out) as ds:
         assert ds["height0"].attrs["units"] == "m"
@@ -288,7 +332,17 @@ def test_named_fields_are_carried_over(coarse_tank, tmp_path):
         print(f"named field: tracer error in the interior {err / 0.03:.3f} dp_new")
         assert err < 0.5 * 0.03
         assert np.isnan(ds["height0"].values[~fl]).all()
-    r = sphcore("init-from", str(src_path), "--scene", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.03",
-                "--field", "salinity", "--out", str(tmp_path / "bad" / "state.nc"))
+    r = sphcore(
+        "init-from",
+        str(src_path),
+        "--scene",
+        str(SCENES / "hydrostatic_tank_2d.yaml"),
+        "--dp",
+        "0.03",
+        "--field",
+        "salinity",
+        "--out",
+        str(tmp_path / "bad" / "state.nc"),
+    )
     assert r.returncode == 2 and "no per-particle variable 'salinity'" in r.stderr
     assert not (tmp_path / "bad").exists()

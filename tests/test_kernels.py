@@ -1,4 +1,5 @@
 """Kernels: normalisation, gradient factor against finite differences, DualSPHysics constants."""
+
 import math
 
 import numpy as np

@@ -4,14 +4,15 @@ against analytic solutions with the DBC figures printed beside.
 References: validation/data (its README gives the sources): hydrostatic p = rho0 g (H - y); Morris et
 al. (1997) start-up Poiseuille and Couette series.
 """
+
 import math
 
 import numpy as np
 import pytest
 import xarray as xr
 
-from sphcore.constants import FLUID
 from sphcore.boundary.ghosts import solve_small
+from sphcore.constants import FLUID
 from sphcore.scene import load_scene
 from sphcore.solver import Run
 
@@ -38,8 +39,7 @@ def test_small_solver_matches_numpy():
 
 def linear_density_run(tmp_path, slip):
     """A still tank whose fluid density is set to a linear field rho0 (1 + 1e-3 (2 x + 5 y))."""
-    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", *MDBC, f"boundary.default.slip={slip}"],
-                    dp=0.05)
+    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", *MDBC, f"boundary.default.slip={slip}"], dp=0.05)
     run = Run(sc, tmp_path / f"s{slip}")
     st = run.state
     field = lambda x: 1000.0 * (1 + 1e-3 * (2 * x[:, 0] + 5 * x[:, 1]))  # noqa: E731
@@ -48,8 +48,7 @@ def linear_density_run(tmp_path, slip):
     run.stepper.sync()
     st = run.state
     a = st.aux
-    floor = (st.kind != FLUID) & (a["normal_dist"] > 0) & (abs(st.pos[:, 1] + 0.025) < 1e-9) & \
-        (st.pos[:, 0] > 0.3) & (st.pos[:, 0] < 1.7)
+    floor = (st.kind != FLUID) & (a["normal_dist"] > 0) & (abs(st.pos[:, 1] + 0.025) < 1e-9) & (st.pos[:, 0] > 0.3) & (st.pos[:, 0] < 1.7)
     ghost = st.pos + 2 * a["normal_dist"][:, None] * a["normal"]
     return run, st, floor, field, ghost
 
@@ -95,26 +94,34 @@ def tank_figures(shared_runs, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(
 def test_hydrostatic_tank_mdbc(shared_runs, slip):
     dbc = tank_figures(shared_runs, [])
     m = tank_figures(shared_runs, [*MDBC, f"boundary.default.slip={slip}"])
-    print(f"hydrostatic tank: gap {m[0]:.3f} dp (DBC {dbc[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {dbc[1]:+.4f}), "
-          f"KE/mass {m[2]:.1e} gH (DBC {dbc[2]:.1e}) with mDBC slip {slip}")
+    print(
+        f"hydrostatic tank: gap {m[0]:.3f} dp (DBC {dbc[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {dbc[1]:+.4f}), "
+        f"KE/mass {m[2]:.1e} gH (DBC {dbc[2]:.1e}) with mDBC slip {slip}"
+    )
     assert m[0] <= 1.1
     assert abs(m[1]) < 0.02
     assert m[2] < 1e-4
 
 
 # a sharp corner: a step (mk 1) 0.315 m = 7 dp high stands on the floor of the right half; fluid fills the rest
-STEP = ("geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [2.0, 1.2], hollow: true, "
-        "faces: [xmin, xmax, ymin]}, {type: box, role: boundary, mk: 1, min: [0.99, 0.0], max: [2.0, 0.315]}, "
-        "{type: fillbox, seed: [0.5, 0.5], min: [0.0, 0.0], max: [2.0, 0.9]}]")
+STEP = (
+    "geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [2.0, 1.2], hollow: true, "
+    "faces: [xmin, xmax, ymin]}, {type: box, role: boundary, mk: 1, min: [0.99, 0.0], max: [2.0, 0.315]}, "
+    "{type: fillbox, seed: [0.5, 0.5], min: [0.0, 0.0], max: [2.0, 0.9]}]"
+)
 
 
 @pytest.mark.parametrize("slip", [1, 2])
 def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip):
-    figs = {name: tank_figures(shared_runs, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
-            for name, extra in (("dbc", []), (f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"]))}
+    figs = {
+        name: tank_figures(shared_runs, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
+        for name, extra in (("dbc", []), (f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"]))
+    }
     m, d = figs[f"mdbc{slip}"], figs["dbc"]
-    print(f"stepped bed, step top: gap {m[0]:.3f} dp (DBC {d[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {d[1]:+.4f}), "
-          f"KE/mass {m[2]:.1e} gH (DBC {d[2]:.1e}) with mDBC slip {slip}")
+    print(
+        f"stepped bed, step top: gap {m[0]:.3f} dp (DBC {d[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {d[1]:+.4f}), "
+        f"KE/mass {m[2]:.1e} gH (DBC {d[2]:.1e}) with mDBC slip {slip}"
+    )
     assert m[0] <= 1.1
     assert abs(m[1]) < 0.02
     assert m[2] < 1e-4
@@ -143,8 +150,9 @@ def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
             # slip 2 (no-slip by the mirrored velocity) to 5%; slip 11 (u_b = wall velocity) like DBC, 10%
             assert abs(got / want - 1) < (0.05 if slip == 2 else 0.10)
     # free slip: no wall friction, the whole channel accelerates as a plug, u = F t
-    s, st, mon = run_scene(tmp_path, "poiseuille_2d", ["time.tmax=0.2", "time.output_interval=0.05", *MDBC,
-                                                       "boundary.default.slip=3"], name="s3")
+    s, st, mon = run_scene(
+        tmp_path, "poiseuille_2d", ["time.tmax=0.2", "time.output_interval=0.05", *MDBC, "boundary.default.slip=3"], name="s3"
+    )
     for k in range(1, len(st.time)):
         t = float(st.time.values[k])
         wall, centre = channel_profile(st, k, L, dp, F * t, at=(0.5 * dp / L, 0.5))
@@ -162,8 +170,7 @@ def test_couette_mdbc(tmp_path):
         got = channel_profile(st, k, L, dp, v0, at=eta)
         want = [float(np.interp(e, ref["eta"], ref[col])) for e in eta]
         err = max(abs(g - w) for g, w in zip(got, want))  # relative to v0: the profile starts at 0
-        print(f"Couette mDBC slip 2 tau = {tau:.4g}: u/v0 at eta {eta} = {np.round(got, 4)} vs {np.round(want, 4)}, "
-              f"max error {err:.4f} v0")
+        print(f"Couette mDBC slip 2 tau = {tau:.4g}: u/v0 at eta {eta} = {np.round(got, 4)} vs {np.round(want, 4)}, max error {err:.4f} v0")
         assert err < 0.05
     s, st, mon = run_scene(tmp_path, "couette_2d", ["boundary.default.slip=3", "time.tmax=0.3"], name="s3")
     umax = float(np.abs(st.vel.values[:, st.kind.values == FLUID]).max()) / v0
@@ -183,8 +190,9 @@ def test_mixed_free_slip_walls_and_no_slip_cylinder(tmp_path):
         u, x, y = st.vel.values[k, fl, 0], st.pos.values[k, fl, 0], st.pos.values[k, fl, 1]
         far = (x < 1e-4) | (x > 1.9e-3)  # the section half a period from the cylinder
         ratio = u[far & (y < 2.5e-5)].mean() / u[far & (abs(y - 5e-4) < 1.25e-5)].mean()
-        print(f"channel with cylinder t = {t:.2f}: mean u/(F t) {u.mean() / (F * t):.3f}, "
-              f"far section wall-layer/centre velocity {ratio:.3f}")
+        print(
+            f"channel with cylinder t = {t:.2f}: mean u/(F t) {u.mean() / (F * t):.3f}, far section wall-layer/centre velocity {ratio:.3f}"
+        )
         assert u.mean() / (F * t) < 0.9  # drag
         assert ratio > 0.97  # no wall friction
     assert sum(s.excluded.values()) == 0
@@ -195,15 +203,25 @@ def test_no_penetration_keeps_the_fluid_off_the_walls(tmp_path):
     dp = 0.04
     figs = {}
     for name, extra in (("plain", []), ("nopen", ["boundary.default.no_penetration=true"])):
-        s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=1.2", "time.output_interval=0.01", *MDBC,
-                                                         "boundary.default.slip=2", *extra], dp=dp, name=name)
+        s, st, mon = run_scene(
+            tmp_path,
+            "dambreak_2d",
+            ["time.tmax=1.2", "time.output_interval=0.01", *MDBC, "boundary.default.slip=2", *extra],
+            dp=dp,
+            name=name,
+        )
         fl = st.kind.values == FLUID
         x, y = st.pos.values[:, fl, 0], st.pos.values[:, fl, 1]
         active = st.status.values[:, fl] == 0
-        figs[name] = (np.where(active, y, np.inf).min() / dp, np.where(active, x, np.inf).min() / dp,
-                      (4.0 - np.where(active, x, -np.inf).max()) / dp)
-        print(f"dam break, mDBC slip 2 {name}: closest approach to the floor / left / right interface "
-              f"{figs[name][0]:+.3f} / {figs[name][1]:+.3f} / {figs[name][2]:+.3f} dp (negative: crossed)")
+        figs[name] = (
+            np.where(active, y, np.inf).min() / dp,
+            np.where(active, x, np.inf).min() / dp,
+            (4.0 - np.where(active, x, -np.inf).max()) / dp,
+        )
+        print(
+            f"dam break, mDBC slip 2 {name}: closest approach to the floor / left / right interface "
+            f"{figs[name][0]:+.3f} / {figs[name][1]:+.3f} / {figs[name][2]:+.3f} dp (negative: crossed)"
+        )
     assert min(figs["nopen"]) > 0.1
     assert min(figs["nopen"]) > min(figs["plain"])
 
@@ -214,10 +232,18 @@ def test_free_sloshing_period(tmp_path):
     L, h, a = 1.0, 0.5, 0.02
     T1 = 2 * math.pi / math.sqrt(G * math.pi / L * math.tanh(math.pi * h / L))
     tilt = f"[[0, 0], [1, 0], [1, {h - a}], [0, {h + a}]]"
-    s, st, mon = run_scene(tmp_path, "sloshing_2d", ["motion=[]", "time.tmax=3.6", "time.output_interval=0.01",
-                                                     "fluid.coefsound=10",
-                                                     f"geometry[1]={{type: polygon, role: fluid, vertices: {tilt}}}"],
-                           dp=0.025)
+    s, st, mon = run_scene(
+        tmp_path,
+        "sloshing_2d",
+        [
+            "motion=[]",
+            "time.tmax=3.6",
+            "time.output_interval=0.01",
+            "fluid.coefsound=10",
+            f"geometry[1]={{type: polygon, role: fluid, vertices: {tilt}}}",
+        ],
+        dp=0.025,
+    )
     # the centre of mass of the fluid swings with mode 1 (mode 3 weighs 1/27 in it)
     t = st.time.values
     x = st.pos.values[:, st.kind.values == FLUID, 0].mean(1)
@@ -225,8 +251,7 @@ def test_free_sloshing_period(tmp_path):
     k = np.flatnonzero(np.sign(x[:-1]) != np.sign(x[1:]))
     crossings = t[k] - x[k] * (t[k + 1] - t[k]) / (x[k + 1] - x[k])
     T = 2 * float(np.diff(crossings[1:]).mean())  # after the first half swing, which starts off-mode
-    print(f"free sloshing: period {T:.4f} s vs linear theory {T1:.4f} s ({T / T1 - 1:+.3f}) over "
-          f"{len(crossings) - 1} half periods")
+    print(f"free sloshing: period {T:.4f} s vs linear theory {T1:.4f} s ({T / T1 - 1:+.3f}) over {len(crossings) - 1} half periods")
     assert len(crossings) >= 5
     assert abs(T / T1 - 1) < 0.03
 
@@ -244,15 +269,18 @@ def test_colagrossi_dambreak_wall_pressure(tmp_path):
     mean_ref = 0.548  # the issue's figure; the digitised points give 0.548 too
     assert abs(p_ref[(T_ref > 3.3) & (T_ref < 4.5)].mean() - mean_ref) < 0.01
     H = 0.6
-    s, st, mon = run_scene(tmp_path, "dambreak_2d_colagrossi", ["time.tmax=1.15", "time.output_interval=0.0025",
-                                                                *MDBC, "boundary.default.slip=3"])
+    s, st, mon = run_scene(
+        tmp_path, "dambreak_2d_colagrossi", ["time.tmax=1.15", "time.output_interval=0.0025", *MDBC, "boundary.default.slip=3"]
+    )
     T = mon.time.values * math.sqrt(G / H)
     for name in ("p_wall", "p_probe"):  # the wall particles' pressure, and the fluid's beside it
         p = np.nan_to_num(mon[name].values / (1000 * G * H))
         rise = float(T[np.argmax(p > 0.1)])
         mean = float(p[(T > 3.3) & (T < 4.5)].mean())
-        print(f"Colagrossi dam break, mDBC slip 3, {name}: rise at T = {rise:.3f} (Buchner {rise_ref:.3f}), "
-              f"mean over 3.3 < T < 4.5 {mean:.3f} vs {mean_ref} ({mean / mean_ref - 1:+.3f})")
+        print(
+            f"Colagrossi dam break, mDBC slip 3, {name}: rise at T = {rise:.3f} (Buchner {rise_ref:.3f}), "
+            f"mean over 3.3 < T < 4.5 {mean:.3f} vs {mean_ref} ({mean / mean_ref - 1:+.3f})"
+        )
         assert abs(rise - 2.49) <= 0.1
         assert abs(mean / mean_ref - 1) < 0.15
 
@@ -270,8 +298,15 @@ def test_3d_slip1_extrapolates_a_linear_field_exactly(tmp_path):
     st, a = run.state, run.state.aux
     xf = st.pos[st.kind == FLUID]
     lo, hi = xf.min(0) + 0.1, xf.max(0) - 0.1
-    floor = (st.kind != FLUID) & (abs(st.pos[:, 2] + 0.025) < 1e-9) & (a["normal_dist"] > 0) & \
-        (st.pos[:, 0] > lo[0]) & (st.pos[:, 0] < hi[0]) & (st.pos[:, 1] > lo[1]) & (st.pos[:, 1] < hi[1])
+    floor = (
+        (st.kind != FLUID)
+        & (abs(st.pos[:, 2] + 0.025) < 1e-9)
+        & (a["normal_dist"] > 0)
+        & (st.pos[:, 0] > lo[0])
+        & (st.pos[:, 0] < hi[0])
+        & (st.pos[:, 1] > lo[1])
+        & (st.pos[:, 1] < hi[1])
+    )
     err = np.abs(st.rho[floor] / field(st.pos[floor]) - 1).max()
     print(f"3D slip 1 extrapolation of a linear density: {floor.sum()} floor particles, max relative error {err:.2e}")
     assert floor.sum() > 10 and err < 1e-10
@@ -281,19 +316,29 @@ def test_pressure_clone_uses_the_body_force(tmp_path):
     # the same still tank driven once by gravity and once by an equal body force (gravity off): at
     # t = 0 (uniform fluid density, P_g = 0) the floor's first layer clones P_b = rho0 |g*| 2d
     def floor_pressure(overrides):
-        sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml",
-                        ["output.vtk=false", *MDBC, "boundary.default.slip=2", "initial.density=uniform",
-                         "fluid.c0=60.0", "time.tmax=0.0001", "time.output_interval=0.0001", *overrides], dp=0.05)
+        sc = load_scene(
+            SCENES / "hydrostatic_tank_2d.yaml",
+            [
+                "output.vtk=false",
+                *MDBC,
+                "boundary.default.slip=2",
+                "initial.density=uniform",
+                "fluid.c0=60.0",
+                "time.tmax=0.0001",
+                "time.output_interval=0.0001",
+                *overrides,
+            ],
+            dp=0.05,
+        )
         Run(sc, tmp_path / str(len(list(tmp_path.iterdir())))).run()
         st = xr.open_dataset(sorted(tmp_path.iterdir())[-1] / "state.nc")
-        floor = (st.kind.values != FLUID) & (abs(st.pos.values[0, :, 1] + 0.025) < 1e-9) & \
-            (abs(st.pos.values[0, :, 0] - 1.0) < 0.6)
+        floor = (st.kind.values != FLUID) & (abs(st.pos.values[0, :, 1] + 0.025) < 1e-9) & (abs(st.pos.values[0, :, 0] - 1.0) < 0.6)
         return st.p.values[0, floor]
+
     by_gravity = floor_pressure([])
     by_force = floor_pressure(["fluid.gravity=[0.0, 0.0]", "physics.body_force=[0.0, -9.81]"])
     want = 1000.0 * G * 0.05  # 2d = dp for the first layer
-    print(f"clone at t = 0: gravity {by_gravity.mean():.2f} Pa, body force {by_force.mean():.2f} Pa, "
-          f"rho0 |g| dp = {want:.2f} Pa")
+    print(f"clone at t = 0: gravity {by_gravity.mean():.2f} Pa, body force {by_force.mean():.2f} Pa, rho0 |g| dp = {want:.2f} Pa")
     assert np.allclose(by_gravity, want, rtol=0.01) and np.allclose(by_force, by_gravity, rtol=1e-12)
 
 
@@ -301,10 +346,11 @@ def periodic_ghost_wall(shift):
     """Fluid on a lattice in a periodic-x channel, density varying along x and y, and one wall
     particle whose ghost (normal tilted towards -x) falls across the x = 0 edge; everything is
     moved by `shift` along x (wrapped). Returns the wall particle's density."""
-    from sphcore.neighbours import make_grid, sort_by_cell
-    from sphcore.physics.eos import make_tait, pressure
     from sphcore.boundary.ghosts import Mdbc, mdbc_update
     from sphcore.kernels import make_kernel
+    from sphcore.neighbours import make_grid, sort_by_cell
+    from sphcore.physics.eos import make_tait, pressure
+
     dp, L = 0.05, 1.0
     h = 1.2 * dp
     xs, ys = np.meshgrid(np.arange(0.01, L, dp), np.arange(dp / 2, 0.5, dp))  # 0.86 lies in the ghost's reach
@@ -329,9 +375,28 @@ def periodic_ghost_wall(shift):
     p = pressure(eos, rho, np.empty(n))
     mode = np.where(kind != FLUID, 1, 0).astype(np.int32)
     tvel, off, ghost = np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool)
-    mdbc_update(pos, np.zeros((n, 3)), rho, p, np.full(n, 1000.0 * dp**2), kind, mode, normal, ndist, None, cells,
-                grid, make_kernel("wendland", h, 2), eos, Mdbc(dp, 20.0, 1000.0, np.array([0.0, -9.81, 0.0])), 2,
-                True, tvel, off, ghost)
+    mdbc_update(
+        pos,
+        np.zeros((n, 3)),
+        rho,
+        p,
+        np.full(n, 1000.0 * dp**2),
+        kind,
+        mode,
+        normal,
+        ndist,
+        None,
+        cells,
+        grid,
+        make_kernel("wendland", h, 2),
+        eos,
+        Mdbc(dp, 20.0, 1000.0, np.array([0.0, -9.81, 0.0])),
+        2,
+        True,
+        tvel,
+        off,
+        ghost,
+    )
     b = int(np.flatnonzero(kind != FLUID)[0])
     assert ghost[b]
     return rho[b]

@@ -1,5 +1,6 @@
 """Prescribed motion: positions, velocities and accelerations agree with each other (finite
 differences of the positions) for every motion type, and normals turn with a rotating body."""
+
 import math
 
 import numpy as np
@@ -8,12 +9,13 @@ import pytest
 from sphcore.motion import kinematics
 
 X0 = np.array([[1.0, 0.5, 0.0], [0.2, -0.3, 0.4]])
-SPECS = [{"type": "linear", "velocity": [0.3, -0.1]},
-         {"type": "sinusoidal", "amplitude": [0.02, 0.01], "frequency": 0.8, "phase": 0.3},
-         {"type": "rotation", "center": [0.5, 0.5], "amplitude": 0.2, "frequency": 0.5, "phase": 0.0},
-         {"type": "rotation", "center": [0.0, 0.0, 0.0], "axis": [0.0, 1.0, 1.0], "amplitude": 0.3,
-          "frequency": 1.0, "phase": 0.5},
-         {"type": "table", "time": [0.0, 1.0, 2.0, 3.0], "displacement": [[0, 0], [0.1, 0], [0.3, 0.1], [0.3, 0.1]]}]
+SPECS = [
+    {"type": "linear", "velocity": [0.3, -0.1]},
+    {"type": "sinusoidal", "amplitude": [0.02, 0.01], "frequency": 0.8, "phase": 0.3},
+    {"type": "rotation", "center": [0.5, 0.5], "amplitude": 0.2, "frequency": 0.5, "phase": 0.0},
+    {"type": "rotation", "center": [0.0, 0.0, 0.0], "axis": [0.0, 1.0, 1.0], "amplitude": 0.3, "frequency": 1.0, "phase": 0.5},
+    {"type": "table", "time": [0.0, 1.0, 2.0, 3.0], "displacement": [[0, 0], [0.1, 0], [0.3, 0.1], [0.3, 0.1]]},
+]
 
 
 @pytest.mark.parametrize("spec", SPECS, ids=lambda s: s["type"])
@@ -44,8 +46,12 @@ def test_moving_walls_carry_their_normals(tmp_path):
     from sphcore.solver import Run
 
     from .conftest import SCENES
-    sc = load_scene(SCENES / "sloshing_2d.yaml", ["output.vtk=false", "motion=[{mk: [0], type: rotation, "
-                                                  "center: [0.5, 0.0], amplitude: 0.1, frequency: 0.5}]"], dp=0.05)
+
+    sc = load_scene(
+        SCENES / "sloshing_2d.yaml",
+        ["output.vtk=false", "motion=[{mk: [0], type: rotation, center: [0.5, 0.0], amplitude: 0.1, frequency: 0.5}]"],
+        dp=0.05,
+    )
     run = Run(sc, tmp_path / "r")
     a, st = run.state.aux, run.state
     assert (st.kind[st.kind != 0] == MOVING).all()

@@ -1,4 +1,5 @@
 """Cell-linked list against brute force, with periodic images, in 2D and 3D."""
+
 import numpy as np
 import pytest
 
@@ -14,9 +15,10 @@ def brute_force(pos, support, period):
     return (r < support).sum(1) - 1
 
 
-@pytest.mark.parametrize("dim,periodic", [(2, (False, False, False)), (2, (True, False, False)),
-                                          (2, (True, True, False)), (3, (False, False, False)),
-                                          (3, (True, False, True))])
+@pytest.mark.parametrize(
+    "dim,periodic",
+    [(2, (False, False, False)), (2, (True, False, False)), (2, (True, True, False)), (3, (False, False, False)), (3, (True, False, True))],
+)
 def test_counts_match_brute_force(dim, periodic):
     rng = np.random.default_rng(1)
     n = 700 if dim == 2 else 1500

@@ -1,14 +1,15 @@
 """Boundary normals (English et al. 2022; docs/physics.md §10): analytic values on walls, corners and curves, the check that
 catches flipped, missing and wrong-length normals, and `sphcore normals`."""
+
 import math
 
 import numpy as np
 import pytest
 
+from sphcore.boundary.normals import check_normals, compute_normals
 from sphcore.cli import main
 from sphcore.constants import FLUID
 from sphcore.geometry.build import build_particles
-from sphcore.boundary.normals import check_normals, compute_normals
 from sphcore.scene import SceneError, load_scene, scene_from_dict
 from sphcore.solver import Run
 
@@ -18,8 +19,17 @@ DP = 0.05
 
 
 def scene2d(geometry, dim=2, lo=(-0.3, -0.3), hi=(1.3, 1.3), **extra):
-    return scene_from_dict({"dim": dim, "dp": DP, "domain": {"min": list(lo), "max": list(hi)},
-                            "sph": {"coefh": 1.0}, "geometry": geometry, "time": {"tmax": 0.01}, **extra})
+    return scene_from_dict(
+        {
+            "dim": dim,
+            "dp": DP,
+            "domain": {"min": list(lo), "max": list(hi)},
+            "sph": {"coefh": 1.0},
+            "geometry": geometry,
+            "time": {"tmax": 0.01},
+            **extra,
+        }
+    )
 
 
 def normals_of(sc):
@@ -34,8 +44,10 @@ def at(parts, x, y, z=0.0):
     return k
 
 
-TANK = [{"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True, "faces": ["xmin", "xmax", "ymin"]},
-        {"type": "box", "role": "fluid", "min": [0, 0], "max": [1, 0.5]}]
+TANK = [
+    {"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True, "faces": ["xmin", "xmax", "ymin"]},
+    {"type": "box", "role": "fluid", "min": [0, 0], "max": [1, 0.5]},
+]
 
 
 def test_tank_walls_and_corner():
@@ -59,10 +71,12 @@ def test_tank_walls_and_corner():
 
 
 def test_solid_block_corner_and_circle():
-    geo = [{"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True},
-           {"type": "box", "role": "boundary", "mk": 1, "min": [0.4, 0.4], "max": [0.6, 0.6]},
-           {"type": "circle", "role": "boundary", "mk": 2, "center": [0.2, 0.8], "radius": 0.1},
-           {"type": "fillbox", "seed": [0.1, 0.1], "min": [0, 0], "max": [1, 1]}]
+    geo = [
+        {"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True},
+        {"type": "box", "role": "boundary", "mk": 1, "min": [0.4, 0.4], "max": [0.6, 0.6]},
+        {"type": "circle", "role": "boundary", "mk": 2, "center": [0.2, 0.8], "radius": 0.1},
+        {"type": "fillbox", "seed": [0.1, 0.1], "min": [0, 0], "max": [1, 1]},
+    ]
     parts, n, d = normals_of(scene2d(geo))
     h = DP / 2
     k = at(parts, 0.4 + h, 0.4 + h)  # block corner, inside: diagonal, mirrored through (0.4, 0.4)
@@ -81,8 +95,11 @@ def test_solid_block_corner_and_circle():
 
 def test_stepped_bed_uses_no_buried_face():
     # a step standing on the floor: its bottom face lies on the floor and must never be used
-    geo = [TANK[0], {"type": "box", "role": "boundary", "mk": 1, "min": [0.5, 0], "max": [1, 0.2]},
-           {"type": "fillbox", "seed": [0.1, 0.1], "min": [0, 0], "max": [1, 0.5]}]
+    geo = [
+        TANK[0],
+        {"type": "box", "role": "boundary", "mk": 1, "min": [0.5, 0], "max": [1, 0.2]},
+        {"type": "fillbox", "seed": [0.1, 0.1], "min": [0, 0], "max": [1, 0.5]},
+    ]
     sc = scene2d(geo)
     parts, n, d = normals_of(sc)
     step = parts.mk == 1
@@ -96,9 +113,17 @@ def test_stepped_bed_uses_no_buried_face():
 
 
 def test_3d_box_corner():
-    geo = [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.6], "hollow": True,
-            "faces": ["xmin", "xmax", "ymin", "ymax", "zmin"]},
-           {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.4, 0.4, 0.3]}]
+    geo = [
+        {
+            "type": "box",
+            "role": "boundary",
+            "min": [0, 0, 0],
+            "max": [0.4, 0.4, 0.6],
+            "hollow": True,
+            "faces": ["xmin", "xmax", "ymin", "ymax", "zmin"],
+        },
+        {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.4, 0.4, 0.3]},
+    ]
     sc = scene2d(geo, dim=3, lo=(-0.3, -0.3, -0.3), hi=(0.7, 0.7, 0.9))
     parts, n, d = normals_of(sc)
     h = DP / 2
@@ -128,10 +153,12 @@ def test_check_catches_flipped_missing_and_wrong_length():
     assert at(parts, 0.9 - h, -h) in check_normals(sc, parts.pos, parts.kind, n, d2, sc.h).wrong_length
 
 
-THIN = [{"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True},
-        {"type": "box", "role": "boundary", "mk": 3, "min": [0.5, 0.0], "max": [0.55, 0.6]},  # one layer
-        {"type": "box", "role": "fluid", "min": [0, 0], "max": [0.5, 0.5]},
-        {"type": "box", "role": "fluid", "min": [0.55, 0], "max": [1, 0.5]}]
+THIN = [
+    {"type": "box", "role": "boundary", "min": [0, 0], "max": [1, 1], "hollow": True},
+    {"type": "box", "role": "boundary", "mk": 3, "min": [0.5, 0.0], "max": [0.55, 0.6]},  # one layer
+    {"type": "box", "role": "fluid", "min": [0, 0], "max": [0.5, 0.5]},
+    {"type": "box", "role": "fluid", "min": [0.55, 0], "max": [1, 0.5]},
+]
 
 
 def test_run_refuses_bad_mdbc_normals(tmp_path):
@@ -147,14 +174,27 @@ def test_run_refuses_bad_mdbc_normals(tmp_path):
 
 
 def test_normals_command(tmp_path, capsys):
-    code = main(["normals", str(SCENES / "hydrostatic_tank_2d.yaml"), "--dp", "0.05", "--out", str(tmp_path),
-                 "--set", "boundary.default.method=mdbc", "--set", "boundary.default.slip=2"])
+    code = main(
+        [
+            "normals",
+            str(SCENES / "hydrostatic_tank_2d.yaml"),
+            "--dp",
+            "0.05",
+            "--out",
+            str(tmp_path),
+            "--set",
+            "boundary.default.method=mdbc",
+            "--set",
+            "boundary.default.slip=2",
+        ]
+    )
     out = capsys.readouterr().out
     assert code == 0, out
     assert "mk 0: 282 particles, mdbc slip 2, 276 with a normal" in out
     for f in ("hydrostatic_tank_2d_bound.vtk", "hydrostatic_tank_2d_fluid.vtk", "hydrostatic_tank_2d_normals.png"):
         assert (tmp_path / f).stat().st_size > 0
     import pyvista as pv
+
     b = pv.read(tmp_path / "hydrostatic_tank_2d_bound.vtk")
     assert {"normal", "normal_dist", "ghost", "condition", "problem", "mk"} <= set(b.point_data.keys())
     assert (b["condition"] == 2).all() and (b["problem"] == 0).all()
@@ -162,10 +202,21 @@ def test_normals_command(tmp_path, capsys):
 
 def test_normals_command_fails_on_a_bad_setup(tmp_path, capsys):
     import yaml
+
     scene = tmp_path / "thin.yaml"
-    scene.write_text(yaml.safe_dump({"dim": 2, "dp": DP, "domain": {"min": [-0.3, -0.3], "max": [1.3, 1.3]},
-                                     "sph": {"coefh": 1.0}, "geometry": THIN, "time": {"tmax": 0.01},
-                                     "boundary": {"plate": {"mk": [3], "method": "mdbc", "slip": 3}}}))
+    scene.write_text(
+        yaml.safe_dump(
+            {
+                "dim": 2,
+                "dp": DP,
+                "domain": {"min": [-0.3, -0.3], "max": [1.3, 1.3]},
+                "sph": {"coefh": 1.0},
+                "geometry": THIN,
+                "time": {"tmax": 0.01},
+                "boundary": {"plate": {"mk": [3], "method": "mdbc", "slip": 3}},
+            }
+        )
+    )
     assert main(["normals", str(scene), "--no-picture"]) == 1
     out = capsys.readouterr().out
     assert "within 2h of the fluid without a normal" in out and "ERROR" in out
@@ -173,11 +224,13 @@ def test_normals_command_fails_on_a_bad_setup(tmp_path, capsys):
 
 def test_boundary_conditions_per_mk_are_checked():
     base = load_scene(SCENES / "hydrostatic_tank_2d.yaml").raw
-    for bad, key in (({"walls": {"mk": [7], "method": "mdbc"}}, "boundary.walls.mk[0]"),
-                     ({"default": {"method": "dbc", "slip": 2}}, "boundary.default"),
-                     ({"default": {"method": "mdbc", "slip": 1, "no_penetration": True}}, "boundary.default.no_penetration"),
-                     ({"a": {"mk": [0], "method": "mdbc"}, "b": {"mk": [0], "method": "dbc"}}, "boundary.b.mk[0]"),
-                     ({"default": {"method": "mdbc", "slip": 4}}, "boundary.default.slip")):
+    for bad, key in (
+        ({"walls": {"mk": [7], "method": "mdbc"}}, "boundary.walls.mk[0]"),
+        ({"default": {"method": "dbc", "slip": 2}}, "boundary.default"),
+        ({"default": {"method": "mdbc", "slip": 1, "no_penetration": True}}, "boundary.default.no_penetration"),
+        ({"a": {"mk": [0], "method": "mdbc"}, "b": {"mk": [0], "method": "dbc"}}, "boundary.b.mk[0]"),
+        ({"default": {"method": "mdbc", "slip": 4}}, "boundary.default.slip"),
+    ):
         with pytest.raises(SceneError) as e:
             scene_from_dict({**base, "boundary": bad}, source="s.yaml")
         assert e.value.key == key, (bad, e.value)
@@ -185,19 +238,30 @@ def test_boundary_conditions_per_mk_are_checked():
 
 def mesh_scene(tmp_path, geometry):
     import yaml
+
     path = tmp_path / "mesh_scene.yaml"
-    path.write_text(yaml.safe_dump({"dim": 3, "dp": DP, "domain": {"min": [-0.3, -0.3, -0.3], "max": [0.7, 0.7, 0.7]},
-                                    "sph": {"coefh": 0.866025}, "geometry": geometry, "time": {"tmax": 0.01}}))
+    path.write_text(
+        yaml.safe_dump(
+            {
+                "dim": 3,
+                "dp": DP,
+                "domain": {"min": [-0.3, -0.3, -0.3], "max": [0.7, 0.7, 0.7]},
+                "sph": {"coefh": 0.866025},
+                "geometry": geometry,
+                "time": {"tmax": 0.01},
+            }
+        )
+    )
     return load_scene(path)
 
 
 def test_mesh_container_matches_the_analytic_box(tmp_path):
     import pyvista as pv
+
     pv.Box(bounds=(0, 0.4, 0, 0.4, 0, 0.4)).triangulate().save(tmp_path / "tank.stl")
     fluid = {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.4, 0.4, 0.2]}
     sc_mesh = mesh_scene(tmp_path, [{"type": "mesh", "role": "boundary", "file": "tank.stl", "inside": True}, fluid])
-    sc_box = mesh_scene(tmp_path, [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4],
-                                    "hollow": True}, fluid])
+    sc_box = mesh_scene(tmp_path, [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4], "hollow": True}, fluid])
     pm, nm, dm = normals_of(sc_mesh)
     pb, nb, db = normals_of(sc_box)
     # the same fluid, and wall particles where the box has them (minus the box's square outer
@@ -213,19 +277,26 @@ def test_mesh_container_matches_the_analytic_box(tmp_path):
 
 def test_mesh_sphere_obstacle_normals_are_radial(tmp_path):
     import pyvista as pv
+
     R, c = 0.15, np.array([0.2, 0.2, 0.2])
     pv.Sphere(radius=R, center=c, theta_resolution=90, phi_resolution=90).save(tmp_path / "ball.obj")
-    sc = mesh_scene(tmp_path, [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4],
-                                "hollow": True},
-                               {"type": "mesh", "role": "boundary", "mk": 1, "file": "ball.obj"},
-                               {"type": "fillbox", "seed": [0.02, 0.02, 0.02], "min": [0, 0, 0], "max": [0.4, 0.4, 0.4]}])
+    sc = mesh_scene(
+        tmp_path,
+        [
+            {"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4], "hollow": True},
+            {"type": "mesh", "role": "boundary", "mk": 1, "file": "ball.obj"},
+            {"type": "fillbox", "seed": [0.02, 0.02, 0.02], "min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
+        ],
+    )
     parts, n, d = normals_of(sc)
     ball = (parts.mk == 1) & (d > 0)
     r = parts.pos[ball] - c
     rad = np.linalg.norm(r, axis=1)
     cosang = (n[ball] * r / rad[:, None]).sum(1)
-    print(f"sphere mesh: {ball.sum()} normals, worst angle to the radius {np.degrees(np.arccos(cosang.min())):.2f} deg, "
-          f"largest distance error {np.abs(d[ball] - (R - rad)).max() / DP:.4f} dp")
+    print(
+        f"sphere mesh: {ball.sum()} normals, worst angle to the radius {np.degrees(np.arccos(cosang.min())):.2f} deg, "
+        f"largest distance error {np.abs(d[ball] - (R - rad)).max() / DP:.4f} dp"
+    )
     assert ball.sum() > 40  # the lattice points inside r < R - dp/2 (R = 3 dp)
     assert cosang.min() > math.cos(math.radians(3))  # the surface is faceted (90 x 90)
     assert np.abs(d[ball] - (R - rad)).max() < 0.02 * DP
@@ -234,18 +305,26 @@ def test_mesh_sphere_obstacle_normals_are_radial(tmp_path):
 
 def test_mesh_errors_name_the_key(tmp_path):
     import pyvista as pv
+
     pv.Plane().triangulate().save(tmp_path / "open.stl")  # not closed
     for f, what in (("missing.stl", "no such mesh file"), ("open.stl", "not a closed surface")):
         with pytest.raises(SceneError) as e:
-            mesh_scene(tmp_path, [{"type": "mesh", "role": "boundary", "file": f},
-                                  {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1]}])
+            mesh_scene(
+                tmp_path,
+                [
+                    {"type": "mesh", "role": "boundary", "file": f},
+                    {"type": "box", "role": "fluid", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1]},
+                ],
+            )
         assert e.value.key == "geometry[0].file" and what in str(e.value)
 
 
 def test_round_walls_from_inside_and_3d_cylinder():
     # a circular tank (walls outside the circle, fluid in it): normals point to the centre
-    geo = [{"type": "circle", "role": "boundary", "center": [0.5, 0.5], "radius": 0.4, "inside": True},
-           {"type": "circle", "role": "fluid", "center": [0.5, 0.5], "radius": 0.4}]
+    geo = [
+        {"type": "circle", "role": "boundary", "center": [0.5, 0.5], "radius": 0.4, "inside": True},
+        {"type": "circle", "role": "fluid", "center": [0.5, 0.5], "radius": 0.4},
+    ]
     sc = scene2d(geo)
     parts, n, d = normals_of(sc)
     b = (parts.kind != FLUID) & (d > 0)
@@ -254,10 +333,11 @@ def test_round_walls_from_inside_and_3d_cylinder():
     assert np.allclose(n[b], -r / rad[:, None]) and np.allclose(d[b], rad - 0.4)
     assert check_normals(sc, parts.pos, parts.kind, n, d, sc.h).ok
     # a 3D cylinder obstacle (axis z, no caps) standing in a box: radial normals on its mantle
-    geo3 = [{"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4], "hollow": True},
-            {"type": "cylinder", "role": "boundary", "mk": 1, "center": [0.2, 0.2, 0.0], "radius": 0.08,
-             "length": 0.4, "axis": "z"},
-            {"type": "fillbox", "seed": [0.02, 0.02, 0.02], "min": [0, 0, 0], "max": [0.4, 0.4, 0.4]}]
+    geo3 = [
+        {"type": "box", "role": "boundary", "min": [0, 0, 0], "max": [0.4, 0.4, 0.4], "hollow": True},
+        {"type": "cylinder", "role": "boundary", "mk": 1, "center": [0.2, 0.2, 0.0], "radius": 0.08, "length": 0.4, "axis": "z"},
+        {"type": "fillbox", "seed": [0.02, 0.02, 0.02], "min": [0, 0, 0], "max": [0.4, 0.4, 0.4]},
+    ]
     sc3 = scene2d(geo3, dim=3, lo=(-0.3, -0.3, -0.3), hi=(0.7, 0.7, 0.7))
     parts, n, d = normals_of(sc3)
     mantle = (parts.mk == 1) & (d > 0) & (parts.pos[:, 2] > 0.1) & (parts.pos[:, 2] < 0.3)
@@ -273,20 +353,23 @@ def test_3d_picture_shows_each_mdbc_obstacle(tmp_path):
     # fluid's path: the picture must show both obstacles' colours through the tank walls and the
     # fluid, and gives each mDBC mk a view of its own
     import matplotlib.image as mpimg
+
     from sphcore.boundary.report import COLOURS
-    obstacles = ("geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0, 0.0], max: [1.6, 0.67, 0.6], "
-                 "hollow: true, faces: [xmin, xmax, ymin, ymax, zmin]}, "
-                 "{type: box, role: fluid, mk: 0, min: [0.0, 0.0, 0.0], max: [0.4, 0.67, 0.3]}, "
-                 "{type: box, role: boundary, mk: 1, min: [0.8, 0.1, 0.0], max: [0.95, 0.25, 0.2]}, "
-                 "{type: box, role: boundary, mk: 2, min: [1.1, 0.4, 0.0], max: [1.25, 0.55, 0.2]}]")
+
+    obstacles = (
+        "geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0, 0.0], max: [1.6, 0.67, 0.6], "
+        "hollow: true, faces: [xmin, xmax, ymin, ymax, zmin]}, "
+        "{type: box, role: fluid, mk: 0, min: [0.0, 0.0, 0.0], max: [0.4, 0.67, 0.3]}, "
+        "{type: box, role: boundary, mk: 1, min: [0.8, 0.1, 0.0], max: [0.95, 0.25, 0.2]}, "
+        "{type: box, role: boundary, mk: 2, min: [1.1, 0.4, 0.0], max: [1.25, 0.55, 0.2]}]"
+    )
     bc = "boundary={default: {method: dbc}, a: {mk: [1], method: mdbc, slip: 2}, b: {mk: [2], method: mdbc, slip: 3}}"
-    code = main(["normals", str(SCENES / "dambreak_3d.yaml"), "--dp", "0.04", "--out", str(tmp_path),
-                 "--set", obstacles, "--set", bc])
+    code = main(["normals", str(SCENES / "dambreak_3d.yaml"), "--dp", "0.04", "--out", str(tmp_path), "--set", obstacles, "--set", bc])
     assert code == 0
     img = mpimg.imread(tmp_path / "dambreak_3d_normals.png")[..., :3]
     assert img.shape[1] > 2 * img.shape[0]  # three views side by side: all, mk 1, mk 2
     for mode in (0, 2, 3):
-        rgb = np.array([int(COLOURS[mode][k:k + 2], 16) / 255 for k in (1, 3, 5)])
+        rgb = np.array([int(COLOURS[mode][k : k + 2], 16) / 255 for k in (1, 3, 5)])
         share = float((np.abs(img - rgb).max(-1) < 0.06).mean())
         print(f"picture: {share:.4f} of the pixels in the colour of {mode}")
         assert share > 2e-4, mode

@@ -1,11 +1,12 @@
 """Outputs: state.nc / monitors.nc as the README describes them, VTK for ParaView, `sphcore info`, no
 overwrite without asking, conservation and determinism."""
+
 import subprocess
 import sys
 
 import numpy as np
-import pyvista as pv
 import pytest
+import pyvista as pv
 import xarray as xr
 
 from sphcore.scene import load_scene
@@ -19,9 +20,23 @@ SHORT = ["time.tmax=0.02", "time.output_interval=0.005"]
 @pytest.fixture(scope="module")
 def db_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("db") / "run"
-    r = subprocess.run([sys.executable, "-m", "sphcore", "run", str(SCENES / "dambreak_2d.yaml"), "--out",
-                        str(out), "--dp", "0.05", "--quiet", *sum((["--set", a] for a in SHORT), [])],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sphcore",
+            "run",
+            str(SCENES / "dambreak_2d.yaml"),
+            "--out",
+            str(out),
+            "--dp",
+            "0.05",
+            "--quiet",
+            *sum((["--set", a] for a in SHORT), []),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     return out, r.stdout
 
@@ -36,8 +51,20 @@ def test_state_file(db_run):
     assert ds.kind.dims == ("particle",) and ds.normal.dims == ("particle", "dim")
     assert ds.pos.attrs["units"] == "m" and ds.p.attrs["units"] == "Pa" and ds.time.attrs["units"] == "s"
     np.testing.assert_allclose(ds.time.values, [0, 0.005, 0.01, 0.015, 0.02], atol=2e-4)
-    for k in ("scene", "dp", "h", "c0", "B", "kernel", "boundary_modes", "sphcore_version", "wall_time_s",
-              "steps", "timer_forces_s", "term_viscosity"):
+    for k in (
+        "scene",
+        "dp",
+        "h",
+        "c0",
+        "B",
+        "kernel",
+        "boundary_modes",
+        "sphcore_version",
+        "wall_time_s",
+        "steps",
+        "timer_forces_s",
+        "term_viscosity",
+    ):
         assert k in ds.attrs, k
     assert ds.attrs["dp"] == 0.05 and ds.attrs["complete"] == 1
     assert sorted(ds.idp.values) == list(range(n))
@@ -73,8 +100,7 @@ def test_mass_conserved(db_run):
 def test_monitors_file(db_run):
     out, _ = db_run
     m = xr.open_dataset(out / "monitors.nc")
-    for k in ("kinetic_energy", "max_speed", "mean_density", "fluid_count", "dt", "front", "eta_column",
-              "p_right_wall"):
+    for k in ("kinetic_energy", "max_speed", "mean_density", "fluid_count", "dt", "front", "eta_column", "p_right_wall"):
         assert k in m, k
     assert m.sizes["time"] == 5 and m.kinetic_energy.values[0] == 0.0 and m.kinetic_energy.values[-1] > 0
     # the column top starts at 2 m: the 0.4 kernel-sum surface lies within dp of it
@@ -93,16 +119,18 @@ def test_vtk_series(db_run):
 
 def test_info(db_run):
     out, _ = db_run
-    r = subprocess.run([sys.executable, "-m", "sphcore", "info", str(out / "state.nc")], capture_output=True,
-                       text=True)
+    r = subprocess.run([sys.executable, "-m", "sphcore", "info", str(out / "state.nc")], capture_output=True, text=True)
     assert r.returncode == 0 and "particle =" in r.stdout and "dp: 0.05" in r.stdout and "pos(" in r.stdout
 
 
 def test_no_overwrite_without_force(db_run):
     out, _ = db_run
     before = (out / "state.nc").stat().st_mtime_ns
-    r = subprocess.run([sys.executable, "-m", "sphcore", "run", str(SCENES / "dambreak_2d.yaml"), "--out",
-                        str(out), "--dp", "0.05"], capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "sphcore", "run", str(SCENES / "dambreak_2d.yaml"), "--out", str(out), "--dp", "0.05"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "--force" in r.stderr
     assert (out / "state.nc").stat().st_mtime_ns == before
 

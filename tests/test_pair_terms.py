@@ -2,11 +2,13 @@
 docs/physics.md (DualSPHysics 5.4's definitions): pressure, artificial and laminar viscosity,
 continuity, each density diffusion model, the tensile correction, the CFL time step, mDBC walls
 (dry walls, Molteni next to ghost-interpolated walls) and the no-penetration correction."""
+
 import math
 
 import numpy as np
 import pytest
 
+from sphcore.boundary.walls import Walls
 from sphcore.constants import FIXED, FLUID
 from sphcore.geometry.build import build_particles
 from sphcore.integrators import variable_dt
@@ -15,7 +17,6 @@ from sphcore.model import make_model
 from sphcore.neighbours import make_grid, sort_by_cell
 from sphcore.physics.density_diffusion import make_ddt
 from sphcore.physics.eos import make_tait, pressure
-from sphcore.boundary.walls import Walls
 from sphcore.physics.forces import Rates, Tensile, Terms, count_fluid, interact
 from sphcore.physics.viscosity import make_viscosity
 from sphcore.scene import load_scene
@@ -106,8 +107,7 @@ def test_artificial_and_laminar_viscosity():
     # separating pairs feel no artificial viscosity
     sep = two_fluid(vel_b=(0.5, 0.3))
     assert sep.pair(0, 1)[4] @ sep.pair(0, 1)[2] > 0
-    np.testing.assert_array_equal(sep.run(visc=make_viscosity({"model": "artificial", "alpha": alpha}, C0, H))[0],
-                                  sep.run()[0])
+    np.testing.assert_array_equal(sep.run(visc=make_viscosity({"model": "artificial", "alpha": alpha}, C0, H))[0], sep.run()[0])
 
 
 def test_density_diffusion_models():
@@ -147,8 +147,7 @@ def test_tensile_correction_uses_w_at_h_over_1p5():
 
 def test_model_tensile_reference_spacing():
     # the default coefh gives h = 1.22 dp in 2D: the reference spacing h / 1.5 = 0.82 dp, not dp
-    sc = load_scene(SCENES / "dambreak_2d.yaml", ["sph.kernel=cubic", "sph.tensile_correction=true",
-                                                  "sph.coefh=0.866025"], dp=0.05)
+    sc = load_scene(SCENES / "dambreak_2d.yaml", ["sph.kernel=cubic", "sph.tensile_correction=true", "sph.coefh=0.866025"], dp=0.05)
     parts = build_particles(sc)
     m = make_model(sc, parts.pos, parts.kind)
     w_ref = float(evaluate(m.kernel, np.array([m.h / 1.5]))[0][0])
@@ -166,21 +165,33 @@ def test_cfl_time_step_of_two_particles():
     dt_cv = H / (max(C0, 10 * vmax) + H * abs(v @ r) / (d * d + ETA2))
     want = 0.2 * min(math.sqrt(H / amax), dt_cv)
     got = variable_dt(2, s.kind, ace, s.vel, vdt, H, C0, 0.2, math.inf)
-    print(f"two-particle dt {got:.6e} s (hand {want:.6e}); the viscous part is "
-          f"{H * abs(v @ r) / (d * d + ETA2) / max(C0, 10 * vmax):.2f} of the sound part")
+    print(
+        f"two-particle dt {got:.6e} s (hand {want:.6e}); the viscous part is "
+        f"{H * abs(v @ r) / (d * d + ETA2) / max(C0, 10 * vmax):.2f} of the sound part"
+    )
     assert math.isclose(got, want, rel_tol=1e-12)
 
 
 def fluid_by_a_wall(off=False, ghost=True, wall_y=-0.5 * DP, ndist=0.5 * DP):
     """Fluid a at (0, 0), fluid b beside it, and a first-layer wall particle w below a with a
     normal +y at distance dp/2 from the interface."""
-    s = Pairs([(0.0, 0.0), (0.9 * DP, 0.3 * DP), (0.1 * DP, wall_y)], [(0.0, -0.4), (0.0, 0.0), (0.0, 0.0)],
-              [1001.0, 1000.2, 1003.0], [FLUID, FLUID, FIXED])
+    s = Pairs(
+        [(0.0, 0.0), (0.9 * DP, 0.3 * DP), (0.1 * DP, wall_y)],
+        [(0.0, -0.4), (0.0, 0.0), (0.0, 0.0)],
+        [1001.0, 1000.2, 1003.0],
+        [FLUID, FLUID, FIXED],
+    )
     n = 3
     iw = s.index(2)
-    walls = Walls(np.zeros((n, 3)), np.arange(n) == iw if off else np.zeros(n, bool),
-                  np.arange(n) == iw if ghost else np.zeros(n, bool), np.arange(n) == iw, np.zeros((n, 3)),
-                  np.zeros(n), DP)
+    walls = Walls(
+        np.zeros((n, 3)),
+        np.arange(n) == iw if off else np.zeros(n, bool),
+        np.arange(n) == iw if ghost else np.zeros(n, bool),
+        np.arange(n) == iw,
+        np.zeros((n, 3)),
+        np.zeros(n),
+        DP,
+    )
     walls.normal[iw, 1] = 1.0
     walls.ndist[iw] = ndist
     return s, walls
@@ -207,8 +218,9 @@ def test_dry_wall_exerts_nothing_but_cancels_ddt_and_stops_penetration():
     wet, _ = fluid_by_a_wall()
     dry, walls_dry = fluid_by_a_wall(off=True)
     ia = wet.index(0)
-    fluid_only = Pairs(wet.pos[[wet.index(0), wet.index(1)], :2], wet.vel[[wet.index(0), wet.index(1)], :2],
-                       [1001.0, 1000.2], [FLUID, FLUID])
+    fluid_only = Pairs(
+        wet.pos[[wet.index(0), wet.index(1)], :2], wet.vel[[wet.index(0), wet.index(1)], :2], [1001.0, 1000.2], [FLUID, FLUID]
+    )
     ace_f, drho_f, _, _ = fluid_only.run()
     ace, drho, _, npen = dry.run(walls=walls_dry, nopen=True)
     np.testing.assert_allclose(ace[ia], ace_f[fluid_only.index(0)], rtol=1e-14)  # no force, no continuity

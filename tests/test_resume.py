@@ -1,5 +1,6 @@
 """Checkpoints: a run stopped by SIGTERM and resumed equals the uninterrupted run, bit for bit;
 T + T resumed equals 2T."""
+
 import signal
 import subprocess
 import sys
@@ -32,8 +33,12 @@ def test_sigterm_then_resume_equals_uninterrupted(tmp_path):
     ref = tmp_path / "ref"
     assert sphcore("run", scene, "--out", str(ref), *ARGS, *tmax).returncode == 0
     cut = tmp_path / "cut"
-    proc = subprocess.Popen([sys.executable, "-m", "sphcore", "run", scene, "--out", str(cut), *ARGS, *tmax],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "sphcore", "run", scene, "--out", str(cut), *ARGS, *tmax],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.time() + 120
     while not (cut / "vtk" / "particles_0004.vtp").exists():  # midway: 4 of 15 outputs written
         assert proc.poll() is None and time.time() < deadline, "run ended before it could be stopped"
@@ -64,8 +69,17 @@ def test_resume_with_mdbc_and_moving_walls(tmp_path):
     # the sloshing tank: mDBC slip 2 + no-penetration, the tank in motion; its normals, reference
     # positions and wall accelerations travel in the checkpoint
     scene = str(SCENES / "sloshing_2d.yaml")
-    args = ["--dp", "0.05", "--threads", "2", "--quiet", "--set", "time.output_interval=0.02",
-            "--set", "boundary.default.no_penetration=true"]
+    args = [
+        "--dp",
+        "0.05",
+        "--threads",
+        "2",
+        "--quiet",
+        "--set",
+        "time.output_interval=0.02",
+        "--set",
+        "boundary.default.no_penetration=true",
+    ]
     two = tmp_path / "two"
     r = sphcore("run", scene, "--out", str(two), *args, "--set", "time.tmax=0.2")
     assert r.returncode == 0, r.stderr
@@ -84,6 +98,7 @@ def test_restart_from_a_snapshot_continues_the_clock_of_a_forced_tank(tmp_path):
     # checkpoint, bit for bit the run that never stopped) within 2% in energy and elevation
     from sphcore.scene import load_scene
     from sphcore.solver import Run
+
     t0, T1 = 2.0, 1 / 0.8462
     sets = ["output.vtk=false", "time.output_interval=0.05", "fluid.coefsound=10"]
     Run(load_scene(SCENES / "sloshing_2d.yaml", [*sets, f"time.tmax={t0}"], dp=0.05), tmp_path / "a").run()

@@ -1,4 +1,5 @@
 """Scenes: validation errors name the file and the key, before anything is written."""
+
 import copy
 import subprocess
 import sys
@@ -26,10 +27,12 @@ BAD = {
     "wrong type": (lambda d: d["time"].__setitem__("tmax", "long"), "time.tmax", "expected"),
     "negative dp": (lambda d: d.__setitem__("dp", -0.01), "dp", "0"),
     "huge dp": (lambda d: d.__setitem__("dp", 2.0), "dp", "too large"),
-    "unknown model": (lambda d: d["physics"]["viscosity"].__setitem__("model", "sps"),
-                      "physics.viscosity.model", "not one of"),
-    "unknown ddt": (lambda d: d["physics"]["density_diffusion"].__setitem__("model", "antuono"),
-                    "physics.density_diffusion.model", "not one of"),
+    "unknown model": (lambda d: d["physics"]["viscosity"].__setitem__("model", "sps"), "physics.viscosity.model", "not one of"),
+    "unknown ddt": (
+        lambda d: d["physics"]["density_diffusion"].__setitem__("model", "antuono"),
+        "physics.density_diffusion.model",
+        "not one of",
+    ),
     "vector length": (lambda d: d["geometry"][1].__setitem__("max", [1, 2, 3]), "geometry[1].max", "expected 2"),
     "min above max": (lambda d: d["geometry"][1].__setitem__("min", [2.0, 0.0]), "geometry[1]", "max must exceed"),
     "no fluid": (lambda d: d["geometry"].pop(1), "geometry", "no fluid"),
@@ -38,11 +41,13 @@ BAD = {
     "periodic wall": (lambda d: d["domain"].__setitem__("periodic", ["x"]), "geometry[0].faces", "periodic"),
     "missing tmax": (lambda d: d["time"].pop("tmax"), "time", "tmax"),
     "shape type": (lambda d: d["geometry"][1].__setitem__("type", "sphere"), "geometry[1].type", "not one of"),
-    "tensile with wendland": (lambda d: d["sph"].__setitem__("tensile_correction", True),
-                              "sph.tensile_correction", "cubic"),
+    "tensile with wendland": (lambda d: d["sph"].__setitem__("tensile_correction", True), "sph.tensile_correction", "cubic"),
     "gauge name twice": (lambda d: d["gauges"].append(dict(d["gauges"][0])), "gauges[3].name", "twice"),
-    "fillbox seed outside": (lambda d: d["geometry"].__setitem__(1, {"type": "fillbox", "seed": [5, 1],
-                             "min": [0, 0], "max": [1, 1]}), "geometry[1].seed", "outside"),
+    "fillbox seed outside": (
+        lambda d: d["geometry"].__setitem__(1, {"type": "fillbox", "seed": [5, 1], "min": [0, 0], "max": [1, 1]}),
+        "geometry[1].seed",
+        "outside",
+    ),
 }
 
 
@@ -62,8 +67,7 @@ def test_cli_rejects_bad_scene_and_writes_nothing(tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(edit(lambda d: d["geometry"][1].__setitem__("min", [-0.1, 0.0]))))
     out = tmp_path / "out"
-    r = subprocess.run([sys.executable, "-m", "sphcore", "run", str(path), "--out", str(out)],
-                       capture_output=True, text=True)
+    r = subprocess.run([sys.executable, "-m", "sphcore", "run", str(path), "--out", str(out)], capture_output=True, text=True)
     assert r.returncode == 2 and "geometry[1]" in r.stderr and "overlap" in r.stderr
     assert not out.exists()
 
@@ -74,9 +78,8 @@ def test_missing_file():
 
 
 def test_overrides_and_dp():
-    sc = load_scene(SCENES / "dambreak_2d.yaml", ["time.tmax=2", "physics.viscosity.alpha=0.05",
-                                                 "geometry[0].layers=1"], dp=0.04)
-    assert sc.time["tmax"] == 2 and sc.viscosity["alpha"] == 0.05 and sc.dp == 0.04
+    sc = load_scene(SCENES / "dambreak_2d.yaml", ["time.tmax=2", "physics.viscosity.alpha=0.05", "geometry[0].layers=1"], dp=0.04)
+    assert sc.time.tmax == 2 and sc.viscosity["alpha"] == 0.05 and sc.dp == 0.04
     assert sc.geometry[0]["layers"] == 1
     assert sc.h == pytest.approx(1.0 * 2**0.5 * 0.04)
     with pytest.raises(SceneError, match="KEY=VALUE"):
@@ -85,7 +88,7 @@ def test_overrides_and_dp():
 
 def test_defaults_filled():
     sc = load_scene(SCENES / "dambreak_2d.yaml")
-    assert sc.time["integrator"] == "symplectic" and sc.time["verlet_steps"] == 40
+    assert sc.time.integrator == "symplectic" and sc.time.verlet_steps == 40
     assert sc.exclusion == {"rho_min": 700.0, "rho_max": 1300.0}
     # wall layers default to ceil(2h/dp) = ceil(2 sqrt(2)) = 3 with coefh = 1
     assert sc.geometry[0]["layers"] == 3

@@ -2,6 +2,7 @@
 wall, densities within the limits. The open dam-break tanks get walls and a domain top far above
 the splash, so no particle can leave over them: any excluded particle is a failure, reported with
 where it went."""
+
 import numpy as np
 
 from .conftest import run_scene
@@ -17,8 +18,14 @@ def check_contained(st, lo, hi, dim, dp, shift=None, open_top=False):
     pos = st.pos.values if shift is None else st.pos.values - shift[:, None, :dim]
     pos = pos[:, fluid]
     out = np.flatnonzero((status != 0).any(0))
-    where = [(float(st.time.values[int(np.argmax(status[:, k] != 0))]),
-              np.round(pos[int(np.argmax(status[:, k] != 0)), k], 3).tolist(), int(status[:, k].max())) for k in out]
+    where = [
+        (
+            float(st.time.values[int(np.argmax(status[:, k] != 0))]),
+            np.round(pos[int(np.argmax(status[:, k] != 0)), k], 3).tolist(),
+            int(status[:, k].max()),
+        )
+        for k in out
+    ]
     assert not len(out), f"{len(out)} fluid particles excluded (t, where, status code): {where[:10]}"
     assert np.isfinite(pos).all() and np.isfinite(st.rho.values).all()
     for d in range(dim):
@@ -36,8 +43,7 @@ HIGH_WALLS = ["geometry[0].max=[4.0, 6.0]", "domain.max=[4.2, 8.0]"]
 
 
 def test_violent_dambreak_2d_to_3s(tmp_path):
-    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=3.0", "time.output_interval=0.1", *HIGH_WALLS],
-                           dp=0.05)
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=3.0", "time.output_interval=0.1", *HIGH_WALLS], dp=0.05)
     print(s.text())
     check_contained(st, (0.0, 0.0), (4.0, 6.0), 2, 0.05, open_top=True)
     assert np.isfinite(mon.kinetic_energy.values).all()
@@ -45,8 +51,7 @@ def test_violent_dambreak_2d_to_3s(tmp_path):
 
 
 def test_dambreak_3d(tmp_path):
-    s, st, mon = run_scene(tmp_path, "dambreak_3d", ["time.tmax=0.6", "time.output_interval=0.1",
-                                                     "domain.max=[1.75, 0.82, 2.0]"], dp=0.05)
+    s, st, mon = run_scene(tmp_path, "dambreak_3d", ["time.tmax=0.6", "time.output_interval=0.1", "domain.max=[1.75, 0.82, 2.0]"], dp=0.05)
     print(s.text())
     check_contained(st, (0.0, 0.0, 0.0), (1.6, 0.67, 0.6), 3, 0.05, open_top=True)
     # the front has left the column (0.4 m) and runs along the tank
@@ -56,8 +61,12 @@ def test_dambreak_3d(tmp_path):
 def test_mdbc_dambreak_to_T8(tmp_path):
     # T = t sqrt(2 g / a) = 8 with a = 1 m: t = 1.81 s; mDBC no-slip walls (slip 2)
     dp = 0.05
-    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=1.81", "time.output_interval=0.05", *HIGH_WALLS,
-                                                     "boundary.default.method=mdbc", "boundary.default.slip=2"], dp=dp)
+    s, st, mon = run_scene(
+        tmp_path,
+        "dambreak_2d",
+        ["time.tmax=1.81", "time.output_interval=0.05", *HIGH_WALLS, "boundary.default.method=mdbc", "boundary.default.slip=2"],
+        dp=dp,
+    )
     print(s.text())
     check_contained(st, (0.0, 0.0), (4.0, 6.0), 2, dp, open_top=True)
     assert np.isfinite(mon.kinetic_energy.values).all() and s.t_end >= 1.81
@@ -72,8 +81,7 @@ def test_resonant_sloshing_tank_10_periods(tmp_path):
     shift[:, 0] = A * np.sin(2 * np.pi * f * st.time.values)
     check_contained(st, (0.0, 0.0), (1.0, 1.0), 2, dp, shift=shift)
     T1 = 1 / f
-    swing = [float(np.ptp(mon.eta_left.values[(mon.time.values >= k * T1) & (mon.time.values < (k + 1) * T1)]))
-             for k in range(10)]
+    swing = [float(np.ptp(mon.eta_left.values[(mon.time.values >= k * T1) & (mon.time.values < (k + 1) * T1)])) for k in range(10)]
     print("sloshing: elevation swing at x = 0.05 m per period [m]", np.round(swing, 3))
     assert swing[-1] > 3 * swing[0]  # the resonance builds up
     assert sum(s.excluded.values()) == 0
@@ -82,8 +90,7 @@ def test_resonant_sloshing_tank_10_periods(tmp_path):
 def test_piston_wavemaker_makes_waves(tmp_path):
     # the piston (mk 1, x = 0.03 sin(2 pi 0.8 t)) pushes waves down the flume towards the beach
     dp = 0.04
-    s, st, mon = run_scene(tmp_path, "wavemaker_2d", ["time.tmax=4.0", "time.output_interval=0.05",
-                                                      "domain.max=[6.2, 3.0]"], dp=dp)
+    s, st, mon = run_scene(tmp_path, "wavemaker_2d", ["time.tmax=4.0", "time.output_interval=0.05", "domain.max=[6.2, 3.0]"], dp=dp)
     print(s.text())
     fl = st.kind.values == 0
     active = st.status.values[:, fl] == 0
@@ -101,9 +108,17 @@ def test_pitching_tank_rotates_walls_and_normals(tmp_path):
     # the sloshing tank pitching about its floor centre, theta = 0.05 sin(2 pi f1 t), for 2 periods;
     # in the tank's own frame the fluid stays inside and the walls are back where they started
     dp, f, a = 0.05, 0.8462, 0.05
-    s, st, mon = run_scene(tmp_path, "sloshing_2d", ["time.tmax=2.4", "time.output_interval=0.05", "fluid.coefsound=10",
-                                                     f"motion=[{{mk: [0], type: rotation, center: [0.5, 0.0], "
-                                                     f"amplitude: {a}, frequency: {f}}}]"], dp=dp)
+    s, st, mon = run_scene(
+        tmp_path,
+        "sloshing_2d",
+        [
+            "time.tmax=2.4",
+            "time.output_interval=0.05",
+            "fluid.coefsound=10",
+            f"motion=[{{mk: [0], type: rotation, center: [0.5, 0.0], amplitude: {a}, frequency: {f}}}]",
+        ],
+        dp=dp,
+    )
     print(s.text())
     theta = a * np.sin(2 * np.pi * f * st.time.values)
     c, sn = np.cos(-theta)[:, None], np.sin(-theta)[:, None]

@@ -2,6 +2,7 @@
 over the scene options (each value at least once, each integrator with each wall condition;
 TrixiParticles' style of covering options). Each row must stay finite with no exclusion, and
 its pair forces must be antisymmetric: over the fluid alone, sum_a m_a dv_a/dt = 0."""
+
 import numpy as np
 import pytest
 
@@ -10,22 +11,30 @@ from sphcore.neighbours import sort_by_cell
 from sphcore.physics.forces import Rates, count_fluid, interact
 from sphcore.state import State
 
-
-WALLS = {"dbc": [], "mdbc1": ["boundary.default.method=mdbc", "boundary.default.slip=1"],
-         "mdbc2": ["boundary.default.method=mdbc", "boundary.default.slip=2"],
-         "mdbc3": ["boundary.default.method=mdbc", "boundary.default.slip=3"],
-         "mdbc11": ["boundary.default.method=mdbc", "boundary.default.slip=11"],
-         "mdbc2_nopen": ["boundary.default.method=mdbc", "boundary.default.slip=2",
-                         "boundary.default.no_penetration=true"]}
-VISC = {"artificial": ["physics.viscosity.model=artificial", "physics.viscosity.alpha=0.02"],
-        "laminar": ["physics.viscosity.model=laminar", "physics.viscosity.nu=1.0e-4"],
-        "none": ["physics.viscosity.model=none"]}
+WALLS = {
+    "dbc": [],
+    "mdbc1": ["boundary.default.method=mdbc", "boundary.default.slip=1"],
+    "mdbc2": ["boundary.default.method=mdbc", "boundary.default.slip=2"],
+    "mdbc3": ["boundary.default.method=mdbc", "boundary.default.slip=3"],
+    "mdbc11": ["boundary.default.method=mdbc", "boundary.default.slip=11"],
+    "mdbc2_nopen": ["boundary.default.method=mdbc", "boundary.default.slip=2", "boundary.default.no_penetration=true"],
+}
+VISC = {
+    "artificial": ["physics.viscosity.model=artificial", "physics.viscosity.alpha=0.02"],
+    "laminar": ["physics.viscosity.model=laminar", "physics.viscosity.nu=1.0e-4"],
+    "none": ["physics.viscosity.model=none"],
+}
 DDT = {k: [f"physics.density_diffusion.model={k}"] for k in ("none", "molteni", "fourtakas", "fourtakas_full")}
-KERNEL = {"wendland": ["sph.kernel=wendland"], "cubic": ["sph.kernel=cubic"],
-          "cubic_tensile": ["sph.kernel=cubic", "sph.tensile_correction=true"]}
+KERNEL = {
+    "wendland": ["sph.kernel=wendland"],
+    "cubic": ["sph.kernel=cubic"],
+    "cubic_tensile": ["sph.kernel=cubic", "sph.tensile_correction=true"],
+}
 # integrator x wall condition in full; the other options cycle so that each value occurs
-ROWS = [(integ, wall, list(VISC)[k % 3], list(DDT)[k % 4], list(KERNEL)[(k // 2) % 3])
-        for k, (integ, wall) in enumerate((i, w) for w in WALLS for i in ("symplectic", "verlet"))]
+ROWS = [
+    (integ, wall, list(VISC)[k % 3], list(DDT)[k % 4], list(KERNEL)[(k // 2) % 3])
+    for k, (integ, wall) in enumerate((i, w) for w in WALLS for i in ("symplectic", "verlet"))
+]
 
 
 def test_the_matrix_covers_every_value():
@@ -56,12 +65,25 @@ def internal_force(run):
 def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, kernel):
     from sphcore.scene import load_scene
     from sphcore.solver import Run
+
     from .conftest import SCENES
+
     # at dp 0.1 the walls' ceil(2h/dp) layers need a wider domain than the scene's
-    sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false", "time.tmax=0.1", "time.output_interval=0.05",
-                                                 "domain={min: [-0.5, -0.5], max: [4.5, 3.5]}",
-                                                 f"time.integrator={integ}", *WALLS[wall], *VISC[visc], *DDT[ddt],
-                                                 *KERNEL[kernel]], dp=0.1)
+    sc = load_scene(
+        SCENES / "dambreak_2d.yaml",
+        [
+            "output.vtk=false",
+            "time.tmax=0.1",
+            "time.output_interval=0.05",
+            "domain={min: [-0.5, -0.5], max: [4.5, 3.5]}",
+            f"time.integrator={integ}",
+            *WALLS[wall],
+            *VISC[visc],
+            *DDT[ddt],
+            *KERNEL[kernel],
+        ],
+        dp=0.1,
+    )
     run = Run(sc, tmp_path / "r")
     s = run.run()
     terms = run.model.term_names()

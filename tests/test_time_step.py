@@ -1,6 +1,7 @@
 """Time stepping: the symplectic step size follows DualSPHysics (the smaller dt of the previous
 predictor and corrector), the predictor enforces the density limits, a free-falling block keeps
 its momentum exactly, and the thread count does not change a bit."""
+
 import math
 import subprocess
 import sys
@@ -30,6 +31,7 @@ def test_symplectic_uses_the_smaller_dt_of_the_previous_predictor_and_corrector(
     def recording_predict(dt, *args):
         used.append(dt)
         return predict(dt, *args)
+
     solver_dt, predict = stepper.variable_dt, stepper.symplectic_predict
     monkeypatch.setattr(stepper, "variable_dt", recording_dt)
     monkeypatch.setattr(stepper, "symplectic_predict", recording_predict)
@@ -50,10 +52,22 @@ def test_the_predictor_excludes_a_density_out_of_limits():
     rho = np.array([1000.0, 1299.0])
     drho = np.array([10.0, 1e5])  # the second one reaches 1299 + 0.5 * 1e-3 * 1e5 = 1349
     status = np.zeros(n, np.int32)
-    lim = Limits(np.array([0.0, -9.81, 0.0]), np.full(3, -1.0), np.full(3, 1.0), np.zeros(3), 1000.0, 700.0, 1300.0,
-                 1.0)
-    symplectic_predict(1e-3, n, pos, vel, rho, np.full(n, FLUID, np.int32), status, np.zeros((n, 3)), drho, lim,
-                       np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n))
+    lim = Limits(np.array([0.0, -9.81, 0.0]), np.full(3, -1.0), np.full(3, 1.0), np.zeros(3), 1000.0, 700.0, 1300.0, 1.0)
+    symplectic_predict(
+        1e-3,
+        n,
+        pos,
+        vel,
+        rho,
+        np.full(n, FLUID, np.int32),
+        status,
+        np.zeros((n, 3)),
+        drho,
+        lim,
+        np.zeros((n, 3)),
+        np.zeros((n, 3)),
+        np.zeros(n),
+    )
     assert status.tolist() == [0, OUT_RHO]
     assert np.all(vel[1] == 0.0) and np.all(pos[1] == 0.0)  # excluded where it stood
     assert math.isclose(vel[0, 1], 0.5 - 0.5e-3 * 9.81, rel_tol=1e-15)
@@ -61,14 +75,21 @@ def test_the_predictor_excludes_a_density_out_of_limits():
 
 def falling_block(integrator, extra=()):
     """A 0.4 m x 0.4 m fluid block (dp 0.02) at rest in an empty box, falling freely (no walls)."""
-    return scene_from_dict({
-        "name": "falling_block", "dim": 2, "dp": 0.02,
-        "domain": {"min": [-1.0, -2.0], "max": [1.0, 1.0]},
-        "fluid": {"c0": 20.0},
-        "geometry": [{"type": "box", "role": "fluid", "mk": 0, "min": [-0.2, 0.0], "max": [0.2, 0.4]}],
-        "initial": {"density": "uniform"},
-        "time": {"tmax": 0.2, "output_interval": 0.05, "integrator": integrator},
-        "output": {"vtk": False}, **dict(extra)}, source="falling_block")
+    return scene_from_dict(
+        {
+            "name": "falling_block",
+            "dim": 2,
+            "dp": 0.02,
+            "domain": {"min": [-1.0, -2.0], "max": [1.0, 1.0]},
+            "fluid": {"c0": 20.0},
+            "geometry": [{"type": "box", "role": "fluid", "mk": 0, "min": [-0.2, 0.0], "max": [0.2, 0.4]}],
+            "initial": {"density": "uniform"},
+            "time": {"tmax": 0.2, "output_interval": 0.05, "integrator": integrator},
+            "output": {"vtk": False},
+            **dict(extra),
+        },
+        source="falling_block",
+    )
 
 
 def centre_of_mass_error(tmp_path, scene, name):
@@ -108,8 +129,9 @@ def test_one_and_two_threads_give_the_same_bits(tmp_path):
     # the pair loop gathers per particle (no atomics, no shared sums): the thread count cannot
     # change the order of any sum
     for k in (1, 2):
-        r = subprocess.run([sys.executable, "-c", CHILD, str(SCENES / "dambreak_2d.yaml"), str(tmp_path / f"t{k}"),
-                            str(k)], capture_output=True, text=True)
+        r = subprocess.run(
+            [sys.executable, "-c", CHILD, str(SCENES / "dambreak_2d.yaml"), str(tmp_path / f"t{k}"), str(k)], capture_output=True, text=True
+        )
         assert r.returncode == 0, r.stderr
     a, b = (xr.open_dataset(tmp_path / f"t{k}" / "state.nc") for k in (1, 2))
     for v in ("pos", "vel", "rho", "p"):
@@ -119,8 +141,7 @@ def test_one_and_two_threads_give_the_same_bits(tmp_path):
 def test_advance_works_without_run_and_timers_do_not_overlap(tmp_path):
     # one step by hand (no run loop), then a short mDBC run whose per-term timers add up to at
     # most the loop's wall time: the ghost update (mdbc) is no longer inside `forces`
-    sc = load_scene(SCENES / "dambreak_2d.yaml", [*SHORT, "boundary.default.method=mdbc", "boundary.default.slip=2"],
-                    dp=0.05)
+    sc = load_scene(SCENES / "dambreak_2d.yaml", [*SHORT, "boundary.default.method=mdbc", "boundary.default.slip=2"], dp=0.05)
     run = Run(sc, tmp_path / "r")
     run.stepper.advance()
     assert run.stepper.step == 1 and run.stepper.t > 0 and not run.stepper.timers  # untimed, as the compiling first step of a run

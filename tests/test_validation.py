@@ -4,6 +4,7 @@ References: validation/data (its README gives the sources):
 hydrostatic p = rho0 g (H - y); Morris et al. (1997) start-up Poiseuille series;
 Martin & Moyce (1952) dam-break front.
 """
+
 import math
 
 import numpy as np
@@ -31,8 +32,10 @@ def test_hydrostatic_tank_dbc(shared_runs):
     y = st.pos.values[-1, fluid, 1]
     gap = (y.min() - 0.5 * dp) / dp  # first fluid layer above its initial height dp/2 (wall layer at -dp/2)
     ke_per_mass = float(mon.kinetic_energy.values[-1]) / (1000 * 2.0 * H)
-    print(f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
-          f"gap {gap:.3f} dp above the initial layer, KE/mass {ke_per_mass / (G * H):.2e} gH")
+    print(
+        f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
+        f"gap {gap:.3f} dp above the initial layer, KE/mass {ke_per_mass / (G * H):.2e} gH"
+    )
     assert abs(err_mid) < 0.03
     # the gauge on the interface (y = 0, fluid within its kernel sum) reads 2% low (measured -2.0%)
     assert abs(err_bot) < 0.03

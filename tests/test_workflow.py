@@ -1,6 +1,7 @@
 """The Snakemake workflow: lint, dry runs of every shipped config, a tiny study end to end
 (outputs, report, cost table), no-op second run, reruns limited to what a change touches, and
 config errors before any job."""
+
 import csv
 import os
 import re
@@ -14,12 +15,19 @@ from .conftest import ROOT
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
 
-TINY = {"threads": 2, "vtk": False, "studies": {"tiny": {
-    "scene": "config/scenes/poiseuille_2d.yaml",
-    "coarse": {"dp": 5e-5, "tmax": 1.5},
-    "fine": {"dp": [2.5e-5], "restart_tmax": 0.2, "direct_tmax": 1.5},
-    "steady": {"quantities": ["u_centre_x"], "window": 0.2, "rtol": 0.002},
-    "reference": {"kind": "steady_value", "quantity": "u_centre_x", "value": 1.25e-5}}}}
+TINY = {
+    "threads": 2,
+    "vtk": False,
+    "studies": {
+        "tiny": {
+            "scene": "config/scenes/poiseuille_2d.yaml",
+            "coarse": {"dp": 5e-5, "tmax": 1.5},
+            "fine": {"dp": [2.5e-5], "restart_tmax": 0.2, "direct_tmax": 1.5},
+            "steady": {"quantities": ["u_centre_x"], "window": 0.2, "rtol": 0.002},
+            "reference": {"kind": "steady_value", "quantity": "u_centre_x", "value": 1.25e-5},
+        }
+    },
+}
 
 
 def smk(workdir, *args, config=None):
@@ -54,20 +62,21 @@ def test_dry_run_of_shipped_configs(tmp_path, config):
 
 def job_counts(stdout):
     """{rule: count} from the first 'Job stats' table of a dry run."""
-    lines = stdout[stdout.index("Job stats:"):].splitlines()[3:]
-    rows = [ln.split() for ln in lines[:lines.index("")]] if "" in lines else [ln.split() for ln in lines]
+    lines = stdout[stdout.index("Job stats:") :].splitlines()[3:]
+    rows = [ln.split() for ln in lines[: lines.index("")]] if "" in lines else [ln.split() for ln in lines]
     return {name: int(n) for name, n in rows}
 
 
 def expected_jobs(cfg):
     """The jobs a study config asks for: per variant one coarse run, and per fine dp a direct run,
-    plus (with the chain) initial conditions and a restart; one analyse per study, one all."""
+    plus (with the chain) initial conditions and a restart (the runs are all `simulate` jobs);
+    one analyse per study, one all."""
     jobs = {"analyse": 0, "all": 1}
     for s in cfg["studies"].values():
         nv, nf = max(1, len(s.get("variants", []))), len(s["fine"]["dp"])
         chain = s.get("chain", True)
-        for rule, n in (("coarse", nv if chain else 0), ("direct", nv * nf), ("initial_conditions", nv * nf * chain),
-                        ("restart", nv * nf * chain), ("analyse", 1)):
+        runs = nv * chain + nv * nf + nv * nf * chain  # coarse, direct, restart
+        for rule, n in (("simulate", runs), ("initial_conditions", nv * nf * chain), ("analyse", 1)):
             if n:
                 jobs[rule] = jobs.get(rule, 0) + n
     jobs["total"] = sum(jobs.values())
@@ -126,8 +135,10 @@ def test_new_fine_dp_reruns_only_what_depends_on_it(tiny_study, tmp_path):
         parts = line.split()
         if len(parts) == 2 and parts[1].isdigit():
             jobs[parts[0]] = int(parts[1])
-    assert jobs.get("coarse") is None  # the coarse run is reused
-    assert jobs["initial_conditions"] == 1 and jobs["restart"] == 1 and jobs["direct"] == 1 and jobs["analyse"] == 1
+    # each simulation's message names its stage: "Job 4: restart run of tiny at dp4em05 (base) [...]"
+    stages = re.findall(r"Job \d+: (\w+) run of tiny at (dp\w+)", r.stdout + r.stderr)
+    assert sorted(stages) == [("direct", "dp4em05"), ("restart", "dp4em05")]  # the coarse run is reused
+    assert jobs["simulate"] == 2 and jobs["initial_conditions"] == 1 and jobs["analyse"] == 1
 
 
 BAD = {
@@ -152,9 +163,15 @@ def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
     import os
     import signal
     import time
+
     cfg = write(tmp_path / "tiny.yaml", TINY)
-    proc = subprocess.Popen([*SNAKEMAKE, "--directory", str(tmp_path), "--configfile", str(cfg), "--cores", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    proc = subprocess.Popen(
+        [*SNAKEMAKE, "--directory", str(tmp_path), "--configfile", str(cfg), "--cores", "2"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        start_new_session=True,
+    )
     direct = tmp_path / "results/tiny/poiseuille_2d/dp2p5em05/base/direct"
     deadline = time.time() + 120
     while not (direct / "monitors.nc.part").exists():  # the direct fine run (~5 s) is under way
@@ -170,6 +187,7 @@ def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
     assert (tmp_path / "results/tiny/cost.tsv").is_file()
     assert not list(tmp_path.rglob("*.part"))
     import xarray as xr
+
     with xr.open_dataset(direct / "state.nc") as ds:
         assert ds.attrs["complete"] == 1 and ds.attrs["steady"] == 1
 
@@ -179,22 +197,33 @@ def test_slurm_profile_lints_and_sizes_jobs_by_dp(tmp_path):
     # SLURM profile: each job prints what it will ask for; finer runs must ask for more
     profile = ["--workflow-profile", str(ROOT / "workflow" / "profiles" / "slurm")]
     study = ROOT / "config" / "studies" / "dambreak_convergence.yaml"
-    r = subprocess.run([*SNAKEMAKE, "--lint", "--directory", str(ROOT), *profile, "--configfile", str(study)],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [*SNAKEMAKE, "--lint", "--directory", str(ROOT), *profile, "--configfile", str(study)], capture_output=True, text=True
+    )
     lints = [ln.strip() for ln in (r.stdout + r.stderr).splitlines() if ln.strip().startswith("* ")]
     assert lints and all("conda environment or container" in ln for ln in lints), lints
     cfg = write(tmp_path / "study.yaml", {**yaml.safe_load(study.read_text()), "resources": {"min_runtime": 1}})
-    r = smk(tmp_path, "-n", *profile, config=cfg)
-    assert r.returncode == 0, r.stderr[-2000:]
-    asks = {float(dp.replace("p", ".")): (int(mb), int(mins)) for dp, mb, mins in
-            re.findall(r"direct fine run of \S+ at dp(\S+) \(base\) from rest \[\d+ threads, (\d+) MB, (\d+) min\]",
-                       r.stdout + r.stderr)}
-    assert sorted(asks) == [0.025, 0.04, 0.05, 0.08], r.stdout[-2000:]
-    mem = [asks[dp][0] for dp in sorted(asks, reverse=True)]
-    mins = [asks[dp][1] for dp in sorted(asks, reverse=True)]
+
+    def asks(*extra):
+        r = smk(tmp_path, "-n", *profile, *extra, config=cfg)
+        assert r.returncode == 0, r.stderr[-2000:]
+        return {
+            float(dp.replace("p", ".")): (int(th), int(mb), int(mins))
+            for dp, th, mb, mins in re.findall(
+                r"direct run of \S+ at dp(\S+) \(base\) \[(\d+) threads, (\d+) MB, (\d+) min\]", r.stdout + r.stderr
+            )
+        }
+
+    got = asks()
+    assert sorted(got) == [0.025, 0.04, 0.05, 0.08], got
+    mem = [got[dp][1] for dp in sorted(got, reverse=True)]
+    mins = [got[dp][2] for dp in sorted(got, reverse=True)]
     print("dam break direct runs, dp 0.08 -> 0.025: mem_mb", mem, "runtime [min]", mins)
     assert mem == sorted(mem) and mem[-1] > mem[0]
     assert mins == sorted(mins) and mins[-1] > mins[0]
+    # the runtime asked for follows the job's own threads (--set-threads), not the config's
+    more, fewer = asks("--cores", "4")[0.025], asks("--cores", "4", "--set-threads", "simulate=1")[0.025]
+    assert more[0] == 2 and fewer[0] == 1 and fewer[2] > more[2], (more, fewer)
 
 
 def test_jobs_compiling_at_once_share_the_numba_cache(tmp_path):
@@ -203,15 +232,34 @@ def test_jobs_compiling_at_once_share_the_numba_cache(tmp_path):
     # concurrent compiles cannot corrupt it; a later job loads from it and gets the same answer
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
     scene = str(ROOT / "config" / "scenes" / "dambreak_2d.yaml")
-    cmd = [sys.executable, "-m", "sphcore", "run", scene, "--dp", "0.05", "--threads", "1", "--quiet",
-           "--set", "time.tmax=0.01", "--set", "time.output_interval=0.005", "--set", "output.vtk=false"]
-    procs = [subprocess.Popen([*cmd, "--out", str(tmp_path / f"r{k}")], env=env, stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True) for k in range(3)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "sphcore",
+        "run",
+        scene,
+        "--dp",
+        "0.05",
+        "--threads",
+        "1",
+        "--quiet",
+        "--set",
+        "time.tmax=0.01",
+        "--set",
+        "time.output_interval=0.005",
+        "--set",
+        "output.vtk=false",
+    ]
+    procs = [
+        subprocess.Popen([*cmd, "--out", str(tmp_path / f"r{k}")], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for k in range(3)
+    ]
     for p in procs:
         _, err = p.communicate(timeout=600)
         assert p.returncode == 0, err
     r = subprocess.run([*cmd, "--out", str(tmp_path / "later")], env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     import xarray as xr
+
     with xr.open_dataset(tmp_path / "r0" / "state.nc") as a, xr.open_dataset(tmp_path / "later" / "state.nc") as b:
         assert (a.pos.values == b.pos.values).all()

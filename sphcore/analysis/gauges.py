@@ -5,6 +5,7 @@ Point values are kernel-corrected (Shepard) sums over fluid neighbours,
 the free-surface elevation of a column is the highest height where the kernel sum of the fluid
 crosses the threshold (0.4 in 2D, 0.5 in 3D), sampled every dp/2 and interpolated linearly.
 """
+
 import numpy as np
 from numba import prange
 
@@ -50,8 +51,7 @@ def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_f
 def point_values(points, state, cells, grid, kernel, kclimit, of_fluid=True):
     """Shepard pressure [Pa] and velocity [m/s] at points, from the fluid (or, of_fluid=False,
     the boundary particles: the wall's own pressure); NaN where the kernel sum < kclimit."""
-    ksum, psum, vsum = shepard_sums(points, state.pos, state.vel, state.p, state.rho, state.mass,
-                                    state.kind, cells, grid, kernel, of_fluid)
+    ksum, psum, vsum = shepard_sums(points, state.pos, state.vel, state.p, state.rho, state.mass, state.kind, cells, grid, kernel, of_fluid)
     ok = ksum >= kclimit
     with np.errstate(invalid="ignore", divide="ignore"):
         p = np.where(ok, psum / ksum, np.nan)
@@ -59,8 +59,7 @@ def point_values(points, state, cells, grid, kernel, kclimit, of_fluid=True):
     return p, v
 
 
-def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, threshold=None,
-                      per_column=False):
+def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, threshold=None, per_column=False):
     """Free-surface height [m] above each horizontal position (M, dim-1); NaN for a dry column.
 
     per_column: compare the kernel sum with threshold x the column's own largest kernel sum
@@ -73,8 +72,7 @@ def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, 
     pts = np.zeros((m * nz, 3))
     pts[:, : dim - 1] = np.repeat(columns, nz, axis=0)
     pts[:, dim - 1] = np.tile(zs, m)
-    ksum = shepard_sums(pts, state.pos, state.vel, state.p, state.rho, state.mass, state.kind,
-                        cells, grid, kernel)[0].reshape(m, nz)
+    ksum = shepard_sums(pts, state.pos, state.vel, state.p, state.rho, state.mass, state.kind, cells, grid, kernel)[0].reshape(m, nz)
     out = np.full(m, np.nan)
     for a in range(m):
         thr = threshold * min(ksum[a].max(), 1.0) if per_column else threshold

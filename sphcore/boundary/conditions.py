@@ -3,6 +3,7 @@
 mode: 0 DBC, else the mDBC slip mode (1, 2, 3, 11); nopen: the particle's wall asks for
 no-penetration. A boundary mk takes the condition that names it, else `boundary.default`.
 """
+
 import numpy as np
 
 from ..constants import FLUID
@@ -39,8 +40,7 @@ def condition_name(c: dict) -> str:
 
 def describe(scene, mk, kind) -> str:
     """'mk 0: mdbc slip 2 + no-penetration; mk 1: dbc' for the boundary mk present."""
-    return "; ".join(f"mk {int(m)}: {condition_name(condition_of(scene, int(m)))}"
-                     for m in np.unique(mk[kind != FLUID])) or "none"
+    return "; ".join(f"mk {int(m)}: {condition_name(condition_of(scene, int(m)))}" for m in np.unique(mk[kind != FLUID])) or "none"
 
 
 def uses_mdbc(scene) -> bool:

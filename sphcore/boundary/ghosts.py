@@ -28,6 +28,7 @@ dominated by different entries at different dp and h/dp, and one fixed dp^2 fact
 cancel that: a case can pass the test at one resolution and fall back to Shepard at another.
 Scaling the system itself makes every entry dimensionless and the test scale-free.
 """
+
 from collections import namedtuple
 
 import numpy as np
@@ -94,8 +95,9 @@ def solve_small(a, b, n):
 
 
 @pjit
-def mdbc_update(pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, grid, kernel, eos,
-                md, dim, with_mode1, tvel, off, ghost):
+def mdbc_update(
+    pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, grid, kernel, eos, md, dim, with_mode1, tvel, off, ghost
+):
     """Set rho [kg/m^3] and p [Pa] (Tait) of every sorted active wall particle with an mDBC mode
     and a normal, and
     for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b

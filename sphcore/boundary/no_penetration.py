@@ -9,6 +9,7 @@ averaged over the walls that apply. The factor grows from 0 at 0.75 dp to 2 (a r
 a particle is, the harder it is pushed back. The integrator replaces the corrected components
 of the velocity (integrators.py).
 """
+
 from .._jit import jit
 
 

@@ -13,13 +13,14 @@ corner of a solid), the direction is their mean and d the distance along it to t
 their planes, so the ghost x_b + 2 d n is mirrored through the corner point (as DualSPHysics' GenCase normals do).
 Particles with no valid candidate within `cutoff` (2h) get n = 0, d = 0: they act as DBC.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..constants import FLUID
-from ..neighbours import nearest_to
 from ..geometry import mesh, shapes
+from ..neighbours import nearest_to
 
 CLEAR = 0.52  # [dp] dp/2 beyond a valid interface point, no boundary particle is this near
 TIE = 1e-3  # [dp] candidates this close to the nearest one are tied
@@ -41,7 +42,9 @@ def _box_faces(s, dp, dim):
             q[:, d] = value
             q[:, dim:] = x[:, dim:]
             return q
+
         return project
+
     return [face("xyz".index(f[0]), (lo if f[1:] == "min" else hi)["xyz".index(f[0])]) for f in faces]
 
 
@@ -60,6 +63,7 @@ def _round(s, dim):
         q = c + r * (R / norm)[:, None]
         q[:, a] = c[a] + np.clip(along, 0.0, s.get("length", 0.0)) if dim == 3 else x[:, a]
         return q
+
     return [project]
 
 
@@ -72,7 +76,9 @@ def _polygon_edges(s):
         def project(x):
             t = np.clip((x - a) @ e / (e @ e), 0.0, 1.0)
             return a + t[:, None] * e
+
         return project
+
     return [edge(v[i], v[(i + 1) % len(v)]) for i in range(len(v))]
 
 
@@ -151,10 +157,12 @@ class NormalCheck:
     ghost_inside: np.ndarray  # first layer: the ghost x_b + 2 d n lies in a boundary or outside the domain
     wrong_length: np.ndarray  # x_b + d n is not on the interface (dp/2 beyond the outer layer)
 
-    PROBLEMS = {"missing": "within 2h of the fluid without a normal",
-                "outward": "normal pointing away from the fluid",
-                "ghost_inside": "first-layer ghost node inside a boundary or outside the domain",
-                "wrong_length": "normal length that does not reach the interface (dp/2 beyond the outer layer)"}
+    PROBLEMS = {
+        "missing": "within 2h of the fluid without a normal",
+        "outward": "normal pointing away from the fluid",
+        "ghost_inside": "first-layer ghost node inside a boundary or outside the domain",
+        "wrong_length": "normal length that does not reach the interface (dp/2 beyond the outer layer)",
+    }
 
     def flags(self, n):
         """Per particle: 0 fine, else 1 + the index of its first problem in PROBLEMS."""

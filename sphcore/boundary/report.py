@@ -5,14 +5,15 @@ distance, ghost position, problem code) and NAME_fluid.vtk, a PNG rendered off-s
 pyvista (particles coloured by condition, normals as arrows, problem particles in red and
 enlarged), and returns a text report with the counts per mk and condition and per problem.
 """
+
 from pathlib import Path
 
 import numpy as np
 
-from . import conditions
 from ..constants import FLUID
-from .normals import NormalCheck, check_normals, compute_normals
 from ..io.vtk import write_particles
+from . import conditions
+from .normals import NormalCheck, check_normals, compute_normals
 
 
 def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk: NormalCheck, picture=True):
@@ -25,9 +26,17 @@ def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk
     ghost = pos + 2.0 * dist[:, None] * normal
     bound_vtk = d / f"{scene.name}_bound.vtk"
     fluid_vtk = d / f"{scene.name}_fluid.vtk"
-    write_particles(bound_vtk, pos[b, :dim], mk=mk[b], condition=mode[b], normal=normal[b, :dim],
-                    normal_dist=dist[b], normal_vec=(dist[:, None] * normal)[b, :dim], ghost=ghost[b, :dim],
-                    problem=problem[b])
+    write_particles(
+        bound_vtk,
+        pos[b, :dim],
+        mk=mk[b],
+        condition=mode[b],
+        normal=normal[b, :dim],
+        normal_dist=dist[b],
+        normal_vec=(dist[:, None] * normal)[b, :dim],
+        ghost=ghost[b, :dim],
+        problem=problem[b],
+    )
     write_particles(fluid_vtk, pos[~b, :dim], mk=mk[~b])
     files = [bound_vtk, fluid_vtk]
     if picture:
@@ -48,6 +57,7 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
     tank's open side; with several mDBC mk, one more view per mk, zoomed on it."""
     import pyvista as pv
     import vtk
+
     vtk.vtkObject.GlobalWarningDisplayOff()  # no X server: VTK falls back off-screen, and says so
     fl = kind == FLUID
     show = ~fl
@@ -57,8 +67,7 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
         mdbc_mk = sorted(set(mk[show & (mode > 0)].tolist()))
         if len(mdbc_mk) > 1:
             views += mdbc_mk
-    pl = pv.Plotter(off_screen=True, window_size=(1400 * len(views) if len(views) < 3 else 2400, 1000),
-                    shape=(1, len(views)))
+    pl = pv.Plotter(off_screen=True, window_size=(1400 * len(views) if len(views) < 3 else 2400, 1000), shape=(1, len(views)))
     for k, focus in enumerate(views):
         pl.subplot(0, k)
         pl.set_background("white")
@@ -68,8 +77,11 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
             lo, hi = pos[sel_view].min(0) - 4 * scene.h, pos[sel_view].max(0) + 4 * scene.h
             fl_view = fl & np.all((pos >= lo) & (pos <= hi), axis=1)
         _draw(pl, pv, scene, pos, fl_view, sel_view, normal, dist, mode, problem)
-        title = f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)" if focus is None else \
-            f"mk {focus}: {conditions.MODE_NAMES[int(mode[mk == focus].max())]}"
+        title = (
+            f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)"
+            if focus is None
+            else f"mk {focus}: {conditions.MODE_NAMES[int(mode[mk == focus].max())]}"
+        )
         pl.add_text(title, font_size=10, color="black")
         if scene.dim == 2:
             pl.view_xy()
@@ -82,17 +94,23 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
 def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem):
     """Fluid (translucent in 3D), wall particles by condition, problems in red, normals as arrows."""
     if fl.any():
-        pl.add_mesh(pv.PolyData(pos[fl]), color="#9ecae1", point_size=4 if scene.dim == 2 else 3,
-                    render_points_as_spheres=True, opacity=1.0 if scene.dim == 2 else 0.35, label="fluid")
+        pl.add_mesh(
+            pv.PolyData(pos[fl]),
+            color="#9ecae1",
+            point_size=4 if scene.dim == 2 else 3,
+            render_points_as_spheres=True,
+            opacity=1.0 if scene.dim == 2 else 0.35,
+            label="fluid",
+        )
     for m, c in COLOURS.items():
         sel = show & (mode == m) & (problem == 0)
         if sel.any():
-            pl.add_mesh(pv.PolyData(pos[sel]), color=c, point_size=6, render_points_as_spheres=True,
-                        lighting=False, label=conditions.MODE_NAMES[m])
+            pl.add_mesh(
+                pv.PolyData(pos[sel]), color=c, point_size=6, render_points_as_spheres=True, lighting=False, label=conditions.MODE_NAMES[m]
+            )
     bad = show & (problem > 0)
     if bad.any():
-        pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True,
-                    label="problem")
+        pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True, label="problem")
     has = show & (dist > 0)
     if has.any():
         arrows = pv.PolyData(pos[has])
@@ -106,8 +124,7 @@ def _camera_from_open_side(pl, pos, fl, walls):
     """Look from the side of the fluid's box that has the fewest walls beyond it (the open top of
     a tank), a little oblique so that depth shows, framing what the subplot draws."""
     lo, hi = pos[fl].min(0), pos[fl].max(0)
-    beyond = [((pos[walls, d] < lo[d]).sum(), d, -1.0) for d in range(3)] + \
-             [((pos[walls, d] > hi[d]).sum(), d, 1.0) for d in range(3)]
+    beyond = [((pos[walls, d] < lo[d]).sum(), d, -1.0) for d in range(3)] + [((pos[walls, d] > hi[d]).sum(), d, 1.0) for d in range(3)]
     _, axis, sign = min(beyond, key=lambda b: (b[0], -b[1]))  # ties: z, then y, then x
     view = np.full(3, -0.5)
     view[axis] = sign
@@ -127,15 +144,19 @@ def analyse(scene, parts, h):
 
 def report(scene, parts, normal, dist, chk: NormalCheck, needs_mask) -> str:
     """Counts per mk and condition, and per problem (fatal only for mDBC particles)."""
-    lines = [f"scene {scene.name}: {int((parts.kind == FLUID).sum())} fluid and {int((parts.kind != FLUID).sum())} "
-             f"boundary particles at dp = {scene.dp:g} m"]
+    lines = [
+        f"scene {scene.name}: {int((parts.kind == FLUID).sum())} fluid and {int((parts.kind != FLUID).sum())} "
+        f"boundary particles at dp = {scene.dp:g} m"
+    ]
     b = parts.kind != FLUID
     for m in np.unique(parts.mk[b]):
         sel = b & (parts.mk == m)
         cond = conditions.condition_name(conditions.condition_of(scene, int(m)))
-        lines.append(f"  mk {int(m)}: {int(sel.sum())} particles, {cond}, "
-                     f"{int((dist[sel] > 0).sum())} with a normal (d from {dist[sel][dist[sel] > 0].min(initial=np.inf) / scene.dp:.3g} "
-                     f"to {dist[sel].max() / scene.dp:.3g} dp)")
+        lines.append(
+            f"  mk {int(m)}: {int(sel.sum())} particles, {cond}, "
+            f"{int((dist[sel] > 0).sum())} with a normal (d from {dist[sel][dist[sel] > 0].min(initial=np.inf) / scene.dp:.3g} "
+            f"to {dist[sel].max() / scene.dp:.3g} dp)"
+        )
     for name, what in NormalCheck.PROBLEMS.items():
         idx = getattr(chk, name)
         fatal = idx[needs_mask[idx]] if len(idx) else idx

@@ -6,6 +6,7 @@ Per-particle wall data live in the state's aux arrays, so that they are sorted a
 with the particles: bmode (mode per particle: 0 DBC, else the mDBC slip mode), nopen (the wall
 asks for no-penetration), normal (N, 3) and normal_dist (N,) [m] (zero away from mDBC walls).
 """
+
 from collections import namedtuple
 
 import numpy as np
@@ -45,9 +46,28 @@ class MdbcWalls:
         """Wall densities, pressures and slip velocities of the sorted state from the ghost nodes
         (mode 1 only when with_mode1: the symplectic corrector keeps its integrated density)."""
         m, a = self.model, state.aux
-        mdbc_update(state.pos, state.vel, state.rho, state.p, state.mass, state.kind, a["bmode"], a["normal"],
-                    a["normal_dist"], a.get("wall_acc"), cells, m.grid, m.kernel, m.eos, self.constants, m.dim,
-                    with_mode1, self.tvel, self.off, self.ghost)
+        mdbc_update(
+            state.pos,
+            state.vel,
+            state.rho,
+            state.p,
+            state.mass,
+            state.kind,
+            a["bmode"],
+            a["normal"],
+            a["normal_dist"],
+            a.get("wall_acc"),
+            cells,
+            m.grid,
+            m.kernel,
+            m.eos,
+            self.constants,
+            m.dim,
+            with_mode1,
+            self.tvel,
+            self.off,
+            self.ghost,
+        )
 
     def term(self, state) -> Walls:
         """The pair loop's wall term over the state's current order."""
@@ -62,12 +82,18 @@ class MdbcWalls:
         if chk.ok:
             return
         from .report import write_normals_files
-        files = write_normals_files(report_dir, scene, state.pos, state.kind, state.mk, a["normal"],
-                                    a["normal_dist"], a["bmode"], chk, picture=False)
-        what = "; ".join(f"{k} {chk.PROBLEMS[name]} (mk {sorted(set(state.mk[getattr(chk, name)].tolist()))})"
-                         for name, k in chk.count().items() if k)
-        raise SceneError(scene.source, "boundary", f"the mDBC normals cannot run: {what}; open {files[0]} "
-                         "in ParaView (array 'problem'), or run `sphcore normals` on the scene")
+
+        files = write_normals_files(
+            report_dir, scene, state.pos, state.kind, state.mk, a["normal"], a["normal_dist"], a["bmode"], chk, picture=False
+        )
+        what = "; ".join(
+            f"{k} {chk.PROBLEMS[name]} (mk {sorted(set(state.mk[getattr(chk, name)].tolist()))})" for name, k in chk.count().items() if k
+        )
+        raise SceneError(
+            scene.source,
+            "boundary",
+            f"the mDBC normals cannot run: {what}; open {files[0]} in ParaView (array 'problem'), or run `sphcore normals` on the scene",
+        )
 
 
 def make_walls(scene, model, state, reference=None):

@@ -5,6 +5,7 @@ of its box that are at least 0.9 dp from every particle drawn before it (so it f
 region the walls enclose). The result is checked before anything runs: some fluid, nothing
 outside the domain, no fluid on top of a wall.
 """
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,8 +45,7 @@ def _shape_points(s, dp, dim, scene=None):
     if t == "circle":
         return shapes.disc(s["center"], s["radius"], dp, role, s.get("layers"), s.get("inside", False))
     if t == "cylinder":
-        return shapes.cylinder(s["center"], s["radius"], s["length"], s["axis"], dp, role,
-                               s.get("layers"), s.get("inside", False))
+        return shapes.cylinder(s["center"], s["radius"], s["length"], s["axis"], dp, role, s.get("layers"), s.get("inside", False))
     if t == "polygon":
         return shapes.polygon(s["vertices"], dp, role, s.get("layers"))
     if t == "mesh":
@@ -128,12 +128,11 @@ def build_particles(scene: Scene) -> Particles:
             v[:, :dim] = s["velocity"]
         pos.append(p)
         vel.append(v)
-        moves = any(s.get("mk", 0) in mo["mk"] for mo in scene.motion)
+        moves = any(s["mk"] in mo["mk"] for mo in scene.motion)
         kind.append(np.full(len(p), FLUID if fluid else (MOVING if moves else FIXED), np.int32))
-        mk.append(np.full(len(p), s.get("mk", 0), np.int32))
+        mk.append(np.full(len(p), s["mk"], np.int32))
         idx.append(np.full(len(p), i, np.int32))
-    parts = Particles(np.concatenate(pos), np.concatenate(vel), np.concatenate(kind),
-                      np.concatenate(mk), np.concatenate(idx))
+    parts = Particles(np.concatenate(pos), np.concatenate(vel), np.concatenate(kind), np.concatenate(mk), np.concatenate(idx))
     check_particles(scene, parts)
     return parts
 
@@ -150,13 +149,18 @@ def check_particles(scene: Scene, parts: Particles):
     outside = ((parts.pos[:, :dim] < lo[:dim]) | (parts.pos[:, :dim] > hi[:dim])).any(1)
     if outside.any():
         i = int(parts.shape[np.argmax(outside)])
-        raise SceneError(src, f"geometry[{i}]", f"{int(outside.sum())} particle(s) lie outside the domain "
-                         f"{lo[:dim].tolist()} .. {hi[:dim].tolist()}")
+        raise SceneError(
+            src, f"geometry[{i}]", f"{int(outside.sum())} particle(s) lie outside the domain {lo[:dim].tolist()} .. {hi[:dim].tolist()}"
+        )
     bound = ~fluid
     if bound.any():
         d = nearest_to(parts.pos[fluid], parts.pos[bound], 2 * dp)
         bad = d < OVERLAP * dp
         if bad.any():
             i = int(parts.shape[fluid][np.argmax(bad)])
-            raise SceneError(src, f"geometry[{i}]", f"{int(bad.sum())} fluid particle(s) overlap boundary "
-                             f"particles (closer than {OVERLAP} dp): the fluid shape reaches into a wall")
+            raise SceneError(
+                src,
+                f"geometry[{i}]",
+                f"{int(bad.sum())} fluid particle(s) overlap boundary "
+                f"particles (closer than {OVERLAP} dp): the fluid shape reaches into a wall",
+            )

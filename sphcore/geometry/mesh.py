@@ -6,6 +6,7 @@ inside): a solid body takes -(layers + 1/2) dp < s <= -dp/2, walls around fluid 
 surface take dp/2 <= s < (layers + 1/2) dp, fluid takes s <= -dp/2. The interface therefore lies
 at least dp/2 beyond the outer layer, and normals project onto the surface itself.
 """
+
 from functools import lru_cache
 from pathlib import Path
 
@@ -32,19 +33,21 @@ def load_surface(path):
 @lru_cache(maxsize=16)
 def _load_surface(path, mtime_ns):
     import pyvista as pv
+
     data = pv.read(str(path))
     surf = (data if isinstance(data, pv.PolyData) else data.extract_surface(algorithm="dataset_surface")).triangulate().clean()
-    open_edges = surf.extract_feature_edges(boundary_edges=True, feature_edges=False, manifold_edges=False,
-                                            non_manifold_edges=False).n_cells
+    open_edges = surf.extract_feature_edges(
+        boundary_edges=True, feature_edges=False, manifold_edges=False, non_manifold_edges=False
+    ).n_cells
     if surf.n_cells == 0 or open_edges:
         raise ValueError(f"{path}: not a closed surface ({surf.n_cells} faces, {open_edges} open edges)")
-    return surf.compute_normals(cell_normals=True, point_normals=False, auto_orient_normals=True,
-                                consistent_normals=True)
+    return surf.compute_normals(cell_normals=True, point_normals=False, auto_orient_normals=True, consistent_normals=True)
 
 
 def signed_distance(surf, points):
     """Signed distance [m] of points (n, 3) to the surface, negative inside."""
     import pyvista as pv
+
     cloud = pv.PolyData(np.ascontiguousarray(points, float))
     return np.asarray(cloud.compute_implicit_distance(surf)["implicit_distance"])
 
@@ -70,6 +73,8 @@ def mesh_points(surf, dp, role, layers=None, inside=False):
 
 def projector(surf):
     """x (n, 3) -> the nearest point of the surface to each x."""
+
     def project(x):
         return np.asarray(surf.find_closest_cell(np.ascontiguousarray(x, float), return_closest_point=True)[1])
+
     return project

@@ -7,6 +7,7 @@ assumes). All particles lie on one global lattice (i + 1/2) dp: box outlines sna
 lattice face i dp (a move of at most dp/2), so boxes that share an outline stay exactly dp apart
 at every dp, with no gap where a length is not a multiple of dp.
 """
+
 import math
 
 import numpy as np

@@ -1,4 +1,5 @@
 """Outputs at the edges: netCDF (state, monitors), VTK for ParaView, HDF5 checkpoints."""
+
 import os
 from pathlib import Path
 

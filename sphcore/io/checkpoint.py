@@ -4,12 +4,16 @@ A checkpoint holds one dataset per array and one attribute, `meta`: a JSON objec
 else (clock, counters, scene, provenance). `save` and `load` are inverses: load(save(a, m)) gives
 back the same arrays and an equal meta.
 """
+
 import json
 from pathlib import Path
 
 import h5py
 import numpy as np
+import yaml
 
+from ..scene import apply_override, scene_from_dict
+from ..state import State
 from .netcdf import StateFileError
 
 FORMAT = 2  # the layout above; format 1 kept every scalar as its own attribute
@@ -38,8 +42,24 @@ def load(path):
     """(arrays, meta) of a checkpoint written by `save`."""
     with h5py.File(path, "r") as f:
         if int(f.attrs.get("format", 1)) != FORMAT:
-            raise StateFileError(f"{path}: a checkpoint of an older sphcore (format {f.attrs.get('format', 1)}, "
-                             f"this one reads {FORMAT}): rerun, or resume it with the version that wrote it")
+            raise StateFileError(
+                f"{path}: a checkpoint of an older sphcore (format {f.attrs.get('format', 1)}, "
+                f"this one reads {FORMAT}): rerun, or resume it with the version that wrote it"
+            )
         arrays = {k: np.array(f[k]) for k in f.keys()}
         meta = json.loads(f.attrs["meta"])
     return arrays, meta
+
+
+def load_run(path, overrides=()):
+    """(scene, state, meta) of a run's checkpoint; overrides (KEY=VALUE) change its scene (a later tmax)."""
+    path = Path(path)
+    if not path.is_file():
+        raise StateFileError(
+            f"{path}: no checkpoint to resume from (a run writes one every checkpoint.every_steps steps, on SIGTERM and at its end)"
+        )
+    arrays, meta = load(path)
+    raw = yaml.safe_load(meta["scene"])
+    for a in overrides:
+        apply_override(raw, a, source=f"{path} (--set {a})")
+    return scene_from_dict(raw, source=meta["scene_source"]), State.from_checkpoint(arrays), meta

@@ -6,6 +6,7 @@ holder's process id, host and start time. A lock whose process is gone (a killed
 stale and taken over. The holder touches the file every BEAT_S seconds, so a lock from another
 host (a cluster job killed on another node, whose process cannot be asked) counts as stale once
 it has not been touched for STALE_S seconds."""
+
 import json
 import os
 import socket
@@ -48,9 +49,11 @@ def refuse_if_locked(out_dir):
     """Raise RunLocked when a live run holds out_dir."""
     info = holder(out_dir)
     if info is not None:
-        raise RunLocked(f"{Path(out_dir)} is being written by another sphcore run (pid {info['pid']} on "
-                        f"{info['host']}, started {info['started']}); wait for it to end or choose another "
-                        f"directory (a stale lock of a killed run is taken over: {Path(out_dir) / NAME})")
+        raise RunLocked(
+            f"{Path(out_dir)} is being written by another sphcore run (pid {info['pid']} on "
+            f"{info['host']}, started {info['started']}); wait for it to end or choose another "
+            f"directory (a stale lock of a killed run is taken over: {Path(out_dir) / NAME})"
+        )
 
 
 class RunLock:
@@ -67,8 +70,7 @@ class RunLock:
             self.last = now
 
     def __enter__(self):
-        info = {"pid": os.getpid(), "host": socket.gethostname(),
-                "started": time.strftime("%Y-%m-%d %H:%M:%S")}
+        info = {"pid": os.getpid(), "host": socket.gethostname(), "started": time.strftime("%Y-%m-%d %H:%M:%S")}
         for _ in range(2):
             try:
                 fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)

@@ -3,6 +3,7 @@
 The file is written under `<name>.part` and renamed when the run completes, so an interrupted
 run never leaves a file that looks complete. Files open with `xarray.open_dataset`.
 """
+
 from pathlib import Path
 
 import netCDF4
@@ -114,8 +115,7 @@ def read_snapshot(path, time=None, extra=()):
             k = int(np.argmin(abs(times - time)))
             tol = 0.5 * np.min(np.diff(times)) if times.size > 1 else 1e-9
             if abs(times[k] - time) > tol:
-                raise StateFileError(f"{path}: no snapshot at t = {time:g} s (it holds {times.size} from "
-                                     f"{times[0]:g} to {times[-1]:g} s)")
+                raise StateFileError(f"{path}: no snapshot at t = {time:g} s (it holds {times.size} from {times[0]:g} to {times[-1]:g} s)")
         arrays = {"units": {}}
         for v in extra:
             if v not in ds.variables or "particle" not in ds[v].dimensions:

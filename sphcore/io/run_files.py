@@ -4,6 +4,8 @@
 and its monitors at a time, and closes them complete (renamed from .part) or not. Used by the
 run and, for a one-snapshot initial condition, by `sphcore init-from` directly.
 """
+
+import math
 from pathlib import Path
 
 import numpy as np
@@ -11,28 +13,44 @@ import numpy as np
 from .. import __version__
 from ..boundary.conditions import describe
 from ..monitors import monitor_series
-from .netcdf import Appender
+from ..scene import SceneError
+from ..state import State
+from .netcdf import Appender, read_snapshot
 from .vtk import Series
 
-SERIES = {"pos": (("time", "particle", "dim"), "f8", "m"),
-          "vel": (("time", "particle", "dim"), "f8", "m/s"),
-          "rho": (("time", "particle"), "f8", "kg/m^3"),
-          "p": (("time", "particle"), "f8", "Pa"),
-          "status": (("time", "particle"), "i1", "")}
+SERIES = {
+    "pos": (("time", "particle", "dim"), "f8", "m"),
+    "vel": (("time", "particle", "dim"), "f8", "m/s"),
+    "rho": (("time", "particle"), "f8", "kg/m^3"),
+    "p": (("time", "particle"), "f8", "Pa"),
+    "status": (("time", "particle"), "i1", ""),
+}
 
 
 def file_attrs(model, state, provenance: dict) -> dict:
     """The global attributes of a run's files: the resolved scene, the model's constants and terms,
     the boundary conditions per mk, the version, and provenance_* entries."""
     m = model
-    return {"title": f"sphcore run of scene {m.scene.name}", "Conventions": "CF-1.10",
-            "scene_name": m.scene.name, "scene": m.scene.yaml(), "dim": m.dim, "dp": m.dp,
-            "h": m.h, "c0": m.c0, "B": m.eos.B, "rho0": m.eos.rho0, "gamma": m.eos.gamma,
-            "hswl": m.hswl, "kernel": m.scene.kernel,
-            "boundary_modes": describe(m.scene, state.mk, state.kind),
-            "integrator": m.scene.time["integrator"], "sphcore_version": __version__,
-            **{f"term_{k}": v for k, v in m.term_names().items()},
-            **{f"provenance_{k}": v for k, v in provenance.items()}}
+    return {
+        "title": f"sphcore run of scene {m.scene.name}",
+        "Conventions": "CF-1.10",
+        "scene_name": m.scene.name,
+        "scene": m.scene.yaml(),
+        "dim": m.dim,
+        "dp": m.dp,
+        "h": m.h,
+        "c0": m.c0,
+        "B": m.eos.B,
+        "rho0": m.eos.rho0,
+        "gamma": m.eos.gamma,
+        "hswl": m.hswl,
+        "kernel": m.scene.kernel,
+        "boundary_modes": describe(m.scene, state.mk, state.kind),
+        "integrator": m.scene.time.integrator,
+        "sphcore_version": __version__,
+        **{f"term_{k}": v for k, v in m.term_names().items()},
+        **{f"provenance_{k}": v for k, v in provenance.items()},
+    }
 
 
 class RunFiles:
@@ -43,24 +61,25 @@ class RunFiles:
     def __init__(self, out, model, state, attrs, state_name="state.nc", records=None, extra_static=None):
         st, dim, n = state, model.dim, len(state)
         out = Path(out)
-        static = {"kind": (("particle",), st.by_id(st.kind), ""),
-                  "mk": (("particle",), st.by_id(st.mk), ""),
-                  "idp": (("particle",), np.arange(n, dtype=np.int64), ""),
-                  "mass": (("particle",), st.by_id(st.mass), "kg"),
-                  "normal": (("particle", "dim"), st.by_id(st.aux["normal"])[:, :dim] if model.mdbc
-                             else np.zeros((n, dim)), "1"),
-                  "normal_dist": (("particle",), st.by_id(st.aux["normal_dist"]) if model.mdbc else np.zeros(n), "m"),
-                  **(extra_static or {})}
+        static = {
+            "kind": (("particle",), st.by_id(st.kind), ""),
+            "mk": (("particle",), st.by_id(st.mk), ""),
+            "idp": (("particle",), np.arange(n, dtype=np.int64), ""),
+            "mass": (("particle",), st.by_id(st.mass), "kg"),
+            "normal": (("particle", "dim"), st.by_id(st.aux["normal"])[:, :dim] if model.mdbc else np.zeros((n, dim)), "1"),
+            "normal_dist": (("particle",), st.by_id(st.aux["normal_dist"]) if model.mdbc else np.zeros(n), "m"),
+            **(extra_static or {}),
+        }
         self.dim = dim
-        self.state_nc = Appender(out / state_name, {"particle": n, "dim": dim}, static, SERIES, attrs,
-                                 resume_records=records and records[0])
-        self.monitors_nc = Appender(out / "monitors.nc", {}, {}, monitor_series(model), attrs,
-                                    resume_records=records and records[1])
+        self.state_nc = Appender(
+            out / state_name, {"particle": n, "dim": dim}, static, SERIES, attrs, resume_records=records and records[0]
+        )
+        self.monitors_nc = Appender(out / "monitors.nc", {}, {}, monitor_series(model), attrs, resume_records=records and records[1])
         self.vtk = None
-        if model.scene.output["vtk"]:
+        if model.scene.output.vtk:
             entries = []
             if records:
-                times = self.state_nc.ds["time"][:records[0]]
+                times = self.state_nc.ds["time"][: records[0]]
                 entries = [(t, f"particles_{k:04d}.vtp") for k, t in enumerate(times)]
             self.vtk = Series(out / "vtk", "particles", entries)
 
@@ -77,10 +96,24 @@ class RunFiles:
         self.state_nc.append(t, pos=pos, vel=vel, rho=rho, p=p, status=status.astype(np.int8))
         self.monitors_nc.append(t, **monitors)
         if self.vtk is not None:
-            self.vtk.add(t, pos, vel=vel, rho=rho, p=p, kind=st.by_id(st.kind), mk=st.by_id(st.mk),
-                         idp=np.arange(len(rho)), status=status)
+            self.vtk.add(t, pos, vel=vel, rho=rho, p=p, kind=st.by_id(st.kind), mk=st.by_id(st.mk), idp=np.arange(len(rho)), status=status)
 
     def close(self, complete: bool, attrs=None):
         """Close both files with these final attributes; complete ones lose their .part suffix."""
         for f in (self.state_nc, self.monitors_nc):
             f.close(complete, attrs)
+
+
+def read_initial(scene, path):
+    """(state, provenance, hswl [m], time [s]) of the last snapshot of a state file, as the
+    initial state of `scene` (same dim and dp); the provenance notes the file and its time."""
+    arrays, attrs, t = read_snapshot(path)
+    if int(attrs["dim"]) != scene.dim:
+        raise SceneError(scene.source, "dim", f"the scene is {scene.dim}D but {path} is {attrs['dim']}D")
+    if not math.isclose(float(attrs["dp"]), scene.dp, rel_tol=1e-9):
+        what = f"{path} was made at dp = {attrs['dp']:g}, the scene runs at dp = {scene.dp:g}: give --dp {attrs['dp']:g}"
+        raise SceneError(scene.source, "dp", what)
+    prov = {k[len("provenance_") :]: v for k, v in attrs.items() if k.startswith("provenance_")}
+    prov.setdefault("source_file", str(Path(path).resolve()))
+    prov.setdefault("source_time", t)
+    return State.from_snapshot(arrays, scene.dim), prov, float(attrs["hswl"]), t

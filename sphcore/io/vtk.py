@@ -1,4 +1,5 @@
 """VTK output for ParaView (written by pyvista): one .vtp per snapshot and a .pvd time series."""
+
 from pathlib import Path
 
 import numpy as np
@@ -43,10 +44,8 @@ class Series:
         self._write_pvd()
 
     def _write_pvd(self):
-        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>'
-                         for t, f in self.entries)
-        text = ('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n'
-                f"{rows}\n  </Collection>\n</VTKFile>\n")
+        rows = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>' for t, f in self.entries)
+        text = f'<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n  <Collection>\n{rows}\n  </Collection>\n</VTKFile>\n'
         pvd = self.dir / f"{self.name}.pvd"
         tmp = pvd.with_name(pvd.name + ".tmp")
         tmp.write_text(text)

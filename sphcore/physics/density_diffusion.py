@@ -10,6 +10,7 @@ whole term of a fluid particle that has any boundary neighbour within 2h, dry or
 `fourtakas_full` skips boundary neighbours and keeps the fluid sum; `molteni` cancels it next to a
 DBC wall but sums mDBC walls like fluid, with their ghost-interpolated density.
 """
+
 from collections import namedtuple
 
 from numba.extending import overload
@@ -50,8 +51,11 @@ def pow1m(x, a):
     leave 1.5e-9 at a = 1/7) at a fraction of the cost of pow."""
     if abs(x) > 1e-2:
         return (1.0 + x) ** a - 1.0
-    return a * x * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0) * (
-        1.0 + (a - 3.0) * x * 0.25 * (1.0 + (a - 4.0) * x * 0.2))))
+    return (
+        a
+        * x
+        * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0) * (1.0 + (a - 3.0) * x * 0.25 * (1.0 + (a - 4.0) * x * 0.2))))
+    )
 
 
 def ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
@@ -61,14 +65,18 @@ def ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
 @overload(ddt_pair, inline="always")
 def _ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     if term_class(ddt) is MolteniColagrossi:
+
         def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
             return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
+
         return molteni
     if term_class(ddt) in (Fourtakas, FourtakasFull):
+
         def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
             x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
             rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
             return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
+
         return fourtakas
 
 

@@ -1,4 +1,5 @@
 """Tait equation of state (docs/physics.md §2): p = B [(rho/rho0)^gamma - 1], B = c0^2 rho0 / gamma."""
+
 from collections import namedtuple
 
 import numpy as np

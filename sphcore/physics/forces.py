@@ -31,14 +31,15 @@ The no-penetration correction (boundary/no_penetration.py) is collected into `np
 array, None unless a wall asks for it; NaN where nothing applies): numba's parallel loops do
 not write back into arrays reached through a tuple argument (checked with numba 0.6x).
 """
+
 from collections import namedtuple
 
 import numpy as np
 from numba import prange
 
 from .._jit import jit, pjit
-from ..constants import FLUID
 from ..boundary.no_penetration import no_penetration
+from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, within
 from .density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
@@ -81,8 +82,7 @@ def interact(state, cells, nfluid, terms: Terms, rates: Rates):
 
 
 @pjit
-def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, ace, drho, vdt,
-              npen):
+def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, ace, drho, vdt, npen):
     """The loop of `interact` over plain arrays and the members of Terms and Rates."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
@@ -162,8 +162,7 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
                 ay += s * dy
                 az += s * dz
                 if npen is not None and not fluid_j and walls.nopen[j]:
-                    qx, qy, qz, kx, ky, kz = no_penetration(walls, j, dx, dy, dz, r2, ui - vel[j, 0],
-                                                            vi - vel[j, 1], wi - vel[j, 2])
+                    qx, qy, qz, kx, ky, kz = no_penetration(walls, j, dx, dy, dz, r2, ui - vel[j, 0], vi - vel[j, 1], wi - vel[j, 2])
                     npx += qx
                     npy += qy
                     npz += qz

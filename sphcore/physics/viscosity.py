@@ -6,6 +6,7 @@ Artificial (Monaghan 1992), applied to approaching pairs only (v_ab . r_ab < 0):
 Laminar (Lo & Shao 2002):
     dv_a/dt += sum_b m_b 4 nu (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r^2 + eta^2)) v_ab
 """
+
 from collections import namedtuple
 
 from numba.extending import overload
@@ -41,14 +42,18 @@ def viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
 @overload(viscous_scalars, inline="always")
 def _viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
     if term_class(visc) is Artificial:
+
         def artificial(visc, vr, r2, ir, F, rho_a, rho_b):
             # -Pi_ab F with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab), approaching pairs
             # only: min() rather than a test that the pair loop would mispredict half the time
             return 2.0 * visc.alpha_c0_h * min(vr, 0.0) * F * ir / (rho_a + rho_b), 0.0
+
         return artificial
     if term_class(visc) is Laminar:
+
         def laminar(visc, vr, r2, ir, F, rho_a, rho_b):
             return 0.0, visc.nu4 * F * r2 * ir / (rho_a + rho_b)
+
         return laminar
 
 

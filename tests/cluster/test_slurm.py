@@ -4,6 +4,7 @@ failing job is reported as failed and the study resumes after the fix.
 
 Needs a reachable cluster with an idle node (tests/cluster/start-slurm.sh makes one on a Debian
 machine, as root); skipped otherwise. `.ci/run` starts one."""
+
 import re
 import shutil
 import subprocess
@@ -35,14 +36,26 @@ def _cluster_reason():
 REASON = _cluster_reason()
 pytestmark = [pytest.mark.slurm, pytest.mark.skipif(REASON is not None, reason=REASON or "")]
 # the CI cluster: partition debug, no accounting, fast polling (the profile keeps the rest)
-SITE = ["--default-resources", "slurm_partition=debug", "mem_mb=1000", "runtime=10", "--slurm-no-account",
-        "--slurm-init-seconds-before-status-checks", "2", "--seconds-between-status-checks", "2"]
+SITE = [
+    "--default-resources",
+    "slurm_partition=debug",
+    "mem_mb=1000",
+    "runtime=10",
+    "--slurm-no-account",
+    "--slurm-init-seconds-before-status-checks",
+    "2",
+    "--seconds-between-status-checks",
+    "2",
+]
 
 
 def snakemake(workdir, *args):
-    return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory",
-                           str(workdir), "--configfile", str(STUDY), *args], capture_output=True, text=True,
-                          timeout=1200)
+    return subprocess.run(
+        [sys.executable, "-m", "snakemake", "-s", str(ROOT / "Snakefile"), "--directory", str(workdir), "--configfile", str(STUDY), *args],
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
 
 
 def on_slurm(workdir, *args):
@@ -67,8 +80,7 @@ def test_study_through_slurm_equals_local(tmp_path):
     logs = list((cluster / ".snakemake" / "slurm_logs").rglob("*.log"))
     assert {p.stem for p in logs} >= set(ids)
     for stage in RUNS:
-        with xr.open_dataset(run_dir(local, stage) / "state.nc") as a, \
-                xr.open_dataset(run_dir(cluster, stage) / "state.nc") as b:
+        with xr.open_dataset(run_dir(local, stage) / "state.nc") as a, xr.open_dataset(run_dir(cluster, stage) / "state.nc") as b:
             for v in ("pos", "vel", "rho", "p"):
                 assert np.array_equal(a[v].values, b[v].values), (stage, v)
     assert (cluster / "results" / "tiny" / "cost.tsv").is_file()
@@ -81,7 +93,7 @@ def test_failed_job_is_reported_and_the_study_resumes(tmp_path):
     blocker.write_text("a file where the direct run's directory must go\n")  # the job cannot write
     r = on_slurm(work, "--keep-going")
     assert r.returncode != 0
-    assert re.search(r"Error in rule direct", r.stderr), r.stderr[-3000:]
+    assert re.search(r"Error in rule simulate", r.stderr), r.stderr[-3000:]
     assert (run_dir(work, "restart") / "state.nc").is_file()  # the other branch went on
     assert not (work / "results" / "tiny" / "cost.tsv").exists()
     blocker.unlink()  # the fix

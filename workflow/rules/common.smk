@@ -1,4 +1,5 @@
-# Config validation, study bookkeeping and path helpers shared by the rules.
+# Config validation, the study's jobs and their paths, shared by the rules. The path templates
+# and the job record come from sphcore.analysis.layout (also used by `sphcore analyse`).
 import json
 import os
 from functools import lru_cache
@@ -7,20 +8,15 @@ from types import SimpleNamespace
 
 from snakemake.utils import validate
 
+from sphcore.analysis.layout import BENCHMARK, LOG, RUN, SIMULATIONS, Job, config_schema_path, dp_tag, fill, study_jobs
 
-validate(config, schema="../schemas/config.schema.yaml")
+validate(config, schema=config_schema_path())
 
 ROOT = Path(workflow.basedir)
 
 
 def _config_error(study, key, what):
     raise ValueError(f"config: studies.{study}.{key}: {what}")
-
-
-def dp_tag(dp):
-    """'dp0p02' for 0.02, 'dp2p5em05' for 2.5e-05: path-safe and unambiguous."""
-    tag = f"{dp:g}".replace(".", "p").replace("-", "m").replace("+", "")
-    return f"dp{tag}"
 
 
 STUDIES = {}
@@ -36,17 +32,31 @@ for _name, _s in config["studies"].items():
     _tags = {dp_tag(d): d for d in _all_dp}
     if len(_tags) != len(set(_all_dp)):
         _config_error(_name, "fine.dp", "two spacings give the same path tag")
-    STUDIES[_name] = dict(_s, scene_path=str(_scene), scene_name=_scene.stem, tags=_tags,
-                          variant_set={v["name"]: v.get("set", []) for v in _s["variants"]})
+    STUDIES[_name] = dict(
+        _s, scene_path=str(_scene), scene_name=_scene.stem, tags=_tags, variant_set={v["name"]: v.get("set", []) for v in _s["variants"]}
+    )
 
 
-def study_dir(w):
-    return f"results/{w.study}/{STUDIES[w.study]['scene_name']}"
+def at_stage(template, stage):
+    """A path template with its stage filled in (the other wildcards left for Snakemake)."""
+    return template.replace("{stage}", stage)
 
 
-def run_dir(study, dp, variant, stage):
+def run_file(name, stage=None):
+    """The path pattern of a file of a run (its stage fixed when given, else the {stage} wildcard)."""
+    pattern = os.path.join(RUN, name)
+    return at_stage(pattern, stage) if stage else pattern
+
+
+def job_of(w, stage=None):
+    """The Job of a rule's wildcards (the stage from the wildcards unless given)."""
+    return Job(w.study, STUDIES[w.study]["scene_name"], stage or w.stage, STUDIES[w.study]["tags"][w.dp], w.variant)
+
+
+def jobs_of(study):
+    """Every Job of a study, in the order the chain runs them."""
     s = STUDIES[study]
-    return f"results/{study}/{s['scene_name']}/{dp_tag(dp)}/{variant}/{stage}"
+    return study_jobs(study, s, s["scene_name"])
 
 
 def ic_overrides(w):
@@ -55,78 +65,64 @@ def ic_overrides(w):
     return list(s["set"]) + list(s["variant_set"][w.variant]) + [f"output.vtk={str(config['vtk']).lower()}"]
 
 
-def overrides(w, stage):
-    """Scene overrides of a run: the study's, the variant's, its tmax, steady block, outputs."""
+def overrides(w):
+    """Scene overrides of a run: the study's, the variant's, its end time, steady block, outputs."""
     s = STUDIES[w.study]
     # the restart continues the coarse run's clock: it runs restart_tmax seconds from there
-    end = {"coarse": f"time.tmax={s['coarse']['tmax']}", "restart": f"time.duration={s['fine']['restart_tmax']}",
-           "direct": f"time.tmax={s['fine']['direct_tmax']}"}[stage]
+    end = {
+        "coarse": f"time.tmax={s['coarse']['tmax']}",
+        "restart": f"time.duration={s['fine']['restart_tmax']}",
+        "direct": f"time.tmax={s['fine']['direct_tmax']}",
+    }[w.stage]
     out = ic_overrides(w) + [end]
-    if "steady" in s and stage != "restart":
+    if "steady" in s and w.stage != "restart":
         out.append(f"steady={json.dumps(s['steady'])}")
     return out
 
 
 def dp_of(w):
-    """The dp [m] of a run from its path tag."""
+    """The dp [m] of a job from its path tag."""
     return STUDIES[w.study]["tags"][w.dp]
 
 
 @lru_cache(maxsize=None)
-def _estimate(study, dp, variant, stage):
+def _estimate(job):
     """sphcore.estimate of one job (built once per job while the DAG is made)."""
     from sphcore.estimate import estimate
     from sphcore.scene import load_scene
 
-    w = SimpleNamespace(study=study, dp=dp, variant=variant)
-    s = STUDIES[study]
-    if stage == "initial_conditions":  # the target particles; no time stepping
-        return estimate(load_scene(s["scene_path"], ic_overrides(w), dp_of(w)), tmax=0.0)
-    return estimate(load_scene(s["scene_path"], overrides(w, stage), dp_of(w)))
+    s = STUDIES[job.study]
+    w = SimpleNamespace(study=job.study, dp=dp_tag(job.dp), variant=job.variant, stage=job.stage)
+    if job.stage == "ic":  # the target particles; no time stepping
+        return estimate(load_scene(s["scene_path"], ic_overrides(w), job.dp), tmax=0.0)
+    return estimate(load_scene(s["scene_path"], overrides(w), job.dp))
 
 
-def job_resources(stage):
-    """Rule resources estimated from the scene at the job's dp, doubled on each retry."""
+def job_resources(stage=None):
+    """Rule resources estimated from the scene at the job's dp and the job's own threads,
+    doubled on each retry (stage: fixed for the rule, else from the wildcards)."""
     from sphcore.estimate import job_resources as sized
 
     def pick(k):
-        return lambda w, attempt: sized(_estimate(w.study, w.dp, w.variant, stage), config["threads"],
-                                        config["resources"], attempt)[k]
+        return lambda w, threads, attempt: sized(_estimate(job_of(w, stage)), threads, config["resources"], attempt)[k]
+
     return {"mem_mb": pick(0), "runtime": pick(1)}
 
 
-def runs_of(study):
-    """(dp, variant, stage) of every simulation of a study."""
-    s = STUDIES[study]
-    out = []
-    for v in s["variant_set"]:
-        if s["chain"]:
-            out.append((s["coarse"]["dp"], v, "coarse"))
-        for dp in s["fine"]["dp"]:
-            out.append((dp, v, "direct"))
-            if s["chain"]:
-                out.append((dp, v, "restart"))
-    return out
+def analysed(name):
+    """The files of every step of a study that the analysis reads."""
 
+    def files(w):
+        jobs = jobs_of(w.study)
+        return [os.path.join(fill(RUN, j), name) if name else fill(BENCHMARK, j) for j in jobs]
 
-def analysis_runs(study):
-    """(stage, dp, variant, run directory, benchmark file) of every step the analysis joins."""
-    s = STUDIES[study]
-    out = []
-    for dp, variant, stage in runs_of(study):
-        out.append((stage, dp, variant, run_dir(study, dp, variant, stage),
-                    f"benchmarks/{stage}/{study}/{s['scene_name']}/{dp_tag(dp)}/{variant}.tsv"))
-        if stage == "restart":
-            out.append(("ic", dp, variant, run_dir(study, dp, variant, "ic"),
-                        f"benchmarks/initial_conditions/{study}/{s['scene_name']}/{dp_tag(dp)}/{variant}.tsv"))
-    return out
+    return files
 
 
 def all_targets():
     out = []
     for name in STUDIES:
-        out += [f"results/{name}/cost.tsv", f"results/{name}/accuracy_vs_cost.png", f"results/{name}/monitors.png",
-                f"results/{name}/chain_saving.tsv"]
+        out += [f"results/{name}/{f}" for f in ("cost.tsv", "accuracy_vs_cost.png", "monitors.png", "chain_saving.tsv")]
     return out
 
 
@@ -134,3 +130,4 @@ wildcard_constraints:
     study="[A-Za-z0-9_-]+",
     variant="[A-Za-z0-9_.-]+",
     dp="dp[0-9a-z]+",
+    stage="|".join(SIMULATIONS),

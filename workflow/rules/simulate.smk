@@ -1,69 +1,25 @@
-# Simulations: the coarse run to steady state, the fine restart from the initial conditions,
-# and the direct fine run from rest (the baseline the chain saves time against).
+# Simulations, one rule for every stage: the coarse run to steady state, the fine restart from
+# the initial conditions, and the direct fine run from rest (the baseline the chain saves time against).
 
 
-rule coarse:
+rule simulate:
     input:
         scene=lambda w: STUDIES[w.study]["scene_path"],
+        initial=lambda w: ([fill(rules.initial_conditions.output.state, job_of(w))] if w.stage == "restart" else []),
     output:
-        state="results/{study}/{scene}/{dp}/{variant}/coarse/state.nc",
-        monitors="results/{study}/{scene}/{dp}/{variant}/coarse/monitors.nc",
-    params:
-        dp=dp_of,
-        overrides=lambda w: overrides(w, "coarse"),
+        state=run_file("state.nc"),
+        monitors=run_file("monitors.nc"),
+    log:
+        LOG,
+    benchmark:
+        BENCHMARK
     threads: config["threads"]
     resources:
-        **job_resources("coarse"),
-    log:
-        "logs/coarse/{study}/{scene}/{dp}/{variant}.log",
-    benchmark:
-        "benchmarks/coarse/{study}/{scene}/{dp}/{variant}.tsv"
-    message:
-        "coarse run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) until steady state [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
-    script:
-        "../scripts/run.py"
-
-
-rule direct:
-    input:
-        scene=lambda w: STUDIES[w.study]["scene_path"],
-    output:
-        state="results/{study}/{scene}/{dp}/{variant}/direct/state.nc",
-        monitors="results/{study}/{scene}/{dp}/{variant}/direct/monitors.nc",
+        **job_resources(),
     params:
         dp=dp_of,
-        overrides=lambda w: overrides(w, "direct"),
-    threads: config["threads"]
-    resources:
-        **job_resources("direct"),
-    log:
-        "logs/direct/{study}/{scene}/{dp}/{variant}.log",
-    benchmark:
-        "benchmarks/direct/{study}/{scene}/{dp}/{variant}.tsv"
+        overrides=overrides,
     message:
-        "direct fine run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from rest [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
-    script:
-        "../scripts/run.py"
-
-
-rule restart:
-    input:
-        scene=lambda w: STUDIES[w.study]["scene_path"],
-        initial="results/{study}/{scene}/{dp}/{variant}/ic/state.nc",
-    output:
-        state="results/{study}/{scene}/{dp}/{variant}/restart/state.nc",
-        monitors="results/{study}/{scene}/{dp}/{variant}/restart/monitors.nc",
-    params:
-        dp=dp_of,
-        overrides=lambda w: overrides(w, "restart"),
-    threads: config["threads"]
-    resources:
-        **job_resources("restart"),
-    log:
-        "logs/restart/{study}/{scene}/{dp}/{variant}.log",
-    benchmark:
-        "benchmarks/restart/{study}/{scene}/{dp}/{variant}.tsv"
-    message:
-        "fine restart of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from the coarse state [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
+        "{wildcards.stage} run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:
         "../scripts/run.py"

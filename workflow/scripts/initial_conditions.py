@@ -1,4 +1,5 @@
 """Snakemake adaptor: initial conditions at the fine dp from the coarse run's last snapshot."""
+
 import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821

@@ -1,4 +1,5 @@
 """Snakemake adaptor: one sphcore run (coarse, direct or restart) with the rule's threads."""
+
 import sys
 from pathlib import Path
 
@@ -12,7 +13,7 @@ sm = snakemake  # noqa: F821
 set_threads(sm.threads)
 scene = load_scene(sm.input.scene, sm.params.overrides, sm.params.dp)
 out = Path(sm.output.state).parent
-if "initial" in sm.input.keys():
+if sm.wildcards.stage == "restart":
     run = Run.from_initial(scene, sm.input.initial, out)
 else:
     run = Run(scene, out)

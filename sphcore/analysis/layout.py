@@ -1,0 +1,68 @@
+"""Where the files of a study live: one path template per kind of file, and `Job`, the record of
+one step of a study. The workflow's rules (workflow/rules/common.smk) and `sphcore analyse`
+both take their paths from here, so the layout is written once.
+
+    results/STUDY/SCENE/DP/VARIANT/STAGE/{state.nc, monitors.nc, ...}   (RUN)
+    benchmarks/STAGE/STUDY/SCENE/DP/VARIANT.tsv                           (BENCHMARK)
+    logs/STAGE/STUDY/SCENE/DP/VARIANT.log                                 (LOG)
+STAGE is coarse, ic (initial conditions), restart or direct; DP is dp_tag(dp).
+"""
+
+from collections import namedtuple
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+RUN = "results/{study}/{scene}/{dp}/{variant}/{stage}"
+BENCHMARK = "benchmarks/{stage}/{study}/{scene}/{dp}/{variant}.tsv"
+LOG = "logs/{stage}/{study}/{scene}/{dp}/{variant}.log"
+SIMULATIONS = ("coarse", "restart", "direct")  # the stages that run the solver; "ic" remaps
+
+# One step of a study: study name, scene name (the scene file's stem), stage, dp [m], variant
+Job = namedtuple("Job", ["study", "scene", "stage", "dp", "variant"])
+
+
+def dp_tag(dp: float) -> str:
+    """'dp0p02' for 0.02, 'dp2p5em05' for 2.5e-05: path-safe and unambiguous."""
+    tag = f"{dp:g}".replace(".", "p").replace("-", "m").replace("+", "")
+    return f"dp{tag}"
+
+
+def fill(template: str, job: Job, root=None) -> str:
+    """The template's path for this job (under root when given)."""
+    path = template.format(study=job.study, scene=job.scene, stage=job.stage, dp=dp_tag(job.dp), variant=job.variant)
+    return str(Path(root) / path) if root is not None else path
+
+
+def study_jobs(name: str, study: dict, scene: str) -> list:
+    """Every step of a study (a validated config entry), in the order the chain runs them: per
+    variant the coarse run, then per fine dp the direct run, the initial conditions and the restart."""
+    out = []
+    for v in study["variants"]:
+        if study["chain"]:
+            out.append(Job(name, scene, "coarse", study["coarse"]["dp"], v["name"]))
+        for dp in study["fine"]["dp"]:
+            out.append(Job(name, scene, "direct", dp, v["name"]))
+            if study["chain"]:
+                out += [Job(name, scene, "ic", dp, v["name"]), Job(name, scene, "restart", dp, v["name"])]
+    return out
+
+
+def config_schema_path() -> str:
+    """The study configuration's JSON-schema (package data; the workflow validates with it)."""
+    return str(resources.files("sphcore").joinpath("schemas/study.schema.yaml"))
+
+
+def load_config(path) -> dict:
+    """A study configuration file, validated and with the schema's defaults filled in."""
+    from ..scene import fill_defaults
+
+    schema = yaml.safe_load(Path(config_schema_path()).read_text())
+    config = yaml.safe_load(Path(path).read_text())
+    errors = list(jsonschema.Draft202012Validator(schema).iter_errors(config))
+    if errors:
+        e = errors[0]
+        raise ValueError(f"{path}: {'.'.join(map(str, e.absolute_path)) or '(top level)'}: {e.message}")
+    return fill_defaults(config, schema)
