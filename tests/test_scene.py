@@ -89,7 +89,7 @@ def test_overrides_and_dp():
 def test_defaults_filled():
     sc = load_scene(SCENES / "dambreak_2d.yaml")
     assert sc.time.integrator == "symplectic" and sc.time.verlet_steps == 40
-    assert sc.exclusion == {"rho_min": 700.0, "rho_max": 1300.0}
+    assert (sc.exclusion.rho_min, sc.exclusion.rho_max) == (700.0, 1300.0)  # 0.7 and 1.3 rho0
     # wall layers default to ceil(2h/dp) = ceil(2 sqrt(2)) = 3 with coefh = 1
     assert sc.geometry[0]["layers"] == 3
 

@@ -113,6 +113,19 @@ def test_tiny_study_end_to_end(tiny_study):
     coarse_diff = float(coarse["steady_quantity"]) / float(direct["steady_quantity"]) - 1
     assert abs(float(saving["relative_difference"])) < 0.75 * abs(coarse_diff)
     assert not list(work.rglob("*.part"))
+    # the same tables outside Snakemake; a missing benchmark is an error, not a zero cost
+    cli = [sys.executable, "-m", "sphcore", "analyse", str(work), "--config", str(cfg), "--study", "tiny"]
+    r = subprocess.run(cli, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    again = list(csv.DictReader((res / "cost.tsv").open(), delimiter="\t"))
+    assert [(a["stage"], a["cost_s"]) for a in again] == [(a["stage"], a["cost_s"]) for a in rows]
+    bench = work / "benchmarks" / "ic" / "tiny" / "poiseuille_2d" / "dp2p5em05" / "base.tsv"
+    bench.rename(bench.with_suffix(".away"))
+    try:
+        r = subprocess.run(cli, capture_output=True, text=True)
+    finally:
+        bench.with_suffix(".away").rename(bench)
+    assert r.returncode == 2 and "no benchmark of this step" in r.stderr and str(bench) in r.stderr, r.stderr
     r = smk(work, "--report", str(work / "report.html"), config=cfg)
     assert r.returncode == 0, r.stderr[-2000:]
     assert (work / "report.html").stat().st_size > 10000

@@ -5,7 +5,7 @@
 rule simulate:
     input:
         scene=lambda w: STUDIES[w.study]["scene_path"],
-        initial=lambda w: ([fill(rules.initial_conditions.output.state, job_of(w))] if w.stage == "restart" else []),
+        initial=lambda w: fill(rules.initial_conditions.output.state, job_of(w)) if w.stage == "restart" else [],
     output:
         state=run_file("state.nc"),
         monitors=run_file("monitors.nc"),
