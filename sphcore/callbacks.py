@@ -37,7 +37,7 @@ class Output(Callback):
         self.t_end = t_end
 
     def start(self, run):
-        if not run.resumed:
+        if run.records is None:  # a resumed run has its snapshots already
             run.write_output()
 
     def after_step(self, run):

@@ -37,7 +37,7 @@ def key_path(parts) -> str:
 
 
 def _resolve(node, root):
-    while isinstance(node, dict) and "$ref" in node and len(node) <= 2:
+    while isinstance(node, dict) and "$ref" in node:
         ref = node["$ref"]
         target = root
         for part in ref.lstrip("#/").split("/"):
@@ -54,10 +54,13 @@ def fill_defaults(instance, schema, root=None):
         props = dict(schema.get("properties", {}))
         for sub in schema.get("allOf", []):
             cond = sub.get("if")
-            if cond is None or jsonschema.Draft202012Validator(cond).is_valid(instance):
-                for k, v in sub.get("then", {}).get("properties", {}).items():
-                    if isinstance(v, dict):
-                        props[k] = v
+            if cond is None:  # a plain part (a $ref), whose properties apply as they are
+                part = _resolve(sub, root).get("properties", {})
+            elif jsonschema.Draft202012Validator(cond).is_valid(instance):
+                part = sub.get("then", {}).get("properties", {})
+            else:
+                continue
+            props.update({k: v for k, v in part.items() if isinstance(v, dict)})
         for k, sub in props.items():
             sub = _resolve(sub, root)
             if not isinstance(sub, dict):
@@ -67,7 +70,7 @@ def fill_defaults(instance, schema, root=None):
             if k in instance:
                 fill_defaults(instance[k], sub, root)
         extra = _resolve(schema.get("additionalProperties"), root)
-        if isinstance(extra, dict):  # a mapping of named entries (a config's studies)
+        if isinstance(extra, dict):  # a mapping of named entries (boundary conditions, studies)
             for k in instance:
                 if k not in props:
                     fill_defaults(instance[k], extra, root)
@@ -238,7 +241,7 @@ def scene_from_dict(data: dict, source="<scene>") -> Scene:
         e = _most_specific(errors[0])
         raise SceneError(source, key_path(e.absolute_path) or "(top level)", _describe(e))
     fill_defaults(data, SCHEMA)
-    check(data, source, SCHEMA)
+    check(data, source)
     return _build(data, source)
 
 

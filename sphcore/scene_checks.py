@@ -2,7 +2,6 @@
 with min < max, a dp that fits the domain, conditions and motions that name existing mk, ...),
 run on the default-filled mapping before anything is built; each error names the key."""
 
-import copy
 import math
 from pathlib import Path
 
@@ -11,7 +10,7 @@ from .errors import SceneError
 AXES = "xyz"
 
 
-def check(d: dict, src, schema):
+def check(d: dict, src):
     """Checks the schema cannot express; all before anything is built."""
     dim = d["dim"]
 
@@ -128,7 +127,7 @@ def check(d: dict, src, schema):
                 raise SceneError(
                     src, f"steady.quantities[{j}]", f"{q!r} is not a monitor of this scene; choose from {', '.join(sorted(known))}"
                 )
-    _check_boundary(d, src, schema)
+    _check_boundary(d, src)
     t = d["time"]
     if t["output_interval"] is not None and t["output_interval"] > t["tmax"]:
         raise SceneError(src, "time.output_interval", f"{t['output_interval']} exceeds tmax = {t['tmax']}")
@@ -140,8 +139,8 @@ def check(d: dict, src, schema):
         raise SceneError(src, "exclusion", f"need rho_min < rho0 < rho_max, got {lo} < {rho0} < {hi}")
 
 
-def _check_boundary(d: dict, src, schema):
-    """Fill each boundary condition's defaults and check the conditions against the geometry."""
+def _check_boundary(d: dict, src):
+    """Check the boundary conditions and motions against the geometry."""
     dim = d["dim"]
 
     def vec(v, key):
@@ -149,12 +148,9 @@ def _check_boundary(d: dict, src, schema):
             raise SceneError(src, key, f"expected {dim} numbers (dim = {dim}), got {len(v)}: {v}")
 
     bound_mk = {s["mk"] for s in d["geometry"] if s.get("role") == "boundary"}
-    cond_defaults = {k: v["default"] for k, v in schema["$defs"]["condition"]["properties"].items() if "default" in v}
     named = {}
-    for name, c in d["boundary"].items():
+    for name, c in d["boundary"].items():  # each condition's defaults are filled by the schema
         key = f"boundary.{name}"
-        for k, v in cond_defaults.items():
-            c.setdefault(k, copy.deepcopy(v))
         if name == "default":
             if "mk" in c:
                 raise SceneError(src, f"{key}.mk", "the default condition is for every mk not named: give it no mk")
@@ -169,7 +165,6 @@ def _check_boundary(d: dict, src, schema):
             raise SceneError(src, key, "slip and no_penetration are mdbc settings; this condition is dbc")
         if c["no_penetration"] and c["slip"] == 1:
             raise SceneError(src, f"{key}.no_penetration", "no-penetration needs slip 2, 3 or 11")
-    d["boundary"].setdefault("default", dict(cond_defaults))
     moving = {}
     for i, mo in enumerate(d["motion"]):
         key = f"motion[{i}]"

@@ -90,15 +90,15 @@ class Run:
         hswl=None,
         time=0.0,
         walls_time=None,
-        resumed=False,
+        records=None,
     ):
         self.scene, self.out, self.progress = scene, Path(out_dir), progress
         self.provenance = provenance or {}
-        self.resumed = resumed
+        self.records = records  # (state, monitor) records of the files a resumed run continues
         state = fresh_state(scene) if state is None else state
-        self.stepper = make_stepper(scene, state, hswl, time, walls_time, check_dir=None if resumed else self.out / "normals")
+        check = self.out / "normals" if records is None else None  # a resumed run's normals passed
+        self.stepper = make_stepper(scene, state, hswl, time, walls_time, check_dir=check)
         self.t_start = self.next_out = float(time)  # a restart's clock starts at the source's time
-        self.records = None  # (state, monitor) records of the files to continue (a resumed run)
         self.excluded, self.startup_s, self.wall_before = Counter(), 0.0, 0.0
         self.history, self.t_steady, self.files = [], None, None  # history: (t, monitors) per output
 
@@ -120,9 +120,9 @@ class Run:
         """Continue the run in out_dir from its checkpoint (tmax may be raised by overrides)."""
         out = Path(out_dir)
         scene, state, meta = ckpt.load_run(out / "checkpoint.h5", overrides)
-        run = cls(scene, out, state, progress, meta["provenance"], meta["hswl"], resumed=True)
+        run = cls(scene, out, state, progress, meta["provenance"], meta["hswl"], records=meta["records"])
         run.stepper.set_clock(meta["clock"])
-        run.t_start, run.next_out, run.records = meta["t_start"], meta["next_out"], meta["records"]
+        run.t_start, run.next_out = meta["t_start"], meta["next_out"]
         run.excluded, run.startup_s, run.wall_before = Counter(meta["excluded"]), meta["startup_s"], meta["wall_s"]
         for name in ("state.nc", "monitors.nc"):  # a completed run being extended
             if (out / name).is_file():

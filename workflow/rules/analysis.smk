@@ -4,9 +4,9 @@
 
 rule analyse:
     input:
-        states=analysed("state.nc"),
-        monitors=analysed("monitors.nc"),
-        benchmarks=analysed(None),
+        states=analysed(RUN, "state.nc"),
+        monitors=analysed(RUN, "monitors.nc"),
+        benchmarks=analysed(BENCHMARK),
     output:
         cost=report(
             "results/{study}/cost.tsv",

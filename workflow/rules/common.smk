@@ -4,7 +4,6 @@ import json
 import os
 from functools import lru_cache
 from pathlib import Path
-from types import SimpleNamespace
 
 from snakemake.utils import validate
 
@@ -33,7 +32,7 @@ for _name, _s in config["studies"].items():
     if len(_tags) != len(set(_all_dp)):
         _config_error(_name, "fine.dp", "two spacings give the same path tag")
     STUDIES[_name] = dict(
-        _s, scene_path=str(_scene), scene_name=_scene.stem, tags=_tags, variant_set={v["name"]: v.get("set", []) for v in _s["variants"]}
+        _s, scene_path=str(_scene), scene_name=_scene.stem, tags=_tags, variant_set={v["name"]: v["set"] for v in _s["variants"]}
     )
 
 
@@ -50,7 +49,7 @@ def run_file(name, stage=None):
 
 def job_of(w, stage=None):
     """The Job of a rule's wildcards (the stage from the wildcards unless given)."""
-    return Job(w.study, STUDIES[w.study]["scene_name"], stage or w.stage, STUDIES[w.study]["tags"][w.dp], w.variant)
+    return Job(w.study, STUDIES[w.study]["scene_name"], stage or w.stage, dp_of(w), w.variant)
 
 
 def jobs_of(study):
@@ -59,23 +58,23 @@ def jobs_of(study):
     return study_jobs(study, s, s["scene_name"])
 
 
-def ic_overrides(w):
-    """Scene overrides of the initial conditions: the study's and the variant's."""
-    s = STUDIES[w.study]
-    return list(s["set"]) + list(s["variant_set"][w.variant]) + [f"output.vtk={str(config['vtk']).lower()}"]
+def ic_overrides(job):
+    """Scene overrides of a job's initial conditions: the study's and the variant's."""
+    s = STUDIES[job.study]
+    return list(s["set"]) + list(s["variant_set"][job.variant]) + [f"output.vtk={str(config['vtk']).lower()}"]
 
 
-def overrides(w):
+def overrides(job):
     """Scene overrides of a run: the study's, the variant's, its end time, steady block, outputs."""
-    s = STUDIES[w.study]
+    s = STUDIES[job.study]
     # the restart continues the coarse run's clock: it runs restart_tmax seconds from there
     end = {
         "coarse": f"time.tmax={s['coarse']['tmax']}",
         "restart": f"time.duration={s['fine']['restart_tmax']}",
         "direct": f"time.tmax={s['fine']['direct_tmax']}",
-    }[w.stage]
-    out = ic_overrides(w) + [end]
-    if "steady" in s and w.stage != "restart":
+    }[job.stage]
+    out = ic_overrides(job) + [end]
+    if "steady" in s and job.stage != "restart":
         out.append(f"steady={json.dumps(s['steady'])}")
     return out
 
@@ -91,11 +90,10 @@ def _estimate(job):
     from sphcore.estimate import estimate
     from sphcore.scene import load_scene
 
-    s = STUDIES[job.study]
-    w = SimpleNamespace(study=job.study, dp=dp_tag(job.dp), variant=job.variant, stage=job.stage)
+    path = STUDIES[job.study]["scene_path"]
     if job.stage == "ic":  # the target particles; no time stepping
-        return estimate(load_scene(s["scene_path"], ic_overrides(w), job.dp), tmax=0.0)
-    return estimate(load_scene(s["scene_path"], overrides(w), job.dp))
+        return estimate(load_scene(path, ic_overrides(job), job.dp), tmax=0.0)
+    return estimate(load_scene(path, overrides(job), job.dp))
 
 
 def job_resources(stage=None):
@@ -109,14 +107,10 @@ def job_resources(stage=None):
     return {"mem_mb": pick(0), "runtime": pick(1)}
 
 
-def analysed(name):
-    """The files of every step of a study that the analysis reads."""
-
-    def files(w):
-        jobs = jobs_of(w.study)
-        return [os.path.join(fill(RUN, j), name) if name else fill(BENCHMARK, j) for j in jobs]
-
-    return files
+def analysed(template, name=""):
+    """The files of every step of a study that the analysis reads: `name` in each run directory
+    (template RUN), or each step's benchmark (template BENCHMARK)."""
+    return lambda w: [os.path.join(fill(template, j), name) if name else fill(template, j) for j in jobs_of(w.study)]
 
 
 def all_targets():

@@ -24,7 +24,7 @@ rule initial_conditions:
         **job_resources("ic"),
     params:
         dp=dp_of,
-        overrides=ic_overrides,
+        overrides=lambda w: ic_overrides(job_of(w, "ic")),
     message:
         "initial conditions of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) from the coarse run [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:

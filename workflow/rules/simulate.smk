@@ -18,7 +18,7 @@ rule simulate:
         **job_resources(),
     params:
         dp=dp_of,
-        overrides=overrides,
+        overrides=lambda w: overrides(job_of(w)),
     message:
         "{wildcards.stage} run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:
