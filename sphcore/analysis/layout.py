@@ -15,6 +15,8 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from ..scene import fill_defaults, key_path
+
 RUN = "results/{study}/{scene}/{dp}/{variant}/{stage}"
 BENCHMARK = "benchmarks/{stage}/{study}/{scene}/{dp}/{variant}.tsv"
 LOG = "logs/{stage}/{study}/{scene}/{dp}/{variant}.log"
@@ -57,12 +59,10 @@ def config_schema_path() -> str:
 
 def load_config(path) -> dict:
     """A study configuration file, validated and with the schema's defaults filled in."""
-    from ..scene import fill_defaults
-
     schema = yaml.safe_load(Path(config_schema_path()).read_text())
     config = yaml.safe_load(Path(path).read_text())
     errors = list(jsonschema.Draft202012Validator(schema).iter_errors(config))
     if errors:
         e = errors[0]
-        raise ValueError(f"{path}: {'.'.join(map(str, e.absolute_path)) or '(top level)'}: {e.message}")
+        raise ValueError(f"{path}: {key_path(e.absolute_path) or '(top level)'}: {e.message}")
     return fill_defaults(config, schema)
