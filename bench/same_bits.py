@@ -108,6 +108,10 @@ def main():
         try:
             same = 0
             scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+            new_scenes = [s.stem for s in scenes if not (old / "config" / "scenes" / s.name).exists()]
+            if new_scenes:
+                print(f"not in {args.rev} (skipped): {', '.join(new_scenes)}")
+            scenes = [s for s in scenes if s.stem not in new_scenes]
             for scene in scenes:
                 dp0 = float(yaml.safe_load(scene.read_text())["dp"])
                 for dp in (args.dp_scale * dp0, dp0):  # the scene's own dp where the coarser one is refused

@@ -10,6 +10,8 @@ Boundary particles (DBC) integrate density only, clamped at >= rho0; fixed ones 
 With mDBC no-penetration, a velocity component the pair loop corrected (npen[i, d] not NaN,
 docs/physics.md §10) is replaced in the corrector / Verlet update by v^n_d + npen[i, d], and the particle
 moves by dt times that velocity along it (the force-based update of that component is dropped).
+Particle shifting (physics/shifting.py) adds its displacement to the corrector's / Verlet's
+position update of fluid particles.
 After each full step fluid particles are excluded (status set, velocity zeroed) when their
 density leaves [rho_min, rho_max], they leave the domain or they move over 0.9 cell; the
 symplectic predictor already excludes a particle whose half-step density leaves the limits.
@@ -81,9 +83,10 @@ def symplectic_predict(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
 
 
 @pjit
-def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen):
+def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen, shift):
     """Advance the first n particles from n to n+1 with the forces at n+1/2; exclude.
-    npen: no-penetration corrections (N, 3) or None."""
+    npen: no-penetration corrections (N, 3) or None; shift: the shifting displacement (N, 3)
+    [m] or None."""
     for i in prange(n):
         eps = -drho[i] / rho[i] * dt
         r = rho0[i] * (2.0 - eps) / (2.0 + eps)
@@ -96,6 +99,8 @@ def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
                 if npen is not None and not np.isnan(npen[i, d]):
                     v = vel0[i, d] + npen[i, d]
                     dx = dt * v
+                if shift is not None:
+                    dx += shift[i, d]
                 pos[i, d] = pos0[i, d] + dx
                 vel[i, d] = v
                 move2 += dx * dx
@@ -105,9 +110,10 @@ def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
 
 
 @pjit
-def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen):
+def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen, shift):
     """One Verlet step of the first n particles (Euler form when `euler`); exclude.
-    npen: no-penetration corrections (N, 3) or None."""
+    npen: no-penetration corrections (N, 3) or None; shift: the shifting displacement (N, 3)
+    [m] or None."""
     for i in prange(n):
         if euler:
             r = rho[i] + dt * drho[i]
@@ -124,6 +130,8 @@ def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m
                 if npen is not None and not np.isnan(npen[i, d]):
                     v = vel[i, d] + npen[i, d]
                     dx = dt * v
+                if shift is not None:
+                    dx += shift[i, d]
                 vel_m1[i, d] = vel[i, d]
                 vel[i, d] = v
                 pos[i, d] += dx

@@ -11,13 +11,15 @@ import numpy as np
 
 from .boundary.conditions import uses_mdbc
 from .constants import FLUID
+from .flows import FLOWS
 from .geometry.build import build_particles
 from .integrators import Limits
 from .kernels import evaluate, make_kernel
 from .neighbours import Grid, make_grid
 from .physics.density_diffusion import make_ddt
-from .physics.eos import Tait, hydrostatic_density, make_tait
+from .physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from .physics.forces import Tensile, Terms
+from .physics.shifting import make_shifting
 from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
 from .state import State
@@ -47,10 +49,12 @@ class Model:
     mass: float  # particle mass rho0 dp^dim [kg]
     mdbc: bool = False  # some mkbound uses mDBC (boundary/walls.py)
     moving: bool = False  # some boundary mk has a prescribed motion
+    shifting: tuple | None = None  # physics/shifting.py: Fickian, Advanced or None
 
-    def pair_terms(self, walls=None) -> Terms:
-        """The terms of the pair loop, with the wall term of this step (None for DBC walls)."""
-        return Terms(self.kernel, self.visc, self.ddt, self.tensile, walls)
+    def pair_terms(self, walls=None, shift=None) -> Terms:
+        """The terms of the pair loop, with the wall term of this step (None for DBC walls) and
+        the shifting term (shifting.pair_term)."""
+        return Terms(self.kernel, self.visc, self.ddt, self.tensile, walls, shift)
 
     def term_names(self) -> dict:
         """The enabled terms by name (what the run computes), for outputs and reports."""
@@ -61,6 +65,9 @@ class Model:
             "tensile_correction": "on" if self.tensile else "off",
             "mdbc": "on" if self.mdbc else "off",
             "moving_boundaries": "on" if self.moving else "off",
+            "shifting": type(self.shifting).__name__.lower() + ("+ale" if getattr(self.shifting, "ale", False) else "")
+            if self.shifting
+            else "none",
         }
 
 
@@ -120,6 +127,7 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
         scene.rho0 * dp**dim,
         uses_mdbc(scene),
         bool(scene.motion),
+        make_shifting(scene.shifting, h, dp, dim),
     )
 
 
@@ -162,9 +170,17 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
 
 
 def fresh_state(scene: Scene):
-    """The state of a new run: the scene's particles, at rest unless a shape gives them a
-    velocity, with the scene's initial density (hydrostatic by default)."""
+    """The state of a new run: the scene's particles, at rest unless a shape or the scene's
+    initial flow gives them a velocity, with the scene's initial density (hydrostatic by
+    default) plus the flow's pressure."""
     parts = build_particles(scene)
     model = make_model(scene, parts.pos, parts.kind)
     rho = initial_density(model, parts.pos, parts.kind, scene.initial.density)
-    return State.from_particles(parts.pos, parts.vel, rho, model.mass, parts.kind, parts.mk)
+    vel = parts.vel
+    flow = scene.initial.flow
+    if flow is not None:  # its velocity, and its pressure on top of the initial density's
+        fluid = parts.kind == FLUID
+        v, p = FLOWS[flow["type"]](parts.pos[fluid], float(flow["speed"]), float(flow["length"]), scene.rho0)
+        vel[fluid] = v
+        rho[fluid] = density(model.eos, pressure(model.eos, rho[fluid], np.empty(len(p))) + p)
+    return State.from_particles(parts.pos, vel, rho, model.mass, parts.kind, parts.mk)

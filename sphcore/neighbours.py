@@ -208,6 +208,16 @@ def within(x, y, z, skip, pos, cells, c, s2, idx, rel):
     return m
 
 
+@jit(inline="always")
+def any_in_reach(cells, c, prefix):
+    """True when some neighbour range of cell c holds a marked particle, from prefix counts
+    over the sorted particles (prefix[k]: marked among 0 .. k-1), without visiting them."""
+    for k in range(cells.nrng[c]):
+        if prefix[cells.rng[c, k, 1]] > prefix[cells.rng[c, k, 0]]:
+            return True
+    return False
+
+
 @pjit
 def count_neighbours(pos, cells, support):
     """Number of neighbours within `support` of each sorted active particle (itself excluded)."""

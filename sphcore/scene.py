@@ -136,9 +136,10 @@ class Output:
 
 @dataclass(frozen=True)
 class Initial:
-    """`initial`: the initial density, hydrostatic or uniform."""
+    """`initial`: the initial density, hydrostatic or uniform, and an analytic flow (or None)."""
 
     density: str
+    flow: dict | None = None
 
 
 @dataclass(frozen=True)
@@ -183,6 +184,7 @@ class Scene:
     tensile: bool
     viscosity: dict
     density_diffusion: dict
+    shifting: dict
     body_force: tuple
     geometry: list
     boundary: dict
@@ -292,6 +294,7 @@ def _build(d: dict, src) -> Scene:
         tensile=bool(d["sph"]["tensile_correction"]),
         viscosity=d["physics"]["viscosity"],
         density_diffusion=d["physics"]["density_diffusion"],
+        shifting=d["physics"]["shifting"],
         body_force=pad3(d["physics"].get("body_force", [0.0] * dim)),
         geometry=d["geometry"],
         boundary=d["boundary"],

@@ -128,6 +128,10 @@ def check(d: dict, src):
                     src, f"steady.quantities[{j}]", f"{q!r} is not a monitor of this scene; choose from {', '.join(sorted(known))}"
                 )
     _check_boundary(d, src)
+    _check_shifting(d["physics"]["shifting"], dim, src)
+    flow = d["initial"]["flow"]
+    if flow is not None and dim != 2:
+        raise SceneError(src, "initial.flow.type", f"the {flow['type']} flow is 2D (dim = {dim})")
     t = d["time"]
     if t["output_interval"] is not None and t["output_interval"] > t["tmax"]:
         raise SceneError(src, "time.output_interval", f"{t['output_interval']} exceeds tmax = {t['tmax']}")
@@ -188,3 +192,16 @@ def _check_boundary(d: dict, src):
                 raise SceneError(src, f"{key}.time", "times must increase")
             for j, v in enumerate(mo["displacement"]):
                 vec(v, f"{key}.displacement[{j}]")
+
+
+def _check_shifting(sh: dict, dim: int, src):
+    """Options of `physics.shifting` that belong to one model only, and a threshold below dim."""
+    if sh["ale"] and sh["model"] != "advanced":
+        raise SceneError(src, "physics.shifting.ale", f"the ALE terms belong to the advanced model (model is {sh['model']!r})")
+    tfs = sh["free_surface_threshold"]
+    if tfs is not None and tfs >= dim:
+        raise SceneError(
+            src,
+            "physics.shifting.free_surface_threshold",
+            f"{tfs} is not below {dim}, the divergence of the position inside the fluid in {dim}D",
+        )

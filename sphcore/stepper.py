@@ -2,8 +2,9 @@
 
 `Stepper(model, state, walls, motions).advance()` makes one full step (docs/physics.md §6-7)
 and owns what the step needs beside the state: the cell list, the rates the pair loop fills,
-the clock (t, step, dt), and per-term timers [s] that do not overlap (neighbours, mdbc, forces,
-dt, integration). `make_stepper` puts a scene's model, walls and motions together over a state.
+the clock (t, step, dt), and per-term timers [s] that do not overlap (neighbours, mdbc, shifting,
+forces, dt, integration; the Fickian sums are part of the pair loop, so of `forces`).
+`make_stepper` puts a scene's model, walls and motions together over a state.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from .motion import make_motions
 from .neighbours import sort_by_cell
 from .physics.eos import pressure
 from .physics.forces import Rates, count_fluid, interact
+from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term
 
 
 class Stepper:
@@ -34,7 +36,17 @@ class Stepper:
         self.integrator = model.scene.time.integrator
         state.for_integrator(self.integrator)
         n = len(state)
-        self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None)
+        sh = model.shifting
+        self.shift_dr = None  # the shifting displacement of the step (N, 3) [m]
+        self.shift_work = None  # the advanced model's scratch arrays
+        if isinstance(sh, Advanced):
+            state.aux.setdefault("shift", np.zeros((n, 3)))  # sorted with the state between predictor and corrector
+            self.shift_dr = state.aux["shift"]
+            self.shift_work = advanced_work(n)
+        elif sh is not None:
+            self.shift_dr = np.zeros((n, 3))
+        sums = np.zeros((n, 4)) if isinstance(sh, Fickian) or getattr(sh, "ale", False) else None
+        self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None, sums)
         self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
         self.cells = None
         self.t = float(t)
@@ -88,18 +100,34 @@ class Stepper:
             self.timers[name] += t1 - t0
         return t1
 
-    def _forces(self, t0, with_mode1=True):
-        """Sort, walls, pair loop from the clock reading t0; returns the clock after them."""
+    def _forces(self, t0, first=True):
+        """Sort, walls, (first of a step: the advanced shift), pair loop from the clock reading
+        t0; returns the clock after them."""
         st, m = self.state, self.model
         self._sort()
         t0 = self._tick("neighbours", t0)
         walls = None
         if self.walls is not None:
-            self.walls.update(st, self.cells, with_mode1)
+            self.walls.update(st, self.cells, first)
             t0 = self._tick("mdbc", t0)
             walls = self.walls.term(st)
-        interact(st, self.cells, self.nfluid, m.pair_terms(walls), self.rates)
+        if first and self.shift_work is not None:
+            advanced_shift(m.shifting, m.kernel, st, self.cells, self.shift_work)
+            t0 = self._tick("shifting", t0)
+        interact(st, self.cells, self.nfluid, m.pair_terms(walls, pair_term(m.shifting, st)), self.rates)
         return self._tick("forces", t0)
+
+    def _shifting(self, dt, t0, position=True):
+        """With shifting on: add the ALE terms at dt [s] to the rates and, for the position
+        update (`position`), return the shift of the step; None without shifting."""
+        sh, r, n = self.model.shifting, self.rates, self.n_active()
+        if sh is None:
+            return None, t0
+        if getattr(sh, "ale", False):
+            add_ale(n, self.state.kind, r.ace, r.drho, r.shift_sums, 1.0 / dt)
+        if position and isinstance(sh, Fickian):
+            fickian_shift(sh, dt, n, self.state.kind, self.state.vel, r.shift_sums, self.shift_dr)
+        return self.shift_dr, self._tick("shifting", t0)
 
     def _time_step(self):
         """The CFL time step [s] of the forces just computed (not yet floored at dt_min)."""
@@ -130,18 +158,21 @@ class Stepper:
         if self.integrator == "symplectic":
             # the step after the first uses the smaller dt of the previous predictor and corrector
             dt = self._floored(dt_n if self.dt_next is None else self.dt_next)
+            _, t0 = self._shifting(dt, t0, position=False)
             symplectic_predict(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"])
             if self.motions is not None:
                 self.move_walls(self.t + 0.5 * dt)
             t0 = self._tick("integration", t0)
-            t0 = self._forces(t0, with_mode1=False)
+            t0 = self._forces(t0, first=False)
             self.dt_next = min(dt_n, self._time_step())
             t0 = self._tick("dt", t0)
-            symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], r.npen)
+            shift, t0 = self._shifting(dt, t0)
+            symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], r.npen, shift)
         else:
             dt = self._floored(dt_n)
+            shift, t0 = self._shifting(dt, t0)
             euler = (self.step + 1) % m.scene.time.verlet_steps == 0
-            verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], r.npen)
+            verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], r.npen, shift)
         if self.motions is not None:
             self.move_walls(self.t + dt)
         self._tick("integration", t0)

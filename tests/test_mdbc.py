@@ -257,7 +257,9 @@ def test_free_sloshing_period(tmp_path):
 
 
 @pytest.mark.slow
-def test_colagrossi_dambreak_wall_pressure(tmp_path):
+@pytest.mark.parametrize("shift", ["none", "fickian", "advanced"])
+def test_colagrossi_dambreak_wall_pressure(tmp_path, shift):
+    # with shifting on the gates are the same: shifting must not damage a free-surface flow
     # Buchner (2002) probe at (5.366H, 0.2H), H = 0.6 m, dp = H/40; T = t sqrt(g/H), p/(rho g H).
     # Free-slip walls (slip 3): with artificial viscosity (alpha 0.02 acts like nu ~ 2.5e-3 m^2/s
     # here) no-slip walls (slip 1, 2) grow a thick boundary layer and the surge reaches the wall at
@@ -270,7 +272,9 @@ def test_colagrossi_dambreak_wall_pressure(tmp_path):
     assert abs(p_ref[(T_ref > 3.3) & (T_ref < 4.5)].mean() - mean_ref) < 0.01
     H = 0.6
     s, st, mon = run_scene(
-        tmp_path, "dambreak_2d_colagrossi", ["time.tmax=1.15", "time.output_interval=0.0025", *MDBC, "boundary.default.slip=3"]
+        tmp_path,
+        "dambreak_2d_colagrossi",
+        ["time.tmax=1.15", "time.output_interval=0.0025", *MDBC, "boundary.default.slip=3", f"physics.shifting.model={shift}"],
     )
     T = mon.time.values * math.sqrt(G / H)
     for name in ("p_wall", "p_probe"):  # the wall particles' pressure, and the fluid's beside it
@@ -278,7 +282,7 @@ def test_colagrossi_dambreak_wall_pressure(tmp_path):
         rise = float(T[np.argmax(p > 0.1)])
         mean = float(p[(T > 3.3) & (T < 4.5)].mean())
         print(
-            f"Colagrossi dam break, mDBC slip 3, {name}: rise at T = {rise:.3f} (Buchner {rise_ref:.3f}), "
+            f"Colagrossi dam break, mDBC slip 3, shifting {shift}, {name}: rise at T = {rise:.3f} (Buchner {rise_ref:.3f}), "
             f"mean over 3.3 < T < 4.5 {mean:.3f} vs {mean_ref} ({mean / mean_ref - 1:+.3f})"
         )
         assert abs(rise - 2.49) <= 0.1

@@ -61,7 +61,7 @@ class Pairs:
     def run(self, visc=None, ddt=None, tensile=None, walls=None, nopen=False):
         """(ace, drho, vdt, npen) of the pair loop with these terms (npen only with nopen)."""
         n = len(self.rho)
-        rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan) if nopen else None)
+        rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan) if nopen else None, None)
         interact(self, self.cells, self.nfluid, Terms(self.kernel, visc, ddt, tensile, walls), rates)
         return rates
 

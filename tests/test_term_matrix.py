@@ -1,7 +1,8 @@
 """Every switchable term is time-stepped: a 0.1 s dam break at coarse dp per row of a matrix
 over the scene options (each value at least once, each integrator with each wall condition;
 TrixiParticles' style of covering options). Each row must stay finite with no exclusion, and
-its pair forces must be antisymmetric: over the fluid alone, sum_a m_a dv_a/dt = 0."""
+its pair forces must be antisymmetric: over the fluid alone, sum_a m_a dv_a/dt = 0 (the pair
+terms without shifting's ALE part, which is not antisymmetric)."""
 
 import numpy as np
 import pytest
@@ -30,15 +31,24 @@ KERNEL = {
     "cubic": ["sph.kernel=cubic"],
     "cubic_tensile": ["sph.kernel=cubic", "sph.tensile_correction=true"],
 }
-# integrator x wall condition in full; the other options cycle so that each value occurs
+SHIFT = {
+    "noshift": ["physics.shifting.model=none"],
+    "fickian": ["physics.shifting.model=fickian"],
+    "advanced": ["physics.shifting.model=advanced"],
+    "advanced_ale": ["physics.shifting.model=advanced", "physics.shifting.ale=true"],
+    "fickian_walls_stop": ["physics.shifting.model=fickian", "physics.shifting.particles=away_from_walls"],
+    "advanced_fluid_only": ["physics.shifting.model=advanced", "physics.shifting.neighbours=fluid"],
+}
+# integrator x wall condition in full; the other options cycle so that each value occurs (each
+# shifting option with each integrator)
 ROWS = [
-    (integ, wall, list(VISC)[k % 3], list(DDT)[k % 4], list(KERNEL)[(k // 2) % 3])
+    (integ, wall, list(VISC)[k % 3], list(DDT)[k % 4], list(KERNEL)[(k // 2) % 3], list(SHIFT)[(k + k // 6) % 6])
     for k, (integ, wall) in enumerate((i, w) for w in WALLS for i in ("symplectic", "verlet"))
 ]
 
 
 def test_the_matrix_covers_every_value():
-    for col, values in ((2, VISC), (3, DDT), (4, KERNEL)):
+    for col, values in ((2, VISC), (3, DDT), (4, KERNEL), (5, SHIFT)):
         assert {r[col] for r in ROWS} == set(values)
     assert len({(r[0], r[1]) for r in ROWS}) == 2 * len(WALLS)
 
@@ -55,14 +65,14 @@ def internal_force(run):
     count_fluid(kind, nfluid)
     fluid = State.from_particles(pos, vel, rho, mass, kind, np.zeros(n))
     fluid.p = p
-    rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), None)
+    rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), None, None)
     interact(fluid, cells, nfluid, m.pair_terms(), rates)
     f = mass[:, None] * rates.ace
     return f.sum(0), np.abs(f).sum(0)
 
 
-@pytest.mark.parametrize("integ, wall, visc, ddt, kernel", ROWS, ids=["-".join(r) for r in ROWS])
-def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, kernel):
+@pytest.mark.parametrize("integ, wall, visc, ddt, kernel, shift", ROWS, ids=["-".join(r) for r in ROWS])
+def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, kernel, shift):
     from sphcore.scene import load_scene
     from sphcore.solver import Run
 
@@ -81,6 +91,7 @@ def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, 
             *VISC[visc],
             *DDT[ddt],
             *KERNEL[kernel],
+            *SHIFT[shift],
         ],
         dp=0.1,
     )
@@ -94,5 +105,6 @@ def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, 
     assert np.isfinite(st.pos).all() and np.isfinite(st.vel).all() and np.isfinite(st.rho).all()
     assert float(np.abs(st.vel[st.kind == FLUID]).max()) > 0.5  # the column has started to collapse
     net, scale = internal_force(run)
-    print(f"{integ}/{wall}/{visc}/{ddt}/{kernel}: {s.steps} steps; net internal force {net[:2]} of {scale[:2]}")
+    assert terms["shifting"] == {"noshift": "none", "advanced_ale": "advanced+ale"}.get(shift, shift.split("_")[0])
+    print(f"{integ}/{wall}/{visc}/{ddt}/{kernel}/{shift}: {s.steps} steps; net internal force {net[:2]} of {scale[:2]}")
     assert (np.abs(net) <= 1e-12 * scale.max()).all()

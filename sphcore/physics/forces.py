@@ -16,7 +16,7 @@ found from `nfluid` (count_fluid) without looking at the candidates.
 Also per particle: vdt_a = max_b |v_ab . r_ab| / (r^2 + eta^2) [1/s], the viscous part of the
 CFL time step (integrators.variable_dt multiplies it by h).
 
-The terms arrive as one `Terms` tuple (kernel, viscosity, DDT, tensile, walls); `interact`
+The terms arrive as one `Terms` tuple (kernel, viscosity, DDT, tensile, walls, shift); `interact`
 passes its members to the jitted loop as arguments, where an absent one (None) is pruned.
 
 mDBC walls (boundary/walls.py) enter through `walls` (None without mDBC). A wall particle that is
@@ -27,6 +27,8 @@ corrects penetration. The viscous terms see a wall's slip velocity tvel instead 
 `molteni` and `fourtakas` cancel the whole term of a fluid particle with a boundary neighbour;
 with mDBC walls (`ghost`) Molteni sums them with their ghost-interpolated density (Fourtakas
 still cancels); `fourtakas_full` skips boundary neighbours.
+Particle shifting (shifting.py) enters through `shift`: the Fickian model's grad C and div r,
+or the advanced model's ALE terms, written to `shift_sums` (None when neither is on).
 The no-penetration correction (boundary/no_penetration.py) is collected into `npen` (an output
 array, None unless a wall asks for it; NaN where nothing applies): numba's parallel loops do
 not write back into arrays reached through a tuple argument (checked with numba 0.6x).
@@ -41,19 +43,23 @@ from .._jit import jit, pjit
 from ..boundary.no_penetration import no_penetration
 from ..constants import FLUID
 from ..kernels import kernel_f, kernel_w
-from ..neighbours import BLOCK, within
+from ..neighbours import BLOCK, any_in_reach, within
 from .density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
+from .shifting import own_shift, shift_pair
 from .viscosity import acts_along_velocity, viscous_scalars
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
 # The pair terms of a run, each None when off: kernel (kernels.py), visc (viscosity.py), ddt
-# (density_diffusion.py), tensile (above), walls (boundary/walls.py). A new term adds a member
+# (density_diffusion.py), tensile (above), walls (boundary/walls.py), shift (shifting.py: the
+# Fickian sums or the ALE terms). A new term adds a member
 # here and a parameter of pair_loop, in the same place.
-Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls"])
-# What the pair loop fills: ace (N, 3) [m/s^2], drho (N,) [kg/m^3/s], vdt (N,) [1/s] and npen
-# (N, 3) [m/s] (None without no-penetration)
-Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen"])
+Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift"])
+# What the pair loop fills: ace (N, 3) [m/s^2], drho (N,) [kg/m^3/s], vdt (N,) [1/s], npen
+# (N, 3) [m/s] (None without no-penetration) and shift_sums (N, 4) (None unless the shift term
+# is on): Fickian grad C [1/m] and div r (NaN: a wall stops the shift), or the ALE terms of
+# ace and drho per unit 1/dt
+Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
 
 
 @jit
@@ -62,15 +68,6 @@ def count_fluid(kind, nfluid):
     nfluid[0] = 0
     for k in range(kind.size):
         nfluid[k + 1] = nfluid[k] + (kind[k] == FLUID)
-
-
-@jit(inline="always")
-def _fluid_candidates(cells, c, nfluid):
-    """True when some neighbour range of cell c holds a fluid particle."""
-    for k in range(cells.nrng[c]):
-        if nfluid[cells.rng[c, k, 1]] > nfluid[cells.rng[c, k, 0]]:
-            return True
-    return False
 
 
 def interact(state, cells, nfluid, terms: Terms, rates: Rates):
@@ -82,7 +79,7 @@ def interact(state, cells, nfluid, terms: Terms, rates: Rates):
 
 
 @pjit
-def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, ace, drho, vdt, npen):
+def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums):
     """The loop of `interact` over plain arrays and the members of Terms and Rates."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
@@ -95,7 +92,7 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
             fluid_i = kind[i] == FLUID
             xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
             c = cells.cell[i]
-            if fluid_i or _fluid_candidates(cells, c, nfluid):
+            if fluid_i or any_in_reach(cells, c, nfluid):
                 m = within(xi, yi, zi, i, pos, cells, c, s2, nb, rel)
             else:
                 m = 0  # a boundary particle sees fluid only: none in reach
@@ -115,6 +112,10 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
             if npen is not None:
                 npx, npy, npz = 0.0, 0.0, 0.0
                 ncx, ncy, ncz = 0, 0, 0
+            if shift is not None:
+                sh0, sh1, sh2, sh3 = 0.0, 0.0, 0.0, 0.0
+                stopped = False
+                dui, dvi, dwi = own_shift(shift, i)
             for q in range(m):
                 j = nb[q]
                 fluid_j = kind[j] == FLUID
@@ -169,6 +170,34 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
                     ncx += kx
                     ncy += ky
                     ncz += kz
+                if shift is not None:
+                    c0, c1, c2, c3, stop = shift_pair(
+                        shift,
+                        j,
+                        fluid_j,
+                        kind[j],
+                        m_j * irho_j * F,
+                        dx,
+                        dy,
+                        dz,
+                        r2,
+                        dui,
+                        dvi,
+                        dwi,
+                        ui,
+                        vi,
+                        wi,
+                        rho_i,
+                        vel[j, 0],
+                        vel[j, 1],
+                        vel[j, 2],
+                        rho_j,
+                    )
+                    sh0 += c0
+                    sh1 += c1
+                    sh2 += c2
+                    sh3 += c3
+                    stopped = stopped or stop
                 if ddt is not None:
                     if fluid_j or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[j]):
                         dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
@@ -181,6 +210,11 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
                 npen[i, 0] = npx / ncx if ncx else np.nan
                 npen[i, 1] = npy / ncy if ncy else np.nan
                 npen[i, 2] = npz / ncz if ncz else np.nan
+            if shift is not None:
+                shift_sums[i, 0] = sh0
+                shift_sums[i, 1] = sh1
+                shift_sums[i, 2] = sh2
+                shift_sums[i, 3] = np.nan if stopped else sh3
             if ddt is not None:
                 if near_bound and cancels_near_boundary(ddt):
                     dd = 0.0

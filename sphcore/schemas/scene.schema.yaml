@@ -109,6 +109,22 @@ properties:
         properties:
           model: {description: "none | molteni | fourtakas | fourtakas_full", enum: [none, molteni, fourtakas, fourtakas_full], default: fourtakas}
           delta: {description: "DDT coefficient [-]", type: number, minimum: 0, default: 0.1}
+      shifting:
+        description: >-
+          particle shifting: moves fluid particles down the gradient of the particle concentration so that they
+          stay evenly spread. fickian (Lind et al. 2012) for internal flows and flows past obstacles; advanced
+          (DualSPHysics ShiftingAdv, after Sun et al.) shifts only tangentially near a free surface and never in
+          the splash, for free-surface flows. Off (none) is never computed. Figures in README, section Shifting.
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          model: {description: "none | fickian | advanced", enum: [none, fickian, advanced], default: none}
+          coefficient: {description: "A of the shift, negative (null: -2 for fickian, -0.01 for advanced) [-]", type: [number, "null"], exclusiveMaximum: 0, default: null}
+          free_surface_threshold: {description: "div r below which a particle counts as on the free surface: fickian scales its shift down to 0 there, advanced shifts tangentially (null: 1.5 / 2.75 fickian, 1.7 / 2.75 advanced in 2D / 3D; 0: no free-surface treatment) [-]", type: [number, "null"], minimum: 0, default: null}
+          particles: {description: "which fluid particles are shifted: all | away_from_walls (none with a wall neighbour) | away_from_fixed_walls (none with a fixed-wall neighbour)", enum: [all, away_from_walls, away_from_fixed_walls], default: all}
+          neighbours: {description: "which neighbours count in the concentration gradient: fluid | fluid_and_walls", enum: [fluid, fluid_and_walls], default: fluid_and_walls}
+          ale: {description: "advanced only: the ALE correction terms of the shifting velocity in the continuity and momentum equations (Sun et al. 2019)", type: boolean, default: false}
       body_force:
         description: "extra acceleration on the fluid [m/s^2], e.g. the driving force of a channel (not part of the hydrostatics)"
         $ref: "#/$defs/vec"
@@ -257,6 +273,16 @@ properties:
     default: {}
     properties:
       density: {description: "hydrostatic (per fluid column, through the EOS) | uniform (rho0)", enum: [hydrostatic, uniform], default: hydrostatic}
+      flow:
+        description: an analytic flow imposed on the fluid at t = 0 (its velocity, and its pressure added to that of `density`)
+        type: [object, "null"]
+        default: null
+        additionalProperties: false
+        required: [type, speed, length]
+        properties:
+          type: {description: "taylor_green: the 2D vortex u = -U cos(2 pi x/L) sin(2 pi y/L), v = U sin(2 pi x/L) cos(2 pi y/L), p = -rho0 U^2 (cos(4 pi x/L) + cos(4 pi y/L))/4", enum: [taylor_green]}
+          speed: {description: "U [m/s]", type: number, exclusiveMinimum: 0}
+          length: {description: "L, the period of the flow along x and y [m]", type: number, exclusiveMinimum: 0}
   time:
     description: time controls
     type: object

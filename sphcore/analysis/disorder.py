@@ -1,0 +1,49 @@
+"""How evenly the particles are spread: the measures the shifting tests and reports use.
+
+For each sorted active fluid particle a, over every particle b (walls included) within 2h:
+    s_a   = min_b |r_ab| / dp         the nearest-neighbour distance in dp (1 on the initial lattice)
+    phi_a = sum_b V_b W_ab + V_a W(0)  the kernel sum (the Shepard sum), ~1 inside the fluid
+A void shows as a kernel sum well below the bulk value, clustering as a spread of s_a.
+"""
+
+import numpy as np
+from numba import prange
+
+from .._jit import pjit
+from ..constants import ACTIVE, FLUID
+from ..kernels import kernel_w
+from ..neighbours import BLOCK, sort_by_cell, within
+
+
+@pjit
+def _measure(kernel, pos, vol, cells, near, phi):
+    n = cells.start[cells.start.size - 2]
+    h = kernel.h
+    s2 = 4.0 * h * h
+    w0 = kernel_w(kernel, 0.0)
+    for block in prange((n + BLOCK - 1) // BLOCK):
+        nb = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n, (block + 1) * BLOCK)):
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            best = s2
+            total = vol[i] * w0
+            for q in range(m):
+                best = min(best, rel[q, 3])
+                total += vol[nb[q]] * kernel_w(kernel, np.sqrt(rel[q, 3]))
+            near[i] = np.sqrt(best)
+            phi[i] = total
+
+
+def spread(model, pos, rho, mass, kind, status=None):
+    """(s, phi, where): per active fluid particle the nearest-neighbour distance in dp, the kernel
+    sum, and the particles' positions (M, 3) [m], for arrays of one snapshot (pos (N, 2 or 3))."""
+    pos = np.zeros((len(rho), 3)) + np.pad(pos, ((0, 0), (0, 3 - pos.shape[1])))
+    active = np.ones(len(rho), bool) if status is None else status == ACTIVE
+    order, cells = sort_by_cell(pos, active, model.grid)
+    p, vol, k = pos[order], (mass / rho)[order], kind[order]
+    n = int(cells.start[-2])
+    near, phi = np.zeros(len(p)), np.zeros(len(p))
+    _measure(model.kernel, p, vol, cells, near, phi)
+    fluid = k[:n] == FLUID
+    return near[:n][fluid] / model.dp, phi[:n][fluid], p[:n][fluid]

@@ -1,0 +1,350 @@
+"""Particle shifting (docs/physics.md §13): fluid particles are moved a little off their
+streamlines, down the gradient of the particle concentration C, so that they neither cluster
+along streamlines nor open voids where the pressure drops.
+
+Both models use the concentration gradient and the divergence of the position,
+    grad C_a = sum_b V_b grad_a W_ab,      div r_a = -sum_b V_b r_ab . grad_a W_ab  (~ dim inside),
+over the fluid neighbours and, with `neighbours: fluid_and_walls`, the wall ones (V_b = m_b/rho_b;
+a dry mDBC wall has m_b = 0). `particles` keeps particles with a wall neighbour (any, or fixed
+only) from being shifted, DualSPHysics' modes nobound and nofixed. Every shift component is
+clamped to 0.1 dp.
+
+fickian (Lind et al. 2012; DualSPHysics `Shifting`, coefficient A = -2):
+    dr_a = A h |v_a| dt grad C_a,
+    scaled by (div r_a - TFS) / (dim - TFS) where div r_a >= TFS and zero below (the free-surface
+    threshold TFS, 1.5 in 2D and 2.75 in 3D unless given; 0 turns it off). grad C and div r are
+    summed in the pair loop (forces.py, the `Fickian` term) at the positions of the corrector
+    (of the step for Verlet); the shift is added to that position update.
+advanced (DualSPHysics 5.4 `ShiftingAdv`, after Sun et al. 2017 and 2019, coefficient A = -0.01):
+    before the step (positions at n) every fluid particle is classified: div r < T_splash
+    (1.1 in 2D, 1.8 in 3D) splash; div r < TFS (0: no surface treatment, all inside) (1.7 in 2D, 2.75 in 3D) free-surface candidate,
+    with the normal n_a = -L_a^-1 grad C_a / |.| (L_a = -sum_b V_b r_ab (x) grad_a W_ab, the
+    first-order correction), kept on the surface unless a neighbour lies in its umbrella region
+    (Marrone et al. 2010); then
+        dr_a = A h min(h, d_a) g_a,
+    with d_a the distance to the nearest surface neighbour (2h when none is in reach) and
+    g_a = grad C_a inside, g_a = grad C_a - theta n (n . grad C_a) near or on the surface
+    (n the own normal on the surface, the Shepard average of the surface neighbours' normals
+    below it; theta = clamp((2h - d_a)/h, 0, 1)): tangential only near the surface. No shift for
+    splash particles, for surface particles that touch a wall or sit on a sharp corner (normals
+    more than 0.52 rad apart), and for near-surface particles that touch a wall.
+    The shift computed at n is added in the corrector (in the step for Verlet).
+    With `ale: true` the shifting velocity du = dr/dt enters the equations as the ALE
+    corrections of Sun et al. (2019), d/dt = D/Dt + du . grad:
+        drho_a/dt += sum_b V_b F_ab [rho_b du_b + rho_a du_a + rho_a (du_a - du_b)] . r_ab
+        dv_a/dt   += sum_b V_b F_ab [v_b (du_b . r_ab) + v_a (du_a . r_ab) + v_a ((du_a - du_b) . r_ab)]
+    the conservative form of div(rho du) and div(v du) and the consistent one of div du. The pair
+    loop sums them per unit 1/dt (the `Ale` term) and `add_ale` scales them once dt is known.
+"""
+
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import prange
+from numba.extending import overload
+
+from .._jit import jit, pjit, term_class
+from ..constants import FIXED, FLUID
+from ..kernels import kernel_f, kernel_w
+from ..neighbours import BLOCK, any_in_reach, within
+
+MODELS = ("none", "fickian", "advanced")
+COEFFICIENT = {"fickian": -2.0, "advanced": -0.01}  # DualSPHysics' ShiftCoef and ShiftAdvCoef
+# the divergence-of-position thresholds by dimension: fickian's TFS, advanced's surface and splash
+THRESHOLD = {"fickian": {2: 1.5, 3: 2.75}, "advanced": {2: 1.7, 3: 2.75}}
+SPLASH = {2: 1.1, 3: 1.8}
+STOP = {"all": 0, "away_from_walls": 1, "away_from_fixed_walls": 2}  # which particles are shifted
+MAX_SHIFT = 0.1  # the largest shift per component, in dp
+CORNER = 0.52  # [rad] surface normals further apart than this mark a corner (no shift)
+
+# walls: wall neighbours count in the sums; stop: STOP code; ah = A h [m]; tfs: the threshold
+# (0: off); dim; max_shift [m]
+Fickian = namedtuple("Fickian", ["walls", "stop", "ah", "tfs", "dim", "max_shift"])
+# as Fickian, plus h [m], the splash threshold and whether the ALE terms are on
+Advanced = namedtuple("Advanced", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "h", "splash", "ale"])
+# the pair loop's ALE term: dr (N, 3) [m], the shift of this step in the sorted order
+Ale = namedtuple("Ale", ["dr"])
+
+
+def make_shifting(spec: dict, h: float, dp: float, dim: int):
+    """The shifting term from the scene's `physics.shifting` block, or None when off."""
+    model = spec["model"]
+    if model == "none":
+        return None
+    coef = COEFFICIENT[model] if spec["coefficient"] is None else float(spec["coefficient"])
+    tfs = THRESHOLD[model][dim] if spec["free_surface_threshold"] is None else float(spec["free_surface_threshold"])
+    common = (spec["neighbours"] == "fluid_and_walls", STOP[spec["particles"]], coef * h, tfs, dim, MAX_SHIFT * dp)
+    if model == "fickian":
+        return Fickian(*common)
+    return Advanced(*common, h, SPLASH[dim], bool(spec["ale"]))
+
+
+def pair_term(shifting, state):
+    """What the pair loop computes for shifting: the Fickian sums, the ALE terms, or nothing."""
+    if isinstance(shifting, Fickian):
+        return shifting
+    if isinstance(shifting, Advanced) and shifting.ale:
+        return Ale(state.aux["shift"])
+    return None
+
+
+@jit(inline="always")
+def stops(shift, kind_j):
+    """True when a wall neighbour of kind kind_j keeps the particle from being shifted."""
+    return shift.stop == 1 or (shift.stop == 2 and kind_j == FIXED)
+
+
+def own_shift(shift, i):
+    """(du, dv, dw): particle i's shift of the step for the ALE terms, zeros for the Fickian sums
+    (jitted code only)."""
+
+
+@overload(own_shift, inline="always")
+def _own_shift(shift, i):
+    if term_class(shift) is Ale:
+        return lambda shift, i: (shift.dr[i, 0], shift.dr[i, 1], shift.dr[i, 2])
+    return lambda shift, i: (0.0, 0.0, 0.0)
+
+
+def shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
+    """One neighbour's part of the shifting sums as (s0, s1, s2, s3, stop), with vF = V_j F_ij
+    (jitted code only). Fickian: grad C (s0..s2) and div r (s3), stop when the neighbour is a
+    wall that keeps the particle from being shifted. Ale: the ALE terms of ace (s0..s2) and
+    drho (s3) per unit 1/dt, from the shifts (dui, dvi, dwi) of i and j's in shift.dr."""
+
+
+@overload(shift_pair, inline="always")
+def _shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
+    if term_class(shift) is Fickian:
+
+        def fickian(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
+            stop = not fluid_j and stops(shift, kind_j)
+            if fluid_j or shift.walls:
+                return vF * dx, vF * dy, vF * dz, -vF * r2, stop
+            return 0.0, 0.0, 0.0, 0.0, stop
+
+        return fickian
+    if term_class(shift) is Ale:
+
+        def ale(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
+            if not fluid_j:  # walls are not shifted and carry no shifting flux
+                return 0.0, 0.0, 0.0, 0.0, False
+            ar = vF * (dui * dx + dvi * dy + dwi * dz)  # V_j F (du_i . r_ij)
+            br = vF * (shift.dr[j, 0] * dx + shift.dr[j, 1] * dy + shift.dr[j, 2] * dz)
+            ci = 2.0 * ar - br
+            return uj * br + ui * ci, vj * br + vi * ci, wj * br + wi * ci, rho_j * br + rho_i * ci, False
+
+        return ale
+
+
+@jit(inline="always")
+def _clamp(v, most):
+    return min(max(v, -most), most)
+
+
+@pjit
+def fickian_shift(term, dt, n, kind, vel, sums, dr):
+    """dr (N, 3) [m]: the Fickian shift of the first n particles over dt [s], from the pair loop's
+    sums (N, 4): grad C [1/m] and div r (NaN: not shifted)."""
+    scale = term.ah * dt
+    for i in prange(n):
+        dr[i, 0] = 0.0
+        dr[i, 1] = 0.0
+        dr[i, 2] = 0.0
+        divr = sums[i, 3]
+        if kind[i] != FLUID or np.isnan(divr):
+            continue
+        u = scale * math.sqrt(vel[i, 0] ** 2 + vel[i, 1] ** 2 + vel[i, 2] ** 2)
+        if term.tfs > 0.0:
+            u = 0.0 if divr < term.tfs else u * (divr - term.tfs) / (term.dim - term.tfs)
+        for d in range(term.dim):
+            dr[i, d] = _clamp(u * sums[i, d], term.max_shift)
+
+
+@pjit
+def add_ale(n, kind, ace, drho, sums, inv_dt):
+    """Add the ALE terms the pair loop summed per unit 1/dt (sums: ace, drho) at 1/dt [1/s]."""
+    for i in prange(n):
+        if kind[i] == FLUID:
+            for d in range(3):
+                ace[i, d] += inv_dt * sums[i, d]
+            drho[i] += inv_dt * sums[i, 3]
+
+
+INTERIOR, SURFACE, NONE = 0, 1, 2  # the classes of the advanced model (NONE: never shifted)
+
+
+@jit(inline="always")
+def _normal(gx, gy, gz, l11, l12, l13, l22, l23, l33, dim):
+    """-L^-1 grad C normalised (the outward surface normal), L symmetric; zeros if singular."""
+    if dim == 2:
+        det = l11 * l22 - l12 * l12
+        if det == 0.0:
+            return 0.0, 0.0, 0.0
+        nx = -(l22 * gx - l12 * gy) / det
+        ny = -(-l12 * gx + l11 * gy) / det
+        nz = 0.0
+    else:
+        c11 = l22 * l33 - l23 * l23
+        c12 = l13 * l23 - l12 * l33
+        c13 = l12 * l23 - l13 * l22
+        det = l11 * c11 + l12 * c12 + l13 * c13
+        if det == 0.0:
+            return 0.0, 0.0, 0.0
+        c22 = l11 * l33 - l13 * l13
+        c23 = l12 * l13 - l11 * l23
+        c33 = l11 * l22 - l12 * l12
+        nx = -(c11 * gx + c12 * gy + c13 * gz) / det
+        ny = -(c12 * gx + c22 * gy + c23 * gz) / det
+        nz = -(c13 * gx + c23 * gy + c33 * gz) / det
+    s = math.sqrt(nx * nx + ny * ny + nz * nz)
+    if s == 0.0:
+        return 0.0, 0.0, 0.0
+    return nx / s, ny / s, nz / s
+
+
+@pjit
+def _classify(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch):
+    """Pass 1 of the advanced model over the sorted active fluid: grad C (gradc), the class by
+    div r with the umbrella test for candidates (cls), their normal (normal), and whether a wall
+    is in reach (touch: 1) or a wall stops the shift (touch: 2)."""
+    n_active = cells.start[cells.start.size - 2]
+    h = term.h
+    s2 = 4.0 * h * h
+    for block in prange((n_active + BLOCK - 1) // BLOCK):
+        nb = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+            cls[i] = NONE
+            if kind[i] != FLUID:
+                continue
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            gx, gy, gz, divr = 0.0, 0.0, 0.0, 0.0
+            l11, l12, l13, l22, l23, l33 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+            t = 0
+            for q in range(m):
+                j = nb[q]
+                if kind[j] != FLUID:
+                    t = max(t, 2 if stops(term, kind[j]) else 1)
+                    if not term.walls:
+                        continue
+                dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
+                vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(r2))
+                gx += vF * dx
+                gy += vF * dy
+                gz += vF * dz
+                divr -= vF * r2
+                l11 -= vF * dx * dx
+                l12 -= vF * dx * dy
+                l13 -= vF * dx * dz
+                l22 -= vF * dy * dy
+                l23 -= vF * dy * dz
+                l33 -= vF * dz * dz
+            gradc[i, 0], gradc[i, 1], gradc[i, 2] = gx, gy, gz
+            touch[i] = t
+            nx, ny, nz = 0.0, 0.0, 0.0
+            c = INTERIOR
+            if term.tfs <= 0.0:  # no free-surface treatment
+                pass
+            elif divr < term.splash:
+                c = NONE
+            elif divr < term.tfs:
+                c = SURFACE
+                nx, ny, nz = _normal(gx, gy, gz, l11, l12, l13, l22, l23, l33, term.dim)
+                # the umbrella region around T = x_i + h n: a neighbour there means fluid beyond
+                tx, ty, tz = h * nx, h * ny, h * nz
+                for q in range(m):
+                    ex, ey, ez = -rel[q, 0] - tx, -rel[q, 1] - ty, -rel[q, 2] - tz  # x_j - T
+                    if rel[q, 3] >= 2.0 * h * h:
+                        inside = ex * ex + ey * ey + ez * ez < h * h
+                    else:
+                        en = ex * nx + ey * ny + ez * nz
+                        px, py, pz = ex - en * nx, ey - en * ny, ez - en * nz
+                        inside = abs(en) + math.sqrt(px * px + py * py + pz * pz) < h
+                    if inside:
+                        c = INTERIOR
+                        break
+            cls[i] = c
+            normal[i, 0], normal[i, 1], normal[i, 2] = nx, ny, nz
+
+
+@jit
+def _count_surface(cls, nsurf):
+    """nsurf[k] = surface particles among the sorted particles 0 .. k-1."""
+    nsurf[0] = 0
+    for k in range(cls.size):
+        nsurf[k + 1] = nsurf[k] + (cls[k] == SURFACE)
+
+
+@pjit
+def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch, nsurf, dr):
+    """Pass 2 of the advanced model: the shift dr (N, 3) [m] of every sorted active particle.
+    A particle with no surface particle among its candidate cells (most of the bulk) is not
+    gathered: its d is 2h and it is shifted fully."""
+    n_active = cells.start[cells.start.size - 2]
+    h = term.h
+    s2 = 4.0 * h * h
+    for block in prange((n_active + BLOCK - 1) // BLOCK):
+        nb = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+            dr[i, 0] = 0.0
+            dr[i, 1] = 0.0
+            dr[i, 2] = 0.0
+            c = cls[i]
+            if kind[i] != FLUID or c == NONE or touch[i] == 2:
+                continue
+            m = 0
+            if c == SURFACE or any_in_reach(cells, cells.cell[i], nsurf):
+                m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            d = 2.0 * h
+            sx, sy, sz, pou = 0.0, 0.0, 0.0, 0.0
+            corner = False
+            for q in range(m):
+                j = nb[q]
+                if kind[j] != FLUID or cls[j] != SURFACE:
+                    continue
+                r = math.sqrt(rel[q, 3])
+                d = min(d, r)
+                vw = mass[j] / rho[j] * kernel_w(kernel, r)
+                sx += vw * normal[j, 0]
+                sy += vw * normal[j, 1]
+                sz += vw * normal[j, 2]
+                pou += vw
+                if c == SURFACE:
+                    dot = normal[i, 0] * normal[j, 0] + normal[i, 1] * normal[j, 1] + normal[i, 2] * normal[j, 2]
+                    corner = corner or math.acos(min(1.0, max(-1.0, dot))) > CORNER
+            gx, gy, gz = gradc[i, 0], gradc[i, 1], gradc[i, 2]
+            if c == SURFACE or pou > 0.0:  # on or near the surface: tangential only
+                if touch[i] or corner:
+                    continue
+                if c == SURFACE:
+                    nx, ny, nz = normal[i, 0], normal[i, 1], normal[i, 2]
+                else:
+                    s = max(math.sqrt(sx * sx + sy * sy + sz * sz), 1e-300)
+                    nx, ny, nz = sx / s, sy / s, sz / s
+                theta = min(1.0, max(0.0, (2.0 * h - d) / h))
+                gn = theta * (gx * nx + gy * ny + gz * nz)
+                gx, gy, gz = gx - gn * nx, gy - gn * ny, gz - gn * nz
+            a = term.ah * min(h, d)
+            dr[i, 0] = _clamp(a * gx, term.max_shift)
+            dr[i, 1] = _clamp(a * gy, term.max_shift)
+            if term.dim == 3:
+                dr[i, 2] = _clamp(a * gz, term.max_shift)
+
+
+def advanced_shift(term, kernel, state, cells, work):
+    """The advanced model's shift at the current (sorted) positions into state.aux["shift"];
+    work: the per-particle arrays (gradc, normal, cls, touch) of `advanced_work`."""
+    st = state
+    gradc, normal, cls, touch, nsurf = work
+    _classify(term, kernel, st.pos, st.rho, st.mass, st.kind, cells, gradc, normal, cls, touch)
+    _count_surface(cls, nsurf)
+    _shift(term, kernel, st.pos, st.rho, st.mass, st.kind, cells, gradc, normal, cls, touch, nsurf, st.aux["shift"])
+
+
+def advanced_work(n: int):
+    """Scratch arrays of the advanced model for n particles: gradc, normal (n, 3), cls, touch (n,)
+    and the surface prefix count nsurf (n + 1,)."""
+    return (np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n, np.int8), np.zeros(n, np.int8), np.zeros(n + 1, np.int64))

@@ -1,0 +1,290 @@
+"""Particle shifting (physics/shifting.py): the sums and the shift on a lattice, the advanced
+model's surface treatment, the effects rule, and the flows it is for: the Taylor-Green vortex
+(analytic, validation/data/taylor_green_2d_decay.csv), still water and the dam break."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphcore.analysis.disorder import spread
+from sphcore.analysis.study import front_error
+from sphcore.constants import FLUID
+from sphcore.flows import decay_rate
+from sphcore.physics import shifting
+from sphcore.physics.forces import interact
+from sphcore.scene import SceneError, load_scene
+from sphcore.solver import Run
+
+from .conftest import SCENES, reference, run_scene, still_tank
+
+TG = ["output.vtk=false"]
+
+
+def tg_run(tmp_path, overrides=(), name="r"):
+    return Run(load_scene(SCENES / "taylor_green_2d.yaml", [*TG, *overrides]), tmp_path / name)
+
+
+def sums_of(run):
+    """The Fickian pair-loop sums (grad C, div r) of the run's current state."""
+    st = run.stepper
+    st.sync()
+    interact(run.state, st.cells, st.nfluid, run.model.pair_terms(shift=run.model.shifting), st.rates)
+    return st.rates.shift_sums
+
+
+def test_off_is_never_computed(tmp_path, monkeypatch):
+    import sphcore.stepper as stepper
+
+    def forbidden(*a, **k):
+        raise AssertionError("shifting computed although the scene switches it off")
+
+    for f in ("fickian_shift", "advanced_shift", "add_ale"):
+        monkeypatch.setattr(stepper, f, forbidden)
+    r = tg_run(tmp_path, ["physics.shifting.model=none", "time.tmax=0.01", "time.output_interval=0.005"])
+    assert r.model.shifting is None and r.stepper.rates.shift_sums is None and r.stepper.shift_dr is None
+    assert "shift" not in r.state.aux and r.model.term_names()["shifting"] == "none"
+    r.run()
+    assert "shifting" not in r.stepper.timers
+    # each model allocates what it uses only: the sums for Fickian and ALE, the sorted shift for advanced
+    fick = tg_run(tmp_path, ["physics.shifting.model=fickian"], "f")
+    assert isinstance(fick.model.shifting, shifting.Fickian) and "shift" not in fick.state.aux
+    adv = tg_run(tmp_path, [], "a")
+    assert adv.stepper.rates.shift_sums is None and adv.state.aux["shift"].shape == (len(adv.state), 3)
+    assert tg_run(tmp_path, ["physics.shifting.ale=true"], "l").model.term_names()["shifting"] == "advanced+ale"
+
+
+def test_fickian_moves_a_displaced_particle_back(tmp_path):
+    # a periodic lattice at rest; one particle moved 0.2 dp towards +x: grad C points towards
+    # the crowded side, and the shift (A < 0) points back, |v| dt-scaled and clamped at 0.1 dp
+    fickian = ["physics.shifting.model=fickian", "physics.shifting.coefficient=null", "physics.shifting.free_surface_threshold=null"]
+    r = tg_run(tmp_path, [*fickian, "initial.flow=null"])
+    dp, h, st = r.model.dp, r.model.h, r.state
+    s = sums_of(r)
+    assert abs(np.median(s[:, 3]) - 2.0) < 0.1  # div r ~ dim in the bulk (1.99 on this lattice)
+    assert np.abs(s[:, :3]).max() < 1e-9  # a perfect lattice has no concentration gradient
+    i = int(np.argmin(np.hypot(st.pos[:, 0] - 0.51, st.pos[:, 1] - 0.51)))
+    ids = st.idp[i]
+    st.pos[i, 0] += 0.2 * dp
+    s = sums_of(r)
+    i = int(np.flatnonzero(st.idp == ids)[0])
+    assert s[i, 0] * h > 0.05 and abs(s[i, 1]) < 1e-9  # h dC/dx = 0.077 here
+    st.vel[:] = [1.0, 0.0, 0.0]
+    dt = 1e-3
+    dr = np.zeros((len(st), 3))
+    shifting.fickian_shift(r.model.shifting, dt, len(st), st.kind, st.vel, s, dr)
+    want = -2.0 * h * 1.0 * dt * s[i, 0]  # A h |v| dt dC/dx; the threshold scales it by (div r - 1.5)/(2 - 1.5)
+    scale = (s[i, 3] - 1.5) / 0.5
+    assert dr[i, 0] == pytest.approx(max(want * scale, -0.1 * dp), rel=1e-12) and dr[i, 0] < 0
+    shifting.fickian_shift(r.model.shifting, 1.0, len(st), st.kind, st.vel, s, dr)
+    assert dr[i, 0] == pytest.approx(-0.1 * dp)  # clamped
+
+
+# (scene, dp, top of the still fluid [m], the box away from the walls and the free x-face)
+SURFACES = {
+    "2D": ("hydrostatic_tank_2d", 0.05, 0.9, [(0.3, 1.7)]),
+    "3D": ("dambreak_3d", 0.05, 0.3, [(0.16, 0.24), (0.16, 0.51)]),
+}
+
+
+@pytest.mark.parametrize("case", SURFACES)
+def test_advanced_shifts_only_along_the_free_surface(tmp_path, case):
+    # still water at rest, disordered by 0.1 dp: the top layer is found as surface with the
+    # normal up, the bulk as interior; the top layer is shifted along the surface only, the bulk
+    # in any direction
+    scene, dp, top_z, box = SURFACES[case]
+    sc = load_scene(SCENES / f"{scene}.yaml", ["output.vtk=false", "physics.shifting.model=advanced"], dp=dp)
+    r = Run(sc, tmp_path / "r")
+    st, m = r.state, r.model
+    up = m.dim - 1
+    rng = np.random.default_rng(1)
+    fluid = st.kind == FLUID
+    st.pos[fluid, : m.dim] += rng.uniform(-0.1, 0.1, (fluid.sum(), m.dim)) * dp
+    r.stepper.sync()
+    work = shifting.advanced_work(len(st))
+    shifting.advanced_shift(m.shifting, m.kernel, st, r.stepper.cells, work)
+    gradc, normal, cls, touch, _ = work
+    fluid = st.kind == FLUID
+    inside = fluid.copy()
+    for d, (lo, hi) in enumerate(box):
+        inside &= (st.pos[:, d] > lo) & (st.pos[:, d] < hi)
+    top = inside & (st.pos[:, up] > top_z - dp)
+    deep = inside & (st.pos[:, up] < top_z - 3 * m.h)
+    assert top.sum() >= 4 and deep.sum() >= 4
+    assert (cls[top] == shifting.SURFACE).all() and (cls[deep] == shifting.INTERIOR).all()
+    assert normal[top, up].min() > 0.9
+    dr = st.aux["shift"]
+    along_normal = np.abs(np.einsum("ij,ij->i", dr[top], normal[top]))
+    along_surface = np.abs(dr[top, 0]).max()
+    print(
+        f"advanced {case}: surface shift along the normal {along_normal.max() / dp:.2e} dp, along the surface {along_surface / dp:.2e} dp"
+    )
+    assert along_normal.max() < 1e-12 * dp and along_surface > 1e-4 * dp
+    assert np.abs(dr[deep, up]).max() > 1e-4 * dp  # inside it also shifts vertically
+    assert np.abs(dr).max() <= 0.1 * dp + 1e-15
+
+
+@pytest.mark.parametrize("model", ["fickian", "advanced"])
+def test_3d_dambreak_steps_with_shifting(tmp_path, model):
+    s, st, mon = run_scene(
+        tmp_path, "dambreak_3d", ["time.tmax=0.1", "time.output_interval=0.05", f"physics.shifting.model={model}"], dp=0.05
+    )
+    assert sum(s.excluded.values()) == 0 and np.isfinite(st.pos.values).all()
+    assert float(mon.front.values[-1]) > 0.41  # the column has started to collapse
+
+
+def test_ale_terms_vanish_without_a_shift(tmp_path):
+    r = tg_run(tmp_path, ["physics.shifting.ale=true"])
+    st = r.stepper
+    st.sync()
+    r.state.aux["shift"][:] = 0.0
+    interact(r.state, st.cells, st.nfluid, r.model.pair_terms(shift=shifting.pair_term(r.model.shifting, r.state)), st.rates)
+    assert np.abs(st.rates.shift_sums).max() == 0.0
+    r.state.aux["shift"][:, 0] = 1e-5  # a uniform shift: the consistent div du is zero, the rest is the gradient
+    interact(r.state, st.cells, st.nfluid, r.model.pair_terms(shift=shifting.pair_term(r.model.shifting, r.state)), st.rates)
+    assert np.isfinite(st.rates.shift_sums).all() and np.abs(st.rates.shift_sums).max() > 0
+
+
+@pytest.mark.parametrize(
+    "key, value, words",
+    [
+        ("physics.shifting.ale", "true", "advanced model"),
+        ("physics.shifting.free_surface_threshold", "2.0", "not below 2"),
+        ("physics.shifting.coefficient", "2.0", "coefficient"),
+        ("physics.shifting.model", "lagrangian", "model"),
+    ],
+)
+def test_bad_shifting_options_are_refused(key, value, words):
+    with pytest.raises(SceneError) as e:
+        load_scene(
+            SCENES / "taylor_green_2d.yaml",
+            [f"physics.shifting.model={'fickian' if key.endswith('ale') else 'advanced'}", f"{key}={value}"],
+        )
+    assert "physics.shifting" in str(e.value) and words in str(e.value)
+
+
+def tg_errors(mon):
+    """Largest relative errors of max|u| and of the kinetic energy against the analytic decay."""
+    t = mon.time.values
+    b = decay_rate(0.01, 1.0)
+    eu = np.abs(mon.max_speed.values / np.exp(b * t) - 1).max()
+    ek = np.abs(mon.kinetic_energy.values / mon.kinetic_energy.values[0] / np.exp(2 * b * t) - 1).max()
+    return eu, ek
+
+
+def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
+    # Re = 100, L/dp = 50, t U/L = 0..2 (max|u| falls to 0.21 U): the gates are on the shifted run
+    ref = reference("taylor_green_2d_decay.csv")
+    assert ref["umax_over_U_Re100"][8] == pytest.approx(math.exp(decay_rate(0.01, 1.0) * 2.0), rel=1e-5)
+    figures = {}
+    for name, over in (("advanced", []), ("advanced+ale", ["physics.shifting.ale=true"]), ("none", ["physics.shifting.model=none"])):
+        sc = load_scene(SCENES / "taylor_green_2d.yaml", [*TG, *over])
+        run = Run(sc, tmp_path / name)
+        s = run.run()
+        mon = xr.open_dataset(tmp_path / name / "monitors.nc")
+        st = run.state
+        near, phi, _ = spread(run.model, st.pos, st.rho, st.mass, st.kind)
+        p = st.mass[st.kind == FLUID, None] * st.vel[st.kind == FLUID]
+        figures[name] = (*tg_errors(mon), near.std(), near.min(), np.abs(p.sum(0)).max() / np.abs(p).sum())
+        print(
+            f"Taylor-Green Re 100, L/dp 50, {name}: max|u| error {figures[name][0]:.4f}, KE error {figures[name][1]:.4f}; "
+            f"nearest-neighbour distance spread {near.std():.3f} dp (min {near.min():.3f}); "
+            f"net momentum {figures[name][4]:.1e} of sum m|v|; {s.steps} steps"
+        )
+        assert sum(s.excluded.values()) == 0
+        assert (st.status[st.kind == FLUID] == 0).sum() == 2500  # every particle, so all the mass, stays in the run
+    eu, ek, spread_dp, nearest, momentum = figures["advanced"]
+    assert eu < 0.02 and ek < 0.04
+    # shifting keeps the particles evenly spread (measured: spread 0.053 dp against 0.099 dp,
+    # closest pair 0.79 dp against 0.53 dp)
+    assert spread_dp < 0.6 * figures["none"][2] and nearest > 0.7 > figures["none"][3]
+    assert momentum < 1e-10  # no ALE: shifting moves particles, not momentum
+    # the ALE terms are not antisymmetric in a and b: they change the momentum by their own order
+    # (measured 9.4e-11 of sum m|v| after 2 L/U, against 8e-17 without them), and the vortex
+    # decays within 3% / 5% (measured 2.3% / 4.2%)
+    assert figures["advanced+ale"][4] < 1e-8 and figures["advanced+ale"][0] < 0.03 and figures["advanced+ale"][1] < 0.05
+    assert figures["none"][0] > 0.2  # without shifting the vortex falls apart (a test that can fail)
+
+
+@pytest.mark.parametrize("model", ["fickian", "advanced"])
+def test_still_water_stays_still_with_shifting(shared_runs, model):
+    # the DBC tank of test_validation (20 layers, 5 sqrt(H/g)) with and without shifting
+    dp = 0.045
+    runs = {m: still_tank(shared_runs, [f"physics.shifting.model={m}"] if m != "none" else []) for m in ("none", model)}
+    figures = {}
+    for m, (s, st, mon) in runs.items():
+        late = mon.time.values > mon.time.values[-1] - 0.3
+        fluid = st.kind.values == FLUID
+        top = float(np.sort(st.pos.values[-1, fluid, 1])[-40:].mean())  # the top layer of the 2 m wide tank
+        figures[m] = (float(mon.kinetic_energy.values[late].mean()), top, float(mon.eta_mid.values[late].mean()))
+        assert sum(s.excluded.values()) == 0
+    (ke0, top0, eta0), (ke, top, eta) = figures["none"], figures[model]
+    print(
+        f"still water, {model} shifting: late KE {ke:.3e} J/m against {ke0:.3e} unshifted ({ke / ke0:.2f} x); "
+        f"top layer {(top - top0) / dp:+.4f} dp and surface gauge {(eta - eta0) / dp:+.4f} dp from the unshifted run"
+    )
+    assert ke < 2.0 * ke0
+    assert abs(top - top0) < 0.1 * dp and abs(eta - eta0) < 0.1 * dp
+
+
+@pytest.mark.parametrize("model", ["fickian", "advanced"])
+def test_dambreak_front_with_shifting(tmp_path, model):
+    # the gate of test_validation.test_dambreak_front_coarse, with shifting on
+    s, st, mon = run_scene(
+        tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005", f"physics.shifting.model={model}"], dp=0.04
+    )
+    err = front_error(mon.time.values, mon.front.values)
+    print(f"dam break dp = 0.04, {model} shifting: front error {err:.3f} (best time shift up to T = 0.2)")
+    assert err < 0.10
+    assert sum(s.excluded.values()) == 0
+
+
+def wake_box(st, box=((0.3, 0.5), (0.1, 0.3))):
+    """Mean transverse velocity [m/s] of the fluid in the box behind the cylinder at each output,
+    and the mean streamwise speed of all fluid."""
+    fl = st.kind.values == FLUID
+    p, v = st.pos.values[:, fl], st.vel.values[:, fl]
+    inside = (p[..., 0] > box[0][0]) & (p[..., 0] < box[0][1]) & (p[..., 1] > box[1][0]) & (p[..., 1] < box[1][1])
+    return (v[..., 1] * inside).sum(1) / inside.sum(1), v[..., 0].mean(1)
+
+
+@pytest.mark.slow
+def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
+    # cylinder_wake_2d (Re ~ 100 on D and the mean speed, D/dp = 10) for 25 D/U, with and without
+    # Fickian shifting; after 20 D/U: the smallest kernel sum of the fluid against its median
+    # (a void), the closest pair of particles (clustering), and the wake's frequency from the
+    # mean transverse velocity behind the cylinder
+    D, nu = 0.1, 1.0e-3
+    figures = {}
+    for model in ("fickian", "none"):
+        sc = load_scene(
+            SCENES / "cylinder_wake_2d.yaml", [*TG, f"physics.shifting.model={model}", "time.tmax=2.5", "time.output_interval=0.02"]
+        )
+        run = Run(sc, tmp_path / model)
+        s = run.run()
+        assert sum(s.excluded.values()) == 0
+        st = xr.open_dataset(tmp_path / model / "state.nc")
+        t = st.time.values
+        worst = (np.inf, None, np.inf)
+        for k in np.flatnonzero(t >= 20 * D / 1.0 - 1e-9):
+            near, phi, where = spread(run.model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
+            ratio = float(phi.min() / np.median(phi))
+            worst = (min(worst[0], ratio), where[np.argmin(phi), :2] if ratio < worst[0] else worst[1], min(worst[2], float(near.min())))
+        vy, U = wake_box(st)
+        late = t > 1.0
+        x = vy[late] - vy[late].mean()
+        spec = np.abs(np.fft.rfft(x * np.hanning(len(x))))
+        f = np.fft.rfftfreq(len(x), t[1] - t[0])
+        j = int(np.argmax(spec[1:])) + 1
+        Re = float(U[late].mean()) * D / nu
+        figures[model] = worst
+        print(
+            f"cylinder wake, {model}: Re {Re:.0f}; after 20 D/U kernel sum down to {worst[0]:.3f} of the median at "
+            f"{np.round(worst[1], 3).tolist()} m (cylinder at [0.2, 0.2]), closest pair {worst[2]:.2f} dp; "
+            f"wake v std {x.std():.3f} m/s, peak {f[j]:.2f} Hz: St {f[j] * D / U[late].mean():.3f} "
+            f"(peak {spec[j] / np.median(spec[1:]):.0f} x the median of the spectrum)"
+        )
+        assert 70 < Re < 140
+    assert figures["fickian"][0] > 0.8  # no void
+    assert figures["fickian"][2] > 0.5 > figures["none"][2]  # the unshifted particles pair up, the shifted ones do not
