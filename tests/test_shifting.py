@@ -228,6 +228,7 @@ def test_still_water_stays_still_with_shifting(shared_runs, model):
     assert abs(top - top0) < 0.1 * dp and abs(eta - eta0) < 0.1 * dp
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["fickian", "advanced"])
 def test_dambreak_front_with_shifting(tmp_path, model):
     # the gate of test_validation.test_dambreak_front_coarse, with shifting on
