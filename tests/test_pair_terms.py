@@ -62,8 +62,8 @@ class Pairs:
         """(ace, drho, vdt, npen) of the pair loop with these terms (npen only with nopen)."""
         n = len(self.rho)
         rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan) if nopen else None, None)
-        interact(self, self.cells, self.nfluid, Terms(self.kernel, visc, ddt, tensile, walls), rates)
-        return rates
+        interact(self, self.cells, self.nfluid, Terms(self.kernel, visc, ddt, tensile, walls, None), rates)
+        return rates.ace, rates.drho, rates.vdt, rates.npen
 
     def pair(self, a, b):
         """r_ab, |r|, v_ab, W, F of the given particles a and b."""

@@ -125,6 +125,7 @@ def test_advanced_shifts_only_along_the_free_surface(tmp_path, case):
     assert np.abs(dr).max() <= 0.1 * dp + 1e-15
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["fickian", "advanced"])
 def test_3d_dambreak_steps_with_shifting(tmp_path, model):
     s, st, mon = run_scene(
@@ -173,12 +174,14 @@ def tg_errors(mon):
     return eu, ek
 
 
-def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
-    # Re = 100, L/dp = 50, t U/L = 0..2 (max|u| falls to 0.21 U): the gates are on the shifted run
+def taylor_green_figures(tmp_path, runs):
+    """Per named run of the Taylor-Green scene (its overrides): the max|u| and KE errors, the
+    spread and minimum of the nearest-neighbour distance [dp] and the net momentum over sum m|v|
+    at the end."""
     ref = reference("taylor_green_2d_decay.csv")
     assert ref["umax_over_U_Re100"][8] == pytest.approx(math.exp(decay_rate(0.01, 1.0) * 2.0), rel=1e-5)
     figures = {}
-    for name, over in (("advanced", []), ("advanced+ale", ["physics.shifting.ale=true"]), ("none", ["physics.shifting.model=none"])):
+    for name, over in runs.items():
         sc = load_scene(SCENES / "taylor_green_2d.yaml", [*TG, *over])
         run = Run(sc, tmp_path / name)
         s = run.run()
@@ -194,17 +197,28 @@ def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
         )
         assert sum(s.excluded.values()) == 0
         assert (st.status[st.kind == FLUID] == 0).sum() == 2500  # every particle, so all the mass, stays in the run
+    return figures
+
+
+def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
+    # Re = 100, L/dp = 50, t U/L = 0..2 (max|u| falls to 0.21 U): the gates are on the shifted run
+    figures = taylor_green_figures(tmp_path, {"advanced": [], "none": ["physics.shifting.model=none"]})
     eu, ek, spread_dp, nearest, momentum = figures["advanced"]
     assert eu < 0.02 and ek < 0.04
     # shifting keeps the particles evenly spread (measured: spread 0.053 dp against 0.099 dp,
     # closest pair 0.79 dp against 0.53 dp)
     assert spread_dp < 0.6 * figures["none"][2] and nearest > 0.7 > figures["none"][3]
     assert momentum < 1e-10  # no ALE: shifting moves particles, not momentum
+    assert figures["none"][0] > 0.2  # without shifting the vortex falls apart (a test that can fail)
+
+
+@pytest.mark.slow
+def test_taylor_green_with_the_ale_terms(tmp_path):
+    figures = taylor_green_figures(tmp_path, {"advanced+ale": ["physics.shifting.ale=true"]})
     # the ALE terms are not antisymmetric in a and b: they change the momentum by their own order
     # (measured 9.4e-11 of sum m|v| after 2 L/U, against 8e-17 without them), and the vortex
     # decays within 3% / 5% (measured 2.3% / 4.2%)
     assert figures["advanced+ale"][4] < 1e-8 and figures["advanced+ale"][0] < 0.03 and figures["advanced+ale"][1] < 0.05
-    assert figures["none"][0] > 0.2  # without shifting the vortex falls apart (a test that can fail)
 
 
 @pytest.mark.parametrize("model", ["fickian", "advanced"])
