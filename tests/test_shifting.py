@@ -221,7 +221,7 @@ def test_taylor_green_with_the_ale_terms(tmp_path):
     assert figures["advanced+ale"][4] < 1e-8 and figures["advanced+ale"][0] < 0.03 and figures["advanced+ale"][1] < 0.05
 
 
-@pytest.mark.parametrize("model", ["fickian", "advanced"])
+@pytest.mark.parametrize("model", ["fickian", pytest.param("advanced", marks=pytest.mark.slow)])
 def test_still_water_stays_still_with_shifting(shared_runs, model):
     # the DBC tank of test_validation (20 layers, 5 sqrt(H/g)) with and without shifting
     dp = 0.045
