@@ -112,9 +112,11 @@ properties:
       shifting:
         description: >-
           particle shifting: moves fluid particles down the gradient of the particle concentration so that they
-          stay evenly spread. fickian (Lind et al. 2012) for internal flows and flows past obstacles; advanced
-          (DualSPHysics ShiftingAdv, after Sun et al.) shifts only tangentially near a free surface and never in
-          the splash, for free-surface flows. Off (none) is never computed. Figures in README, section Shifting.
+          stay evenly spread. fickian (Lind et al. 2012): cheap, scales with |v| so it does nothing where the
+          flow stagnates; advanced (DualSPHysics ShiftingAdv, after Sun et al.): shifts only tangentially near a
+          free surface and never in the splash, for free-surface flows and impacts, and, with a larger
+          coefficient and free_surface_threshold 0, for internal flows with stagnation points. Off (none) is
+          never computed. Figures in README, section Particle shifting.
         type: object
         additionalProperties: false
         default: {}
