@@ -65,6 +65,22 @@ def test_t_plus_t_resumed_equals_2t(tmp_path):
     same(two / "state.nc", one / "state.nc")
 
 
+def test_resume_with_advanced_shifting_and_ale(tmp_path):
+    # the advanced shift lives in the state between predictor and corrector (aux "shift"), the
+    # ALE terms read it: T + T resumed equals 2T with both on
+    scene = str(SCENES / "dambreak_2d.yaml")
+    shift = ["--set", "physics.shifting.model=advanced", "--set", "physics.shifting.ale=true"]
+    two = tmp_path / "two"
+    r = sphcore("run", scene, "--out", str(two), *ARGS, *shift, "--set", "time.tmax=0.1")
+    assert r.returncode == 0, r.stderr
+    one = tmp_path / "one"
+    assert sphcore("run", scene, "--out", str(one), *ARGS, *shift, "--set", "time.tmax=0.05").returncode == 0
+    r = sphcore("run", "--resume", str(one), "--threads", "2", "--quiet", "--set", "time.tmax=0.1")
+    assert r.returncode == 0, r.stderr
+    same(two / "state.nc", one / "state.nc")
+    same(two / "monitors.nc", one / "monitors.nc")
+
+
 def test_resume_with_mdbc_and_moving_walls(tmp_path):
     # the sloshing tank: mDBC slip 2 + no-penetration, the tank in motion; its normals, reference
     # positions and wall accelerations travel in the checkpoint
