@@ -303,3 +303,25 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
         assert 70 < Re < 140
     assert figures["fickian"][0] > 0.8  # no void
     assert figures["fickian"][2] > 0.5 > figures["none"][2]  # the unshifted particles pair up, the shifted ones do not
+
+
+@pytest.mark.slow
+def test_shifting_restores_a_disordered_poiseuille_flow(tmp_path):
+    # start-up Poiseuille (mDBC slip 2, L/40) with its fluid drawn 0.2 dp out of place: without
+    # shifting the disorder lowers the friction and the centreline runs fast; advanced shifting
+    # brings it back to the ordered lattice's value (measured at t = 0.8 s: +2.7%, +1.7% Fickian,
+    # +0.01% advanced against the ordered run)
+    def centreline(model, jitter):
+        over = ["time.output_interval=0.0225", "boundary.default.method=mdbc", "boundary.default.slip=2", "time.tmax=0.8"]
+        sc = load_scene(SCENES / "poiseuille_2d.yaml", [*TG, *over, f"physics.shifting.model={model}"])
+        run = Run(sc, tmp_path / f"{model}-{jitter}")
+        fluid = run.state.kind == FLUID
+        run.state.pos[fluid, :2] += np.random.default_rng(3).uniform(-jitter, jitter, (fluid.sum(), 2)) * sc.dp
+        run.run()
+        mon = xr.open_dataset(tmp_path / f"{model}-{jitter}" / "monitors.nc")
+        return float(np.interp(0.8, mon.time.values, mon.u_centre_x.values))
+
+    ordered = centreline("none", 0.0)
+    err = {m: centreline(m, 0.2) / ordered - 1 for m in ("none", "fickian", "advanced")}
+    print("disordered Poiseuille, centreline at t = 0.8 s against the ordered run: " + ", ".join(f"{m} {e:+.4f}" for m, e in err.items()))
+    assert err["none"] > 0.02 and abs(err["advanced"]) < 0.01 and abs(err["fickian"]) < err["none"]
