@@ -118,8 +118,9 @@ class Stepper:
         return self._tick("forces", t0)
 
     def _shifting(self, dt, t0, position=True):
-        """With shifting on: add the ALE terms at dt [s] to the rates and, for the position
-        update (`position`), return the shift of the step; None without shifting."""
+        """With shifting on, add the ALE terms at dt [s] to the rates and, for the position update
+        (`position`), compute the Fickian shift. Returns (the shift of the step (N, 3) [m], or
+        None without shifting; the clock after it)."""
         sh, r, n = self.model.shifting, self.rates, self.n_active()
         if sh is None:
             return None, t0
