@@ -5,7 +5,8 @@
 # shifting the particles pair up in the wake (closest pair 0.1 dp) and the wake sheds strongly
 # (St 0.25); with Fickian shifting they stay spread (kernel sum >= 0.97 of the median, closest
 # pair 0.7 dp), but the wake hardly sheds and the mean flow slows (Re 100 -> 68 over 50 D/U),
-# at D/dp = 20 as at 10: a fault of shifting past a no-slip body that is not yet found (README).
+# at D/dp = 20 as at 10; with slip 1 or DBC walls it holds its speed: shifting with slip 2
+# around a body is at fault, why is not yet found (README, section Particle shifting).
 name: cylinder_wake_2d
 description: periodic channel past a no-slip cylinder at Re ~ 100 (mDBC slip 2), Fickian shifting
 dim: 2
