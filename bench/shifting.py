@@ -90,9 +90,9 @@ def cost(steps, repeat, out):
 def accuracy(out):
     b = decay_rate(0.01, 1.0)
     print("\nTaylor-Green vortex, Re 100, L/dp 50, t U/L = 0..2 (errors: largest over the outputs)")
-    for name, over in TG_RUNS.items():
+    for k, (name, over) in enumerate(TG_RUNS.items()):
         sc = load_scene(ROOT / "config" / "scenes" / "taylor_green_2d.yaml", ["output.vtk=false", *over])
-        d = Path(out) / f"tg-{len(over)}-{abs(hash(name))}"
+        d = Path(out) / f"tg-{k}"
         run = Run(sc, d)
         t0 = time.perf_counter()
         run.run()

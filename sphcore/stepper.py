@@ -45,7 +45,8 @@ class Stepper:
             self.shift_work = advanced_work(n)
         elif sh is not None:
             self.shift_dr = np.zeros((n, 3))
-        sums = np.zeros((n, 4)) if isinstance(sh, Fickian) or getattr(sh, "ale", False) else None
+        self.ale = bool(getattr(sh, "ale", False))  # the advanced model's ALE terms are on
+        sums = np.zeros((n, 4)) if isinstance(sh, Fickian) or self.ale else None
         self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None, sums)
         self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
         self.cells = None
@@ -124,7 +125,7 @@ class Stepper:
         sh, r, n = self.model.shifting, self.rates, self.n_active()
         if sh is None:
             return None, t0
-        if getattr(sh, "ale", False):
+        if self.ale:
             add_ale(n, self.state.kind, r.ace, r.drho, r.shift_sums, 1.0 / dt)
         if position and isinstance(sh, Fickian):
             fickian_shift(sh, dt, n, self.state.kind, self.state.vel, r.shift_sums, self.shift_dr)

@@ -38,7 +38,7 @@ def _measure(kernel, pos, vol, cells, near, phi):
 def spread(model, pos, rho, mass, kind, status=None):
     """(s, phi, where): per active fluid particle the nearest-neighbour distance in dp, the kernel
     sum, and the particles' positions (M, 3) [m], for arrays of one snapshot (pos (N, 2 or 3))."""
-    pos = np.zeros((len(rho), 3)) + np.pad(pos, ((0, 0), (0, 3 - pos.shape[1])))
+    pos = np.pad(np.asarray(pos, float), ((0, 0), (0, 3 - pos.shape[1])))
     active = np.ones(len(rho), bool) if status is None else status == ACTIVE
     order, cells = sort_by_cell(pos, active, model.grid)
     p, vol, k = pos[order], (mass / rho)[order], kind[order]
