@@ -12,3 +12,7 @@ OUT_POS = 2  # position left the domain
 OUT_MOVE = 3  # moved more than 0.9 cell in one step
 
 STATUS_NAMES = {ACTIVE: "active", OUT_RHO: "density out of limits", OUT_POS: "left the domain", OUT_MOVE: "moved over 0.9 cell in one step"}
+# the slots of an open boundary's particle pool (openbc/): neither counts as an exclusion
+LEFT = 4  # left through an open boundary (the slot is free for the zone to reuse)
+FREE = 5  # a free slot, never used yet
+EXCLUDED = (OUT_RHO, OUT_POS, OUT_MOVE)

@@ -12,6 +12,9 @@ docs/physics.md §10) is replaced in the corrector / Verlet update by v^n_d + np
 moves by dt times that velocity along it (the force-based update of that component is dropped).
 Particle shifting (physics/shifting.py) adds its displacement to the corrector's / Verlet's
 position update of fluid particles.
+Buffer particles of open boundaries (openbc/; zone[i] >= 0, `zone` None without zones) keep
+the velocity and density their zone gives them and move at that velocity, x^{n+1} = x^n + dt v;
+they are never excluded (their zone removes them when they leave at its back).
 After each full step fluid particles are excluded (status set, velocity zeroed) when their
 density leaves [rho_min, rho_max], they leave the domain or they move over 0.9 cell; the
 symplectic predictor already excludes a particle whose half-step density leaves the limits.
@@ -40,12 +43,17 @@ def _exclude(i, vel, status, code):
     vel[i, 2] = 0.0
 
 
-@jit
-def _finish(i, pos, vel, rho, status, lim, move2):
-    """Wrap a fluid particle along periodic axes, then exclude it if it broke a limit."""
+@jit(inline="always")
+def _wrap(i, pos, lim):
     for d in range(3):
         if lim.period[d] != 0.0:
             pos[i, d] = lim.lo[d] + (pos[i, d] - lim.lo[d]) % lim.period[d]
+
+
+@jit
+def _finish(i, pos, vel, rho, status, lim, move2):
+    """Wrap a fluid particle along periodic axes, then exclude it if it broke a limit."""
+    _wrap(i, pos, lim)
     code = ACTIVE
     if rho[i] < lim.rho_min or rho[i] > lim.rho_max:
         code = OUT_RHO
@@ -59,15 +67,26 @@ def _finish(i, pos, vel, rho, status, lim, move2):
         _exclude(i, vel, status, code)
 
 
+@jit(inline="always")
+def _is_buffer(zone, i):
+    return zone is not None and zone[i] >= 0
+
+
 @pjit
-def symplectic_predict(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0):
+def symplectic_predict(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, zone):
     """Store the state at n in pos0, vel0, rho0 and advance the first n particles to n+1/2;
-    fluid whose half-step density leaves the limits is excluded where it stands."""
+    fluid whose half-step density leaves the limits is excluded where it stands. zone: the
+    open-boundary zone of each particle (-1: none) or None."""
     hdt = 0.5 * dt
     for i in prange(n):
         rho0[i] = rho[i]
         r = rho[i] + hdt * drho[i]
-        if kind[i] == FLUID:
+        if _is_buffer(zone, i):
+            for d in range(3):
+                pos0[i, d] = pos[i, d]
+                vel0[i, d] = vel[i, d]
+                pos[i, d] += hdt * vel[i, d]
+        elif kind[i] == FLUID:
             rho[i] = r
             for d in range(3):
                 pos0[i, d] = pos[i, d]
@@ -83,14 +102,18 @@ def symplectic_predict(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
 
 
 @pjit
-def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen, shift):
+def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen, shift, zone):
     """Advance the first n particles from n to n+1 with the forces at n+1/2; exclude.
     npen: no-penetration corrections (N, 3) or None; shift: the shifting displacement (N, 3)
-    [m] or None."""
+    [m] or None; zone: as in symplectic_predict."""
     for i in prange(n):
         eps = -drho[i] / rho[i] * dt
         r = rho0[i] * (2.0 - eps) / (2.0 + eps)
-        if kind[i] == FLUID:
+        if _is_buffer(zone, i):
+            for d in range(3):
+                pos[i, d] = pos0[i, d] + dt * vel[i, d]
+            _wrap(i, pos, lim)
+        elif kind[i] == FLUID:
             rho[i] = r
             move2 = 0.0
             for d in range(3):
@@ -110,17 +133,22 @@ def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
 
 
 @pjit
-def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen, shift):
+def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen, shift, zone):
     """One Verlet step of the first n particles (Euler form when `euler`); exclude.
     npen: no-penetration corrections (N, 3) or None; shift: the shifting displacement (N, 3)
-    [m] or None."""
+    [m] or None; zone: as in symplectic_predict."""
     for i in prange(n):
         if euler:
             r = rho[i] + dt * drho[i]
         else:
             r = rho_m1[i] + 2.0 * dt * drho[i]
         rho_m1[i] = rho[i]
-        if kind[i] == FLUID:
+        if _is_buffer(zone, i):
+            for d in range(3):
+                vel_m1[i, d] = vel[i, d]
+                pos[i, d] += dt * vel[i, d]
+            _wrap(i, pos, lim)
+        elif kind[i] == FLUID:
             rho[i] = r
             move2 = 0.0
             for d in range(3):

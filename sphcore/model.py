@@ -10,12 +10,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .boundary.conditions import uses_mdbc
-from .constants import FLUID
+from .constants import FLUID, FREE
 from .flows import FLOWS
 from .geometry.build import build_particles
 from .integrators import Limits
 from .kernels import evaluate, make_kernel
 from .neighbours import Grid, make_grid
+from .openbc.zones import add_zones
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from .physics.forces import Tensile, Terms
@@ -68,6 +69,7 @@ class Model:
             "shifting": type(self.shifting).__name__.lower() + ("+ale" if getattr(self.shifting, "ale", False) else "")
             if self.shifting
             else "none",
+            "open_boundaries": ", ".join(z.name for z in self.scene.zones) or "none",
         }
 
 
@@ -172,15 +174,25 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
 def fresh_state(scene: Scene):
     """The state of a new run: the scene's particles, at rest unless a shape or the scene's
     initial flow gives them a velocity, with the scene's initial density (hydrostatic by
-    default) plus the flow's pressure."""
+    default) plus the flow's pressure. With open boundaries, each zone's buffer particles and
+    slots follow the scene's particles (openbc/zones.py), with aux arrays `zone` and `serial`."""
     parts = build_particles(scene)
-    model = make_model(scene, parts.pos, parts.kind)
-    rho = initial_density(model, parts.pos, parts.kind, scene.initial.density)
-    vel = parts.vel
+    pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
+    if scene.zones:
+        pool = add_zones(scene.zones, scene, pos, vel, kind, mk, scene.raw["open_boundaries"]["capacity"])
+        pos, vel, kind, mk = pool.pos, pool.vel, pool.kind, pool.mk
+    placed = kind if pool is None else np.where(pool.status == FREE, -1, kind)  # free slots hold no fluid
+    model = make_model(scene, pos[placed != -1], kind[placed != -1])
+    rho = initial_density(model, pos, placed, scene.initial.density)
     flow = scene.initial.flow
     if flow is not None:  # its velocity, and its pressure on top of the initial density's
-        fluid = parts.kind == FLUID
-        v, p = FLOWS[flow["type"]](parts.pos[fluid], float(flow["speed"]), float(flow["length"]), scene.rho0)
+        fluid = kind == FLUID
+        v, p = FLOWS[flow["type"]](pos[fluid], float(flow["speed"]), float(flow["length"]), scene.rho0)
         vel[fluid] = v
         rho[fluid] = density(model.eos, pressure(model.eos, rho[fluid], np.empty(len(p))) + p)
-    return State.from_particles(parts.pos, vel, rho, model.mass, parts.kind, parts.mk)
+    st = State.from_particles(pos, vel, rho, model.mass, kind, mk)
+    if pool is not None:
+        st.status = pool.status
+        st.aux["zone"] = pool.zone
+        st.aux["serial"] = st.idp.copy()
+    return st

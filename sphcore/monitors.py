@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from .analysis import gauges as gauge_ops
-from .constants import ACTIVE, FLUID
+from .constants import ACTIVE, EXCLUDED, FLUID
+from .openbc.boundaries import monitor_names
 
 # the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones
 BASE_UNITS = {
@@ -24,22 +25,30 @@ INTEGER = ("fluid_count", "excluded_count", "step")
 
 def measure(state, cells, model, dt, step) -> dict:
     """Kinetic energy [J or J/m], max |v| [m/s], mean fluid density [kg/m^3], fluid and excluded
-    counts, the last dt [s] and step, and every gauge of the scene, of a cell-sorted state."""
+    counts (of the fluid outside open-boundary zones), the last dt [s] and step, and every gauge of the scene, of a cell-sorted state."""
     st = state
-    fl = (st.kind == FLUID) & (st.status == ACTIVE)
+    fl = fluid_mask(st)
     v2 = (st.vel[fl] ** 2).sum(1)
     out = {
         "kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
         "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
         "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
         "fluid_count": int(fl.sum()),
-        "excluded_count": int((st.status != ACTIVE).sum()),
+        "excluded_count": int(np.isin(st.status, EXCLUDED).sum()),
         "dt": dt,
         "step": step,
     }
     for g in model.scene.gauges:
         out.update(gauge_values(g, st, cells, model))
     return out
+
+
+def fluid_mask(state):
+    """The active fluid particles, without the buffer particles of open boundaries."""
+    fl = (state.kind == FLUID) & (state.status == ACTIVE)
+    if "zone" in state.aux:
+        fl &= state.aux["zone"] < 0
+    return fl
 
 
 def gauge_values(g, state, cells, model) -> dict:
@@ -61,7 +70,7 @@ def gauge_values(g, state, cells, model) -> dict:
         )
         return {name: float(z[0])}
     ax = "xyz".index(g["axis"])
-    fl = (st.kind == FLUID) & (st.status == ACTIVE)
+    fl = fluid_mask(st)
     return {name: float(st.pos[fl, ax].max()) if fl.any() else math.nan}
 
 
@@ -75,4 +84,6 @@ def monitor_series(model) -> dict:
                 series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", "m/s")
         else:
             series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
+    for name, (dtype, unit) in monitor_names(model.scene.zones, model.dim).items() if model.scene.zones else ():
+        series[name] = (("time",), dtype, unit)
     return series

@@ -17,6 +17,7 @@ import jsonschema
 import yaml
 
 from .errors import SceneError
+from .openbc.zones import zones_of
 from .scene_checks import AXES, check
 
 
@@ -197,6 +198,7 @@ class Scene:
     output: Output
     raw: dict = field(repr=False)
     steady: Steady | None = None
+    zones: list = field(default_factory=list)  # open-boundary zones (openbc.zones.Zone)
 
     @property
     def h(self) -> float:
@@ -307,4 +309,5 @@ def _build(d: dict, src) -> Scene:
         output=Output(**d["output"]),
         raw=d,
         steady=Steady(**d["steady"]) if "steady" in d else None,
+        zones=zones_of(d, src),
     )

@@ -122,6 +122,9 @@ def check(d: dict, src):
         known = {"kinetic_energy", "max_speed", "mean_density", "fluid_count"}
         for gsp in d["gauges"]:
             known |= {f"{gsp['name']}_{a}" for a in AXES[:dim]} if gsp["type"] == "velocity" else {gsp["name"]}
+        if d.get("open_boundaries"):
+            known |= {"created", "removed", "buffer_count", "fluid_volume"}
+            known |= {f"{w}_{z['name']}" for z in d["open_boundaries"]["zones"] for w in ("inflow", "outflow")}
         for j, q in enumerate(d["steady"]["quantities"]):
             if q not in known:
                 raise SceneError(

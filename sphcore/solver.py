@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from . import callbacks as cb
-from .constants import ACTIVE, FLUID, STATUS_NAMES
+from .constants import ACTIVE, EXCLUDED, FLUID, STATUS_NAMES
 from .io import checkpoint as ckpt
 from .io.lock import RunLock
 from .io.run_files import RunFiles, file_attrs, read_initial
@@ -148,6 +148,8 @@ class Run:
         s = self.stepper
         s.sync()
         mon = measure(s.state, s.cells, s.model, s.dt, s.step)
+        if s.open is not None:
+            mon.update(s.open.monitors(s.state, s.t))
         self.files.write(s.t, s.state, mon)
         self.history.append((s.t, mon))
         self.next_out += self.scene.output_interval
@@ -207,8 +209,10 @@ class Run:
     def _count_exclusions(self):
         st = self.state
         if np.count_nonzero(st.status) == sum(self.excluded.values()):
+            return  # no change (without open boundaries, every nonzero status is an exclusion)
+        counts = np.bincount(st.status, minlength=len(STATUS_NAMES) + 2)
+        if counts[list(EXCLUDED)].sum() == sum(self.excluded.values()):
             return
-        counts = np.bincount(st.status, minlength=len(STATUS_NAMES))
         self.excluded = Counter({STATUS_NAMES[k]: int(counts[k]) for k in STATUS_NAMES if k != ACTIVE and counts[k]})
 
     def summary(self, complete) -> Summary:

@@ -16,11 +16,12 @@ from collections import Counter
 import numpy as np
 
 from .boundary.walls import make_walls
-from .constants import ACTIVE
+from .constants import ACTIVE, FREE
 from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
 from .model import Model, make_model
 from .motion import make_motions
 from .neighbours import sort_by_cell
+from .openbc.boundaries import OpenBoundaries
 from .physics.eos import pressure
 from .physics.forces import Rates, count_fluid, interact
 from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term
@@ -31,8 +32,9 @@ class Stepper:
     None or motion.Motions. `timing` turns the per-term timers on (a run leaves the first,
     compiling step untimed)."""
 
-    def __init__(self, model: Model, state, walls=None, motions=None, t=0.0):
+    def __init__(self, model: Model, state, walls=None, motions=None, t=0.0, open_boundaries=None):
         self.model, self.state, self.walls, self.motions = model, state, walls, motions
+        self.open = open_boundaries  # openbc.boundaries.OpenBoundaries or None
         self.integrator = model.scene.time.integrator
         state.for_integrator(self.integrator)
         n = len(state)
@@ -67,11 +69,14 @@ class Stepper:
             "dt_next": self.dt_next,
             "dt_min_hits": self.dt_min_hits,
             "timers": dict(self.timers),
+            **({"open_boundaries": self.open.clock()} if self.open is not None else {}),
         }
 
     def set_clock(self, c: dict):
         self.t, self.step, self.dt, self.dt_next = float(c["t"]), int(c["step"]), float(c["dt"]), c["dt_next"]
         self.dt_min_hits, self.timers = int(c["dt_min_hits"]), Counter(c["timers"])
+        if self.open is not None:
+            self.open.set_clock(c["open_boundaries"])
 
     def n_active(self) -> int:
         """Active particles (they come first in the sorted order)."""
@@ -102,11 +107,18 @@ class Stepper:
         return t1
 
     def _forces(self, t0, first=True):
-        """Sort, walls, (first of a step: the advanced shift), pair loop from the clock reading
-        t0; returns the clock after them."""
-        st, m = self.state, self.model
+        """(First of a step: the open boundaries' crossings), sort, (first: the buffer values),
+        walls, (first: the advanced shift), pair loop from the clock reading t0; returns the
+        clock after them."""
+        st, m, ob = self.state, self.model, self.open
+        if first and ob is not None:
+            ob.classify(st)
+            t0 = self._tick("open_boundaries", t0)
         self._sort()
         t0 = self._tick("neighbours", t0)
+        if first and ob is not None:
+            ob.impose(st, self.cells, self.t)
+            t0 = self._tick("open_boundaries", t0)
         walls = None
         if self.walls is not None:
             self.walls.update(st, self.cells, first)
@@ -116,6 +128,8 @@ class Stepper:
             advanced_shift(m.shifting, m.kernel, st, self.cells, self.shift_work)
             t0 = self._tick("shifting", t0)
         interact(st, self.cells, self.nfluid, m.pair_terms(walls, pair_term(m.shifting, st)), self.rates)
+        if ob is not None:
+            ob.calm(self.n_active(), st.aux["zone"], self.rates.ace, st.aux.get("shift") if first else None)
         return self._tick("forces", t0)
 
     def _shifting(self, dt, t0, position=True):
@@ -129,6 +143,8 @@ class Stepper:
             add_ale(n, self.state.kind, r.ace, r.drho, r.shift_sums, 1.0 / dt)
         if position and isinstance(sh, Fickian):
             fickian_shift(sh, dt, n, self.state.kind, self.state.vel, r.shift_sums, self.shift_dr)
+            if self.open is not None:
+                self.open.calm(n, self.state.aux["zone"], r.ace, self.shift_dr)
         return self.shift_dr, self._tick("shifting", t0)
 
     def _time_step(self):
@@ -150,6 +166,9 @@ class Stepper:
         st, r = self.state, self.rates
         return self.n_active(), st.pos, st.vel, st.rho, st.kind, st.status, r.ace, r.drho, self.model.limits
 
+    def _zone(self):
+        return self.state.aux["zone"] if self.open is not None else None
+
     def advance(self):
         """One full time step."""
         st, m, r = self.state, self.model, self.rates
@@ -161,7 +180,7 @@ class Stepper:
             # the step after the first uses the smaller dt of the previous predictor and corrector
             dt = self._floored(dt_n if self.dt_next is None else self.dt_next)
             _, t0 = self._shifting(dt, t0, position=False)
-            symplectic_predict(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"])
+            symplectic_predict(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], self._zone())
             if self.motions is not None:
                 self.move_walls(self.t + 0.5 * dt)
             t0 = self._tick("integration", t0)
@@ -169,12 +188,12 @@ class Stepper:
             self.dt_next = min(dt_n, self._time_step())
             t0 = self._tick("dt", t0)
             shift, t0 = self._shifting(dt, t0)
-            symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], r.npen, shift)
+            symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], r.npen, shift, self._zone())
         else:
             dt = self._floored(dt_n)
             shift, t0 = self._shifting(dt, t0)
             euler = (self.step + 1) % m.scene.time.verlet_steps == 0
-            verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], r.npen, shift)
+            verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], r.npen, shift, self._zone())
         if self.motions is not None:
             self.move_walls(self.t + dt)
         self._tick("integration", t0)
@@ -189,12 +208,13 @@ def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None
     (t = 0) positions, or with walls_time [s] where their motion has them then; normals are
     computed at those reference positions and the walls are then moved to t. With check_dir,
     mDBC normals that cannot run are refused (the report is written there)."""
-    model = make_model(scene, state.pos, state.kind, hswl)
+    placed = state.status != FREE  # free slots of open boundaries hold no particle
+    model = make_model(scene, state.pos[placed], state.kind[placed], hswl)
     motions = make_motions(scene, state, walls_time)
     walls = make_walls(scene, model, state, reference=state.aux["pos_ref"] if motions else None)
     if walls is not None and motions is not None:
         motions.carry_normals(state)
-    stepper = Stepper(model, state, walls, motions, t)
+    stepper = Stepper(model, state, walls, motions, t, OpenBoundaries(scene.zones, model, state) if scene.zones else None)
     if motions is not None and motions.new:
         stepper.move_walls(t)
     if walls is not None and check_dir is not None:

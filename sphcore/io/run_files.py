@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import __version__
 from ..boundary.conditions import describe
+from ..constants import FREE, LEFT
 from ..monitors import monitor_series
 from ..scene import SceneError
 from ..state import State
@@ -24,6 +25,11 @@ SERIES = {
     "rho": (("time", "particle"), "f8", "kg/m^3"),
     "p": (("time", "particle"), "f8", "Pa"),
     "status": (("time", "particle"), "i1", ""),
+}
+# with open boundaries: each particle's zone (-1: none) and the serial of the slot's occupant
+ZONE_SERIES = {
+    "zone": (("time", "particle"), "i1", ""),
+    "serial": (("time", "particle"), "i8", ""),
 }
 
 
@@ -71,8 +77,10 @@ class RunFiles:
             **(extra_static or {}),
         }
         self.dim = dim
+        self.zones = bool(model.scene.zones)
+        series = {**SERIES, **ZONE_SERIES} if self.zones else SERIES
         self.state_nc = Appender(
-            out / state_name, {"particle": n, "dim": dim}, static, SERIES, attrs, resume_records=records and records[0]
+            out / state_name, {"particle": n, "dim": dim}, static, series, attrs, resume_records=records and records[0]
         )
         self.monitors_nc = Appender(out / "monitors.nc", {}, {}, monitor_series(model), attrs, resume_records=records and records[1])
         self.vtk = None
@@ -93,10 +101,15 @@ class RunFiles:
         st, dim = state, self.dim
         pos, vel = st.by_id(st.pos)[:, :dim], st.by_id(st.vel)[:, :dim]
         rho, p, status = st.by_id(st.rho), st.by_id(st.p), st.by_id(st.status)
-        self.state_nc.append(t, pos=pos, vel=vel, rho=rho, p=p, status=status.astype(np.int8))
+        more, shown = {}, slice(None)
+        if self.zones:
+            more = {"zone": st.by_id(st.aux["zone"]).astype(np.int8), "serial": st.by_id(st.aux["serial"])}
+            shown = (status != LEFT) & (status != FREE)  # ParaView shows the particles in the run
+        self.state_nc.append(t, pos=pos, vel=vel, rho=rho, p=p, status=status.astype(np.int8), **more)
         self.monitors_nc.append(t, **monitors)
         if self.vtk is not None:
-            self.vtk.add(t, pos, vel=vel, rho=rho, p=p, kind=st.by_id(st.kind), mk=st.by_id(st.mk), idp=np.arange(len(rho)), status=status)
+            fields = dict(vel=vel, rho=rho, p=p, kind=st.by_id(st.kind), mk=st.by_id(st.mk), idp=np.arange(len(rho)), status=status, **more)
+            self.vtk.add(t, pos[shown], **{k: v[shown] for k, v in fields.items()})
 
     def close(self, complete: bool, attrs=None):
         """Close both files with these final attributes; complete ones lose their .part suffix."""

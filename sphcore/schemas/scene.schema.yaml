@@ -268,6 +268,88 @@ properties:
               mk: true
               time: {description: "increasing times [s]; before the first and after the last the displacement is held", type: array, minItems: 2, items: {type: number}}
               displacement: {description: "displacement from the initial position at each time [m], one vector per time (linear in between)", type: array, minItems: 2, items: {$ref: "#/$defs/vec"}}
+  open_boundaries:
+    description: >-
+      inflow and outflow zones (Tafuni et al. 2018, DualSPHysics inout zones): layers of buffer particles behind
+      an opening, with imposed or extrapolated velocity and density. Buffer particles that cross the opening
+      become fluid and new ones appear behind them; fluid that enters a zone becomes buffer (or is removed) and
+      leaves at its back. README, section Open boundaries.
+    type: object
+    additionalProperties: false
+    properties:
+      extrapolation: {description: "how extrapolated values are taken from the fluid at the buffer's ghost node (mirrored across the opening): shepard (zeroth order, DualSPHysics' default) | first_order (the corrected interpolation of mDBC where its matrix allows, else Shepard)", enum: [shepard, first_order], default: shepard}
+      capacity: {description: "particle slots per zone (null: its buffer particles plus the initial fluid count); every particle a zone creates takes one of its slots, freed when that particle leaves", type: [integer, "null"], minimum: 1, default: null}
+      time_origin: {description: "added to the run's time in time series [s] (null: 0, or the source time of an initial condition from another run)", type: [number, "null"], default: null}
+      zones:
+        description: the zones, each with a distinct name and mk
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, mk, box, direction]
+          properties:
+            name: {description: "the zone's name, used in monitors (inflow_NAME, ...)", type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
+            mk: {description: "mk of the particles the zone creates (tags water by where it entered; distinct from every shape's mk)", type: integer, minimum: 0}
+            box:
+              description: "the buffer region: its face on the fluid side is the opening (the plane the fluid crosses), its lateral extent the opening's; it must be at least layers x dp deep"
+              type: object
+              additionalProperties: false
+              required: [min, max]
+              properties:
+                min: {$ref: "#/$defs/vec", description: "lower corner [m]"}
+                max: {$ref: "#/$defs/vec", description: "upper corner [m]"}
+            direction: {description: "the inward normal of the opening, from the buffer into the fluid", enum: ["+x", "-x", "+y", "-y", "+z", "-z"]}
+            layers: {description: "buffer layers (null: enough for the kernel, ceil(2h/dp); fewer is an error)", type: [integer, "null"], minimum: 1, default: null}
+            velocity:
+              description: "the buffer's velocity, u along the inward normal (u > 0 flows in)"
+              type: object
+              additionalProperties: false
+              default: {}
+              properties:
+                mode: {description: "fixed (u = value) | profile (across the opening) | series (u(t), times a profile's shape when one is given) | discharge (uniform u = discharge / wetted opening) | extrapolated (from the fluid)", enum: [fixed, profile, series, discharge, extrapolated], default: extrapolated}
+                value: {description: "fixed: u [m/s]", type: number, default: 0.0}
+                profile:
+                  description: "profile: u across the opening, along one lateral axis"
+                  type: object
+                  additionalProperties: false
+                  required: [axis, type]
+                  properties:
+                    axis: {description: "the lateral axis the profile varies along", enum: [x, y, z]}
+                    type: {description: "parabolic (peak at the middle of range, 0 at its ends and outside) | table (linear between coords; held beyond)", enum: [parabolic, table]}
+                    range: {description: "parabolic: [a, b], where u is 0 [m]", type: array, items: {type: number}, minItems: 2, maxItems: 2}
+                    peak: {description: "parabolic: u at (a + b)/2 [m/s]", type: number}
+                    coords: {description: "table: positions along axis [m], increasing", type: array, items: {type: number}, minItems: 2}
+                    values: {description: "table: u at coords [m/s]", type: array, items: {type: number}, minItems: 2}
+                series:
+                  description: "series: u(t), linear between the times, held outside them; inline (time, value) or a CSV file of two columns time,u"
+                  type: object
+                  additionalProperties: false
+                  properties:
+                    time: {description: "times [s], increasing", type: array, items: {type: number}, minItems: 1}
+                    value: {description: "u at those times [m/s] (with a profile: its peak or largest value)", type: array, items: {type: number}, minItems: 1}
+                    file: {description: "CSV with a header line and columns time [s], u [m/s] (relative to the scene file)", type: string}
+                discharge: {description: "discharge: the volume flux in [m^2/s in 2D, m^3/s in 3D]", type: number}
+                project_normal: {description: "extrapolated: keep only the component along the normal", type: boolean, default: true}
+            density:
+              description: the buffer's density
+              type: object
+              additionalProperties: false
+              default: {}
+              properties:
+                mode: {description: "fixed (the density of `pressure`) | hydrostatic (below the zone's free surface) | extrapolated (from the fluid)", enum: [fixed, hydrostatic, extrapolated], default: extrapolated}
+                pressure: {description: "fixed: the pressure [Pa]", type: number, default: 0.0}
+            surface:
+              description: the free surface over the zone (none in a closed duct)
+              type: object
+              additionalProperties: false
+              default: {}
+              properties:
+                mode: {description: "none | fixed (at `level`)", enum: [none, fixed], default: none}
+                level: {description: "fixed: the surface elevation [m] along the vertical (last) axis", type: [number, "null"], default: null}
+                remove_above: {description: "buffer particles above the surface are removed", type: boolean, default: true}
+            refill: {description: "simple (a buffer particle that crosses the opening leaves a new one W = layers dp behind it) | surface (the same, only below the zone's surface) | auto (surface when the zone has one, else simple)", enum: [auto, simple, surface], default: auto}
+            entering_fluid: {description: "what happens to fluid that enters the zone: convert (becomes buffer, outlets) | remove | keep (left alone) | auto (remove when the imposed velocity never flows out and somewhere flows in, else convert)", enum: [auto, convert, remove, keep], default: auto}
   initial:
     description: initial state
     type: object

@@ -1,0 +1,213 @@
+"""The open boundaries of a run: the zones' arrays for the jitted kernels (buffers.py), their
+counters, and what the stepper calls once per step.
+
+    classify(state)          before the sort: crossings, conversions, created and removed particles
+    impose(state, cells, t)  after it: the buffer particles' velocity and density at time t [s]
+    calm(n, ace, shift)      after the pair loop: buffer particles out of the time step and shifting
+
+`clock()` / `set_clock()` carry the counters and the serial counter through a checkpoint;
+`monitors(state, t)` gives the per-output monitors: inflow_/outflow_<zone> [m^dim/s] (particle
+volume dp^dim times the crossings since the last output, per second), created, removed (since
+the start), buffer_count and fluid_volume [m^dim] (sum m/rho of the fluid outside the zones).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..constants import ACTIVE, FLUID
+from ..errors import SceneError
+from ..state import AUX_START
+from .buffers import ZoneArrays, ZoneValues, calm_buffers, classify, extrapolate, impose
+from .zones import DENSITY, ENTERING, PROFILE, REFILL
+
+SPEED_MARGIN = 10.0  # c0 must be at least this many times the largest imposed speed
+
+
+class OpenBoundaries:
+    """The zones (zones.Zone) of `model`'s scene over `state` (which has aux zone and serial)."""
+
+    def __init__(self, zones, model, state):
+        sc, dim, dp = model.scene, model.dim, model.dp
+        self.zones, self.model = zones, model
+        self.first_order = sc.raw["open_boundaries"]["extrapolation"] == "first_order"
+        self.t_origin = float(sc.raw["open_boundaries"]["time_origin"] or 0.0)
+        self._check_speed(zones, model)
+        nz = len(zones)
+        f = lambda key, dtype=float: np.array([key(z) for z in zones], dtype)  # noqa: E731
+        level = f(lambda z: z.surface["level"] if z.surface["mode"] == "fixed" else math.nan)
+        self.za = ZoneArrays(
+            f(lambda z: z.axis, np.int64),
+            f(lambda z: z.sign),
+            f(lambda z: z.plane),
+            f(lambda z: z.depth),
+            np.array([z.lo for z in zones]),
+            np.array([z.hi for z in zones]),
+            f(lambda z: z.mk, np.int32),
+            f(lambda z: ENTERING[z.entering], np.int64),
+            f(lambda z: REFILL[z.refill], np.int64),
+            level,
+            f(lambda z: bool(z.surface["remove_above"]) and z.surface["mode"] != "none", np.bool_),
+            dim - 1,
+            float(dp),
+            dim,
+        )
+        ntab = max([len(z.velocity.get("profile", {}).get("coords", [])) for z in zones] + [1])
+        tab_x, tab_u = np.zeros((nz, ntab)), np.zeros((nz, ntab))
+        ptype, paxis, pa, pb, n_tab = np.zeros(nz, np.int64), np.zeros(nz, np.int64), np.zeros(nz), np.ones(nz), np.ones(nz, np.int64)
+        self.scale = np.ones(nz)  # divides a series value into the u scale (a table's largest |u|)
+        for z in zones:
+            prof = z.velocity.get("profile")
+            if prof is None or z.velocity["mode"] not in ("profile", "series"):
+                continue
+            k = z.index
+            ptype[k], paxis[k] = PROFILE[prof["type"]], "xyz".index(prof["axis"])
+            if prof["type"] == "parabolic":
+                pa[k], pb[k] = prof["range"]
+            else:
+                m = len(prof["coords"])
+                tab_x[k, :m], tab_u[k, :m], n_tab[k] = prof["coords"], prof["values"], m
+                self.scale[k] = max(abs(v) for v in prof["values"]) or 1.0
+        eos = model.eos
+        self.vz = ZoneValues(
+            ptype,
+            np.zeros(nz),
+            paxis,
+            pa,
+            pb,
+            tab_x,
+            tab_u,
+            n_tab,
+            f(lambda z: z.velocity["mode"] == "extrapolated", np.bool_),
+            f(lambda z: bool(z.velocity["project_normal"]), np.bool_),
+            f(lambda z: DENSITY[z.density["mode"]], np.int64),
+            f(lambda z: eos.rho0 * (1.0 + z.density["pressure"] / eos.B) ** (1.0 / eos.gamma)),
+            float(np.linalg.norm(sc.gravity)),
+        )
+        self.counts = np.zeros((nz, 4), np.int64)  # crossed in, out, created, removed
+        self.next_serial = int(state.aux["serial"].max()) + 1
+        self.last = (None, self.counts.copy())  # (time [s], counts) at the last output
+        self.spawned = np.empty(len(state), np.int64)
+
+    @staticmethod
+    def _check_speed(zones, model):
+        top = max((max(abs(a) for a in r) for z in zones if (r := _speeds(z, model)) is not None), default=0.0)
+        if model.c0 < SPEED_MARGIN * top:
+            raise SceneError(
+                model.scene.source,
+                "fluid.c0",
+                f"c0 = {model.c0:.4g} m/s is below {SPEED_MARGIN:g} x the largest imposed speed, {top:.4g} m/s: "
+                f"give fluid.c0 >= {SPEED_MARGIN * top:.4g}",
+            )
+
+    def u_scale(self, t):
+        """The u scale of each zone at run time t [s] (the series at t + time_origin)."""
+        out = self.vz.uval
+        for z in self.zones:
+            v, k = z.velocity, z.index
+            mode = v["mode"]
+            if mode == "fixed":
+                out[k] = v["value"]
+            elif mode == "profile":
+                out[k] = v["profile"]["peak"] if v["profile"]["type"] == "parabolic" else 1.0
+            elif mode == "series":
+                out[k] = float(np.interp(t + self.t_origin, *z.series)) / self.scale[k]
+            elif mode == "discharge":
+                out[k] = v["discharge"] / wetted(z, self.model.dim)
+        return out
+
+    def classify(self, state):
+        st = state
+        k, self.next_serial = classify(
+            st.pos, st.vel, st.rho, st.kind, st.status, st.mk, st.aux["zone"], st.aux["serial"], self.za, self.next_serial, self.counts,
+            self.spawned,
+        )  # fmt: skip
+        if k < 0:
+            z = self.zones[-1 - k]
+            raise SceneError(
+                self.model.scene.source, "open_boundaries.capacity", f"zone {z.name!r} has used all its slots: raise the capacity"
+            )
+        if k:  # a new particle starts with its integrator's previous step equal to its state
+            new = self.spawned[:k]
+            for name, a in st.aux.items():
+                if name in AUX_START:
+                    a[new] = getattr(st, AUX_START[name])[new]
+                elif name == "shift":
+                    a[new] = 0.0
+
+    def impose(self, state, cells, t):
+        st, m = state, self.model
+        self.u_scale(t)
+        n = int(cells.start[-2])
+        impose(n, st.pos, st.vel, st.rho, st.p, st.aux["zone"], self.za, self.vz, m.eos)
+        if self.vz.vextrap.any() or (self.vz.dmode == DENSITY["extrapolated"]).any():
+            extrapolate(
+                n, st.pos, st.vel, st.rho, st.p, st.mass, st.kind, st.aux["zone"], self.za, self.vz, cells, m.grid, m.kernel, m.eos,
+                self.first_order,
+            )  # fmt: skip
+
+    def calm(self, n, zone, ace, shift=None):
+        calm_buffers(n, zone, ace, shift)
+
+    def clock(self) -> dict:
+        return {"counts": self.counts.tolist(), "next_serial": self.next_serial, "last_t": self.last[0], "last": self.last[1].tolist()}
+
+    def set_clock(self, c: dict):
+        self.counts[:] = c["counts"]
+        self.next_serial = int(c["next_serial"])
+        self.last = (c["last_t"], np.array(c["last"], np.int64))
+
+    def monitors(self, state, t) -> dict:
+        """The monitors of this output (module docstring); starts the next interval."""
+        st, dim = state, self.model.dim
+        vol = self.model.dp**dim
+        t_last, last = self.last
+        dt = None if t_last is None else t - t_last
+        out = {}
+        for z in self.zones:
+            k = z.index
+            for name, col in (("inflow", 0), ("outflow", 1)):
+                out[f"{name}_{z.name}"] = (self.counts[k, col] - last[k, col]) * vol / dt if dt else math.nan
+        out["created"] = int(self.counts[:, 2].sum())
+        out["removed"] = int(self.counts[:, 3].sum())
+        zone = st.aux["zone"]
+        active = st.status == ACTIVE
+        out["buffer_count"] = int((active & (zone >= 0)).sum())
+        fl = active & (st.kind == FLUID) & (zone < 0)
+        out["fluid_volume"] = float(np.sum(st.mass[fl] / st.rho[fl]))
+        self.last = (t, self.counts.copy())
+        return out
+
+
+def monitor_names(zones, dim) -> dict:
+    """{name: (netCDF type, units)} of the open-boundary monitors."""
+    unit = "m^2/s" if dim == 2 else "m^3/s"
+    out = {}
+    for z in zones:
+        out[f"inflow_{z.name}"] = ("f8", unit)
+        out[f"outflow_{z.name}"] = ("f8", unit)
+    out.update(created=("i8", "1"), removed=("i8", "1"), buffer_count=("i8", "1"), fluid_volume=("f8", "m^2" if dim == 2 else "m^3"))
+    return out
+
+
+def wetted(zone, dim) -> float:
+    """The opening's wetted size [m in 2D, m^2 in 3D]: its lateral extent, below its surface."""
+    size = 1.0
+    for d in range(dim):
+        if d == zone.axis:
+            continue
+        lo, hi = zone.lo[d], zone.hi[d]
+        if d == dim - 1 and zone.surface["mode"] == "fixed":
+            hi = min(hi, zone.surface["level"])
+        size *= max(hi - lo, 0.0)
+    return size
+
+
+def _speeds(zone, model):
+    """(min, max) of the imposed speed along n [m/s] over the run, None for extrapolated."""
+    if zone.velocity["mode"] == "discharge":
+        u = zone.velocity["discharge"] / wetted(zone, model.dim)
+        return u, u
+    return zone.u_range()

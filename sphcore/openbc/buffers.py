@@ -1,0 +1,271 @@
+"""The jitted work of open boundaries (docs/physics.md §14): classify, create and remove
+particles at the zones, then set the buffer particles' velocity and density.
+
+`classify` (serial: it hands out slots) runs once per step before the sort:
+    buffer, s >= 0 (crossed the opening)  -> fluid; refill leaves a new buffer particle at x - W n
+    buffer, s < -W (left at the back), or above the zone's surface -> removed (status LEFT)
+    fluid in a zone -> buffer (convert), removed (remove) or left alone (keep)
+`impose` sets the imposed values of every buffer particle, `extrapolate` the extrapolated ones:
+the ghost node x_g = x_b + 2|s| n mirrors the buffer particle across the opening, and over the
+fluid (no buffers, no walls) within 2h of it, with V_j = m_j / rho_j and y_j = (x_j - x_g) / dp,
+    A = sum_j V_j [ W, W y_j^T ; dp grad W, dp grad W y_j^T ],  b_f = sum_j V_j f_j [ W ; dp grad W ]
+(the matrix of mDBC, boundary/ghosts.py). Shepard gives f_b = b_f,0 / A_00; first order solves
+A [f_g ; dp grad f] = b_f where |det A| >= DET_MIN and takes f_b = f_g + grad f . (x_b - x_g).
+Where no fluid is in reach the particle keeps its values.
+"""
+
+from collections import namedtuple
+
+import numpy as np
+from numba import prange
+
+from .._jit import jit, pjit
+from ..boundary.ghosts import DET_MIN, solve_small
+from ..constants import ACTIVE, FLUID, FREE, LEFT
+from ..kernels import kernel_f, kernel_w
+from ..neighbours import point_cell, wrap_point
+from ..physics.eos import density_of, pressure_of
+
+# Per zone (arrays of Z): normal axis, sign of the inward normal, plane coordinate [m], depth W
+# [m], lateral extent lo/hi (Z, 3) [m], mk of its slots, entering-fluid code (zones.ENTERING),
+# refill code (zones.REFILL), surface level [m] (NaN: none), remove_above; and the vertical axis
+# `up`, dp [m] and dim.
+ZoneArrays = namedtuple(
+    "ZoneArrays", ["axis", "sign", "plane", "depth", "lo", "hi", "mk", "entering", "refill", "level", "remove_above", "up", "dp", "dim"]
+)
+# Per zone: profile code (zones.PROFILE), u scale (the fixed value, peak or series value [m/s]),
+# profile axis, parabola ends pa, pb [m], table coords / values (Z, K) and lengths, velocity
+# extrapolated, extrapolated velocity kept along the normal only, density code (zones.DENSITY),
+# fixed density [kg/m^3]; |g| [m/s^2] for hydrostatic density.
+ZoneValues = namedtuple(
+    "ZoneValues", ["ptype", "uval", "paxis", "pa", "pb", "tab_x", "tab_u", "ntab", "vextrap", "project", "dmode", "rho_fixed", "g"]
+)
+
+
+@jit(inline="always")
+def signed_distance(za, z, pos, i):
+    """s of particle i from zone z's opening [m] (> 0 into the fluid)."""
+    return za.sign[z] * (pos[i, za.axis[z]] - za.plane[z])
+
+
+@jit
+def in_zone(za, z, pos, i):
+    """Whether particle i is in zone z: -W - dp/2 <= s < 0 and within the opening (+- dp/2)."""
+    s = signed_distance(za, z, pos, i)
+    if s >= 0.0 or s < -za.depth[z] - 0.5 * za.dp:
+        return False
+    for d in range(za.dim):
+        if d != za.axis[z] and (pos[i, d] < za.lo[z, d] - 0.5 * za.dp or pos[i, d] > za.hi[z, d] + 0.5 * za.dp):
+            return False
+    return True
+
+
+@jit
+def _free_slots(status, mk, za):
+    """The free slots (status FREE or LEFT) of each zone: (indices grouped by zone, offsets)."""
+    nz = za.axis.size
+    offs = np.zeros(nz + 1, np.int64)
+    for i in range(status.size):
+        if status[i] == FREE or status[i] == LEFT:
+            for z in range(nz):
+                if mk[i] == za.mk[z]:
+                    offs[z + 1] += 1
+    for z in range(nz):
+        offs[z + 1] += offs[z]
+    free = np.empty(offs[nz], np.int64)
+    fill = offs[:nz].copy()
+    for i in range(status.size):
+        if status[i] == FREE or status[i] == LEFT:
+            for z in range(nz):
+                if mk[i] == za.mk[z]:
+                    free[fill[z]] = i
+                    fill[z] += 1
+    return free, offs
+
+
+@jit
+def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, counts, spawned):
+    """Classify, create and remove (module docstring) over all particles, in their order.
+
+    counts (Z, 4) int64, accumulated: crossed in (buffer -> fluid), out (fluid -> buffer or
+    removed at the zone), created, removed. spawned receives the created slots. Returns (number
+    created, next serial), or (-1 - z, next serial) when zone z has no free slot left."""
+    free, offs = _free_slots(status, mk, za)
+    used = np.zeros(za.axis.size, np.int64)
+    k = 0
+    for i in range(pos.shape[0]):
+        if status[i] != ACTIVE or kind[i] != FLUID:
+            continue
+        z = zone[i]
+        if z >= 0:
+            s = signed_distance(za, z, pos, i)
+            if s >= 0.0:
+                zone[i] = -1
+                counts[z, 0] += 1
+                r = za.refill[z]
+                if r == 1 or (r == 2 and pos[i, za.up] < za.level[z]):
+                    if used[z] == offs[z + 1] - offs[z]:
+                        return -1 - z, next_serial
+                    j = free[offs[z] + used[z]]
+                    used[z] += 1
+                    for d in range(3):
+                        pos[j, d] = pos[i, d]
+                        vel[j, d] = vel[i, d]
+                    pos[j, za.axis[z]] -= za.sign[z] * za.depth[z]
+                    rho[j] = rho[i]
+                    status[j] = ACTIVE
+                    zone[j] = z
+                    serial[j] = next_serial
+                    next_serial += 1
+                    counts[z, 2] += 1
+                    spawned[k] = j
+                    k += 1
+            elif s < -za.depth[z] or (za.remove_above[z] and pos[i, za.up] > za.level[z]):
+                _leave(i, vel, status, zone)
+                counts[z, 3] += 1
+        else:
+            for z in range(za.axis.size):
+                if in_zone(za, z, pos, i):
+                    e = za.entering[z]
+                    if e == 1:
+                        zone[i] = z
+                        counts[z, 1] += 1
+                    elif e == 2:
+                        _leave(i, vel, status, zone)
+                        counts[z, 1] += 1
+                        counts[z, 3] += 1
+                    break
+    return k, next_serial
+
+
+@jit(inline="always")
+def _leave(i, vel, status, zone):
+    status[i] = LEFT
+    zone[i] = -1
+    vel[i, 0] = 0.0
+    vel[i, 1] = 0.0
+    vel[i, 2] = 0.0
+
+
+@jit
+def _shape(vz, z, x):
+    """The imposed velocity's profile at lateral coordinate x [m], times the zone's u scale."""
+    t = vz.ptype[z]
+    if t == 0:
+        return vz.uval[z]
+    if t == 1:
+        a, b = vz.pa[z], vz.pb[z]
+        return vz.uval[z] * max(4.0 * (x - a) * (b - x) / ((b - a) * (b - a)), 0.0)
+    n = vz.ntab[z]
+    xs, us = vz.tab_x[z], vz.tab_u[z]
+    if x <= xs[0]:
+        return vz.uval[z] * us[0]
+    for k in range(1, n):
+        if x <= xs[k]:
+            w = (x - xs[k - 1]) / (xs[k] - xs[k - 1])
+            return vz.uval[z] * (us[k - 1] + w * (us[k] - us[k - 1]))
+    return vz.uval[z] * us[n - 1]
+
+
+@pjit
+def impose(n, pos, vel, rho, p, zone, za, vz, eos):
+    """Set the imposed velocity [m/s] and density [kg/m^3] (and p [Pa]) of the first n (sorted,
+    active) particles that are buffer particles."""
+    for i in prange(n):
+        z = zone[i]
+        if z < 0:
+            continue
+        if not vz.vextrap[z]:
+            u = _shape(vz, z, pos[i, vz.paxis[z]])
+            vel[i, 0] = 0.0
+            vel[i, 1] = 0.0
+            vel[i, 2] = 0.0
+            vel[i, za.axis[z]] = za.sign[z] * u
+        dm = vz.dmode[z]
+        if dm == 0:
+            rho[i] = vz.rho_fixed[z]
+        elif dm == 1:
+            depth = max(za.level[z] - pos[i, za.up], 0.0)
+            rho[i] = density_of(eos, eos.rho0 * vz.g * depth)
+        if dm != 2:
+            p[i] = pressure_of(eos, rho[i])
+
+
+@pjit
+def extrapolate(n, pos, vel, rho, p, mass, kind, zone, za, vz, cells, grid, kernel, eos, first_order):
+    """Set the extrapolated velocity and / or density (and p) of the first n (sorted, active)
+    particles that are buffer particles of a zone that extrapolates them (module docstring)."""
+    start, cellof, rng, shift, nrng, _ = cells
+    h = kernel.h
+    s2 = 4.0 * h * h
+    dp = za.dp
+    dim = za.dim
+    for b in prange(n):
+        z = zone[b]
+        if z < 0 or not (vz.vextrap[z] or vz.dmode[z] == 2):
+            continue
+        ax, sg = za.axis[z], za.sign[z]
+        d2 = -2.0 * signed_distance(za, z, pos, b)  # x_g - x_b = d2 n
+        g = np.zeros(3)
+        for d in range(3):
+            g[d] = pos[b, d]
+        g[ax] += sg * d2
+        gx, gy, gz = wrap_point(grid, g[0], g[1], g[2])
+        c = point_cell(grid, gx, gy, gz)
+        a = np.zeros((4, 4))
+        f = np.zeros((4, 4))  # columns: rho, u, v, w
+        for k in range(nrng[c]):
+            sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
+            for j in range(rng[c, k, 0], rng[c, k, 1]):
+                if kind[j] != FLUID or zone[j] >= 0:
+                    continue
+                rx = gx - pos[j, 0] - sx
+                ry = gy - pos[j, 1] - sy
+                rz = gz - pos[j, 2] - sz
+                r2 = rx * rx + ry * ry + rz * rz
+                if r2 >= s2:
+                    continue
+                r = np.sqrt(r2)
+                V = mass[j] / rho[j]
+                W = kernel_w(kernel, r)
+                F = kernel_f(kernel, r) * dp
+                gw = (F * rx, F * ry, F * rz)
+                y = (-rx / dp, -ry / dp, -rz / dp)
+                a[0, 0] += V * W
+                for u in range(dim):
+                    a[0, 1 + u] += V * W * y[u]
+                    a[1 + u, 0] += V * gw[u]
+                    for w in range(dim):
+                        a[1 + u, 1 + w] += V * gw[u] * y[w]
+                for q in range(4):
+                    fq = rho[j] if q == 0 else vel[j, q - 1]
+                    f[0, q] += V * fq * W
+                    for u in range(dim):
+                        f[1 + u, q] += V * fq * gw[u]
+        if a[0, 0] <= 0.0:
+            continue  # no fluid in reach: keep the values
+        out = np.zeros(4)
+        for q in range(4):
+            out[q] = f[0, q] / a[0, 0]
+            if first_order:
+                sol, det, _ = solve_small(a, f[:, q], dim + 1)
+                if abs(det) >= DET_MIN:  # x_b - x_g = -d2 n, and sol[1:] = dp grad f
+                    out[q] = sol[0] - d2 / dp * sg * sol[1 + ax]
+        if vz.vextrap[z]:
+            for d in range(3):
+                vel[b, d] = out[1 + d] if (d == ax or not vz.project[z]) else 0.0
+        if vz.dmode[z] == 2:
+            rho[b] = out[0]
+            p[b] = pressure_of(eos, out[0])
+
+
+@pjit
+def calm_buffers(n, zone, ace, shift):
+    """Zero the acceleration (out of the time step) and the shifting displacement (shift: (N, 3)
+    or None) of the first n particles that are buffer particles: their zone moves them."""
+    for i in prange(n):
+        if zone[i] >= 0:
+            for d in range(3):
+                ace[i, d] = 0.0
+                if shift is not None:
+                    shift[i, d] = 0.0

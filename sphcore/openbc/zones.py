@@ -1,0 +1,329 @@
+"""Open-boundary zones of a scene (docs/physics.md §14): their geometry, the buffer particles
+drawn behind each opening, and the pool of particle slots each zone owns.
+
+A zone is a box behind an opening, with an inward (unit, axis-aligned) normal n. Its face on the
+fluid side is the plane x0; the signed distance s(x) = (x - x0) . n is >= 0 in the domain's fluid,
+and the buffer is -W <= s < 0 inside the opening's lateral extent, W = layers dp. Buffer particles
+start on the fluid's lattice at s = -(k + 1/2) dp, k = 0 .. layers-1.
+
+Each zone owns `capacity` particle slots (kind fluid, mk = the zone's mk, mass rho0 dp^dim),
+numbered after the scene's particles: its buffer particles first, the rest free (status FREE).
+A slot whose particle leaves the run (status LEFT) is free for the zone to reuse, so the state's
+particle count never changes and state.nc keeps a fixed particle dimension.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..constants import FLUID, FREE
+from ..errors import SceneError
+from ..neighbours import nearest_to
+
+AXES = "xyz"
+CLEAR_FLUID = 0.7  # fluid closer than this many dp to a buffer particle is removed at set-up
+CLEAR_WALL = 0.5  # a wall particle closer than this many dp to a buffer particle is an error
+
+# codes the jitted kernels read (openbc/buffers.py)
+ENTERING = {"keep": 0, "convert": 1, "remove": 2}
+REFILL = {"simple": 1, "surface": 2}
+PROFILE = {"uniform": 0, "parabolic": 1, "table": 2}
+DENSITY = {"fixed": 0, "hydrostatic": 1, "extrapolated": 2}
+
+
+@dataclass
+class Zone:
+    """One zone, resolved: where it is (axis, sign, plane [m], lateral lo/hi (3,) [m], depth W
+    [m]), its buffer layers, and its velocity, density and surface settings (the scene's)."""
+
+    index: int
+    name: str
+    mk: int
+    key: str  # open_boundaries.zones[i], for errors
+    axis: int
+    sign: float
+    plane: float
+    lo: np.ndarray
+    hi: np.ndarray
+    layers: int
+    depth: float
+    velocity: dict
+    density: dict
+    surface: dict
+    refill: str
+    entering: str
+    series: tuple | None  # (time (K,), value (K,)) of a velocity series
+
+    def s(self, pos):
+        """Signed distance [m] of points (M, 3) from the opening, positive into the fluid."""
+        return self.sign * (pos[:, self.axis] - self.plane)
+
+    def lateral(self, pos, dim, slack=0.0):
+        """Whether points (M, 3) lie within the opening's lateral extent, widened by slack [m]."""
+        ok = np.ones(len(pos), bool)
+        for d in range(dim):
+            if d != self.axis:
+                ok &= (pos[:, d] >= self.lo[d] - slack) & (pos[:, d] <= self.hi[d] + slack)
+        return ok
+
+    def normal(self) -> np.ndarray:
+        n = np.zeros(3)
+        n[self.axis] = self.sign
+        return n
+
+    def u_range(self) -> tuple | None:
+        """(min, max) of the imposed velocity along n over the run [m/s] (a discharge's sign
+        only: [m^dim/s]); None for an extrapolated velocity."""
+        v = self.velocity
+        mode, prof = v["mode"], v.get("profile")
+        if mode == "extrapolated":
+            return None
+        if mode == "fixed":
+            vals = [v["value"]]
+        elif mode == "discharge":
+            vals = [v["discharge"]]
+        elif mode == "series":
+            vals = list(self.series[1])
+        else:
+            vals = [prof["peak"]] if prof["type"] == "parabolic" else list(prof["values"])
+        if mode in ("profile", "series") and prof is not None and prof["type"] == "parabolic":
+            vals.append(0.0)
+        return min(vals), max(vals)
+
+
+def _read_series(path: Path, src, key):
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except (OSError, ValueError) as e:
+        raise SceneError(src, key, f"cannot read the series {path}: {e}") from None
+    if data.shape[1] < 2:
+        raise SceneError(src, key, f"{path}: expected two columns time, u")
+    return data[:, 0], data[:, 1]
+
+
+def zones_of(raw: dict, src) -> list[Zone]:
+    """The zones of a default-filled scene mapping (none without `open_boundaries`), with the
+    checks that need only the scene; each error names the key."""
+    ob = raw.get("open_boundaries")
+    if not ob:
+        return []
+    dim, dp = raw["dim"], raw["dp"]
+    h = raw["sph"]["coefh"] * math.sqrt(dim) * dp
+    need = int(math.ceil(2.0 * h / dp - 1e-9))
+    dom = raw["domain"]
+    shape_mk = {s["mk"] for s in raw["geometry"]}
+    out, names, mks = [], set(), set()
+    for i, z in enumerate(ob["zones"]):
+        key = f"open_boundaries.zones[{i}]"
+        if z["name"] in names:
+            raise SceneError(src, f"{key}.name", f"zone name {z['name']!r} is used twice")
+        if z["mk"] in mks or z["mk"] in shape_mk:
+            raise SceneError(src, f"{key}.mk", f"mk {z['mk']} is already used by {'a zone' if z['mk'] in mks else 'a shape'}")
+        names.add(z["name"])
+        mks.add(z["mk"])
+        for k in ("min", "max"):
+            if len(z["box"][k]) != dim:
+                raise SceneError(src, f"{key}.box.{k}", f"expected {dim} numbers (dim = {dim})")
+        lo = np.array(list(z["box"]["min"]) + [0.0] * (3 - dim), float)
+        hi = np.array(list(z["box"]["max"]) + [0.0] * (3 - dim), float)
+        if np.any(hi[:dim] <= lo[:dim]):
+            raise SceneError(src, f"{key}.box", "max must exceed min on every axis")
+        sign = 1.0 if z["direction"][0] == "+" else -1.0
+        axis = AXES.index(z["direction"][1])
+        if axis >= dim:
+            raise SceneError(src, f"{key}.direction", f"axis {z['direction'][1]!r} does not exist in {dim}D")
+        if z["direction"][1] in dom["periodic"]:
+            raise SceneError(src, f"{key}.direction", f"the zone's normal runs along the periodic axis {z['direction'][1]!r}")
+        layers = need if z["layers"] is None else z["layers"]
+        if layers < need:
+            raise SceneError(src, f"{key}.layers", f"{layers} layers are fewer than the kernel needs, ceil(2h/dp) = {need}")
+        depth = layers * dp
+        if hi[axis] - lo[axis] < depth - 1e-9 * dp:
+            raise SceneError(
+                src,
+                f"{key}.box",
+                f"the box is {hi[axis] - lo[axis]:g} m deep along {AXES[axis]}, less than its {layers} layers of dp = {dp:g} m",
+            )
+        plane = hi[axis] if sign > 0 else lo[axis]
+        back = plane - sign * depth
+        for d in range(dim):
+            a, b = (min(plane, back), max(plane, back)) if d == axis else (lo[d], hi[d])
+            if AXES[d] not in dom["periodic"] and (a < dom["min"][d] - 1e-9 * dp or b > dom["max"][d] + 1e-9 * dp):
+                raise SceneError(src, f"{key}.box", f"the buffer ({AXES[d]} from {a:g} to {b:g} m) is not inside the domain")
+        vel, den, surf = z["velocity"], z["density"], z["surface"]
+        series = _velocity_checks(vel, key, src, dim)
+        if vel["mode"] == "series" and "file" in vel["series"]:
+            p = Path(vel["series"]["file"])
+            series = _read_series(p if p.is_absolute() else Path(str(src)).parent / p, src, f"{key}.velocity.series.file")
+        if surf["mode"] == "fixed" and surf["level"] is None:
+            raise SceneError(src, f"{key}.surface.level", "a fixed surface needs its level")
+        if den["mode"] == "hydrostatic" and surf["mode"] == "none":
+            raise SceneError(src, f"{key}.density.mode", "hydrostatic density needs the zone's free surface (surface.mode)")
+        refill = z["refill"]
+        if refill == "auto":
+            refill = "surface" if surf["mode"] != "none" else "simple"
+        if refill == "surface" and surf["mode"] == "none":
+            raise SceneError(src, f"{key}.refill", "refill surface needs the zone's free surface (surface.mode)")
+        entering = z["entering_fluid"]
+        zone = Zone(i, z["name"], z["mk"], key, axis, sign, plane, lo, hi, layers, depth, vel, den, surf, refill, entering, series)
+        if zone.entering == "auto":
+            r = zone.u_range()
+            zone.entering = "remove" if r is not None and r[0] >= 0.0 and r[1] > 0.0 else "convert"
+        out.append(zone)
+    return out
+
+
+def _velocity_checks(vel, key, src, dim):
+    """The velocity settings a mode needs; returns the inline series (time, value) or None."""
+    mode = vel["mode"]
+    prof = vel.get("profile")
+    if mode == "profile" and prof is None:
+        raise SceneError(src, f"{key}.velocity.profile", "velocity mode profile needs its profile")
+    if prof is not None:
+        pk = f"{key}.velocity.profile"
+        if AXES.index(prof["axis"]) >= dim:
+            raise SceneError(src, f"{pk}.axis", f"axis {prof['axis']!r} does not exist in {dim}D")
+        if prof["type"] == "parabolic":
+            for k in ("range", "peak"):
+                if k not in prof:
+                    raise SceneError(src, f"{pk}.{k}", f"a parabolic profile needs its {k}")
+            if prof["range"][1] <= prof["range"][0]:
+                raise SceneError(src, f"{pk}.range", "the range must increase")
+        else:
+            for k in ("coords", "values"):
+                if k not in prof:
+                    raise SceneError(src, f"{pk}.{k}", f"a table profile needs its {k}")
+            if len(prof["coords"]) != len(prof["values"]):
+                raise SceneError(src, f"{pk}.values", f"{len(prof['values'])} values for {len(prof['coords'])} coords")
+            if any(b <= a for a, b in zip(prof["coords"], prof["coords"][1:])):
+                raise SceneError(src, f"{pk}.coords", "coords must increase")
+    if mode == "series":
+        s = vel.get("series")
+        sk = f"{key}.velocity.series"
+        if s is None:
+            raise SceneError(src, sk, "velocity mode series needs its series (time and value, or file)")
+        if "file" in s:
+            if "time" in s or "value" in s:
+                raise SceneError(src, sk, "give the series inline (time, value) or as a file, not both")
+            return None
+        if "time" not in s or "value" not in s:
+            raise SceneError(src, sk, "an inline series needs time and value")
+        if len(s["time"]) != len(s["value"]):
+            raise SceneError(src, f"{sk}.value", f"{len(s['value'])} values for {len(s['time'])} times")
+        if any(b <= a for a, b in zip(s["time"], s["time"][1:])):
+            raise SceneError(src, f"{sk}.time", "times must increase")
+        return np.array(s["time"], float), np.array(s["value"], float)
+    if mode == "discharge" and "discharge" not in vel:
+        raise SceneError(src, f"{key}.velocity.discharge", "velocity mode discharge needs its discharge")
+    return None
+
+
+def buffer_points(zone: Zone, dp: float, dim: int) -> np.ndarray:
+    """The zone's initial buffer particles (M, 3) [m]: `layers` planes at s = -(k + 1/2) dp, on a
+    dp lattice over the opening (points dp/2 inside its lateral edges)."""
+    axes = []
+    for d in range(3):
+        if d >= dim:
+            axes.append(np.zeros(1))
+        elif d == zone.axis:
+            axes.append(zone.plane - zone.sign * (np.arange(zone.layers) + 0.5) * dp)
+        else:
+            n = int(round((zone.hi[d] - zone.lo[d]) / dp))
+            axes.append(zone.lo[d] + (np.arange(n) + 0.5) * dp)
+    grid = np.meshgrid(*axes, indexing="ij")
+    pts = np.stack([g.ravel() for g in grid], axis=1)
+    if zone.surface["mode"] == "fixed" and zone.surface["remove_above"]:
+        pts = pts[pts[:, dim - 1] <= zone.surface["level"]]
+    return pts
+
+
+def _check_walls_through(zone: Zone, scene, wall_pos):
+    """A wall beside the opening that reaches the plane must run through the whole buffer: on
+    each side of the opening, the wall particles within 2h of it (laterally) that lie at the
+    plane (0 <= s < 2h) must continue down to the buffer's back (s <= -W + dp/2)."""
+    dim, dp, h = scene.dim, scene.dp, scene.h
+    s = zone.s(wall_pos)
+    for d in range(dim):
+        if d == zone.axis:
+            continue
+        others = np.ones(len(wall_pos), bool)
+        for e in range(dim):
+            if e not in (d, zone.axis):
+                others &= (wall_pos[:, e] >= zone.lo[e] - 2 * h) & (wall_pos[:, e] <= zone.hi[e] + 2 * h)
+        for side, (a, b) in (("min", (zone.lo[d] - 2 * h, zone.lo[d])), ("max", (zone.hi[d], zone.hi[d] + 2 * h))):
+            beside = others & (wall_pos[:, d] >= a) & (wall_pos[:, d] <= b)
+            at_plane = beside & (s >= 0.0) & (s < 2 * h)
+            if at_plane.any() and not (beside & (s <= -zone.depth + 0.5 * dp)).any():
+                raise SceneError(
+                    scene.source,
+                    f"{zone.key}.box",
+                    f"the wall beside the opening's {AXES[d]}{side} edge stops before the buffer's back "
+                    f"(s = -{zone.depth:g} m): extend it through the zone and 2h beyond",
+                )
+
+
+@dataclass
+class Pool:
+    """The particles a scene starts with once its zones are added: arrays (N, ...) of the
+    scene's particles without the fluid the zones clear, then each zone's slots (its buffer
+    particles, then free slots); `zone` (N,) int32 (-1: none), `status` (N,) int32, and per zone
+    its slot range and buffer count."""
+
+    pos: np.ndarray
+    vel: np.ndarray
+    kind: np.ndarray
+    mk: np.ndarray
+    zone: np.ndarray
+    status: np.ndarray
+    slots: list  # (first, end) per zone
+    cleared: int  # fluid particles removed to make room for buffers
+
+
+def add_zones(zones, scene, pos, vel, kind, mk, capacity=None) -> Pool:
+    """Draw each zone's buffer particles, remove the fluid in a zone or within 0.7 dp of a buffer
+    particle, refuse walls within 0.5 dp of one, and append every zone's slots."""
+    dp, dim = scene.dp, scene.dim
+    bufs = [buffer_points(z, dp, dim) for z in zones]
+    allb = np.concatenate(bufs) if bufs else np.zeros((0, 3))
+    fluid = kind == FLUID
+    drop = np.zeros(len(pos), bool)
+    for z in zones:
+        drop |= fluid & (z.s(pos) < 0.0) & (z.s(pos) >= -z.depth - 0.5 * dp) & z.lateral(pos, dim, 0.5 * dp)
+    dist, near = nearest_to(pos, allb, dp, index=True)
+    drop |= fluid & (dist < CLEAR_FLUID * dp)
+    wall = ~fluid & (dist < CLEAR_WALL * dp)
+    if wall.any():
+        k = int(np.flatnonzero(wall)[0])
+        z = zones[int(np.searchsorted(np.cumsum([len(b) for b in bufs]), near[k], side="right"))]
+        where = pos[k, :dim].tolist()
+        raise SceneError(scene.source, f"{z.key}.box", f"buffer particles lie within {CLEAR_WALL} dp of a wall particle at {where}")
+    for z in zones:
+        _check_walls_through(z, scene, pos[~fluid])
+    keep = ~drop
+    nfluid = int((keep & fluid).sum())
+    P = [pos[keep]]
+    V = [vel[keep]]
+    K, M, Z, S, slots = [kind[keep]], [mk[keep]], [np.full(keep.sum(), -1, np.int32)], [np.zeros(keep.sum(), np.int32)], []
+    start = int(keep.sum())
+    for z, b in zip(zones, bufs):
+        cap = capacity if capacity is not None else len(b) + nfluid
+        if cap < len(b):
+            what = f"{cap} slots are fewer than zone {z.name!r}'s {len(b)} buffer particles"
+            raise SceneError(scene.source, "open_boundaries.capacity", what)
+        park = np.zeros((cap - len(b), 3))  # free slots wait at the middle of the zone's back
+        park[:] = 0.5 * (z.lo + z.hi)
+        park[:, z.axis] = z.plane - z.sign * z.depth
+        P.append(np.concatenate([b, park]))
+        V.append(np.zeros((cap, 3)))
+        K.append(np.full(cap, FLUID, np.int32))
+        M.append(np.full(cap, z.mk, np.int32))
+        Z.append(np.concatenate([np.full(len(b), z.index, np.int32), np.full(cap - len(b), -1, np.int32)]))
+        S.append(np.concatenate([np.zeros(len(b), np.int32), np.full(cap - len(b), FREE, np.int32)]))
+        slots.append((start, start + cap))
+        start += cap
+    cat = np.concatenate
+    return Pool(cat(P), cat(V), cat(K), cat(M), cat(Z), cat(S), slots, int((drop & fluid).sum()))

@@ -1,0 +1,249 @@
+"""Open boundaries (sphcore/openbc/): buffer drawing, extrapolation, the particle bookkeeping,
+Poiseuille flow through open ends against the parabola, resume, and the refusals."""
+
+import copy
+
+import numpy as np
+import pytest
+import yaml
+
+from sphcore.errors import SceneError
+from sphcore.model import fresh_state
+from sphcore.openbc.zones import buffer_points
+from sphcore.scene import load_scene, scene_from_dict
+from sphcore.solver import Run
+from sphcore.stepper import make_stepper
+
+from .conftest import SCENES
+
+U = 0.5  # plug speed of the bookkeeping channel [m/s]
+
+# A plug flow through a channel periodic across (y): no walls, so nothing but the zones acts.
+PLUG = {
+    "dim": 2,
+    "dp": 0.01,
+    "domain": {"min": [-0.05, 0.0], "max": [0.35, 0.1], "periodic": ["y"]},
+    "fluid": {"c0": 10.0, "gravity": [0.0, 0.0]},
+    "physics": {"viscosity": {"model": "laminar", "nu": 1.0e-4}, "density_diffusion": {"model": "molteni"}},
+    "geometry": [{"type": "box", "role": "fluid", "min": [0.0, 0.0], "max": [0.3, 0.1], "velocity": [U, 0.0]}],
+    "open_boundaries": {
+        "zones": [
+            {
+                "name": "inlet",
+                "mk": 5,
+                "box": {"min": [-0.03, 0.0], "max": [0.0, 0.1]},
+                "direction": "+x",
+                "velocity": {"mode": "fixed", "value": U},
+            },
+            {
+                "name": "outlet",
+                "mk": 6,
+                "box": {"min": [0.3, 0.0], "max": [0.33, 0.1]},
+                "direction": "-x",
+                "density": {"mode": "fixed", "pressure": 0.0},
+            },
+        ]
+    },
+    "initial": {"density": "uniform"},
+    "time": {"tmax": 0.1, "output_interval": 0.01},
+}
+
+
+def plug(**changes):
+    """The plug scene with changes {dotted key: value} (zones[0] etc. as in --set)."""
+    d = copy.deepcopy(PLUG)
+    for key, value in changes.items():
+        node, parts = d, key.replace("]", "").replace("[", ".").split(".")
+        for p in parts[:-1]:
+            node = node[int(p)] if p.isdigit() else node.setdefault(p, {})
+        node[parts[-1]] = value
+    return scene_from_dict(d, source="plug.yaml")
+
+
+def test_buffer_layers_sit_half_a_dp_apart_behind_the_opening():
+    sc = plug()
+    z = sc.zones[0]
+    assert z.layers == 3  # ceil(2h / dp) = ceil(2 x 0.866 x sqrt 2) = 3
+    pts = buffer_points(z, sc.dp, 2)
+    assert len(pts) == 3 * 10  # layers x lateral points
+    np.testing.assert_allclose(np.unique(pts[:, 0]), [-0.025, -0.015, -0.005], atol=1e-15)
+    np.testing.assert_allclose(np.unique(pts[:, 1]), (np.arange(10) + 0.5) * 0.01, atol=1e-15)
+    st = fresh_state(sc)
+    zone = st.aux["zone"]
+    assert (zone == 0).sum() == 30 and (zone == 1).sum() == 30
+    assert (st.status[zone >= 0] == 0).all() and (st.mass == 1000.0 * 0.01**2).all()
+
+
+def field_stepper(extrapolation):
+    """A stepper over the plug channel whose fluid carries rho = 1000 + 5 x / m, u = 0.2 + x,
+    v = 0.3 - 2 x (linear along the normal, constant across the periodic y)."""
+    sc = plug(**{"open_boundaries.extrapolation": extrapolation, "open_boundaries.zones[0].velocity": {"mode": "extrapolated"},
+                 "open_boundaries.zones[0].velocity.project_normal": False})  # fmt: skip
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    x = st.pos[:, 0]
+    st.rho[:] = 1000.0 + 5.0 * x
+    st.vel[:, 0], st.vel[:, 1] = 0.2 + x, 0.3 - 2.0 * x
+    s.sync()
+    s.open.impose(st, s.cells, 0.0)
+    return st
+
+
+def test_first_order_extrapolation_is_exact_for_linear_fields():
+    st = field_stepper("first_order")
+    b = st.aux["zone"] == 0
+    x = st.pos[b, 0]
+    np.testing.assert_allclose(st.rho[b], 1000.0 + 5.0 * x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st.vel[b, 0], 0.2 + x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(st.vel[b, 1], 0.3 - 2.0 * x, rtol=0, atol=1e-9)
+
+
+def test_shepard_extrapolation_mirrors_the_fluid_next_to_the_opening():
+    st = field_stepper("shepard")
+    b = st.aux["zone"] == 0
+    # zeroth order: the value near the ghost node x_g = -x_b, within the kernel's reach of it
+    xg = -st.pos[b, 0]
+    assert np.all(st.rho[b] > 1000.0) and np.all(abs(st.rho[b] - (1000.0 + 5.0 * xg)) < 5.0 * 0.025)
+    # a constant field is reproduced exactly
+    sc = plug()
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    st.rho[:] = 1003.0
+    s.sync()
+    s.open.impose(st, s.cells, 0.0)
+    out = st.aux["zone"] == 1
+    np.testing.assert_allclose(st.vel[out, 0], U, rtol=0, atol=1e-12)  # the fluid's +U, out through the outlet
+    np.testing.assert_allclose(st.rho[st.aux["zone"] == 0], 1003.0, rtol=0, atol=1e-9)
+
+
+def counts(st):
+    zone, act = st.aux["zone"], st.status == 0
+    return int((act & (zone < 0)).sum()), int(act.sum())
+
+
+def test_bookkeeping_holds_every_step():
+    sc = plug()
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    ob = s.open
+    mass = 1000.0 * sc.dp**2
+    fluid0, active0 = counts(st)
+    for _ in range(300):
+        c0 = ob.counts.copy()
+        f0, a0 = counts(st)
+        s.advance()
+        f1, a1 = counts(st)
+        dc = ob.counts - c0
+        # created - removed = change in particles, crossed in - out = change in fluid, exactly
+        assert a1 - a0 == dc[:, 2].sum() - dc[:, 3].sum()
+        assert f1 - f0 == dc[:, 0].sum() - dc[:, 1].sum()
+    assert (st.status <= 5).all() and not np.isin(st.status, (1, 2, 3)).any()
+    created = ob.counts[0, 2]
+    assert np.all(st.mass[st.aux["serial"] >= len(st)] == mass)
+    # plug flow: the inlet creates U t H / dp^2 particles, within one per row (10 rows)
+    expect = U * s.t * 0.1 / sc.dp**2
+    assert abs(created - expect) <= 10, (created, expect)
+    assert abs(ob.counts[1, 1] - expect) <= 10  # and as many leave through the outlet
+    f1, _ = counts(st)
+    assert abs(f1 - fluid0) <= 10
+    # the fluid stays a plug: nothing but the zones acts on it
+    fl = (st.status == 0) & (st.aux["zone"] < 0)
+    np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
+
+
+def test_capacity_exhausted_is_an_error():
+    sc = plug(**{"open_boundaries.capacity": 31})  # one free slot per zone
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    with pytest.raises(SceneError, match="open_boundaries.capacity"):
+        for _ in range(200):
+            s.advance()
+
+
+def test_resume_is_bit_identical_with_zones(tmp_path):
+    from .test_resume import same, sphcore
+
+    path = tmp_path / "plug.yaml"
+    path.write_text(yaml.safe_dump(PLUG))
+    args = ["--threads", "2", "--quiet", "--set", "output.vtk=false"]
+    assert sphcore("run", str(path), "--out", str(tmp_path / "two"), *args, "--set", "time.tmax=0.1").returncode == 0
+    assert sphcore("run", str(path), "--out", str(tmp_path / "one"), *args, "--set", "time.tmax=0.05").returncode == 0
+    r = sphcore("run", "--resume", str(tmp_path / "one"), "--threads", "2", "--quiet", "--set", "time.tmax=0.1")
+    assert r.returncode == 0, r.stderr
+    for f in ("state.nc", "monitors.nc"):
+        same(tmp_path / "two" / f, tmp_path / "one" / f)
+
+
+@pytest.mark.parametrize(
+    "changes, key",
+    [
+        ({"domain.periodic": ["x"]}, "open_boundaries.zones[0].direction"),
+        ({"fluid.c0": 4.0}, "fluid.c0"),
+        ({"open_boundaries.zones[0].layers": 2}, "open_boundaries.zones[0].layers"),
+        ({"open_boundaries.zones[0].box": {"min": [-0.02, 0.0], "max": [0.0, 0.1]}}, "open_boundaries.zones[0].box"),
+        ({"domain.min": [-0.02, 0.0]}, "open_boundaries.zones[0].box"),
+        ({"open_boundaries.zones[1].density": {"mode": "hydrostatic"}}, "open_boundaries.zones[1].density.mode"),
+        ({"open_boundaries.zones[1].mk": 5}, "open_boundaries.zones[1].mk"),
+        ({"open_boundaries.zones[0].velocity": {"mode": "profile"}}, "open_boundaries.zones[0].velocity.profile"),
+    ],
+)
+def test_bad_zones_are_refused_naming_the_key(changes, key, tmp_path):
+    with pytest.raises(SceneError) as e:
+        sc = plug(**changes)
+        Run(sc, tmp_path / "r")  # the model's checks (c0) come with the run, before anything is written
+    assert key in str(e.value)
+    assert not (tmp_path / "r").exists()
+
+
+def test_buffers_on_a_wall_and_walls_short_of_the_back_are_refused():
+    wall = {"type": "box", "role": "boundary", "min": [-0.04, 0.0], "max": [0.34, 0.1], "hollow": True, "faces": ["ymin", "ymax"]}
+    ok = plug(**{"domain.periodic": [], "domain.min": [-0.05, -0.05], "domain.max": [0.35, 0.15], "geometry": [PLUG["geometry"][0], wall]})
+    fresh_state(ok)
+    short = dict(wall, min=[-0.01, 0.0])
+    sc = plug(**{"domain.periodic": [], "domain.min": [-0.05, -0.05], "domain.max": [0.35, 0.15], "geometry": [PLUG["geometry"][0], short]})
+    with pytest.raises(SceneError, match=r"zones\[0\].box.*stops before the buffer's back"):
+        fresh_state(sc)
+    inside = {"type": "box", "role": "boundary", "min": [-0.02, 0.04], "max": [-0.01, 0.06]}
+    sc = plug(**{"geometry": [PLUG["geometry"][0], inside]})
+    with pytest.raises(SceneError, match=r"zones\[0\].box.*within 0.5 dp of a wall"):
+        fresh_state(sc)
+
+
+def poiseuille_figures(state, t_from, H=0.1, U=0.1):
+    """(L2 error of the time-averaged u(y) over 0.2 < x < 0.3 against the parabola, relative to
+    U; mean dp/dx [Pa/m] of a line fitted to p over 0.1 < x < 0.4) over the snapshots from t_from."""
+    ks = np.flatnonzero(state.time.values >= t_from)
+    nb = int(round(H / 0.005))
+    ub, grads = np.zeros(nb), []
+    for k in ks:
+        pos, vel, p = state.pos[k].values, state.vel[k].values, state.p[k].values
+        fl = (state.status[k].values == 0) & (state.zone[k].values < 0) & (state.kind.values == 0)
+        m = fl & (abs(pos[:, 0] - 0.25) < 0.05)
+        row = np.clip((pos[m, 1] / (H / nb)).astype(int), 0, nb - 1)
+        ub += np.bincount(row, vel[m, 0], nb) / np.bincount(row, minlength=nb) / len(ks)
+        c = fl & (pos[:, 0] > 0.1) & (pos[:, 0] < 0.4)
+        grads.append(np.polyfit(pos[c, 0], p[c], 1)[0])
+    y = (np.arange(nb) + 0.5) * H / nb
+    return float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U), float(np.mean(grads)), ub
+
+
+def test_poiseuille_through_open_ends(tmp_path):
+    from .conftest import run_scene
+
+    summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=4.0"])
+    err, grad, _ = poiseuille_figures(st, 2.0)
+    # measured: 0.90 % and -80.5 Pa/m at dp = H/20, t = 2..4 s (gates: 2 %, 5 % of G = 8 rho0 nu U / H^2 = 80 Pa/m)
+    assert err < 0.02, err
+    assert abs(grad / -80.0 - 1) < 0.05, grad
+    assert not any(summary.excluded.values())
+    vol = mon.fluid_volume.values
+    assert abs(vol[-1] / vol[0] - 1) < 0.005
+    q_in, q_out = mon.inflow_inlet.values, mon.outflow_outlet.values
+    late = mon.time.values >= 2.0
+    assert abs(q_out[late].sum() / q_in[late].sum() - 1) < 0.03  # over 2 s, a quarter of a flow-through
+
+
+def test_the_shipped_scene_loads():
+    sc = load_scene(SCENES / "poiseuille_open_2d.yaml")
+    assert [z.name for z in sc.zones] == ["inlet", "outlet"]
+    assert [z.entering for z in sc.zones] == ["remove", "convert"]
