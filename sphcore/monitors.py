@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from .analysis import gauges as gauge_ops
+from .analysis.wall_force import force_by_fluid
 from .constants import ACTIVE, EXCLUDED, FLUID
 from .openbc.boundaries import monitor_names
 
@@ -23,7 +24,7 @@ BASE_UNITS = {
 INTEGER = ("fluid_count", "excluded_count", "step")
 
 
-def measure(state, cells, model, dt, step) -> dict:
+def measure(state, cells, model, dt, step, walls=None) -> dict:
     """Kinetic energy [J or J/m], max |v| [m/s], mean fluid density [kg/m^3], fluid and excluded
     counts (of the fluid outside open-boundary zones), the last dt [s] and step, and every gauge of the scene, of a cell-sorted state."""
     st = state
@@ -39,7 +40,7 @@ def measure(state, cells, model, dt, step) -> dict:
         "step": step,
     }
     for g in model.scene.gauges:
-        out.update(gauge_values(g, st, cells, model))
+        out.update(gauge_values(g, st, cells, model, walls))
     return out
 
 
@@ -51,12 +52,20 @@ def fluid_mask(state):
     return fl
 
 
-def gauge_values(g, state, cells, model) -> dict:
+def gauge_values(g, state, cells, model, walls=None) -> dict:
     """The value(s) of one gauge: pressure [Pa], velocity components [m/s] (NAME_x, ...),
-    free-surface elevation [m] or the front (largest coordinate of the fluid along an axis) [m]."""
+    free-surface elevation [m], the front (largest coordinate of the fluid along an axis) [m], or
+    the force on a body's mk [N, N/m in 2D] (NAME_x, ...; walls: the mDBC wall term or None)."""
     st, m = state, model
     dim = m.dim
     name = g["name"]
+    if g["type"] == "force":
+        body = np.isin(st.mk, g["mk"]) & (st.kind != FLUID)
+        f = np.empty((len(st), 3))
+        tvel, off = (walls.tvel, walls.off) if walls is not None else (None, None)
+        force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, tvel, off, f)
+        total = f[: int(cells.start[-2])].sum(0)
+        return {f"{name}_{'xyz'[d]}": float(total[d]) for d in range(dim)}
     if g["type"] in ("pressure", "velocity"):
         pt = np.zeros((1, 3))
         pt[0, :dim] = g["point"]
@@ -79,9 +88,10 @@ def monitor_series(model) -> dict:
     units = dict(BASE_UNITS, kinetic_energy="J" if model.dim == 3 else "J/m")
     series = {k: (("time",), "i8" if k in INTEGER else "f8", u) for k, u in units.items()}
     for g in model.scene.gauges:
-        if g["type"] == "velocity":
+        if g["type"] in ("velocity", "force"):
+            unit = "m/s" if g["type"] == "velocity" else ("N/m" if model.dim == 2 else "N")
             for d in range(model.dim):
-                series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", "m/s")
+                series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", unit)
         else:
             series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
     for name, (dtype, unit) in monitor_names(model.scene.zones, model.dim).items() if model.scene.zones else ():

@@ -116,12 +116,21 @@ def check(d: dict, src):
             vec(gsp["point"], f"{key}.point", dim - 1)
         elif "point" in gsp:
             vec(gsp["point"], f"{key}.point")
+        if gsp["type"] == "force":
+            bound_mk = {s["mk"] for s in d["geometry"] if s.get("role") == "boundary"}
+            if "mk" not in gsp:
+                raise SceneError(src, f"{key}.mk", "a force gauge needs the mk of its body")
+            for j, m in enumerate(gsp["mk"]):
+                if m not in bound_mk:
+                    raise SceneError(src, f"{key}.mk[{j}]", f"no boundary shape has mk {m} (boundary mk: {sorted(bound_mk) or 'none'})")
+        elif "mk" in gsp:
+            raise SceneError(src, f"{key}.mk", "mk is for force gauges")
         if AXES.index(gsp["axis"]) >= dim:
             raise SceneError(src, f"{key}.axis", f"axis {gsp['axis']!r} does not exist in {dim}D")
     if "steady" in d:
         known = {"kinetic_energy", "max_speed", "mean_density", "fluid_count"}
         for gsp in d["gauges"]:
-            known |= {f"{gsp['name']}_{a}" for a in AXES[:dim]} if gsp["type"] == "velocity" else {gsp["name"]}
+            known |= {f"{gsp['name']}_{a}" for a in AXES[:dim]} if gsp["type"] in ("velocity", "force") else {gsp["name"]}
         if d.get("open_boundaries"):
             known |= {"created", "removed", "buffer_count", "fluid_volume"}
             known |= {f"{w}_{z['name']}" for z in d["open_boundaries"]["zones"] for w in ("inflow", "outflow")}

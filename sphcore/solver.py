@@ -147,7 +147,7 @@ class Run:
         """Measure the current state and append it to the files; returns its monitors."""
         s = self.stepper
         s.sync()
-        mon = measure(s.state, s.cells, s.model, s.dt, s.step)
+        mon = measure(s.state, s.cells, s.model, s.dt, s.step, s.walls.term(s.state) if s.walls is not None else None)
         if s.open is not None:
             mon.update(s.open.monitors(s.state, s.t))
         self.files.write(s.t, s.state, mon)

@@ -247,3 +247,62 @@ def test_the_shipped_scene_loads():
     sc = load_scene(SCENES / "poiseuille_open_2d.yaml")
     assert [z.name for z in sc.zones] == ["inlet", "outlet"]
     assert [z.entering for z in sc.zones] == ["remove", "convert"]
+
+
+def periodic_twin():
+    """The same channel, periodic along x and driven by the body force G / rho0 = 0.08 m/s^2."""
+    d = yaml.safe_load((SCENES / "poiseuille_open_2d.yaml").read_text())
+    del d["open_boundaries"], d["steady"]
+    d["domain"] = {"min": [0.0, -0.03], "max": [0.5, 0.13], "periodic": ["x"]}
+    d["geometry"][0].update(min=[0.0, 0.0], max=[0.5, 0.1])
+    d["physics"]["body_force"] = [0.08, 0.0]
+    d["output"] = {"vtk": False}
+    d["time"] = {"tmax": 8.0, "output_interval": 0.1}
+    return scene_from_dict(d, source="poiseuille_periodic_twin")
+
+
+@pytest.mark.slow
+def test_poiseuille_open_over_a_flow_through_and_against_the_periodic_run(tmp_path):
+    import xarray as xr
+
+    from .conftest import run_scene
+
+    summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=10.0", "steady.min_time=10.0"])
+    err, grad, u_open = poiseuille_figures(st, 2.0)
+    Run(periodic_twin(), tmp_path / "twin").run()
+    twin = xr.open_dataset(tmp_path / "twin" / "state.nc")
+    twin = twin.assign(zone=xr.full_like(twin.status, -1))
+    err_twin, _, u_twin = poiseuille_figures(twin, 6.0)
+    diff = float(np.sqrt(np.mean((u_open - u_twin) ** 2)) / 0.1)
+    t = mon.time.values
+    late = t >= 2.0  # 8 s after the ramp: more than a flow-through (L / U_mean = 7.5 s)
+    ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
+    vol = mon.fluid_volume.values
+    drift = abs(vol[late][-1] / vol[late][0] - 1)
+    print(f"open: L2 {err:.4f}, dp/dx {grad:.2f} Pa/m; periodic: L2 {err_twin:.4f}; open - periodic {diff:.4f} U; "
+          f"Q_out/Q_in {ratio:.4f}; volume drift {drift:.4f}")  # fmt: skip
+    assert err < 0.02 and abs(grad / -80.0 - 1) < 0.05
+    assert diff < 0.01  # within 1% of U of the periodic body-force run
+    assert abs(ratio - 1) < 0.01 and drift < 0.005
+    assert not any(summary.excluded.values())
+
+
+@pytest.mark.slow
+def test_a_plug_inlet_develops_into_the_parabola(tmp_path):
+    from .conftest import run_scene
+
+    plug_in = {"mode": "series", "series": {"time": [0.0, 1.0], "value": [0.0, 0.2 / 3.0]}}  # U_mean = 2/3 U
+    _, st, _ = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=4.0", f"open_boundaries.zones[0].velocity={plug_in}"])
+    # downstream of x = 3H the profile is the parabola (entrance length < 1 H at Re 7, Durst et al. 2005)
+    ks = np.flatnonzero(st.time.values >= 2.0)
+    nb, H, U = 20, 0.1, 0.1
+    ub = np.zeros(nb)
+    for k in ks:
+        pos, vel = st.pos[k].values, st.vel[k].values
+        m = (st.status[k].values == 0) & (st.zone[k].values < 0) & (st.kind.values == 0) & (abs(pos[:, 0] - 0.35) < 0.05)
+        row = np.clip((pos[m, 1] / (H / nb)).astype(int), 0, nb - 1)
+        ub += np.bincount(row, vel[m, 0], nb) / np.bincount(row, minlength=nb) / len(ks)
+    y = (np.arange(nb) + 0.5) * H / nb
+    err = float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U)
+    print(f"plug inlet: L2 error of u(y) at x = 0.3..0.4 against the parabola {err:.4f} U")
+    assert err < 0.02

@@ -67,6 +67,7 @@ def test_the_predictor_excludes_a_density_out_of_limits():
         np.zeros((n, 3)),
         np.zeros((n, 3)),
         np.zeros(n),
+        None,
     )
     assert status.tolist() == [0, OUT_RHO]
     assert np.all(vel[1] == 0.0) and np.all(pos[1] == 0.0)  # excluded where it stood
