@@ -1,6 +1,5 @@
 """The force gauge (analysis/wall_force.py): still water in a tank pushes on it with its weight."""
 
-import numpy as np
 import pytest
 
 from .conftest import run_scene
