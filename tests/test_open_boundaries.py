@@ -306,3 +306,16 @@ def test_a_plug_inlet_develops_into_the_parabola(tmp_path):
     err = float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U)
     print(f"plug inlet: L2 error of u(y) at x = 0.3..0.4 against the parabola {err:.4f} U")
     assert err < 0.02
+
+
+def test_a_scene_without_zones_does_no_zone_work(tmp_path, monkeypatch):
+    import sphcore.stepper as stepper
+
+    from .conftest import run_scene
+
+    def forbidden(*a, **k):
+        raise AssertionError("open-boundary work in a scene without zones")
+
+    monkeypatch.setattr(stepper, "OpenBoundaries", forbidden)
+    summary, st, _ = run_scene(tmp_path, "hydrostatic_tank_2d", ["time.tmax=0.01"], dp=0.05)
+    assert summary.steps > 0 and "zone" not in st and "open_boundaries" not in summary.timers

@@ -36,7 +36,9 @@ open_boundaries:
       box: {min: [2.2, 0.0], max: [2.28, 0.41]}
       direction: -x
       velocity: {mode: extrapolated}
-      density: {mode: fixed, pressure: 0.0}
+      # a background pressure: the wake's pressure lies below the outlet's, and negative
+      # pressures open voids (tensile instability); with p = 0 the channel drained 17% in 5 s
+      density: {mode: fixed, pressure: 200.0}
 initial: {density: uniform}
 time: {tmax: 8.0, output_interval: 0.05}
 steady: {quantities: [drag_x], window: 1.0, rtol: 0.01, min_time: 2.0}

@@ -310,7 +310,9 @@ def add_zones(zones, scene, pos, vel, kind, mk, capacity=None) -> Pool:
     K, M, Z, S, slots = [kind[keep]], [mk[keep]], [np.full(keep.sum(), -1, np.int32)], [np.zeros(keep.sum(), np.int32)], []
     start = int(keep.sum())
     for z, b in zip(zones, bufs):
-        cap = capacity if capacity is not None else len(b) + nfluid
+        r = z.u_range()
+        inflow = r is not None and r[1] > 0.0  # an outlet spawns only when its buffer crosses back in
+        cap = capacity if capacity is not None else len(b) + (nfluid if inflow else len(b))
         if cap < len(b):
             what = f"{cap} slots are fewer than zone {z.name!r}'s {len(b)} buffer particles"
             raise SceneError(scene.source, "open_boundaries.capacity", what)
