@@ -317,5 +317,5 @@ def test_a_scene_without_zones_does_no_zone_work(tmp_path, monkeypatch):
         raise AssertionError("open-boundary work in a scene without zones")
 
     monkeypatch.setattr(stepper, "OpenBoundaries", forbidden)
-    summary, st, _ = run_scene(tmp_path, "hydrostatic_tank_2d", ["time.tmax=0.01"], dp=0.05)
+    summary, st, _ = run_scene(tmp_path, "hydrostatic_tank_2d", ["time.tmax=0.01", "time.output_interval=0.005"], dp=0.05)
     assert summary.steps > 0 and "zone" not in st and "open_boundaries" not in summary.timers
