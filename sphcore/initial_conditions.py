@@ -37,6 +37,7 @@ from .kernels import make_kernel
 from .model import column_top, initial_density, make_model
 from .monitors import measure
 from .neighbours import make_grid, sort_by_cell
+from .openbc.zones import add_zones
 from .physics.eos import density
 from .scene import Scene, SceneError
 from .state import State
@@ -84,6 +85,8 @@ def read_source(path, time=None, fields=()) -> Source:
     arrays, attrs, t = read_snapshot(path, time, tuple(fields))
     dim = int(attrs["dim"])
     keep = (arrays["kind"] == FLUID) & (arrays["status"] == ACTIVE)
+    if "zone" in arrays:  # buffer particles of open boundaries are not part of the flow
+        keep &= arrays["zone"] < 0
     if not keep.any():
         raise StateFileError(f"{path}: no active fluid at t = {t:g} s")
     src = make_source(
@@ -221,7 +224,13 @@ def target_particles(scene: Scene, src: Source) -> Particles:
     def wet(pts):
         return pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - 0.5 * dp
 
-    fill, _ = fill_lattice(lo, hi, dp, dim, parts.pos[bound], src.pos, allowed=wet)
+    def wet_inside(pts):  # and on the fluid side of every open boundary's plane
+        ok = wet(pts)
+        for z in scene.zones:
+            ok &= ~((z.s(pts) < 0.0) & z.lateral(pts, dim, 0.5 * dp))
+        return ok
+
+    fill, _ = fill_lattice(lo, hi, dp, dim, parts.pos[bound], src.pos, allowed=wet_inside if scene.zones else wet)
     # drop fill points that the scene's own fluid shapes already hold (same global lattice)
     fill = fill[~np.isin(lattice_key(fill, dp), lattice_key(parts.pos[~bound], dp))]
     if len(fill) == 0:
@@ -315,16 +324,29 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     VTK beside it) and, with `picture`, a PNG comparing the previous and the new free surface.
     The state carries the source's time; moving walls stand where their motion has them then."""
     out_path = Path(out_path)
-    parts = ic.parts
-    state = State.from_particles(parts.pos, parts.vel, ic.rho, scene.rho0 * scene.dp**scene.dim, parts.kind, parts.mk)
+    parts, rho, extra = ic.parts, ic.rho, ic.fields or {}
+    pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
+    if scene.zones:  # redrawn at the new dp; their values come with the first step
+        pool = add_zones(scene.zones, scene, pos, vel, kind, mk, scene.raw["open_boundaries"]["capacity"])
+        pos, vel, kind, mk = pool.pos, pool.vel, pool.kind, pool.mk
+        rho = np.concatenate([rho[pool.kept], np.full(len(pos) - pool.kept.sum(), scene.rho0)])
+        pad = lambda v: np.concatenate([v[pool.kept], np.full((len(pos) - pool.kept.sum(),) + v.shape[1:], np.nan)])  # noqa: E731
+        extra = {name: (pad(v), units) for name, (v, units) in extra.items()}
+        ic.report["removed_at_open_boundaries"] = pool.cleared
+    state = State.from_particles(pos, vel, rho, scene.rho0 * scene.dp**scene.dim, kind, mk)
+    if pool is not None:
+        state.status, state.aux["zone"], state.aux["serial"] = pool.status, pool.zone, state.idp.copy()
     prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
     counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
     stepper = make_stepper(scene, state, ic.hswl, t=ic.report["source_time"], check_dir=out_path.parent / "normals")
     stepper.sync()
     model = stepper.model
-    fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units) for name, (v, units) in (ic.fields or {}).items()}
+    fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units) for name, (v, units) in extra.items()}
     files = RunFiles(out_path.parent, model, state, file_attrs(model, state, prov), state_name=out_path.name, extra_static=fields)
-    files.write(stepper.t, state, measure(state, stepper.cells, model, stepper.dt, stepper.step))
+    mon = measure(state, stepper.cells, model, stepper.dt, stepper.step)
+    if stepper.open is not None:
+        mon.update(stepper.open.monitors(state, stepper.t))
+    files.write(stepper.t, state, mon)
     files.close(True, counts)
     if picture:
         surface_picture(ic, scene, out_path.with_suffix(".png"))

@@ -174,7 +174,7 @@ def initial_density(model: Model, pos, kind, mode="hydrostatic"):
 def fresh_state(scene: Scene):
     """The state of a new run: the scene's particles, at rest unless a shape or the scene's
     initial flow gives them a velocity, with the scene's initial density (hydrostatic by
-    default) plus the flow's pressure. With open boundaries, each zone's buffer particles and
+    default) plus the background pressure and the flow's. With open boundaries, each zone's buffer particles and
     slots follow the scene's particles (openbc/zones.py), with aux arrays `zone` and `serial`."""
     parts = build_particles(scene)
     pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
@@ -190,6 +190,8 @@ def fresh_state(scene: Scene):
         v, p = FLOWS[flow["type"]](pos[fluid], float(flow["speed"]), float(flow["length"]), scene.rho0)
         vel[fluid] = v
         rho[fluid] = density(model.eos, pressure(model.eos, rho[fluid], np.empty(len(p))) + p)
+    if scene.initial.pressure:  # walls too: they start in balance with the fluid beside them
+        rho = density(model.eos, pressure(model.eos, rho, np.empty(len(rho))) + scene.initial.pressure)
     st = State.from_particles(pos, vel, rho, model.mass, kind, mk)
     if pool is not None:
         st.status = pool.status

@@ -137,10 +137,12 @@ class Output:
 
 @dataclass(frozen=True)
 class Initial:
-    """`initial`: the initial density, hydrostatic or uniform, and an analytic flow (or None)."""
+    """`initial`: the initial density, hydrostatic or uniform, a background pressure, and an
+    analytic flow (or None)."""
 
     density: str
     flow: dict | None = None
+    pressure: float = 0.0  # [Pa] added to the density's pressure
 
 
 @dataclass(frozen=True)

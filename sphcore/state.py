@@ -64,6 +64,9 @@ class State:
         pos[:, :dim], vel[:, :dim] = arrays["pos"], arrays["vel"]
         st = cls.from_particles(pos, vel, arrays["rho"], arrays["mass"], arrays["kind"], arrays["mk"])
         st.status = arrays["status"].astype(np.int32)
+        if "zone" in arrays:  # a run with open boundaries
+            st.aux["zone"] = arrays["zone"].astype(np.int32)
+            st.aux["serial"] = arrays["serial"].astype(np.int64)
         return st
 
     @classmethod

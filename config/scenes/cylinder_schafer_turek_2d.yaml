@@ -28,7 +28,7 @@ open_boundaries:
       direction: +x
       velocity:
         mode: series
-        series: {time: [0.0, 0.5], value: [0.0, 0.3]}
+        series: {time: [0.0, 1.0], value: [0.0, 0.3]}
         profile: {axis: y, type: parabolic, range: [0.0, 0.41], peak: 0.3}
       density: {mode: extrapolated}
     - name: outlet
@@ -39,7 +39,7 @@ open_boundaries:
       # a background pressure: the wake's pressure lies below the outlet's, and negative
       # pressures open voids (tensile instability); with p = 0 the channel drained 17% in 5 s
       density: {mode: fixed, pressure: 200.0}
-initial: {density: uniform}
+initial: {density: uniform, pressure: 200.0}  # the fluid starts at the outlet's pressure
 time: {tmax: 8.0, output_interval: 0.05}
 steady: {quantities: [drag_x], window: 1.0, rtol: 0.01, min_time: 2.0}
 gauges:

@@ -23,7 +23,7 @@ open_boundaries:
   zones:
     - name: inlet
       mk: 10
-      box: {min: [-0.015, 0.0], max: [0.0, 0.1]}
+      box: {min: [-0.04, 0.0], max: [0.0, 0.1]}  # deep enough for the layers up to dp = 0.013
       direction: +x
       # ramped up over 1 s: a sudden start rings as a quarter-wave resonator (period 4 L / c0)
       velocity:
@@ -33,7 +33,7 @@ open_boundaries:
       density: {mode: extrapolated}
     - name: outlet
       mk: 11
-      box: {min: [0.5, 0.0], max: [0.515, 0.1]}
+      box: {min: [0.5, 0.0], max: [0.54, 0.1]}
       direction: -x
       velocity: {mode: extrapolated}
       density: {mode: fixed, pressure: 0.0}

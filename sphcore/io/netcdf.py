@@ -87,6 +87,7 @@ class StateFileError(ValueError):
 
 
 STATE_VARS = ("pos", "vel", "rho", "p", "status", "kind", "mk", "idp", "mass")
+OPTIONAL_VARS = ("zone", "serial")  # read when present: the open boundaries' per-snapshot arrays
 
 
 def read_snapshot(path, time=None, extra=()):
@@ -121,7 +122,7 @@ def read_snapshot(path, time=None, extra=()):
             if v not in ds.variables or "particle" not in ds[v].dimensions:
                 have = sorted(n for n in ds.variables if "particle" in ds[n].dimensions)
                 raise StateFileError(f"{path}: no per-particle variable {v!r} (it holds {', '.join(have)})")
-        for v in (*STATE_VARS, *extra):
+        for v in (*STATE_VARS, *(o for o in OPTIONAL_VARS if o in ds.variables), *extra):
             var = ds[v]
             arrays[v] = np.asarray(var[k] if var.dimensions[0] == "time" else var[:])
             arrays["units"][v] = getattr(var, "units", "")

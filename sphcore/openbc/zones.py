@@ -27,6 +27,7 @@ from ..neighbours import nearest_to
 AXES = "xyz"
 CLEAR_FLUID = 0.7  # fluid closer than this many dp to a buffer particle is removed at set-up
 CLEAR_WALL = 0.5  # a wall particle closer than this many dp to a buffer particle is an error
+SLOT_MARGIN = 1.25  # an inflow zone's slots: its buffer twice plus this many times the initial fluid
 
 # codes the jitted kernels read (openbc/buffers.py)
 ENTERING = {"keep": 0, "convert": 1, "remove": 2}
@@ -281,6 +282,7 @@ class Pool:
     status: np.ndarray
     slots: list  # (first, end) per zone
     cleared: int  # fluid particles removed to make room for buffers
+    kept: np.ndarray  # (n,) bool: which of the given particles are kept (they come first, in order)
 
 
 def add_zones(zones, scene, pos, vel, kind, mk, capacity=None) -> Pool:
@@ -312,7 +314,9 @@ def add_zones(zones, scene, pos, vel, kind, mk, capacity=None) -> Pool:
     for z, b in zip(zones, bufs):
         r = z.u_range()
         inflow = r is not None and r[1] > 0.0  # an outlet spawns only when its buffer crosses back in
-        cap = capacity if capacity is not None else len(b) + (nfluid if inflow else len(b))
+        # an inlet's particles replace the initial fluid: room for all of it, a quarter more (the
+        # domain may fill up), and its buffer twice over
+        cap = capacity if capacity is not None else 2 * len(b) + (int(SLOT_MARGIN * nfluid) if inflow else 0)
         if cap < len(b):
             what = f"{cap} slots are fewer than zone {z.name!r}'s {len(b)} buffer particles"
             raise SceneError(scene.source, "open_boundaries.capacity", what)
@@ -328,4 +332,4 @@ def add_zones(zones, scene, pos, vel, kind, mk, capacity=None) -> Pool:
         slots.append((start, start + cap))
         start += cap
     cat = np.concatenate
-    return Pool(cat(P), cat(V), cat(K), cat(M), cat(Z), cat(S), slots, int((drop & fluid).sum()))
+    return Pool(cat(P), cat(V), cat(K), cat(M), cat(Z), cat(S), slots, int((drop & fluid).sum()), keep)

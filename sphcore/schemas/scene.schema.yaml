@@ -278,7 +278,7 @@ properties:
     additionalProperties: false
     properties:
       extrapolation: {description: "how extrapolated values are taken from the fluid at the buffer's ghost node (mirrored across the opening): shepard (zeroth order, DualSPHysics' default) | first_order (the corrected interpolation of mDBC where its matrix allows, else Shepard)", enum: [shepard, first_order], default: shepard}
-      capacity: {description: "particle slots per zone (null: its buffer particles plus the initial fluid count for a zone with an inflow, twice its buffer particles for an outlet); every particle a zone creates takes one of its slots, freed when that particle leaves the run", type: [integer, "null"], minimum: 1, default: null}
+      capacity: {description: "particle slots per zone (null: twice its buffer particles, plus 1.25 times the initial fluid count for a zone with an inflow); every particle a zone creates takes one of its slots, freed when that particle leaves the run", type: [integer, "null"], minimum: 1, default: null}
       time_origin: {description: "added to the run's time in time series [s] (null: 0, or the source time of an initial condition from another run)", type: [number, "null"], default: null}
       zones:
         description: the zones, each with a distinct name and mk
@@ -357,6 +357,7 @@ properties:
     default: {}
     properties:
       density: {description: "hydrostatic (per fluid column, through the EOS) | uniform (rho0)", enum: [hydrostatic, uniform], default: hydrostatic}
+      pressure: {description: "a background pressure added to that of `density` [Pa], e.g. the pressure of an outlet that keeps a flow's pressure positive", type: number, default: 0.0}
       flow:
         description: an analytic flow imposed on the fluid at t = 0 (its velocity, and its pressure added to that of `density`)
         type: [object, "null"]
@@ -364,9 +365,9 @@ properties:
         additionalProperties: false
         required: [type, speed, length]
         properties:
-          type: {description: "taylor_green: the 2D vortex u = -U cos(2 pi x/L) sin(2 pi y/L), v = U sin(2 pi x/L) cos(2 pi y/L), p = -rho0 U^2 (cos(4 pi x/L) + cos(4 pi y/L))/4", enum: [taylor_green]}
+          type: {description: "taylor_green: the 2D vortex u = -U cos(2 pi x/L) sin(2 pi y/L), v = U sin(2 pi x/L) cos(2 pi y/L), p = -rho0 U^2 (cos(4 pi x/L) + cos(4 pi y/L))/4 | open_channel: the laminar layer of depth L on a bed at y = 0, u = U (2 y/L - (y/L)^2), U at the surface", enum: [taylor_green, open_channel]}
           speed: {description: "U [m/s]", type: number, exclusiveMinimum: 0}
-          length: {description: "L, the period of the flow along x and y [m]", type: number, exclusiveMinimum: 0}
+          length: {description: "L: taylor_green, the period of the flow along x and y; open_channel, the depth [m]", type: number, exclusiveMinimum: 0}
   time:
     description: time controls
     type: object
