@@ -94,6 +94,30 @@ def solve_small(a, b, n):
     return x, det, norm_a * norm_inv
 
 
+@jit
+def ghost_offset(gx, gy, gz, pos, j, sx, sy, sz):
+    """(x_g - x_j image, |.|^2) [m, m^2] from neighbour j (its image shifted by s) to the ghost node."""
+    rx = gx - pos[j, 0] - sx
+    ry = gy - pos[j, 1] - sy
+    rz = gz - pos[j, 2] - sz
+    return rx, ry, rz, rx * rx + ry * ry + rz * rz
+
+
+@jit
+def add_moments(a, V, W, F, rx, ry, rz, dp, dim):
+    """Add neighbour j's terms to the matrix A of the module docstring: V = V_j, W = W(x_g - x_j),
+    F = dp (grad W)/(x_g - x_j), r = x_g - x_j [m]. Returns (dp grad W, y_j) as 3-tuples."""
+    gw = (F * rx, F * ry, F * rz)
+    y = (-rx / dp, -ry / dp, -rz / dp)
+    a[0, 0] += V * W
+    for u in range(dim):
+        a[0, 1 + u] += V * W * y[u]
+        a[1 + u, 0] += V * gw[u]
+        for w in range(dim):
+            a[1 + u, 1 + w] += V * gw[u] * y[w]
+    return gw, y
+
+
 @pjit
 def mdbc_update(
     pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, grid, kernel, eos, md, dim, with_mode1, tvel, off, ghost
@@ -134,27 +158,17 @@ def mdbc_update(
             for j in range(rng[c, k, 0], rng[c, k, 1]):
                 if kind[j] != FLUID:
                     continue
-                rx = gx - pos[j, 0] - sx
-                ry = gy - pos[j, 1] - sy
-                rz = gz - pos[j, 2] - sz
-                r2 = rx * rx + ry * ry + rz * rz
+                rx, ry, rz, r2 = ghost_offset(gx, gy, gz, pos, j, sx, sy, sz)
                 if r2 >= s2:
                     continue
                 r = np.sqrt(r2)
                 V = mass[j] / rho[j]
                 W = kernel_w(kernel, r)
                 Fk = kernel_f(kernel, r)  # grad W = Fk (x_g - x_j)
-                F = Fk * dp
-                gw = (F * rx, F * ry, F * rz)
-                y = (-rx / dp, -ry / dp, -rz / dp)
-                a[0, 0] += V * W
+                gw, y = add_moments(a, V, W, Fk * dp, rx, ry, rz, dp, dim)
                 rhs[0] += mass[j] * W
                 for u in range(dim):
-                    a[0, 1 + u] += V * W * y[u]
-                    a[1 + u, 0] += V * gw[u]
                     rhs[1 + u] += mass[j] * gw[u]
-                    for w in range(dim):
-                        a[1 + u, 1 + w] += V * gw[u] * y[w]
                 S -= V * Fk * r2
                 ugx += V * W * vel[j, 0]
                 ugy += V * W * vel[j, 1]

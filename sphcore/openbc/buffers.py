@@ -20,7 +20,7 @@ import numpy as np
 from numba import prange
 
 from .._jit import jit, pjit
-from ..boundary.ghosts import DET_MIN, solve_small
+from ..boundary.ghosts import DET_MIN, add_moments, ghost_offset, solve_small
 from ..constants import ACTIVE, FLUID, FREE, LEFT
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import point_cell, wrap_point
@@ -219,24 +219,13 @@ def extrapolate(n, pos, vel, rho, p, mass, kind, zone, za, vz, cells, grid, kern
             for j in range(rng[c, k, 0], rng[c, k, 1]):
                 if kind[j] != FLUID or zone[j] >= 0:
                     continue
-                rx = gx - pos[j, 0] - sx
-                ry = gy - pos[j, 1] - sy
-                rz = gz - pos[j, 2] - sz
-                r2 = rx * rx + ry * ry + rz * rz
+                rx, ry, rz, r2 = ghost_offset(gx, gy, gz, pos, j, sx, sy, sz)
                 if r2 >= s2:
                     continue
                 r = np.sqrt(r2)
                 V = mass[j] / rho[j]
                 W = kernel_w(kernel, r)
-                F = kernel_f(kernel, r) * dp
-                gw = (F * rx, F * ry, F * rz)
-                y = (-rx / dp, -ry / dp, -rz / dp)
-                a[0, 0] += V * W
-                for u in range(dim):
-                    a[0, 1 + u] += V * W * y[u]
-                    a[1 + u, 0] += V * gw[u]
-                    for w in range(dim):
-                        a[1 + u, 1 + w] += V * gw[u] * y[w]
+                gw, _ = add_moments(a, V, W, kernel_f(kernel, r) * dp, rx, ry, rz, dp, dim)
                 for q in range(4):
                     fq = rho[j] if q == 0 else vel[j, q - 1]
                     f[0, q] += V * fq * W
