@@ -389,3 +389,23 @@ def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path
     assert t[0] == pytest.approx(0.5, abs=1e-3)
     expect = 2.0 / 3.0 * 0.1 * 0.65 * 0.1
     assert np.nanmean(q[1:]) == pytest.approx(expect, rel=0.1)
+
+
+def test_plug_flow_through_zones_in_3d():
+    d = copy.deepcopy(PLUG)
+    side = 0.2  # periodic y and z need three kernel supports
+    d.update(dim=3, dp=0.02, domain={"min": [-0.07, 0.0, 0.0], "max": [0.37, side, side], "periodic": ["y", "z"]})
+    d["fluid"]["gravity"] = [0.0, 0.0, 0.0]
+    d["geometry"][0].update(min=[0.0, 0.0, 0.0], max=[0.3, side, side], velocity=[U, 0.0, 0.0])
+    for z, (lo, hi) in zip(d["open_boundaries"]["zones"], [([-0.06, 0, 0], [0, side, side]), ([0.3, 0, 0], [0.36, side, side])]):
+        z["box"] = {"min": lo, "max": hi}
+    sc = scene_from_dict(d, "plug3d")
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    assert (st.aux["zone"] == 0).sum() == 3 * 10 * 10  # layers x the opening's 10 x 10 lattice
+    for _ in range(200):
+        s.advance()
+    expect = U * s.t * side * side / sc.dp**3  # measured: 300 created and 300 out against 300.0
+    assert abs(s.open.counts[0, 2] - expect) <= 100 and abs(s.open.counts[1, 1] - expect) <= 100  # one per column
+    fl = (st.status == 0) & (st.aux["zone"] < 0)
+    np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
