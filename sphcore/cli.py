@@ -121,8 +121,12 @@ def cmd_init_from(a):
 
 
 def cmd_normals(a):
+    import numpy as np
+
     from .boundary.report import analyse, report, write_normals_files
-    from .geometry.build import build_particles
+    from .constants import FREE
+    from .geometry.build import Particles, build_particles
+    from .openbc.zones import add_zones
     from .scene import load_scene
 
     try:
@@ -132,13 +136,19 @@ def cmd_normals(a):
             raise SceneError(
                 scene.source, "geometry", "no boundary particles: there are no walls whose normals and conditions could be shown"
             )
+        zone = None
+        if scene.zones:  # the buffers too: walls beside them need normals as beside the fluid
+            pool = add_zones(scene.zones, scene, parts.pos, parts.vel, parts.kind, parts.mk, scene.raw["open_boundaries"]["capacity"])
+            placed = pool.status != FREE
+            parts = Particles(pool.pos[placed], pool.vel[placed], pool.kind[placed], pool.mk[placed], np.full(placed.sum(), -1))
+            zone = pool.zone[placed]
     except ERRORS as e:
         return _fail(e)
     mode, normal, dist, chk = analyse(scene, parts, scene.h)
     needs = mode > 0
     out = Path(a.out) if a.out else Path(a.scene).parent
-    files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk, picture=not a.no_picture)
-    print(report(scene, parts, normal, dist, chk, needs))
+    files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk, not a.no_picture, zone)
+    print(report(scene, parts, normal, dist, chk, needs, zone))
     print("wrote " + ", ".join(map(str, files)))
     fatal = any(needs[getattr(chk, k)].any() for k in chk.PROBLEMS)
     if fatal:

@@ -409,3 +409,16 @@ def test_plug_flow_through_zones_in_3d():
     assert abs(s.open.counts[0, 2] - expect) <= 100 and abs(s.open.counts[1, 1] - expect) <= 100  # one per column
     fl = (st.status == 0) & (st.aux["zone"] < 0)
     np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
+
+
+def test_normals_shows_the_zones(tmp_path):
+    import pyvista as pv
+
+    from .test_resume import sphcore
+
+    r = sphcore("normals", str(SCENES / "poiseuille_open_2d.yaml"), "--out", str(tmp_path), "--no-picture")
+    assert r.returncode == 0, r.stderr
+    assert "zone inlet (mk 10): opening at x = 0 m, inward +x, 3 layers (W = 0.015 m), 60 buffer particles" in r.stdout
+    zones = pv.read(tmp_path / "poiseuille_open_2d_zones.vtk")
+    assert zones.n_points == 120 and set(np.unique(zones["zone"])) == {0, 1}
+    np.testing.assert_array_equal(np.unique(zones["direction"][:, 0]), [-1.0, 1.0])

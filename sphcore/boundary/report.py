@@ -16,11 +16,14 @@ from . import conditions
 from .normals import NormalCheck, check_normals, compute_normals
 
 
-def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk: NormalCheck, picture=True):
-    """Write NAME_bound.vtk, NAME_fluid.vtk (and NAME_normals.png) into directory; returns the paths."""
+def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk: NormalCheck, picture=True, zone=None):
+    """Write NAME_bound.vtk, NAME_fluid.vtk (and NAME_normals.png) into directory, and with open
+    boundaries (zone: per particle, -1 for none) NAME_zones.vtk of the buffer particles with
+    their zone and its inward normal; returns the paths."""
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
     dim = scene.dim
+    zone = np.full(len(pos), -1) if zone is None else zone
     b = kind != FLUID
     problem = chk.flags(len(pos))
     ghost = pos + 2.0 * dist[:, None] * normal
@@ -37,11 +40,18 @@ def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk
         ghost=ghost[b, :dim],
         problem=problem[b],
     )
-    write_particles(fluid_vtk, pos[~b, :dim], mk=mk[~b])
+    fl = ~b & (zone < 0)
+    write_particles(fluid_vtk, pos[fl, :dim], mk=mk[fl])
     files = [bound_vtk, fluid_vtk]
+    if scene.zones:
+        buf = zone >= 0
+        inward = np.array([z.normal() for z in scene.zones])[zone[buf]]
+        zones_vtk = d / f"{scene.name}_zones.vtk"
+        write_particles(zones_vtk, pos[buf, :dim], zone=zone[buf], mk=mk[buf], direction=inward[:, :dim])
+        files.append(zones_vtk)
     if picture:
         png = d / f"{scene.name}_normals.png"
-        normals_picture(png, scene, pos, kind, mk, normal, dist, mode, problem)
+        normals_picture(png, scene, pos, kind, mk, normal, dist, mode, problem, zone)
         files.append(png)
     return files
 
@@ -49,7 +59,7 @@ def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk
 COLOURS = {0: "#636363", 1: "#31a354", 2: "#3182bd", 3: "#e6550d", 11: "#756bb1"}  # per condition (mode)
 
 
-def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
+def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem, zone=None):
     """Off-screen pyvista picture of the set-up. 2D: seen along z. 3D: only the first wall layer
     (the particles whose normal ends within dp on the interface: the ones a user must check, not
     the outer layers that hide everything else), each
@@ -59,8 +69,9 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
     import vtk
 
     vtk.vtkObject.GlobalWarningDisplayOff()  # no X server: VTK falls back off-screen, and says so
-    fl = kind == FLUID
-    show = ~fl
+    zone = np.full(len(pos), -1) if zone is None else zone
+    fl = (kind == FLUID) & (zone < 0)
+    show = kind != FLUID
     views = [None]
     if scene.dim == 3:
         show &= (dist > 0) & (dist < scene.dp)
@@ -77,6 +88,9 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem):
             lo, hi = pos[sel_view].min(0) - 4 * scene.h, pos[sel_view].max(0) + 4 * scene.h
             fl_view = fl & np.all((pos >= lo) & (pos <= hi), axis=1)
         _draw(pl, pv, scene, pos, fl_view, sel_view, normal, dist, mode, problem)
+        if focus is None and (zone >= 0).any():
+            _draw_zones(pl, pv, scene, pos, zone)
+        pl.add_legend(bcolor="white", size=(0.18, 0.18))
         title = (
             f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)"
             if focus is None
@@ -117,7 +131,29 @@ def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem):
         arrows["vec"] = normal[has] * dist[has, None]
         glyphs = arrows.glyph(orient="vec", scale="vec", factor=1.0, geom=pv.Arrow(shaft_radius=0.04, tip_radius=0.1))
         pl.add_mesh(glyphs, color="black")
-    pl.add_legend(bcolor="white", size=(0.18, 0.18))
+
+
+def _draw_zones(pl, pv, scene, pos, zone):
+    """Buffer particles of open boundaries, and per zone an arrow from the middle of its opening
+    along its inward normal, W long."""
+    pl.add_mesh(pv.PolyData(pos[zone >= 0]), color="#fd8d3c", point_size=6, render_points_as_spheres=True, label="open-boundary buffer")
+    for z in scene.zones:
+        centre = 0.5 * (z.lo + z.hi)
+        centre[z.axis] = z.plane
+        arrow = pv.Arrow(start=centre, direction=z.normal(), scale=max(z.depth, 4 * scene.dp), shaft_radius=0.03, tip_radius=0.08)
+        pl.add_mesh(arrow, color="#a63603")
+
+
+def zones_report(scene, zone) -> list:
+    """One line per open-boundary zone: its plane, direction, layers, buffer particles and modes."""
+    lines = []
+    for z in scene.zones:
+        lines.append(
+            f"  zone {z.name} (mk {z.mk}): opening at {'xyz'[z.axis]} = {z.plane:g} m, inward {'+' if z.sign > 0 else '-'}{'xyz'[z.axis]}, "
+            f"{z.layers} layers (W = {z.depth:g} m), {int((zone == z.index).sum())} buffer particles; velocity "
+            f"{z.velocity['mode']}, density {z.density['mode']}, surface {z.surface['mode']}, entering fluid: {z.entering}"
+        )
+    return lines
 
 
 def _camera_from_open_side(pl, pos, fl, walls):
@@ -142,8 +178,9 @@ def analyse(scene, parts, h):
     return mode, normal, dist, chk
 
 
-def report(scene, parts, normal, dist, chk: NormalCheck, needs_mask) -> str:
-    """Counts per mk and condition, and per problem (fatal only for mDBC particles)."""
+def report(scene, parts, normal, dist, chk: NormalCheck, needs_mask, zone=None) -> str:
+    """Counts per mk and condition, and per problem (fatal only for mDBC particles); with open
+    boundaries (zone per particle), a line per zone."""
     lines = [
         f"scene {scene.name}: {int((parts.kind == FLUID).sum())} fluid and {int((parts.kind != FLUID).sum())} "
         f"boundary particles at dp = {scene.dp:g} m"
@@ -163,4 +200,6 @@ def report(scene, parts, normal, dist, chk: NormalCheck, needs_mask) -> str:
         tag = "ERROR" if len(fatal) else ("warning (DBC walls only)" if len(idx) else "ok")
         mks = sorted(set(parts.mk[idx].tolist()))
         lines.append(f"  {what}: {len(idx)}" + (f" (mk {mks})" if len(idx) else "") + f" -- {tag}")
+    if zone is not None:
+        lines += zones_report(scene, zone)
     return "\n".join(lines)
