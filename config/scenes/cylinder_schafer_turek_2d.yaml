@@ -13,7 +13,7 @@ domain: {min: [-0.12, -0.1], max: [2.32, 0.51]}
 fluid: {rho0: 1000.0, c0: 5.0, gravity: [0.0, 0.0]}
 physics:
   viscosity: {model: laminar, nu: 1.0e-3}
-  density_diffusion: {model: molteni}
+  density_diffusion: {model: molteni, delta: 0.2}  # damps the acoustic ringing of the drag (+-2.3 in C_D at 0.1)
 boundary:
   default: {method: mdbc, slip: 2}
 geometry:
@@ -28,7 +28,7 @@ open_boundaries:
       direction: +x
       velocity:
         mode: series
-        series: {time: [0.0, 1.0], value: [0.0, 0.3]}
+        series: {time: [0.0, 3.0], value: [0.0, 0.3]}  # a slow start: a fast one rings in the channel's acoustic modes
         profile: {axis: y, type: parabolic, range: [0.0, 0.41], peak: 0.3}
       density: {mode: extrapolated}
     - name: outlet
