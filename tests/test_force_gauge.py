@@ -5,7 +5,7 @@ import pytest
 from .conftest import run_scene
 
 
-@pytest.mark.parametrize("walls", ["dbc", "mdbc"])
+@pytest.mark.parametrize("walls", [pytest.param("dbc", marks=pytest.mark.slow), "mdbc"])
 def test_still_water_pushes_on_its_tank_with_its_weight(tmp_path, walls):
     cond = "{method: mdbc, slip: 1}" if walls == "mdbc" else "{method: dbc}"
     _, st, mon = run_scene(

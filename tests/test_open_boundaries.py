@@ -230,9 +230,11 @@ def poiseuille_figures(state, t_from, H=0.1, U=0.1):
 def test_poiseuille_through_open_ends(tmp_path):
     from .conftest import run_scene
 
-    summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=4.0"])
+    summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=3.0"])
     err, grad, _ = poiseuille_figures(st, 2.0)
-    # measured: 0.90 % and -80.5 Pa/m at dp = H/20, t = 2..4 s (gates: 2 %, 5 % of G = 8 rho0 nu U / H^2 = 80 Pa/m)
+    # measured at dp = H/20, t = 2..3 s: 1.01 % and -79.9 Pa/m (gates: 2 %, 5 % of
+    # G = 8 rho0 nu U / H^2 = 80 Pa/m); over 2..4 s:
+    # 0.90 % and -80.5 Pa/m, over 2..10 s (the slow test) 0.83 % and -81.2 Pa/m
     assert err < 0.02, err
     assert abs(grad / -80.0 - 1) < 0.05, grad
     assert not any(summary.excluded.values())
