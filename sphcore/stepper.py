@@ -22,6 +22,7 @@ from .model import Model, make_model
 from .motion import make_motions
 from .neighbours import sort_by_cell
 from .openbc.boundaries import OpenBoundaries
+from .openbc.buffers import zero_buffer_rows
 from .physics.eos import pressure
 from .physics.forces import Rates, count_fluid, interact
 from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term
@@ -129,7 +130,7 @@ class Stepper:
             t0 = self._tick("shifting", t0)
         interact(st, self.cells, self.nfluid, m.pair_terms(walls, pair_term(m.shifting, st)), self.rates)
         if ob is not None:
-            ob.calm(self.n_active(), st.aux["zone"], self.rates.ace, st.aux.get("shift") if first else None)
+            zero_buffer_rows(self.n_active(), st.aux["zone"], self.rates.ace)
         return self._tick("forces", t0)
 
     def _shifting(self, dt, t0, position=True):
@@ -143,8 +144,8 @@ class Stepper:
             add_ale(n, self.state.kind, r.ace, r.drho, r.shift_sums, 1.0 / dt)
         if position and isinstance(sh, Fickian):
             fickian_shift(sh, dt, n, self.state.kind, self.state.vel, r.shift_sums, self.shift_dr)
-            if self.open is not None:
-                self.open.calm(n, self.state.aux["zone"], r.ace, self.shift_dr)
+        if position and self.open is not None:  # either model's shift, in the corrector's order
+            zero_buffer_rows(n, self.state.aux["zone"], self.shift_dr)
         return self.shift_dr, self._tick("shifting", t0)
 
     def _time_step(self):

@@ -3,7 +3,6 @@ counters, and what the stepper calls once per step.
 
     classify(state)          before the sort: crossings, conversions, created and removed particles
     impose(state, cells, t)  after it: the buffer particles' velocity and density at time t [s]
-    calm(n, ace, shift)      after the pair loop: buffer particles out of the time step and shifting
 
 `clock()` / `set_clock()` carry the counters and the serial counter through a checkpoint;
 `monitors(state, t)` gives the per-output monitors: inflow_/outflow_<zone> [m^dim/s] (particle
@@ -19,8 +18,9 @@ import numpy as np
 
 from ..constants import ACTIVE, FLUID
 from ..errors import SceneError
+from ..physics.eos import density_of
 from ..state import AUX_START
-from .buffers import ZoneArrays, ZoneValues, calm_buffers, classify, extrapolate, impose
+from .buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose
 from .zones import DENSITY, ENTERING, PROFILE, REFILL
 
 SPEED_MARGIN = 10.0  # c0 must be at least this many times the largest imposed speed
@@ -83,7 +83,7 @@ class OpenBoundaries:
             f(lambda z: z.velocity["mode"] == "extrapolated", np.bool_),
             f(lambda z: bool(z.velocity["project_normal"]), np.bool_),
             f(lambda z: DENSITY[z.density["mode"]], np.int64),
-            f(lambda z: eos.rho0 * (1.0 + z.density["pressure"] / eos.B) ** (1.0 / eos.gamma)),
+            f(lambda z: density_of(eos, float(z.density["pressure"]))),
             float(np.linalg.norm(sc.gravity)),
         )
         self.counts = np.zeros((nz, 4), np.int64)  # crossed in, out, created, removed
@@ -147,9 +147,6 @@ class OpenBoundaries:
                 n, st.pos, st.vel, st.rho, st.p, st.mass, st.kind, st.aux["zone"], self.za, self.vz, cells, m.grid, m.kernel, m.eos,
                 self.first_order,
             )  # fmt: skip
-
-    def calm(self, n, zone, ace, shift=None):
-        calm_buffers(n, zone, ace, shift)
 
     def clock(self) -> dict:
         return {"counts": self.counts.tolist(), "next_serial": self.next_serial, "last_t": self.last[0], "last": self.last[1].tolist()}

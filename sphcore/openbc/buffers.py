@@ -249,12 +249,11 @@ def extrapolate(n, pos, vel, rho, p, mass, kind, zone, za, vz, cells, grid, kern
 
 
 @pjit
-def calm_buffers(n, zone, ace, shift):
-    """Zero the acceleration (out of the time step) and the shifting displacement (shift: (N, 3)
-    or None) of the first n particles that are buffer particles: their zone moves them."""
+def zero_buffer_rows(n, zone, a):
+    """Zero the rows of a (N, 3) of the first n particles that are buffer particles: their zone
+    moves them, so their acceleration stays out of the time step and they are not shifted."""
     for i in prange(n):
         if zone[i] >= 0:
-            for d in range(3):
-                ace[i, d] = 0.0
-                if shift is not None:
-                    shift[i, d] = 0.0
+            a[i, 0] = 0.0
+            a[i, 1] = 0.0
+            a[i, 2] = 0.0
