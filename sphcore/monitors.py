@@ -94,6 +94,6 @@ def monitor_series(model) -> dict:
                 series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", unit)
         else:
             series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
-    for name, (dtype, unit) in monitor_names(model.scene.zones, model.dim).items() if model.scene.zones else ():
+    for name, (dtype, unit) in monitor_names(model.scene.raw["open_boundaries"]["zones"], model.dim).items() if model.scene.zones else ():
         series[name] = (("time",), dtype, unit)
     return series

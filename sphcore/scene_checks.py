@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 from .errors import SceneError
+from .openbc.boundaries import monitor_names
 
 AXES = "xyz"
 
@@ -132,8 +133,7 @@ def check(d: dict, src):
         for gsp in d["gauges"]:
             known |= {f"{gsp['name']}_{a}" for a in AXES[:dim]} if gsp["type"] in ("velocity", "force") else {gsp["name"]}
         if d.get("open_boundaries"):
-            known |= {"created", "removed", "buffer_count", "fluid_volume"}
-            known |= {f"{w}_{z['name']}" for z in d["open_boundaries"]["zones"] for w in ("inflow", "outflow")}
+            known |= set(monitor_names(d["open_boundaries"]["zones"], dim))
         for j, q in enumerate(d["steady"]["quantities"]):
             if q not in known:
                 raise SceneError(

@@ -40,6 +40,32 @@ def test_fillbox_fills_exactly_what_the_walls_enclose():
     assert fluid[:, :2].min() > 0 and fluid[:, :2].max() < 2
 
 
+def test_fillbox_stays_out_of_a_sloping_polygon():
+    # a sloping edge off the lattice leaves points less than dp/2 inside the polygon without wall
+    # particles (and 0.9 dp or more from them): the fill must not put fluid there
+    bump = [[0.5, 0.0], [1.5, 0.0], [1.0, 0.37]]
+    d = dict(
+        TANK,
+        geometry=[
+            {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "layers": 2},
+            {"type": "polygon", "role": "boundary", "vertices": bump},
+            {"type": "fillbox", "seed": [0.3, 1.5], "min": [0, 0], "max": [2, 2]},
+        ],
+    )
+    parts = build_particles(scene_from_dict(d))
+    fluid = parts.pos[parts.kind == 0]
+    v = np.array(bump)
+    assert not shapes.inside_polygon(fluid[:, 0], fluid[:, 1], v[:, 0], v[:, 1]).any()
+    assert shapes.distance_to_edges(fluid[:, 0], fluid[:, 1], v[:, 0], v[:, 1]).min() >= 0.025
+    # such skin points exist here: inside, within dp/2 of an edge, 0.9 dp or more from the walls
+    grid = shapes.box_solid([0, 0, 0], [2, 2, 0], 0.1, 2)
+    skin = shapes.inside_polygon(grid[:, 0], grid[:, 1], v[:, 0], v[:, 1])
+    skin &= shapes.distance_to_edges(grid[:, 0], grid[:, 1], v[:, 0], v[:, 1]) < 0.05
+    bound = parts.pos[parts.kind != 0]
+    far = np.sqrt(((grid[skin, None, :2] - bound[None, :, :2]) ** 2).sum(-1)).min(1) >= 0.09
+    assert far.sum() >= 1
+
+
 def test_fillbox_seed_on_a_wall_is_refused():
     d = dict(
         TANK,

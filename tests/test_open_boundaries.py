@@ -2,6 +2,7 @@
 Poiseuille flow through open ends against the parabola, resume, and the refusals."""
 
 import copy
+import re
 
 import numpy as np
 import pytest
@@ -49,15 +50,53 @@ PLUG = {
 }
 
 
-def plug(**changes):
-    """The plug scene with changes {dotted key: value} (zones[0] etc. as in --set)."""
-    d = copy.deepcopy(PLUG)
+# A layer of water 0.1 m deep at rest on a DBC bed, between an inlet that imposes a discharge
+# under a calculated level and an outlet at a fixed level (the subcritical pair).
+POOL = {
+    "dim": 2,
+    "dp": 0.01,
+    "domain": {"min": [-0.1, -0.05], "max": [0.5, 0.25]},
+    "fluid": {"c0": 10.0},
+    "physics": {"viscosity": {"model": "artificial", "alpha": 0.05}, "density_diffusion": {"model": "fourtakas"}},
+    "geometry": [
+        {"type": "box", "role": "boundary", "mk": 0, "min": [-0.08, 0.0], "max": [0.48, 0.2], "hollow": True, "faces": ["ymin"]},
+        {"type": "box", "role": "fluid", "mk": 0, "min": [0.0, 0.0], "max": [0.4, 0.1]},
+    ],
+    "open_boundaries": {
+        "zones": [
+            {
+                "name": "inlet",
+                "mk": 10,
+                "box": {"min": [-0.04, 0.0], "max": [0.0, 0.2]},
+                "direction": "+x",
+                "velocity": {"mode": "discharge", "discharge": 0.01},
+                "density": {"mode": "hydrostatic"},
+                "surface": {"mode": "calculated", "level": 0.1},
+            },
+            {
+                "name": "outlet",
+                "mk": 11,
+                "box": {"min": [0.4, 0.0], "max": [0.44, 0.2]},
+                "direction": "-x",
+                "velocity": {"mode": "extrapolated"},
+                "density": {"mode": "hydrostatic"},
+                "surface": {"mode": "fixed", "level": 0.1},
+            },
+        ]
+    },
+    "time": {"tmax": 0.1, "output_interval": 0.01},
+}
+
+
+def plug(base=PLUG, **changes):
+    """The plug scene (or base) with changes {dotted key: value} (zones[0] etc. as in --set)."""
+    d = copy.deepcopy(base)
     for key, value in changes.items():
         node, parts = d, key.replace("]", "").replace("[", ".").split(".")
         for p in parts[:-1]:
             node = node[int(p)] if p.isdigit() else node.setdefault(p, {})
         node[parts[-1]] = value
-    return scene_from_dict(d, source="plug.yaml")
+    return scene_from_dict(d, source="plug.yaml" if base is PLUG else "pool.yaml")
 
 
 def test_buffer_layers_sit_half_a_dp_apart_behind_the_opening():
@@ -160,11 +199,12 @@ def test_capacity_exhausted_is_an_error():
             s.advance()
 
 
-def test_resume_is_bit_identical_with_zones(tmp_path):
+@pytest.mark.parametrize("base", [PLUG, POOL], ids=["plug", "calculated-level"])
+def test_resume_is_bit_identical_with_zones(tmp_path, base):
     from .test_resume import same, sphcore
 
     path = tmp_path / "plug.yaml"
-    path.write_text(yaml.safe_dump(PLUG))
+    path.write_text(yaml.safe_dump(base))
     args = ["--threads", "2", "--quiet", "--set", "output.vtk=false"]
     assert sphcore("run", str(path), "--out", str(tmp_path / "two"), *args, "--set", "time.tmax=0.1").returncode == 0
     assert sphcore("run", str(path), "--out", str(tmp_path / "one"), *args, "--set", "time.tmax=0.05").returncode == 0
@@ -193,6 +233,68 @@ def test_bad_zones_are_refused_naming_the_key(changes, key, tmp_path):
         Run(sc, tmp_path / "r")  # the model's checks (c0) come with the run, before anything is written
     assert key in str(e.value)
     assert not (tmp_path / "r").exists()
+
+
+def buffer_rows(st, z):
+    """The heights [m] of zone z's buffer rows."""
+    on = (st.status == 0) & (st.aux["zone"] == z)
+    return np.unique(np.round(st.pos[on, 1], 9))
+
+
+def test_a_calculated_level_follows_the_fluid_and_the_buffer_follows_it():
+    from sphcore.physics.eos import density_of
+
+    # the water stands 0.12 m deep, the inlet's buffer is drawn to its given start, 0.1 m
+    sc = plug(POOL, **{"geometry[1].max": [0.4, 0.12]})
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    assert buffer_rows(st, 0).max() == pytest.approx(0.095)
+    for _ in range(10):
+        s.advance()
+    level = s.open.za.level[0]
+    # a flat surface at 0.12 m: the gauge's kernel sum falls to 0.4 within a quarter dp above it
+    assert 0.12 <= level <= 0.12 + 0.25 * sc.dp, level
+    rows = buffer_rows(st, 0)
+    assert rows.max() == pytest.approx(0.115) and len(rows) == 12  # two rows added, one per step
+    # hydrostatic below the measured level, and the discharge over the 12 rows' height
+    on = (st.status == 0) & (st.aux["zone"] == 0)
+    y = st.pos[on, 1]
+    np.testing.assert_allclose(st.rho[on], [density_of(s.model.eos, 1000.0 * 9.81 * (level - v)) for v in y], rtol=1e-12)
+    np.testing.assert_allclose(st.vel[on, 0], 0.01 / (12 * sc.dp), rtol=1e-12)
+    assert s.open.monitors(st, s.t)["level_inlet"] == level
+
+
+def test_a_level_series_lowers_the_buffer():
+    series = {"mode": "series", "series": {"time": [0.0, 0.02], "value": [0.1, 0.06]}}
+    sc = plug(POOL, **{"open_boundaries.zones[0].surface": series})
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    while s.t < 0.025:
+        s.advance()
+    assert s.open.za.level[0] == 0.06
+    rows = buffer_rows(st, 0)
+    assert rows.max() == pytest.approx(0.055) and len(rows) == 6  # the rows above 0.06 m are removed
+    on = (st.status == 0) & (st.aux["zone"] == 0)
+    np.testing.assert_allclose(st.vel[on, 0], 0.01 / (6 * sc.dp), rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "changes, key",
+    [
+        (
+            {"open_boundaries.zones[0].direction": "+y", "open_boundaries.zones[0].box": {"min": [0.0, -0.04], "max": [0.2, 0.0]}},
+            "surface.mode",
+        ),
+        ({"open_boundaries.zones[0].surface": {"mode": "series"}}, "open_boundaries.zones[0].surface.series"),
+        (
+            {"open_boundaries.zones[0].surface": {"mode": "series", "series": {"time": [0.0, 0.0], "value": [0.1, 0.1]}}},
+            "surface.series.time",
+        ),
+    ],
+)
+def test_bad_surfaces_are_refused_naming_the_key(changes, key):
+    with pytest.raises(SceneError, match=re.escape(key)):
+        plug(POOL, **changes)
 
 
 def test_buffers_on_a_wall_and_walls_short_of_the_back_are_refused():
@@ -334,6 +436,49 @@ def test_a_scene_without_zones_does_no_zone_work(tmp_path, monkeypatch):
     monkeypatch.setattr(stepper, "OpenBoundaries", forbidden)
     summary, st, _ = run_scene(tmp_path, "hydrostatic_tank_2d", ["time.tmax=0.01", "time.output_interval=0.005"], dp=0.05)
     assert summary.steps > 0 and "zone" not in st and "open_boundaries" not in summary.timers
+
+
+def crest_level(q, d0, a, g=9.81):
+    """The level [m] over a bump of height a [m] in a frictionless subcritical channel of
+    discharge q [m^2/s] and depth d0 [m] upstream: the subcritical root d of
+    d + q^2 / (2 g d^2) = E - a (E = d0 + q^2 / (2 g d0^2)), by bisection; the level is d + a."""
+    E = d0 + q * q / (2 * g * d0 * d0)
+    lo, hi = (q * q / g) ** (1 / 3), d0  # critical depth .. upstream depth
+    for _ in range(100):
+        d = 0.5 * (lo + hi)
+        lo, hi = (d, hi) if d + q * q / (2 * g * d * d) < E - a else (lo, d)
+    return 0.5 * (lo + hi) + a
+
+
+def test_crest_level_of_the_shipped_bump():
+    # the scene header's figures: d = 0.1186 m over the crest, level 0.1451 m
+    assert crest_level(0.06, 0.15, 0.0265) == pytest.approx(0.1451, abs=5e-5)
+    assert crest_level(0.06, 0.15, 0.0) == pytest.approx(0.15)
+
+
+@pytest.mark.slow
+def test_subcritical_flow_over_a_bump(tmp_path):
+    from .conftest import run_scene
+
+    summary, st, mon = run_scene(tmp_path, "channel_obstacle_2d", ["time.tmax=12.0", "steady.min_time=12.0"])
+    dp, t = 0.01, mon.time.values
+    late = t >= 8.0  # the last 4 s, after more than a flow-through (2 m at 0.4 m/s)
+    mean = {k: float(np.mean(mon[k].values[late])) for k in ("eta_up", "eta_bump", "eta_down", "level_inlet", "fluid_volume")}
+    ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
+    bias = float(mon.eta_up.values[0]) - 0.15  # the gauges' reading of the flat start, 0.15 m
+    crest = crest_level(0.06, 0.15, 0.0265)
+    vol = mon.fluid_volume.values[late]
+    print(
+        f"bump over 8..12 s: Q_out/Q_in {ratio:.4f}, levels up {mean['eta_up']:.4f}, crest {mean['eta_bump']:.4f} "
+        f"(exact {crest:.4f} + gauge bias {bias:.4f}), down {mean['eta_down']:.4f}, inlet {mean['level_inlet']:.4f}, "
+        f"volume spread {np.ptp(vol) / vol.mean():.4f}"
+    )
+    assert abs(ratio - 1) < 0.02
+    assert abs(mean["eta_bump"] - bias - crest) < 0.5 * dp  # the level over the crest
+    for k in ("eta_up", "eta_down", "level_inlet"):  # E conserved: the same level at both ends
+        assert abs(mean[k] - bias - 0.15) < dp, k
+    assert np.ptp(vol) / vol.mean() < 0.02
+    assert not any(summary.excluded.values())
 
 
 @pytest.mark.slow

@@ -1,9 +1,11 @@
 """Turn a scene's geometry into particles: positions, kinds, mk numbers, initial velocity.
 
 Shapes are drawn in order at the scene's dp. A fillbox floods, from its seed, the lattice points
-of its box that are at least 0.9 dp from every particle drawn before it (so it fills exactly the
-region the walls enclose). The result is checked before anything runs: some fluid, nothing
-outside the domain, no fluid on top of a wall.
+of its box that are at least 0.9 dp from every particle drawn before it and outside every
+boundary polygon drawn before it by dp/4 or more (so it fills exactly the region the walls
+enclose: a sloping edge leaves lattice points less than dp/2 inside its polygon free of wall
+particles, and lattice points just outside it would lie on the wall's interface). The result is
+checked before anything runs: some fluid, nothing outside the domain, no fluid on top of a wall.
 """
 
 from dataclasses import dataclass
@@ -18,6 +20,7 @@ from . import mesh, shapes
 
 FILL_CLEARANCE = 0.9  # a fillbox point must be this many dp from any particle drawn before
 OVERLAP = 0.5  # fluid closer than this many dp to a wall particle is an error
+EDGE_CLEARANCE = 0.25  # a fillbox point must be this many dp outside a boundary polygon
 
 
 @dataclass
@@ -101,9 +104,18 @@ def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
     return pts[flood(free, idx).ravel()], ok
 
 
-def _fillbox(s, dp, dim, drawn, src, key):
+def _fillbox(s, dp, dim, drawn, src, key, solids):
+    """The fillbox's points; solids: the vertices (K, 2) of the boundary polygons drawn before."""
     pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
-    pts, ok = fill_lattice(pad(s["min"]), pad(s["max"]), dp, dim, drawn, [pad(s["seed"])])
+
+    def outside(p):
+        ok = np.ones(len(p), bool)
+        for v in solids:
+            ok &= ~shapes.inside_polygon(p[:, 0], p[:, 1], v[:, 0], v[:, 1])
+            ok &= shapes.distance_to_edges(p[:, 0], p[:, 1], v[:, 0], v[:, 1]) >= EDGE_CLEARANCE * dp
+        return ok
+
+    pts, ok = fill_lattice(pad(s["min"]), pad(s["max"]), dp, dim, drawn, [pad(s["seed"])], outside if solids else None)
     if not ok[0]:
         raise SceneError(src, f"{key}.seed", f"the seed {s['seed']} lies on or next to a wall at dp = {dp:g}")
     return pts
@@ -117,7 +129,8 @@ def build_particles(scene: Scene) -> Particles:
         key = f"geometry[{i}]"
         drawn = np.concatenate(pos) if pos else np.zeros((0, 3))
         if s["type"] == "fillbox":
-            p = _fillbox(s, dp, dim, drawn, src, key)
+            solids = [np.asarray(g["vertices"], float) for g in scene.geometry[:i] if g["type"] == "polygon" and g["role"] == "boundary"]
+            p = _fillbox(s, dp, dim, drawn, src, key, solids)
         else:
             p = _shape_points(s, dp, dim, scene)
         if len(p) == 0:

@@ -104,7 +104,7 @@ def cylinder(center, radius, length, axis, dp, role, layers=None, inside=False):
     return pts
 
 
-def _inside_polygon(x, y, vx, vy):
+def inside_polygon(x, y, vx, vy):
     """Even-odd rule for points (x, y) against the polygon with vertices (vx, vy)."""
     inside = np.zeros(x.shape, bool)
     n = len(vx)
@@ -117,7 +117,7 @@ def _inside_polygon(x, y, vx, vy):
     return inside
 
 
-def _distance_to_edges(x, y, vx, vy):
+def distance_to_edges(x, y, vx, vy):
     d = np.full(x.shape, np.inf)
     n = len(vx)
     for i in range(n):
@@ -135,8 +135,8 @@ def polygon(vertices, dp, role, layers=None):
     v = np.asarray(vertices, float)
     pts = box_solid(v.min(0) - dp, v.max(0) + dp, dp, 2)
     x, y = pts[:, 0], pts[:, 1]
-    keep = _inside_polygon(x, y, v[:, 0], v[:, 1])
+    keep = inside_polygon(x, y, v[:, 0], v[:, 1])
     if role == "boundary":
-        dist = _distance_to_edges(x, y, v[:, 0], v[:, 1])
+        dist = distance_to_edges(x, y, v[:, 0], v[:, 1])
         keep &= (dist >= 0.5 * dp * (1 - 1e-9)) & (dist < (layers + 0.5) * dp * (1 - 1e-6))
     return pts[keep]

@@ -2,12 +2,18 @@
 counters, and what the stepper calls once per step.
 
     classify(state)          before the sort: crossings, conversions, created and removed particles
-    impose(state, cells, t)  after it: the buffer particles' velocity and density at time t [s]
+    impose(state, cells, t)  after it: the zones' surface levels, then the buffer particles'
+                             velocity and density at time t [s]
 
-`clock()` / `set_clock()` carry the counters and the serial counter through a checkpoint;
+A calculated surface level is the free-surface elevation of the fluid 2h inside the opening
+(analysis.gauges.elevation_columns: where the kernel sum falls to 0.4 in 2D, 0.5 in 3D; in 3D
+the mean over columns dp apart along the opening) plus the zone's offset, measured every step.
+
+`clock()` / `set_clock()` carry the counters, the serial counter and the levels through a checkpoint;
 `monitors(state, t)` gives the per-output monitors: inflow_/outflow_<zone> [m^dim/s] (particle
 volume dp^dim times the crossings since the last output, per second), created, removed (since
-the start), buffer_count and fluid_volume [m^dim] (sum m/rho of the fluid outside the zones).
+the start), buffer_count, fluid_volume [m^dim] (sum m/rho of the fluid outside the zones) and
+level_<zone> [m] for each zone with a surface.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ import math
 
 import numpy as np
 
+from ..analysis.gauges import elevation_columns
 from ..constants import ACTIVE, FLUID
 from ..errors import SceneError
 from ..physics.eos import density_of
@@ -37,7 +44,7 @@ class OpenBoundaries:
         self._check_speed(zones, model)
         nz = len(zones)
         f = lambda key, dtype=float: np.array([key(z) for z in zones], dtype)  # noqa: E731
-        level = f(lambda z: z.surface["level"] if z.surface["mode"] == "fixed" else math.nan)
+        level = f(lambda z: math.nan if (v := z.initial_level(self.t_origin)) is None else v)
         self.za = ZoneArrays(
             f(lambda z: z.axis, np.int64),
             f(lambda z: z.sign),
@@ -115,8 +122,24 @@ class OpenBoundaries:
             elif mode == "series":
                 out[k] = float(np.interp(t + self.t_origin, *z.series)) / self.scale[k]
             elif mode == "discharge":
-                out[k] = v["discharge"] / wetted(z, self.model.dim)
+                out[k] = v["discharge"] / wetted(z, self.model.dim, self.model.dp, self.za.level[k])
         return out
+
+    def levels(self, state, cells, t):
+        """Set the surface level of each series or calculated zone at run time t [s] (a dry
+        gauge keeps the last level)."""
+        m = self.model
+        for z in self.zones:
+            mode = z.surface["mode"]
+            if mode == "series":
+                self.za.level[z.index] = np.interp(t + self.t_origin, *z.level_series)
+            elif mode == "calculated":
+                up, h = m.dim - 1, m.kernel.h
+                eta = elevation_columns(
+                    z.gauge_columns(m.dp, m.dim, 2.0 * h), state, cells, m.grid, m.kernel, m.dim, z.lo[up], z.hi[up] + 2.0 * h, 0.5 * m.dp
+                )
+                if np.isfinite(eta).any():  # at least one dp deep: a discharge needs a wetted opening
+                    self.za.level[z.index] = max(float(np.nanmean(eta)) + z.surface["offset"], z.lo[up] + m.dp)
 
     def classify(self, state):
         st = state
@@ -139,6 +162,7 @@ class OpenBoundaries:
 
     def impose(self, state, cells, t):
         st, m = state, self.model
+        self.levels(st, cells, t)
         self.u_scale(t)
         n = int(cells.start[-2])
         impose(n, st.pos, st.vel, st.rho, st.p, st.aux["zone"], self.za, self.vz, m.eos)
@@ -149,12 +173,19 @@ class OpenBoundaries:
             )  # fmt: skip
 
     def clock(self) -> dict:
-        return {"counts": self.counts.tolist(), "next_serial": self.next_serial, "last_t": self.last[0], "last": self.last[1].tolist()}
+        return {
+            "counts": self.counts.tolist(),
+            "next_serial": self.next_serial,
+            "last_t": self.last[0],
+            "last": self.last[1].tolist(),
+            "level": self.za.level.tolist(),
+        }
 
     def set_clock(self, c: dict):
         self.counts[:] = c["counts"]
         self.next_serial = int(c["next_serial"])
         self.last = (c["last_t"], np.array(c["last"], np.int64))
+        self.za.level[:] = c["level"]
 
     def monitors(self, state, t) -> dict:
         """The monitors of this output (module docstring); starts the next interval."""
@@ -174,37 +205,51 @@ class OpenBoundaries:
         out["buffer_count"] = int((active & (zone >= 0)).sum())
         fl = active & (st.kind == FLUID) & (zone < 0)
         out["fluid_volume"] = float(np.sum(st.mass[fl] / st.rho[fl]))
+        for z in self.zones:
+            if z.surface["mode"] != "none":
+                out[f"level_{z.name}"] = float(self.za.level[z.index])
         self.last = (t, self.counts.copy())
         return out
 
 
-def monitor_names(zones, dim) -> dict:
-    """{name: (netCDF type, units)} of the open-boundary monitors."""
+def monitor_names(specs, dim) -> dict:
+    """{name: (netCDF type, units)} of the open-boundary monitors of the zones' (default-filled)
+    scene mappings, open_boundaries.zones."""
     unit = "m^2/s" if dim == 2 else "m^3/s"
     out = {}
-    for z in zones:
-        out[f"inflow_{z.name}"] = ("f8", unit)
-        out[f"outflow_{z.name}"] = ("f8", unit)
+    for z in specs:
+        out[f"inflow_{z['name']}"] = ("f8", unit)
+        out[f"outflow_{z['name']}"] = ("f8", unit)
+        if z["surface"]["mode"] != "none":
+            out[f"level_{z['name']}"] = ("f8", "m")
     out.update(created=("i8", "1"), removed=("i8", "1"), buffer_count=("i8", "1"), fluid_volume=("f8", "m^2" if dim == 2 else "m^3"))
     return out
 
 
-def wetted(zone, dim) -> float:
-    """The opening's wetted size [m in 2D, m^2 in 3D]: its lateral extent, below its surface."""
+def wetted(zone, dim, dp, level=math.nan) -> float:
+    """The opening's wetted size [m in 2D, m^2 in 3D]: its lateral extent, and vertically the
+    buffer's rows below the surface level [m] (NaN: up to the box's top), n dp for the n rows
+    with (k + 1/2) dp <= level, so that a discharge's particles carry exactly its flux."""
     size = 1.0
     for d in range(dim):
         if d == zone.axis:
             continue
-        lo, hi = zone.lo[d], zone.hi[d]
-        if d == dim - 1 and zone.surface["mode"] == "fixed":
-            hi = min(hi, zone.surface["level"])
-        size *= max(hi - lo, 0.0)
+        extent = zone.hi[d] - zone.lo[d]
+        if d == dim - 1 and not math.isnan(level):
+            extent = min(extent, math.floor((level - zone.lo[d]) / dp + 0.5) * dp)
+        size *= max(extent, 0.0)
     return size
 
 
 def _speeds(zone, model):
-    """(min, max) of the imposed speed along n [m/s] over the run, None for extrapolated."""
+    """(min, max) of the imposed speed along n [m/s] over the run, None for extrapolated; a
+    discharge's at the lowest level the scene gives (the box's top for a calculated surface
+    without a start)."""
     if zone.velocity["mode"] == "discharge":
-        u = zone.velocity["discharge"] / wetted(zone, model.dim)
+        if zone.surface["mode"] == "series":
+            level = float(zone.level_series[1].min())
+        else:
+            level = zone.initial_level()
+        u = zone.velocity["discharge"] / wetted(zone, model.dim, model.dp, math.nan if level is None else level)
         return u, u
     return zone.u_range()

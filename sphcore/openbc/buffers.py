@@ -5,6 +5,8 @@ particles at the zones, then set the buffer particles' velocity and density.
     buffer, s >= 0 (crossed the opening)  -> fluid; refill leaves a new buffer particle at x - W n
     buffer, s < -W (left at the back), or above the zone's surface -> removed (status LEFT)
     fluid in a zone -> buffer (convert), removed (remove) or left alone (keep)
+    refill surface, and the level a row dp above the buffer's top row or more -> that row is
+    added (copies of the top row's particles, dp higher), so the buffer follows a rising level
 `impose` sets the imposed values of every buffer particle, `extrapolate` the extrapolated ones:
 the ghost node x_g = x_b + 2|s| n mirrors the buffer particle across the opening, and over the
 fluid (no buffers, no walls) within 2h of it, with V_j = m_j / rho_j and y_j = (x_j - x_g) / dp,
@@ -91,7 +93,9 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
     removed at the zone), created, removed. spawned receives the created slots. Returns (number
     created, next serial), or (-1 - z, next serial) when zone z has no free slot left."""
     free, offs = _free_slots(status, mk, za)
-    used = np.zeros(za.axis.size, np.int64)
+    nz = za.axis.size
+    used = np.zeros(nz, np.int64)
+    top = np.full(nz, -np.inf)  # the height of each zone's top buffer particle [m]
     k = 0
     for i in range(pos.shape[0]):
         if status[i] != ACTIVE or kind[i] != FLUID:
@@ -108,14 +112,8 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
                         return -1 - z, next_serial
                     j = free[offs[z] + used[z]]
                     used[z] += 1
-                    for d in range(3):
-                        pos[j, d] = pos[i, d]
-                        vel[j, d] = vel[i, d]
+                    _copy(i, j, pos, vel, rho, status, zone, serial, z, next_serial)
                     pos[j, za.axis[z]] -= za.sign[z] * za.depth[z]
-                    rho[j] = rho[i]
-                    status[j] = ACTIVE
-                    zone[j] = z
-                    serial[j] = next_serial
                     next_serial += 1
                     counts[z, 2] += 1
                     spawned[k] = j
@@ -123,6 +121,8 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
             elif s < -za.depth[z] or (za.remove_above[z] and pos[i, za.up] > za.level[z]):
                 _leave(i, vel, status, zone)
                 counts[z, 3] += 1
+            else:
+                top[z] = max(top[z], pos[i, za.up])
         else:
             for z in range(za.axis.size):
                 if in_zone(za, z, pos, i):
@@ -135,7 +135,36 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
                         counts[z, 1] += 1
                         counts[z, 3] += 1
                     break
+    dp = za.dp
+    for z in range(nz):
+        if za.refill[z] != 2 or not top[z] + dp <= za.level[z]:
+            continue
+        for i in range(pos.shape[0]):  # the new row: the top row's particles, dp higher
+            if status[i] != ACTIVE or zone[i] != z or pos[i, za.up] < top[z] - 0.25 * dp or pos[i, za.up] > top[z] + 0.25 * dp:
+                continue
+            if used[z] == offs[z + 1] - offs[z]:
+                return -1 - z, next_serial
+            j = free[offs[z] + used[z]]
+            used[z] += 1
+            _copy(i, j, pos, vel, rho, status, zone, serial, z, next_serial)
+            pos[j, za.up] += dp
+            next_serial += 1
+            counts[z, 2] += 1
+            spawned[k] = j
+            k += 1
     return k, next_serial
+
+
+@jit
+def _copy(i, j, pos, vel, rho, status, zone, serial, z, number):
+    """Slot j becomes an active buffer particle of zone z, a copy of particle i, with serial number."""
+    for d in range(3):
+        pos[j, d] = pos[i, d]
+        vel[j, d] = vel[i, d]
+    rho[j] = rho[i]
+    status[j] = ACTIVE
+    zone[j] = z
+    serial[j] = number
 
 
 @jit(inline="always")

@@ -58,6 +58,7 @@ class Zone:
     refill: str
     entering: str
     series: tuple | None  # (time (K,), value (K,)) of a velocity series
+    level_series: tuple | None  # (time (K,), level (K,)) of a surface series
 
     def s(self, pos):
         """Signed distance [m] of points (M, 3) from the opening, positive into the fluid."""
@@ -70,6 +71,26 @@ class Zone:
             if d != self.axis:
                 ok &= (pos[:, d] >= self.lo[d] - slack) & (pos[:, d] <= self.hi[d] + slack)
         return ok
+
+    def initial_level(self, t=0.0) -> float | None:
+        """The surface level at scene time t [s]: fixed, the series at t, or a calculated
+        surface's given start; None without one (or a calculated one without a start)."""
+        mode = self.surface["mode"]
+        if mode == "series":
+            return float(np.interp(t, *self.level_series))
+        return self.surface["level"] if mode in ("fixed", "calculated") else None
+
+    def gauge_columns(self, dp, dim, dist) -> np.ndarray:
+        """The horizontal positions (M, dim-1) [m] of a calculated surface's gauge: dist [m]
+        inside the opening, and in 3D every dp along it."""
+        if dim == 2:
+            return np.array([[self.plane + self.sign * dist]])
+        e = 1 - self.axis  # the other horizontal axis
+        n = max(int(round((self.hi[e] - self.lo[e]) / dp)), 1)
+        cols = np.zeros((n, 2))
+        cols[:, self.axis] = self.plane + self.sign * dist
+        cols[:, e] = self.lo[e] + (np.arange(n) + 0.5) * (self.hi[e] - self.lo[e]) / n
+        return cols
 
     def normal(self) -> np.ndarray:
         n = np.zeros(3)
@@ -96,14 +117,30 @@ class Zone:
         return min(vals), max(vals)
 
 
-def _read_series(path: Path, src, key):
-    try:
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    except (OSError, ValueError) as e:
-        raise SceneError(src, key, f"cannot read the series {path}: {e}") from None
-    if data.shape[1] < 2:
-        raise SceneError(src, key, f"{path}: expected two columns time, u")
-    return data[:, 0], data[:, 1]
+def _series_of(s, key, src, what):
+    """The series (time (K,), value (K,)) of a mapping {time, value} or {file}; `what` names the
+    value column for errors."""
+    if "file" in s:
+        if "time" in s or "value" in s:
+            raise SceneError(src, key, "give the series inline (time, value) or as a file, not both")
+        path = Path(s["file"])
+        path = path if path.is_absolute() else Path(str(src)).parent / path
+        try:
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        except (OSError, ValueError) as e:
+            raise SceneError(src, f"{key}.file", f"cannot read the series {path}: {e}") from None
+        if data.shape[1] < 2:
+            raise SceneError(src, f"{key}.file", f"{path}: expected two columns time, {what}")
+        t, v = data[:, 0], data[:, 1]
+    else:
+        if "time" not in s or "value" not in s:
+            raise SceneError(src, key, "an inline series needs time and value")
+        if len(s["time"]) != len(s["value"]):
+            raise SceneError(src, f"{key}.value", f"{len(s['value'])} values for {len(s['time'])} times")
+        t, v = np.array(s["time"], float), np.array(s["value"], float)
+    if np.any(np.diff(t) <= 0.0):
+        raise SceneError(src, f"{key}.{'file' if 'file' in s else 'time'}", "times must increase")
+    return t, v
 
 
 def zones_of(raw: dict, src) -> list[Zone]:
@@ -157,11 +194,7 @@ def zones_of(raw: dict, src) -> list[Zone]:
                 raise SceneError(src, f"{key}.box", f"the buffer ({AXES[d]} from {a:g} to {b:g} m) is not inside the domain")
         vel, den, surf = z["velocity"], z["density"], z["surface"]
         series = _velocity_checks(vel, key, src, dim)
-        if vel["mode"] == "series" and "file" in vel["series"]:
-            p = Path(vel["series"]["file"])
-            series = _read_series(p if p.is_absolute() else Path(str(src)).parent / p, src, f"{key}.velocity.series.file")
-        if surf["mode"] == "fixed" and surf["level"] is None:
-            raise SceneError(src, f"{key}.surface.level", "a fixed surface needs its level")
+        level_series = _surface_checks(surf, key, src, dim, axis)
         if den["mode"] == "hydrostatic" and surf["mode"] == "none":
             raise SceneError(src, f"{key}.density.mode", "hydrostatic density needs the zone's free surface (surface.mode)")
         refill = z["refill"]
@@ -170,7 +203,9 @@ def zones_of(raw: dict, src) -> list[Zone]:
         if refill == "surface" and surf["mode"] == "none":
             raise SceneError(src, f"{key}.refill", "refill surface needs the zone's free surface (surface.mode)")
         entering = z["entering_fluid"]
-        zone = Zone(i, z["name"], z["mk"], key, axis, sign, plane, lo, hi, layers, depth, vel, den, surf, refill, entering, series)
+        zone = Zone(
+            i, z["name"], z["mk"], key, axis, sign, plane, lo, hi, layers, depth, vel, den, surf, refill, entering, series, level_series
+        )
         if zone.entering == "auto":
             r = zone.u_range()
             zone.entering = "remove" if r is not None and r[0] >= 0.0 and r[1] > 0.0 else "convert"
@@ -203,23 +238,25 @@ def _velocity_checks(vel, key, src, dim):
             if any(b <= a for a, b in zip(prof["coords"], prof["coords"][1:])):
                 raise SceneError(src, f"{pk}.coords", "coords must increase")
     if mode == "series":
-        s = vel.get("series")
-        sk = f"{key}.velocity.series"
-        if s is None:
-            raise SceneError(src, sk, "velocity mode series needs its series (time and value, or file)")
-        if "file" in s:
-            if "time" in s or "value" in s:
-                raise SceneError(src, sk, "give the series inline (time, value) or as a file, not both")
-            return None
-        if "time" not in s or "value" not in s:
-            raise SceneError(src, sk, "an inline series needs time and value")
-        if len(s["time"]) != len(s["value"]):
-            raise SceneError(src, f"{sk}.value", f"{len(s['value'])} values for {len(s['time'])} times")
-        if any(b <= a for a, b in zip(s["time"], s["time"][1:])):
-            raise SceneError(src, f"{sk}.time", "times must increase")
-        return np.array(s["time"], float), np.array(s["value"], float)
+        if vel.get("series") is None:
+            raise SceneError(src, f"{key}.velocity.series", "velocity mode series needs its series (time and value, or file)")
+        return _series_of(vel["series"], f"{key}.velocity.series", src, "u")
     if mode == "discharge" and "discharge" not in vel:
         raise SceneError(src, f"{key}.velocity.discharge", "velocity mode discharge needs its discharge")
+    return None
+
+
+def _surface_checks(surf, key, src, dim, axis):
+    """The surface settings a mode needs; returns the level series (time, level) or None."""
+    mode = surf["mode"]
+    if mode == "fixed" and surf["level"] is None:
+        raise SceneError(src, f"{key}.surface.level", "a fixed surface needs its level")
+    if mode == "calculated" and axis == dim - 1:
+        raise SceneError(src, f"{key}.surface.mode", "a calculated surface needs a horizontal normal (the gauge is a vertical line)")
+    if mode == "series":
+        if surf.get("series") is None:
+            raise SceneError(src, f"{key}.surface.series", "surface mode series needs its series (time and value, or file)")
+        return _series_of(surf["series"], f"{key}.surface.series", src, "level")
     return None
 
 
@@ -237,8 +274,9 @@ def buffer_points(zone: Zone, dp: float, dim: int) -> np.ndarray:
             axes.append(zone.lo[d] + (np.arange(n) + 0.5) * dp)
     grid = np.meshgrid(*axes, indexing="ij")
     pts = np.stack([g.ravel() for g in grid], axis=1)
-    if zone.surface["mode"] == "fixed" and zone.surface["remove_above"]:
-        pts = pts[pts[:, dim - 1] <= zone.surface["level"]]
+    level = zone.initial_level()
+    if zone.surface["remove_above"] and level is not None:
+        pts = pts[pts[:, dim - 1] <= level]
     return pts
 
 

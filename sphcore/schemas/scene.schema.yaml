@@ -345,8 +345,17 @@ properties:
               additionalProperties: false
               default: {}
               properties:
-                mode: {description: "none | fixed (at `level`)", enum: [none, fixed], default: none}
-                level: {description: "fixed: the surface elevation [m] along the vertical (last) axis", type: [number, "null"], default: null}
+                mode: {description: "none | fixed (at `level`) | series (level(t)) | calculated (measured in the fluid 2h inside the opening, every step, plus `offset`; horizontal normals only)", enum: [none, fixed, series, calculated], default: none}
+                level: {description: "fixed: the surface elevation [m] along the vertical (last) axis; calculated: its value before the first measurement (null: the buffers are drawn up to the box's top)", type: [number, "null"], default: null}
+                series:
+                  description: "series: the level(t), linear between the times, held outside them; inline (time, value) or a CSV file of two columns time,level"
+                  type: object
+                  additionalProperties: false
+                  properties:
+                    time: {description: "times [s], increasing", type: array, items: {type: number}, minItems: 1}
+                    value: {description: "the level at those times [m]", type: array, items: {type: number}, minItems: 1}
+                    file: {description: "CSV with a header line and columns time [s], level [m] (relative to the scene file)", type: string}
+                offset: {description: "calculated: added to the measured elevation (the height where the fluid's kernel sum falls to 0.4 in 2D, 0.5 in 3D) [m]", type: number, default: 0.0}
                 remove_above: {description: "buffer particles above the surface are removed", type: boolean, default: true}
             refill: {description: "simple (a buffer particle that crosses the opening leaves a new one W = layers dp behind it) | surface (the same, only below the zone's surface) | auto (surface when the zone has one, else simple)", enum: [auto, simple, surface], default: auto}
             entering_fluid: {description: "what happens to fluid that enters the zone: convert (becomes buffer, outlets) | remove | keep (left alone) | auto (remove when the imposed velocity never flows out and somewhere flows in, else convert)", enum: [auto, convert, remove, keep], default: auto}
