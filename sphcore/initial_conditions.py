@@ -30,7 +30,7 @@ import numpy as np
 from .analysis import plots
 from .analysis.gauges import ELEVATION_THRESHOLD, elevation_columns, shepard_sums
 from .constants import ACTIVE, FLUID
-from .geometry.build import Particles, build_particles, check_particles, fill_lattice
+from .geometry.build import Particles, build_particles, check_particles, clear_of_polygons, fill_lattice
 from .io.netcdf import StateFileError, read_snapshot
 from .io.run_files import RunFiles, file_attrs
 from .kernels import make_kernel
@@ -211,8 +211,8 @@ def lattice_key(pos, dp):
 
 def target_particles(scene: Scene, src: Source) -> Particles:
     """The target scene drawn at its dp, plus the region under the previous free surface
-    flood-filled at the new dp from the previous particles, clear of the walls (the surface
-    bounds the fill, so it cannot spill over a wall); the new points take the previous fluid's
+    flood-filled at the new dp from the previous particles, clear of the walls and out of the
+    boundary polygons (the surface bounds the fill, so it cannot spill over a wall); the new points take the previous fluid's
     most common mk."""
     parts = build_particles(scene)
     dim, dp = scene.dim, scene.dp
@@ -221,16 +221,15 @@ def target_particles(scene: Scene, src: Source) -> Particles:
     lo = list(scene.domain_min)
     hi = list(scene.domain_max)
 
-    def wet(pts):
-        return pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - 0.5 * dp
+    clear = clear_of_polygons(scene.geometry, dp)
 
-    def wet_inside(pts):  # and on the fluid side of every open boundary's plane
-        ok = wet(pts)
+    def allowed(pts):  # under the surface, on the fluid side of every opening, out of the walls
+        ok = pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - 0.5 * dp
         for z in scene.zones:
             ok &= ~((z.s(pts) < 0.0) & z.lateral(pts, dim, 0.5 * dp))
-        return ok
+        return ok if clear is None else ok & clear(pts)
 
-    fill, _ = fill_lattice(lo, hi, dp, dim, parts.pos[bound], src.pos, allowed=wet_inside if scene.zones else wet)
+    fill, _ = fill_lattice(lo, hi, dp, dim, parts.pos[bound], src.pos, allowed=allowed)
     # drop fill points that the scene's own fluid shapes already hold (same global lattice)
     fill = fill[~np.isin(lattice_key(fill, dp), lattice_key(parts.pos[~bound], dp))]
     if len(fill) == 0:

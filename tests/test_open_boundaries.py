@@ -508,20 +508,43 @@ def test_open_channel_keeps_the_laminar_profile_and_its_depth(tmp_path):
     assert not any(summary.excluded.values())
 
 
-def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path):
+def assert_discharge(t, q, Q, layer):
+    """The volume the inflow monitor q [m^dim/s] counted over the outputs at t [s] is the
+    discharge Q's over that time, within the volume of one buffer layer [m^dim] (the buffer
+    crosses the opening a layer at a time)."""
+    crossed = float(np.sum(q[1:] * np.diff(t)))
+    assert abs(crossed - Q * (t[-1] - t[0])) <= layer, (crossed, Q * (t[-1] - t[0]), layer)
+
+
+def chain(tmp_path, name, over, coarse_dp, t_coarse, t_fine):
+    """Run scene `name` at coarse_dp to t_coarse, remap it to the scene's dp (tmp_path/ic);
+    returns (the fine scene to t_fine, (pos, zone, status, kind, source volume, new volume) of
+    the initial state)."""
     import xarray as xr
 
     from sphcore.initial_conditions import read_source, remap, write_initial_state
 
-    path = SCENES / "poiseuille_open_2d.yaml"
-    over = ["output.vtk=false", "steady.min_time=9"]
-    Run(load_scene(path, [*over, "time.tmax=0.5", "time.output_interval=0.05"], dp=0.01), tmp_path / "coarse").run()
-    fine = load_scene(path, [*over, "time.tmax=0.8", "time.output_interval=0.05"])
+    path = SCENES / f"{name}.yaml"
+    Run(load_scene(path, [*over, f"time.tmax={t_coarse}"], dp=coarse_dp), tmp_path / "coarse").run()
+    fine = load_scene(path, [*over, f"time.tmax={t_fine}"])
     ic = remap(read_source(tmp_path / "coarse" / "state.nc"), fine)
     write_initial_state(ic, fine, tmp_path / "ic" / "state.nc", picture=False)
     with xr.open_dataset(tmp_path / "ic" / "state.nc") as s:
-        pos, zone, status, kind = s.pos[-1].values, s.zone[-1].values, s.status[-1].values, s.kind.values
-        vol_prev, vol_new = s.attrs["ic_volume_prev"], s.attrs["ic_volume_new"]
+        return fine, (
+            s.pos[-1].values,
+            s.zone[-1].values,
+            s.status[-1].values,
+            s.kind.values,
+            s.attrs["ic_volume_prev"],
+            s.attrs["ic_volume_new"],
+        )
+
+
+def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path):
+    import xarray as xr
+
+    over = ["output.vtk=false", "steady.min_time=9", "time.output_interval=0.05"]
+    fine, (pos, zone, status, kind, vol_prev, vol_new) = chain(tmp_path, "poiseuille_open_2d", over, 0.01, 0.5, 0.8)
     fluid = (kind == 0) & (status == 0) & (zone < 0)
     assert not ((pos[fluid, 0] < 0.0) | (pos[fluid, 0] > 0.5)).any()  # no fluid behind a plane
     assert ((zone == 0) & (status == 0)).sum() == 3 * 20 and ((zone == 1) & (status == 0)).sum() == 3 * 20  # redrawn at dp/2
@@ -536,6 +559,27 @@ def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path
     assert t[0] == pytest.approx(0.5, abs=1e-3)
     expect = 2.0 / 3.0 * 0.1 * 0.65 * 0.1
     assert np.nanmean(q[1:]) == pytest.approx(expect, rel=0.1)
+
+
+def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
+    import xarray as xr
+
+    over = ["output.vtk=false", "time.output_interval=0.1"]
+    fine, (pos, zone, status, kind, vol_prev, vol_new) = chain(tmp_path, "channel_obstacle_2d", over, 0.02, 1.0, 1.3)
+    fluid = (kind == 0) & (status == 0) & (zone < 0)
+    assert not ((pos[fluid, 0] < 0.0) | (pos[fluid, 0] > 2.0)).any()  # no fluid behind a plane
+    for z in (0, 1):  # redrawn at dp = 0.01 up to the level 0.15 m: 3 layers x 15 rows
+        assert ((zone == z) & (status == 0)).sum() == 3 * 15
+    layer = 2.0 * 0.01  # one layer of particles along the surface [m^2]
+    assert abs(vol_new - vol_prev) < 0.01 * vol_prev + layer
+    summary = Run.from_initial(fine, tmp_path / "ic" / "state.nc", tmp_path / "fine").run()
+    assert not any(summary.excluded.values())
+    with xr.open_dataset(tmp_path / "fine" / "monitors.nc") as m:
+        t, q, level = m.time.values, m.inflow_inlet.values, m.level_inlet.values
+    assert t[0] == pytest.approx(1.0, abs=1e-3)  # the clock goes on
+    # the discharge, 0.06 m^2/s: the buffer crosses in whole layers of 16 particles (or 15)
+    assert_discharge(t, q, 0.06, 16 * 0.01**2)
+    assert np.all(abs(level - 0.15) < 0.02)
 
 
 def test_plug_flow_through_zones_in_3d():
@@ -556,6 +600,22 @@ def test_plug_flow_through_zones_in_3d():
     assert abs(s.open.counts[0, 2] - expect) <= 100 and abs(s.open.counts[1, 1] - expect) <= 100  # one per column
     fl = (st.status == 0) & (st.aux["zone"] < 0)
     np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
+
+
+def test_the_3d_reach_around_a_pier(tmp_path):
+    from .conftest import run_scene
+
+    summary, _, mon = run_scene(tmp_path, "channel_obstacle_3d", ["time.tmax=0.3", "time.output_interval=0.05"])
+    dp = 0.02
+    assert not any(summary.excluded.values())
+    # the calculated level, the mean of the 15 columns across the opening, starts on the flat
+    # surface at 0.15 m (a quarter dp of gauge bias) and stays within a dp of it
+    level = mon.level_inlet.values
+    assert 0.15 <= level[0] <= 0.15 + 0.25 * dp
+    assert np.all(abs(level - 0.15) < dp)
+    # the discharge, 0.018 m^3/s: the buffer crosses in whole layers of 15 x 8 particles
+    assert_discharge(mon.time.values, mon.inflow_inlet.values, 0.018, 15 * 8 * dp**3)
+    assert np.mean(mon.drag_x.values[1:]) > 0.0  # the flow pushes the pier downstream
 
 
 def test_normals_shows_the_zones(tmp_path):

@@ -43,7 +43,7 @@ def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk
     fl = ~b & (zone < 0)
     write_particles(fluid_vtk, pos[fl, :dim], mk=mk[fl])
     files = [bound_vtk, fluid_vtk]
-    if scene.zones:
+    if scene.zones and (zone >= 0).any():
         buf = zone >= 0
         inward = np.array([z.normal() for z in scene.zones])[zone[buf]]
         zones_vtk = d / f"{scene.name}_zones.vtk"

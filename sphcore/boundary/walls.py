@@ -84,7 +84,7 @@ class MdbcWalls:
         from .report import write_normals_files
 
         files = write_normals_files(
-            report_dir, scene, state.pos, state.kind, state.mk, a["normal"], a["normal_dist"], a["bmode"], chk, picture=False
+            report_dir, scene, state.pos, state.kind, state.mk, a["normal"], a["normal_dist"], a["bmode"], chk, False, a.get("zone")
         )
         what = "; ".join(
             f"{k} {chk.PROBLEMS[name]} (mk {sorted(set(state.mk[getattr(chk, name)].tolist()))})" for name, k in chk.count().items() if k

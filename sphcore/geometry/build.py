@@ -104,18 +104,26 @@ def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
     return pts[flood(free, idx).ravel()], ok
 
 
-def _fillbox(s, dp, dim, drawn, src, key, solids):
-    """The fillbox's points; solids: the vertices (K, 2) of the boundary polygons drawn before."""
-    pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
+def clear_of_polygons(geometry, dp):
+    """A test over points (M, 3): outside every boundary polygon of `geometry` (scene shapes) by
+    EDGE_CLEARANCE dp or more; None without such a polygon."""
+    solids = [np.asarray(g["vertices"], float) for g in geometry if g["type"] == "polygon" and g["role"] == "boundary"]
+    if not solids:
+        return None
 
-    def outside(p):
+    def clear(p):
         ok = np.ones(len(p), bool)
         for v in solids:
             ok &= ~shapes.inside_polygon(p[:, 0], p[:, 1], v[:, 0], v[:, 1])
             ok &= shapes.distance_to_edges(p[:, 0], p[:, 1], v[:, 0], v[:, 1]) >= EDGE_CLEARANCE * dp
         return ok
 
-    pts, ok = fill_lattice(pad(s["min"]), pad(s["max"]), dp, dim, drawn, [pad(s["seed"])], outside if solids else None)
+    return clear
+
+
+def _fillbox(s, dp, dim, drawn, src, key, allowed):
+    pad = lambda v: list(v) + [0.0] * (3 - len(v))  # noqa: E731
+    pts, ok = fill_lattice(pad(s["min"]), pad(s["max"]), dp, dim, drawn, [pad(s["seed"])], allowed)
     if not ok[0]:
         raise SceneError(src, f"{key}.seed", f"the seed {s['seed']} lies on or next to a wall at dp = {dp:g}")
     return pts
@@ -129,8 +137,7 @@ def build_particles(scene: Scene) -> Particles:
         key = f"geometry[{i}]"
         drawn = np.concatenate(pos) if pos else np.zeros((0, 3))
         if s["type"] == "fillbox":
-            solids = [np.asarray(g["vertices"], float) for g in scene.geometry[:i] if g["type"] == "polygon" and g["role"] == "boundary"]
-            p = _fillbox(s, dp, dim, drawn, src, key, solids)
+            p = _fillbox(s, dp, dim, drawn, src, key, clear_of_polygons(scene.geometry[:i], dp))
         else:
             p = _shape_points(s, dp, dim, scene)
         if len(p) == 0:
