@@ -33,10 +33,10 @@ from .constants import ACTIVE, FLUID
 from .geometry.build import Particles, build_particles, check_particles, clear_of_polygons, fill_lattice
 from .io.netcdf import StateFileError, read_snapshot
 from .io.run_files import RunFiles, file_attrs
-from .kernels import make_kernel
+from .kernels import make_kernel, name_of
 from .model import column_top, initial_density, make_model
 from .monitors import measure
-from .neighbours import make_grid, sort_by_cell
+from .neighbours import make_grid, nearest_to, sort_by_cell
 from .openbc.zones import add_zones
 from .physics.eos import density
 from .scene import Scene, SceneError
@@ -194,6 +194,62 @@ def free_surface(src: Source, columns, z_lo, z_hi):
     return eta
 
 
+def reading_bias(src: Source) -> float:
+    """How far above a flat surface free_surface() reads at the source's dp and kernel [m]: the
+    reading over a lattice block whose top row lies dp/2 under the surface, minus that surface
+    (0.197 dp for the Wendland kernel in 2D at coefh 0.866). The new fluid goes up to the reading minus this
+    bias, so that its surface (its top row + dp/2) is the previous one to the nearest new row."""
+    dim, dp = src.dim, src.dp
+    n = int(np.ceil(3.0 * src.h / dp)) + 1
+    axes = [(np.arange(-n, n) + 0.5) * dp] * (dim - 1) + [-(np.arange(2 * n) + 0.5) * dp]
+    pos = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
+    m = len(pos)
+    zero = np.zeros(m)
+    flat = make_source(pos, np.zeros_like(pos), zero, zero + 1.0, zero + dp**dim, zero, dim, dp, src.h, name_of(src.kernel))
+    return float(free_surface(flat, np.zeros((1, dim - 1)), -dp, 2.0 * src.h)[0])
+
+
+def keep_rows(pos, fluid, wall, surface, dp, dim, h_prev, count=None):
+    """Which fluid particles (bool (N,)) stay under the previous surface [m] (per particle, its
+    column's): each column to its nearest row (the particles at or below the surface, so that
+    the column's new surface, its top + dp/2, is within dp/2 of it); then, given the `count` of
+    fluid particles to keep (the previous mass over the new particle mass), free columns (no
+    wall particle within h_prev of the point h_prev over their top: no lid, no side wall) gain
+    the particle over their top, or lose their top one, one per column, those whose rounding
+    went furthest the other way first, until the count is met or every free column has moved:
+    the surface is a kernel-sum reading, and where it lies between two rows of the new lattice
+    along the whole surface, nearest rows alone would lose or gain up to dp/2 everywhere."""
+    up = dim - 1
+    keep = fluid & (pos[:, up] <= surface)
+    if count is None or keep.sum() == count:
+        return keep
+    keys = lattice_key(np.where(np.arange(3) < up, pos, 0.0), dp)
+    idx = np.flatnonzero(keep)
+    order = idx[np.lexsort((pos[idx, up], keys[idx]))]  # by column, then height
+    tops = order[np.r_[keys[order][1:] != keys[order][:-1], True]]  # each column's top particle
+    probe = pos[tops].copy()
+    probe[:, up] += h_prev
+    free = nearest_to(probe, pos[wall], h_prev) >= h_prev
+    tops = tops[free & np.isfinite(surface[tops])]
+    short = pos[tops, up] + 0.5 * dp - surface[tops]  # each column's new surface over the previous one
+    if keep.sum() > count:  # the columns that rounded up most lose their top particle
+        drop = tops[np.argsort(-short)][: keep.sum() - count]
+        keep[drop] = False
+        return keep
+    # the columns that rounded down most gain the fluid particle a row over their top
+    over = fluid & ~keep
+    above = {k: i for k, i in zip(lattice_key(pos[over] - np.eye(3)[up] * dp, dp), np.flatnonzero(over))}
+    need = count - keep.sum()
+    for t in tops[np.argsort(short)]:
+        if need == 0:
+            break
+        i = above.get(int(lattice_key(pos[t : t + 1], dp)[0]))
+        if i is not None:
+            keep[i] = True
+            need -= 1
+    return keep
+
+
 def surface_of_points(src: Source, pts, dp, z_lo, z_hi):
     """free_surface() over the columns (dp wide) of points (M, 3), per point."""
     up = src.dim - 1
@@ -222,9 +278,10 @@ def target_particles(scene: Scene, src: Source) -> Particles:
     hi = list(scene.domain_max)
 
     clear = clear_of_polygons(scene.geometry, dp)
+    bias = reading_bias(src)
 
-    def allowed(pts):  # under the surface, on the fluid side of every opening, out of the walls
-        ok = pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - 0.5 * dp
+    def allowed(pts):  # the candidate rows under the surface (keep_rows), on the fluid side of every opening, out of the walls
+        ok = pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - bias + dp
         for z in scene.zones:
             ok &= ~((z.s(pts) < 0.0) & z.lateral(pts, dim, 0.5 * dp))
         return ok if clear is None else ok & clear(pts)
@@ -267,9 +324,11 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
     fluid = parts.kind == FLUID
     created = int(fluid.sum())
     # 2. redraw the free surface
-    eta = surface_of_points(src, parts.pos, dp, scene.domain_min[up], scene.domain_max[up])
+    eta = surface_of_points(src, parts.pos, dp, scene.domain_min[up], scene.domain_max[up]) - reading_bias(src)
     chosen = fluid if mkfluid is None else fluid & np.isin(parts.mk, np.atleast_1d(mkfluid))
-    above = chosen & ~(parts.pos[:, up] <= eta - 0.5 * dp)  # also removes fluid over dry columns
+    keep_mass = scene.initial.remap_surface == "keep_mass" and mkfluid is None
+    count = round(src.fluid_mass / (scene.rho0 * dp**dim)) if keep_mass else None
+    above = chosen & ~keep_rows(parts.pos, chosen, parts.kind != FLUID, eta, dp, dim, src.h, count)  # also removes fluid over dry columns
     keep = ~above
     parts = Particles(parts.pos[keep], parts.vel[keep], parts.kind[keep], parts.mk[keep], parts.shape[keep])
     eta, fluid = eta[keep], fluid[keep]

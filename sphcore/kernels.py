@@ -34,6 +34,11 @@ def make_kernel(name: str, h: float, dim: int):
     raise ValueError(f"unknown kernel {name!r}; expected one of {KERNELS}")
 
 
+def name_of(kernel) -> str:
+    """The name make_kernel() knows a kernel's constants by."""
+    return "wendland" if isinstance(kernel, Wendland) else "cubic"
+
+
 def kernel_w(k, r):
     """Kernel value W(r) (jitted code only)."""
 

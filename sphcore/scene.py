@@ -137,12 +137,13 @@ class Output:
 
 @dataclass(frozen=True)
 class Initial:
-    """`initial`: the initial density, hydrostatic or uniform, a background pressure, and an
-    analytic flow (or None)."""
+    """`initial`: the initial density, hydrostatic or uniform, a background pressure, an
+    analytic flow (or None), and how init-from redraws the free surface into this scene."""
 
     density: str
     flow: dict | None = None
     pressure: float = 0.0  # [Pa] added to the density's pressure
+    remap_surface: str = "nearest"  # or keep_mass
 
 
 @dataclass(frozen=True)

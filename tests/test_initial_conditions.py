@@ -110,6 +110,29 @@ def test_still_tank_to_half_dp(coarse_tank):
     assert abs(p.mean() / (1000 * G * 0.45) - 1) < 0.03
 
 
+def test_rows_kept_under_the_surface():
+    from sphcore.initial_conditions import keep_rows
+
+    # ten free columns of rows at (k + 1/2) dp up to 1.05, under a surface rising from 0.910 to 0.946
+    dp = 0.1
+    pos = np.zeros((110, 3))
+    pos[:, 0] = np.repeat((np.arange(10) + 0.5) * dp, 11)
+    pos[:, 1] = np.tile((np.arange(11) + 0.5) * dp, 10)
+    surface = 0.91 + 0.004 * np.floor(pos[:, 0] / dp)
+    fluid, wall = np.ones(110, bool), np.zeros(110, bool)
+    rows = lambda keep: np.bincount(np.floor(pos[keep, 0] / dp).astype(int), minlength=10)  # noqa: E731
+    # nearest rows: 9 per column (their surface, 0.9, within dp/2 of the previous one)
+    assert (rows(keep_rows(pos, fluid, wall, surface, dp, 2, 0.13)) == 9).all()
+    # 94 to keep: the four columns whose surface lies highest gain the row over their top
+    assert rows(keep_rows(pos, fluid, wall, surface, dp, 2, 0.13, count=94)).tolist() == [9] * 6 + [10] * 4
+    # 86 to keep: the four that rounded up most (the lowest surfaces) lose their top
+    assert rows(keep_rows(pos, fluid, wall, surface, dp, 2, 0.13, count=86)).tolist() == [8] * 4 + [9] * 6
+    # a lid over the first columns keeps them out of that
+    lid = np.array([[0.05, 1.05, 0.0]])  # within h_prev of the point h_prev over the top (0.85 m)
+    keep = keep_rows(np.vstack([pos, lid]), np.r_[fluid, False], np.r_[wall, True], np.r_[surface, 0.0], dp, 2, 0.13, count=86)
+    assert rows(keep[:110]).tolist() == [9, 9] + [8] * 4 + [9] * 4  # it covers columns 0 and 1
+
+
 def test_tilted_surface_is_reproduced():
     # a sloshing-like snapshot: still-water lattice under the line z = 0.5 + 0.1 (x - 1)
     dp_prev = 0.02

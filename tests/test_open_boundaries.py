@@ -519,7 +519,7 @@ def assert_discharge(t, q, Q, layer):
 def chain(tmp_path, name, over, coarse_dp, t_coarse, t_fine):
     """Run scene `name` at coarse_dp to t_coarse, remap it to the scene's dp (tmp_path/ic);
     returns (the fine scene to t_fine, (pos, zone, status, kind, source volume, new volume) of
-    the initial state)."""
+    the initial state, its attributes)."""
     import xarray as xr
 
     from sphcore.initial_conditions import read_source, remap, write_initial_state
@@ -530,13 +530,17 @@ def chain(tmp_path, name, over, coarse_dp, t_coarse, t_fine):
     ic = remap(read_source(tmp_path / "coarse" / "state.nc"), fine)
     write_initial_state(ic, fine, tmp_path / "ic" / "state.nc", picture=False)
     with xr.open_dataset(tmp_path / "ic" / "state.nc") as s:
-        return fine, (
-            s.pos[-1].values,
-            s.zone[-1].values,
-            s.status[-1].values,
-            s.kind.values,
-            s.attrs["ic_volume_prev"],
-            s.attrs["ic_volume_new"],
+        return (
+            fine,
+            (
+                s.pos[-1].values,
+                s.zone[-1].values,
+                s.status[-1].values,
+                s.kind.values,
+                s.attrs["ic_volume_prev"],
+                s.attrs["ic_volume_new"],
+            ),
+            dict(s.attrs),
         )
 
 
@@ -544,7 +548,7 @@ def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path
     import xarray as xr
 
     over = ["output.vtk=false", "steady.min_time=9", "time.output_interval=0.05"]
-    fine, (pos, zone, status, kind, vol_prev, vol_new) = chain(tmp_path, "poiseuille_open_2d", over, 0.01, 0.5, 0.8)
+    fine, (pos, zone, status, kind, vol_prev, vol_new), _ = chain(tmp_path, "poiseuille_open_2d", over, 0.01, 0.5, 0.8)
     fluid = (kind == 0) & (status == 0) & (zone < 0)
     assert not ((pos[fluid, 0] < 0.0) | (pos[fluid, 0] > 0.5)).any()  # no fluid behind a plane
     assert ((zone == 0) & (status == 0)).sum() == 3 * 20 and ((zone == 1) & (status == 0)).sum() == 3 * 20  # redrawn at dp/2
@@ -564,14 +568,17 @@ def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path
 def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
     import xarray as xr
 
-    over = ["output.vtk=false", "time.output_interval=0.1"]
-    fine, (pos, zone, status, kind, vol_prev, vol_new) = chain(tmp_path, "channel_obstacle_2d", over, 0.02, 1.0, 1.3)
+    over = ["output.vtk=false", "time.output_interval=0.1", "initial.remap_surface=keep_mass"]
+    fine, (pos, zone, status, kind, vol_prev, vol_new), attrs = chain(tmp_path, "channel_obstacle_2d", over, 0.02, 1.0, 1.3)
     fluid = (kind == 0) & (status == 0) & (zone < 0)
     assert not ((pos[fluid, 0] < 0.0) | (pos[fluid, 0] > 2.0)).any()  # no fluid behind a plane
     for z in (0, 1):  # redrawn at dp = 0.01 up to the level 0.15 m: 3 layers x 15 rows
         assert ((zone == z) & (status == 0)).sum() == 3 * 15
     layer = 2.0 * 0.01  # one layer of particles along the surface [m^2]
     assert abs(vol_new - vol_prev) < 0.01 * vol_prev + layer
+    # remap_surface keep_mass: the previous mass to a particle (0.1 kg/m at dp = 0.01; nearest
+    # rows alone lost 2.3% of it from a steady coarse reach)
+    assert abs(attrs["ic_mass_new"] - attrs["ic_mass_prev"]) <= 0.1 + 1e-9
     summary = Run.from_initial(fine, tmp_path / "ic" / "state.nc", tmp_path / "fine").run()
     assert not any(summary.excluded.values())
     with xr.open_dataset(tmp_path / "fine" / "monitors.nc") as m:

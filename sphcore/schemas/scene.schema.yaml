@@ -367,6 +367,7 @@ properties:
     properties:
       density: {description: "hydrostatic (per fluid column, through the EOS) | uniform (rho0)", enum: [hydrostatic, uniform], default: hydrostatic}
       pressure: {description: "a background pressure added to that of `density` [Pa], e.g. the pressure of an outlet that keeps a flow's pressure positive", type: number, default: 0.0}
+      remap_surface: {description: "init-from into this scene: how the free surface is redrawn at the new dp: nearest (each column to its nearest row; a flat surface stays flat) | keep_mass (then free columns gain or lose their top row, those rounded furthest first, until the fluid has the previous mass to a particle: for flows whose level the volume sets, such as a reach between open boundaries)", enum: [nearest, keep_mass], default: nearest}
       flow:
         description: an analytic flow imposed on the fluid at t = 0 (its velocity, and its pressure added to that of `density`)
         type: [object, "null"]
