@@ -63,7 +63,8 @@ def gauge_values(g, state, cells, model, walls=None) -> dict:
         body = np.isin(st.mk, g["mk"]) & (st.kind != FLUID)
         f = np.empty((len(st), 3))
         tvel, off = (walls.tvel, walls.off) if walls is not None else (None, None)
-        force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, tvel, off, f)
+        p_ref = m.scene.initial.pressure  # the background pressure: a uniform one gives no force
+        force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, tvel, off, p_ref, f)
         total = f[: int(cells.start[-2])].sum(0)
         return {f"{name}_{'xyz'[d]}": float(total[d]) for d in range(dim)}
     if g["type"] in ("pressure", "velocity"):

@@ -460,24 +460,26 @@ def test_crest_level_of_the_shipped_bump():
 def test_subcritical_flow_over_a_bump(tmp_path):
     from .conftest import run_scene
 
-    summary, st, mon = run_scene(tmp_path, "channel_obstacle_2d", ["time.tmax=12.0", "steady.min_time=12.0"])
+    # 10 minutes on 2 cores: the reach's seiche (period about 6.6 s) rings for some 15 s
+    summary, st, mon = run_scene(tmp_path, "channel_obstacle_2d", ["time.tmax=24.0", "steady.min_time=24.0"])
     dp, t = 0.01, mon.time.values
-    late = t >= 8.0  # the last 4 s, after more than a flow-through (2 m at 0.4 m/s)
+    late = t >= 16.0  # the last 8 s, more than a flow-through (2 m at 0.4 m/s, 5 s)
     mean = {k: float(np.mean(mon[k].values[late])) for k in ("eta_up", "eta_bump", "eta_down", "level_inlet", "fluid_volume")}
     ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
     bias = float(mon.eta_up.values[0]) - 0.15  # the gauges' reading of the flat start, 0.15 m
     crest = crest_level(0.06, 0.15, 0.0265)
     vol = mon.fluid_volume.values[late]
+    drift = np.mean(vol[-20:]) / np.mean(vol[:20]) - 1  # 2 s means at both ends
     print(
-        f"bump over 8..12 s: Q_out/Q_in {ratio:.4f}, levels up {mean['eta_up']:.4f}, crest {mean['eta_bump']:.4f} "
+        f"bump over 16..24 s: Q_out/Q_in {ratio:.4f}, levels up {mean['eta_up']:.4f}, crest {mean['eta_bump']:.4f} "
         f"(exact {crest:.4f} + gauge bias {bias:.4f}), down {mean['eta_down']:.4f}, inlet {mean['level_inlet']:.4f}, "
-        f"volume spread {np.ptp(vol) / vol.mean():.4f}"
+        f"volume drift {drift:.4f}"
     )
     assert abs(ratio - 1) < 0.02
     assert abs(mean["eta_bump"] - bias - crest) < 0.5 * dp  # the level over the crest
     for k in ("eta_up", "eta_down", "level_inlet"):  # E conserved: the same level at both ends
         assert abs(mean[k] - bias - 0.15) < dp, k
-    assert np.ptp(vol) / vol.mean() < 0.02
+    assert abs(drift) < 0.005
     assert not any(summary.excluded.values())
 
 

@@ -3,10 +3,13 @@ viscous parts of the momentum equation, summed over the fluid-body pairs.
 
 The momentum equation of docs/physics.md §3 is a sum of pair terms that are equal and opposite,
 so the force on the body's particles b is minus the force they exert on the fluid:
-    F = -sum_a sum_b m_a m_b [ -(p_a + p_b)/(rho_a rho_b) F_ab r_ab + viscous_ab ],
+    F = -sum_a sum_b m_a m_b [ -(p_a + p_b - 2 p_ref)/(rho_a rho_b) F_ab r_ab + viscous_ab ],
 over fluid particles a (buffer particles of open boundaries included: they are fluid to their
 neighbours) and body particles b within 2h; viscous_ab with the wall's slip velocity under mDBC
-(tvel), and nothing from a dry mDBC particle (mass 0), as in the pair loop.
+(tvel), and nothing from a dry mDBC particle (mass 0), as in the pair loop. p_ref is the scene's
+background pressure (initial.pressure): on a closed body a uniform pressure gives no force, but
+the pair sum over a disordered fluid does not cancel it (Schafer-Turek at D/dp = 10: C_D 6.11,
+6.56, 7.00 at 100, 200, 400 Pa without p_ref), so the gauge leaves it out.
 Units: N, or N per metre of span in 2D.
 """
 
@@ -21,10 +24,10 @@ from ..physics.viscosity import acts_along_velocity, viscous_scalars
 
 
 @pjit
-def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tvel, off, out):
+def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tvel, off, p_ref, out):
     """out[a] (N, 3): the force [N or N/m] body particles (body[b] True) receive from fluid
-    particle a; zero for other particles. tvel, off: the mDBC walls' slip velocity and dry flags
-    (None for DBC walls)."""
+    particle a, relative to the pressure p_ref [Pa]; zero for other particles. tvel, off: the
+    mDBC walls' slip velocity and dry flags (None for DBC walls)."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
@@ -48,7 +51,7 @@ def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tvel
                     continue
                 dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
                 F = kernel_f(kernel, np.sqrt(r2))
-                s = -(p[i] + p[j]) / (rho[i] * rho[j]) * F
+                s = -(p[i] + p[j] - 2.0 * p_ref) / (rho[i] * rho[j]) * F
                 if visc is not None:
                     vj = tvel[j] if tvel is not None else vel[j]
                     dvx, dvy, dvz = vel[i, 0] - vj[0], vel[i, 1] - vj[1], vel[i, 2] - vj[2]

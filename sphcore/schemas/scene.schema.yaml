@@ -409,7 +409,7 @@ properties:
       required: [name, type]
       properties:
         name: {description: "variable name in monitors.nc", type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
-        type: {description: "pressure | velocity (at a point) | elevation (free surface at x or (x, y)) | front (largest coordinate of the fluid along an axis) | force (the fluid's pressure and viscous force on the boundary particles of mk, NAME_x, NAME_y(, NAME_z) [N, N/m in 2D])", enum: [pressure, velocity, elevation, front, force]}
+        type: {description: "pressure | velocity (at a point) | elevation (free surface at x or (x, y)) | front (largest coordinate of the fluid along an axis) | force (the fluid's pressure, relative to initial.pressure, and viscous force on the boundary particles of mk, NAME_x, NAME_y(, NAME_z) [N, N/m in 2D])", enum: [pressure, velocity, elevation, front, force]}
         mk: {description: "force: the boundary mk of the body", type: array, minItems: 1, items: {type: integer, minimum: 0}}
         point: {type: array, items: {type: number}, minItems: 1, maxItems: 3, description: "pressure/velocity: the point [m]; elevation: the column's horizontal position [m] (1 number in 2D, 2 in 3D)"}
         axis: {description: "front: the axis", enum: [x, y, z], default: x}
