@@ -277,7 +277,7 @@ def target_particles(scene: Scene, src: Source) -> Particles:
     lo = list(scene.domain_min)
     hi = list(scene.domain_max)
 
-    clear = clear_of_polygons(scene.geometry, dp)
+    clear = clear_of_polygons(scene.geometry)
     bias = reading_bias(src)
 
     def allowed(pts):  # the candidate rows under the surface (keep_rows), on the fluid side of every opening, out of the walls

@@ -56,7 +56,6 @@ def test_fillbox_stays_out_of_a_sloping_polygon():
     fluid = parts.pos[parts.kind == 0]
     v = np.array(bump)
     assert not shapes.inside_polygon(fluid[:, 0], fluid[:, 1], v[:, 0], v[:, 1]).any()
-    assert shapes.distance_to_edges(fluid[:, 0], fluid[:, 1], v[:, 0], v[:, 1]).min() >= 0.025
     # such skin points exist here: inside, within dp/2 of an edge, 0.9 dp or more from the walls
     grid = shapes.box_solid([0, 0, 0], [2, 2, 0], 0.1, 2)
     skin = shapes.inside_polygon(grid[:, 0], grid[:, 1], v[:, 0], v[:, 1])

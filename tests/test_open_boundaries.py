@@ -451,8 +451,8 @@ def crest_level(q, d0, a, g=9.81):
 
 
 def test_crest_level_of_the_shipped_bump():
-    # the scene header's figures: d = 0.1186 m over the crest, level 0.1451 m
-    assert crest_level(0.06, 0.15, 0.0265) == pytest.approx(0.1451, abs=5e-5)
+    # the scene header's figures: d = 0.1167 m over the crest, level 0.1447 m
+    assert crest_level(0.06, 0.15, 0.028) == pytest.approx(0.1447, abs=5e-5)
     assert crest_level(0.06, 0.15, 0.0) == pytest.approx(0.15)
 
 
@@ -467,7 +467,7 @@ def test_subcritical_flow_over_a_bump(tmp_path):
     mean = {k: float(np.mean(mon[k].values[late])) for k in ("eta_up", "eta_bump", "eta_down", "level_inlet", "fluid_volume")}
     ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
     bias = float(mon.eta_up.values[0]) - 0.15  # the gauges' reading of the flat start, 0.15 m
-    crest = crest_level(0.06, 0.15, 0.0265)
+    crest = crest_level(0.06, 0.15, 0.028)
     vol = mon.fluid_volume.values[late]
     drift = np.mean(vol[-20:]) / np.mean(vol[:20]) - 1  # 2 s means at both ends
     print(

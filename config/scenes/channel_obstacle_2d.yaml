@@ -1,11 +1,12 @@
 # A river-like reach: a subcritical free-surface flow, q = 0.06 m^2/s, 0.15 m deep at 0.4 m/s
-# (Fr = 0.33), over a cosine bump 0.0265 m high and 0.5 m long on a horizontal free-slip bed
+# (Fr = 0.33), over a cosine bump 0.028 m high and 0.5 m long on a horizontal free-slip bed
 # (mDBC slip 3). Subcritical flow takes one condition at each end: the inlet imposes the
 # discharge under a level calculated from the fluid beside it, the outlet a fixed level with the
 # velocity extrapolated. Without bed friction the energy E = eta + u^2 / 2g is the same along
-# the reach, so the level is 0.15 m at both ends and dips over the bump to 0.1451 m at its
-# crest (q = u d and E conserved: d = 0.1186 m over the crest; the critical bump is 0.051 m).
-# The crest's height keeps the lattices of dp = 0.02, 0.01 and 0.005 m off the interface there.
+# the reach, so the level is 0.15 m at both ends and dips over the bump to 0.1447 m at its
+# crest (q = u d and E conserved: d = 0.1167 m over the crest; the critical bump is 0.051 m).
+# The bump's height passes the normals check at dp = 0.02 and 0.01 m; at 0.005 m it refuses 4 wall
+# particles beside the slope, where fill points land on the interface.
 # The flow starts uniform and relaxes in a few flow-throughs (2 m at 0.4 m/s), longer at a
 # finer dp: its coarse-to-fine chain is config/studies/open_channel.yaml.
 name: channel_obstacle_2d
@@ -25,8 +26,8 @@ geometry:
   - type: polygon
     role: boundary
     mk: 0
-    vertices: [[-0.15, 0.0], [0.75, 0.0], [0.8, 0.00253], [0.85, 0.00916], [0.9, 0.01734], [0.95, 0.02397], [1.0, 0.0265],
-               [1.05, 0.02397], [1.1, 0.01734], [1.15, 0.00916], [1.2, 0.00253], [1.25, 0.0], [2.15, 0.0], [2.15, -0.08], [-0.15, -0.08]]
+    vertices: [[-0.15, 0.0], [0.75, 0.00000], [0.8, 0.00267], [0.85, 0.00967], [0.9, 0.01833], [0.95, 0.02533], [1, 0.02800],
+               [1.05, 0.02533], [1.1, 0.01833], [1.15, 0.00967], [1.2, 0.00267], [1.25, 0.00000], [2.15, 0.0], [2.15, -0.08], [-0.15, -0.08]]
   - {type: fillbox, seed: [0.4, 0.05], min: [0.0, 0.0], max: [2.0, 0.15], velocity: [0.4, 0.0]}
 open_boundaries:
   zones:

@@ -2,10 +2,11 @@
 
 Shapes are drawn in order at the scene's dp. A fillbox floods, from its seed, the lattice points
 of its box that are at least 0.9 dp from every particle drawn before it and outside every
-boundary polygon drawn before it by dp/4 or more (so it fills exactly the region the walls
-enclose: a sloping edge leaves lattice points less than dp/2 inside its polygon free of wall
-particles, and lattice points just outside it would lie on the wall's interface). The result is
-checked before anything runs: some fluid, nothing outside the domain, no fluid on top of a wall.
+boundary polygon drawn before it (so it fills exactly the region the walls enclose: a sloping
+edge leaves lattice points less than dp/2 inside its polygon free of wall particles). Points just
+outside a slope may sit on its interface, which the mDBC normals check refuses; keeping them dp/10
+or dp/4 away instead made the wavemaker's first wave jet over its beach (test_stability).
+The result is checked before anything runs: some fluid, nothing outside the domain, no fluid on top of a wall.
 """
 
 from dataclasses import dataclass
@@ -20,7 +21,6 @@ from . import mesh, shapes
 
 FILL_CLEARANCE = 0.9  # a fillbox point must be this many dp from any particle drawn before
 OVERLAP = 0.5  # fluid closer than this many dp to a wall particle is an error
-EDGE_CLEARANCE = 0.25  # a fillbox point must be this many dp outside a boundary polygon
 
 
 @dataclass
@@ -104,9 +104,9 @@ def fill_lattice(lo, hi, dp, dim, drawn, seeds, allowed=None):
     return pts[flood(free, idx).ravel()], ok
 
 
-def clear_of_polygons(geometry, dp):
-    """A test over points (M, 3): outside every boundary polygon of `geometry` (scene shapes) by
-    EDGE_CLEARANCE dp or more; None without such a polygon."""
+def clear_of_polygons(geometry):
+    """A test over points (M, 3): outside every boundary polygon of `geometry` (scene shapes);
+    None without such a polygon."""
     solids = [np.asarray(g["vertices"], float) for g in geometry if g["type"] == "polygon" and g["role"] == "boundary"]
     if not solids:
         return None
@@ -115,7 +115,6 @@ def clear_of_polygons(geometry, dp):
         ok = np.ones(len(p), bool)
         for v in solids:
             ok &= ~shapes.inside_polygon(p[:, 0], p[:, 1], v[:, 0], v[:, 1])
-            ok &= shapes.distance_to_edges(p[:, 0], p[:, 1], v[:, 0], v[:, 1]) >= EDGE_CLEARANCE * dp
         return ok
 
     return clear
@@ -137,7 +136,7 @@ def build_particles(scene: Scene) -> Particles:
         key = f"geometry[{i}]"
         drawn = np.concatenate(pos) if pos else np.zeros((0, 3))
         if s["type"] == "fillbox":
-            p = _fillbox(s, dp, dim, drawn, src, key, clear_of_polygons(scene.geometry[:i], dp))
+            p = _fillbox(s, dp, dim, drawn, src, key, clear_of_polygons(scene.geometry[:i]))
         else:
             p = _shape_points(s, dp, dim, scene)
         if len(p) == 0:
