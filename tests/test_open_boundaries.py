@@ -611,6 +611,7 @@ def test_plug_flow_through_zones_in_3d():
     np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
 
 
+@pytest.mark.slow  # 66 s
 def test_the_3d_reach_around_a_pier(tmp_path):
     from .conftest import run_scene
 
