@@ -23,6 +23,7 @@ Given a previous state (a snapshot of its state.nc), a target scene and a new dp
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -194,19 +195,18 @@ def free_surface(src: Source, columns, z_lo, z_hi):
     return eta
 
 
-def reading_bias(src: Source) -> float:
-    """How far above a flat surface free_surface() reads at the source's dp and kernel [m]: the
-    reading over a lattice block whose top row lies dp/2 under the surface, minus that surface
-    (0.197 dp for the Wendland kernel in 2D at coefh 0.866). The new fluid goes up to the reading minus this
-    bias, so that its surface (its top row + dp/2) is the previous one to the nearest new row."""
-    dim, dp = src.dim, src.dp
-    n = int(np.ceil(3.0 * src.h / dp)) + 1
+@cache
+def reading_bias(dim, dp, h, kernel) -> float:
+    """How far above a flat surface free_surface() reads at spacing dp [m], smoothing length h
+    [m] and kernel (its name) [m]: the reading over a lattice block whose top row lies dp/2 under
+    the surface, minus that surface (0.197 dp for the Wendland kernel in 2D at coefh 0.866)."""
+    n = int(np.ceil(3.0 * h / dp)) + 1
     axes = [(np.arange(-n, n) + 0.5) * dp] * (dim - 1) + [-(np.arange(2 * n) + 0.5) * dp]
     pos = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
     m = len(pos)
     zero = np.zeros(m)
-    flat = make_source(pos, np.zeros_like(pos), zero, zero + 1.0, zero + dp**dim, zero, dim, dp, src.h, name_of(src.kernel))
-    return float(free_surface(flat, np.zeros((1, dim - 1)), -dp, 2.0 * src.h)[0])
+    flat = make_source(pos, np.zeros_like(pos), zero, zero + 1.0, zero + dp**dim, zero, dim, dp, h, kernel)
+    return float(free_surface(flat, np.zeros((1, dim - 1)), -dp, 2.0 * h)[0])
 
 
 def keep_rows(pos, fluid, wall, surface, dp, dim, h_prev, count=None):
@@ -251,12 +251,15 @@ def keep_rows(pos, fluid, wall, surface, dp, dim, h_prev, count=None):
 
 
 def surface_of_points(src: Source, pts, dp, z_lo, z_hi):
-    """free_surface() over the columns (dp wide) of points (M, 3), per point."""
+    """The previous surface [m] over the columns (dp wide) of points (M, 3), per point:
+    free_surface() less its reading_bias(), so that the new fluid kept at or below it has its
+    surface (top row + dp/2) at the previous one's nearest new row."""
     up = src.dim - 1
     ij = np.floor(pts[:, :up] / dp).astype(np.int64)
     key = ij[:, 0] if up == 1 else ij[:, 0] * (ij[:, 1].max() - ij[:, 1].min() + 1) + (ij[:, 1] - ij[:, 1].min())
     _, first, inv = np.unique(key, return_index=True, return_inverse=True)
-    return free_surface(src, (ij[first] + 0.5) * dp, z_lo, z_hi)[inv.ravel()]
+    bias = reading_bias(src.dim, src.dp, src.h, name_of(src.kernel))
+    return free_surface(src, (ij[first] + 0.5) * dp, z_lo, z_hi)[inv.ravel()] - bias
 
 
 def lattice_key(pos, dp):
@@ -278,10 +281,9 @@ def target_particles(scene: Scene, src: Source) -> Particles:
     hi = list(scene.domain_max)
 
     clear = clear_of_polygons(scene.geometry)
-    bias = reading_bias(src)
 
     def allowed(pts):  # the candidate rows under the surface (keep_rows), on the fluid side of every opening, out of the walls
-        ok = pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) - bias + dp
+        ok = pts[:, up] <= surface_of_points(src, pts, dp, lo[up], hi[up]) + dp
         for z in scene.zones:
             ok &= ~((z.s(pts) < 0.0) & z.lateral(pts, dim, 0.5 * dp))
         return ok if clear is None else ok & clear(pts)
@@ -324,7 +326,7 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
     fluid = parts.kind == FLUID
     created = int(fluid.sum())
     # 2. redraw the free surface
-    eta = surface_of_points(src, parts.pos, dp, scene.domain_min[up], scene.domain_max[up]) - reading_bias(src)
+    eta = surface_of_points(src, parts.pos, dp, scene.domain_min[up], scene.domain_max[up])
     chosen = fluid if mkfluid is None else fluid & np.isin(parts.mk, np.atleast_1d(mkfluid))
     keep_mass = scene.initial.remap_surface == "keep_mass" and mkfluid is None
     count = round(src.fluid_mass / (scene.rho0 * dp**dim)) if keep_mass else None
