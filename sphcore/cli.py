@@ -199,7 +199,7 @@ def cmd_info(a):
 
 
 def cmd_analyse(a):
-    from .analysis.layout import load_config, study_jobs
+    from .analysis.layout import STUDY_OUTPUTS, load_config, study_jobs
     from .analysis.study import write_study
 
     root = Path(a.workdir)
@@ -213,12 +213,7 @@ def cmd_analyse(a):
             return _fail(ValueError(f"{a.config}: studies: no study {name!r} (it has {', '.join(config['studies'])})"))
         study = config["studies"][name]
         out = root / "results" / name
-        outputs = {
-            "cost": out / "cost.tsv",
-            "saving": out / "chain_saving.tsv",
-            "accuracy": out / "accuracy_vs_cost.png",
-            "monitors": out / "monitors.png",
-        }
+        outputs = {k: out / f for k, f in STUDY_OUTPUTS.items()}
         try:
             saving = write_study(study_jobs(name, study, Path(study["scene"]).stem), study, outputs, root)
         except (OSError, KeyError) as e:

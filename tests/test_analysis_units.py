@@ -82,6 +82,35 @@ def test_chain_saving():
     assert s["chain_s"] == 32.0 and s["chain_over_direct"] == 0.4
     assert s["relative_difference"] == pytest.approx(0.02, rel=1e-12)
     assert s["restart_error"] == 0.03 and s["direct_time_to_steady_s"] == 1.2
+    assert "chain_over_direct_at_tolerance" not in s  # no series: no saving at equal accuracy
+
+
+def test_chain_saving_at_equal_accuracy():
+    # the direct run (80 s, 70 s of it stepping) comes within 1% of its steady value 1.0 at
+    # t = 5 of 10 s; the restart (20 s, 16 s stepping; its clock continues the coarse run's, 20 s)
+    # at 20.5 of 20..22 s: direct 80 - 70 / 2 = 45 s, chain 10 + 2 + (20 - 16 x 0.75) = 20 s
+    def rec(cost, stepping=0.0, q=1.0):
+        return {"cost_s": cost, "stepping_s": stepping, "steady": 1, "steady_quantity": q, "error": 0.0, "time_to_steady_s": -1.0}
+
+    rows = {
+        ("coarse", "c", "base"): rec(10.0),
+        ("ic", "f", "base"): rec(2.0),
+        ("restart", "f", "base"): rec(20.0, 16.0, q=1.002),
+        ("direct", "f", "base"): rec(80.0, 70.0),
+    }
+    t_d, t_r = np.linspace(0.0, 10.0, 1001), np.linspace(20.0, 22.0, 201)
+    series = {
+        ("direct", "f", "base"): (t_d, 1.0 + 0.5 * (t_d < 5.0 - 1e-9), 100.0 * t_d),
+        ("restart", "f", "base"): (t_r, 1.0 - 0.3 * (t_r < 20.5 - 1e-9), 100.0 * (t_r - 20.0) + 7.0),
+    }
+    (s,) = chain_saving(rows, "c", "u", series, tol=0.01)
+    assert s["direct_s_to_tolerance"] == pytest.approx(45.0, rel=1e-12)
+    assert s["chain_s_to_tolerance"] == pytest.approx(20.0, rel=1e-12)
+    assert s["chain_over_direct_at_tolerance"] == pytest.approx(20.0 / 45.0, rel=1e-12)
+    # a route that ends outside the tolerance has no cost to it
+    series[("restart", "f", "base")] = (t_r, np.full_like(t_r, 1.05), t_r)
+    (s,) = chain_saving(rows, "c", "u", series, tol=0.01)
+    assert math.isnan(s["chain_s_to_tolerance"])
 
 
 def test_job_resources():

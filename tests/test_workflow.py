@@ -8,6 +8,7 @@ import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
 
@@ -129,6 +130,63 @@ def test_tiny_study_end_to_end(tiny_study):
     r = smk(work, "--report", str(work / "report.html"), config=cfg)
     assert r.returncode == 0, r.stderr[-2000:]
     assert (work / "report.html").stat().st_size > 10000
+
+
+def tiny_convergence(work):
+    """config/studies/convergence_walls.yaml cut to its two coarsest dp, DBC and mDBC slip 2, and
+    (still water) 1 s, beside options_cost.yaml at dp 0.06 and 0.04 with the baseline and Verlet:
+    seconds per run."""
+    studies = ROOT / "config" / "studies"
+    cfg = yaml.safe_load((studies / "convergence_walls.yaml").read_text())
+    for s in cfg["studies"].values():
+        s["fine"]["dp"] = s["fine"]["dp"][:2]
+        s["variants"] = [v for v in s["variants"] if v["name"] in ("dbc", "mdbc_slip2")]
+    still = cfg["studies"]["walls_hydrostatic"]
+    still["fine"]["direct_tmax"] = 1.0
+    still["reference"]["times"] = [0.5, 1.0]
+    options = yaml.safe_load((studies / "options_cost.yaml").read_text())["studies"]["options_cost"]
+    options["fine"]["dp"] = [0.06, 0.04]
+    options["variants"] = options["variants"][:2]
+    cfg["studies"]["options_cost"] = options
+    for s in cfg["studies"].values():
+        s["scene"] = str(ROOT / s["scene"])
+    return write(work / "tiny_convergence.yaml", cfg)
+
+
+def test_tiny_convergence_study_end_to_end(tmp_path):
+    cfg = tiny_convergence(tmp_path)
+    r = smk(tmp_path, "--cores", "2", config=cfg)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    extra = {
+        "walls_poiseuille": [],
+        "walls_hydrostatic": ["p_wall_error_0.5s", "gap_dp_0.5s", "p_wall_error_1s", "gap_dp_1s"],
+        "walls_dambreak": ["front_error_H", "p1_mean_error", "p1_mean_error_decourcy", "impact_T_error"],
+    }
+    for study, columns in extra.items():
+        res = tmp_path / "results" / study
+        rows = list(csv.DictReader((res / "cost.tsv").open(), delimiter="\t"))
+        assert sorted((r["variant"], r["stage"]) for r in rows) == [(v, "direct") for v in ("dbc", "dbc", "mdbc_slip2", "mdbc_slip2")]
+        for r in rows:
+            values = [float(r[k]) for k in ["error", *columns]]
+            print(study, r["variant"], r["dp"], dict(zip(["error", *columns], np.round(values, 4))))
+            assert all(np.isfinite(values)), (study, r)
+        fits = list(csv.DictReader((res / "convergence.tsv").open(), delimiter="\t"))
+        assert [f["variant"] for f in fits] == ["dbc", "mdbc_slip2"]
+        for f in fits:
+            print(study, f)
+            # a tiny run's time is noise (other jobs, late compilation): finite is all it shows
+            assert np.isfinite(float(f["order"])) and np.isfinite(float(f["cost_exponent"]))
+        for png in ("accuracy_vs_cost.png", "accuracy_vs_particles.png"):
+            assert (res / png).stat().st_size > 10000
+    options = list(csv.DictReader((tmp_path / "results" / "options_cost" / "options.tsv").open(), delimiter="\t"))
+    assert [(o["dp"], o["variant"]) for o in options] == [(dp, v) for dp in ("0.06", "0.04") for v in ("baseline", "verlet")]
+    for o in options:
+        print("options", o)
+        ratios = [float(o[k]) for k in ("cost_over_baseline", "stepping_over_baseline", "error_over_baseline")]
+        assert ratios == [1.0, 1.0, 1.0] if o["variant"] == "baseline" else all(np.isfinite(ratios) & (np.array(ratios) > 0))
+    # the start-up profile converges from L/10 to L/20 with either wall
+    poiseuille = list(csv.DictReader((tmp_path / "results" / "walls_poiseuille" / "convergence.tsv").open(), delimiter="\t"))
+    assert all(float(f["order"]) > 0 for f in poiseuille)
 
 
 def test_second_run_is_a_noop(tiny_study):

@@ -1,5 +1,7 @@
 # 2D dam break of Colagrossi & Landrini (2003) / Buchner (2002): H = 0.6 m, a 2H x H column in a
-# tank 5.366H long; pressure probe on the right wall at (5.366H, 0.2H).
+# tank 5.366H long; pressure probe on the right wall at (5.366H, 0.2H), and P1 of Lobovsky et al.
+# (2014) / De Courcy et al. (2024), 6 mm above the floor on the same wall (read from the wall
+# particles: at H/40 it lies below the first fluid row).
 # Reference: validation/data/buchner_p_wall_jaxsph.csv (T = t sqrt(g/H), p/(rho g H)).
 name: dambreak_2d_colagrossi
 description: Colagrossi dam break, H = 0.6 m, with the Buchner wall pressure probe
@@ -18,4 +20,5 @@ time: {tmax: 2.0, output_interval: 0.01, cfl: 0.2, integrator: symplectic}
 gauges:
   - {name: p_probe, type: pressure, point: [3.2196, 0.12], kclimit: 0.2}
   - {name: p_wall, type: pressure, point: [3.2196, 0.12], kclimit: 0.2, of: boundary}  # the wall particles (mDBC)
+  - {name: p1, type: pressure, point: [3.2196, 0.006], kclimit: 0.2, of: boundary}  # below the first fluid row at H/40: the wall's own pressure
   - {name: front, type: front, axis: x}

@@ -21,6 +21,16 @@ RUN = "results/{study}/{scene}/{dp}/{variant}/{stage}"
 BENCHMARK = "benchmarks/{stage}/{study}/{scene}/{dp}/{variant}.tsv"
 LOG = "logs/{stage}/{study}/{scene}/{dp}/{variant}.log"
 SIMULATIONS = ("coarse", "restart", "direct")  # the stages that run the solver; "ic" remaps
+# a study's tables and pictures, in results/STUDY/ (sphcore.analysis.study.write_study)
+STUDY_OUTPUTS = {
+    "cost": "cost.tsv",
+    "saving": "chain_saving.tsv",
+    "convergence": "convergence.tsv",
+    "options": "options.tsv",
+    "accuracy": "accuracy_vs_cost.png",
+    "particles": "accuracy_vs_particles.png",
+    "monitors": "monitors.png",
+}
 
 # One step of a study: study name, scene name (the scene file's stem), stage, dp [m], variant
 Job = namedtuple("Job", ["study", "scene", "stage", "dp", "variant"])

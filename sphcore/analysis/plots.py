@@ -18,26 +18,58 @@ def _plt():
     return plt
 
 
-def accuracy_vs_cost(rows, saving, path, title):
-    """Error against wall time: direct runs joined over dp, and each coarse->fine chain."""
+def _fit_label(fits, variant):
+    """' (order p, time ~ N^a)' from the variant's convergence fit, or ''."""
+    f = next((f for f in fits if f["variant"] == variant), None)
+    if f is None or math.isnan(f["order"]):
+        return ""
+    return f", order {f['order']:.2f}, time ~ N^{f['cost_exponent']:.2f}"
+
+
+def _error_axes(ax, rows, xlabel, title):
+    ax.set_xscale("log")
+    if any(r["error"] > 0 for r in rows if not math.isnan(r["error"])):
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("error against the reference")
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def _direct_runs(rows, variant):
+    return sorted((r for r in rows if r["variant"] == variant and r["stage"] == "direct"), key=lambda r: -r["dp"])
+
+
+def accuracy_vs_cost(rows, saving, fits, path, title):
+    """Error against wall time, log-log: per variant the direct runs joined over dp (labelled with
+    dp; the fitted order and cost exponent in the legend), and each coarse->fine chain."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
     for variant in sorted({r["variant"] for r in rows}):
-        d = sorted((r for r in rows if r["variant"] == variant and r["stage"] == "direct"), key=lambda r: -r["dp"])
-        ax.plot([r["cost_s"] for r in d], [r["error"] for r in d], "o-", label=f"direct from rest ({variant})")
+        d = _direct_runs(rows, variant)
+        ax.plot([r["cost_s"] for r in d], [r["error"] for r in d], "o-", label=f"direct from rest ({variant}{_fit_label(fits, variant)})")
         for r in d:
             ax.annotate(f"dp {r['dp']:g}", (r["cost_s"], r["error"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
         c = [s for s in saving if s["variant"] == variant]
         if c:
             ax.plot([s["chain_s"] for s in c], [s["restart_error"] for s in c], "s", ms=8, label=f"coarse + IC + fine restart ({variant})")
-    ax.set_xscale("log")
-    if any(r["error"] > 0 for r in rows if not math.isnan(r["error"])):
-        ax.set_yscale("log")
-    ax.set_xlabel("wall time [s]")
-    ax.set_ylabel("error against the reference")
-    ax.set_title(title, fontsize=9)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    _error_axes(ax, rows, "wall time [s]", title)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def accuracy_vs_particles(rows, fits, path, title):
+    """Error against the number of particles (hardware drops out), per variant's direct runs."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    for variant in sorted({r["variant"] for r in rows}):
+        d = _direct_runs(rows, variant)
+        ax.plot([r["particles"] for r in d], [r["error"] for r in d], "o-", label=f"{variant}{_fit_label(fits, variant)}")
+        for r in d:
+            ax.annotate(f"dp {r['dp']:g}", (r["particles"], r["error"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
+    _error_axes(ax, rows, "particles", title)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

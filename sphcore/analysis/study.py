@@ -9,18 +9,47 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import plots
+from . import errors, plots
 from .layout import BENCHMARK, RUN, fill
 
 G = 9.81
 
 
+def _table(name):
+    """A reference table shipped in sphcore/data (comment lines start with #): its header list,
+    the rows as strings split on commas, and the rows as numbers (NaN where empty or text)."""
+    text = resources.files("sphcore").joinpath(f"data/{name}").read_text()
+    lines = [r for r in text.splitlines() if r.strip() and not r.startswith("#")]
+    return lines[0].split(","), [r.split(",") for r in lines[1:]], np.genfromtxt(lines[1:], delimiter=",", ndmin=2)
+
+
 def martin_moyce():
     """Martin & Moyce (1952) surge front, n^2 = 2: (T = t sqrt(2g/a), Z = x/a)."""
-    text = resources.files("sphcore").joinpath("data/martin_moyce_front.csv").read_text()
-    rows = [r for r in text.splitlines() if r.strip() and not r.startswith("#")]
-    data = np.genfromtxt(rows[1:], delimiter=",")
+    data = _table("martin_moyce_front.csv")[2]
     return data[:, 0], data[:, 1]
+
+
+def dambreak_reference():
+    """The Colagrossi/Marrone dam break's references: the H/400 WCSPH run of TrixiParticles
+    (front x/H at T = t sqrt(g/H) = 0.5..2.25 and the P1 mean over T = 4..5) and De Courcy et al.
+    (2024)'s H/400 delta-SPH P1 record (its mean over T = 4..5 and its impact time). Returns a
+    dict: T_front, x_front, p1_mean, p1_mean_decourcy, impact_T."""
+    head, rows, _ = _table("trixi_dambreak_sph_convergence.csv")
+    row = next(r for r in rows if r[0] == "wcsph" and r[1] == "400")
+    cols = [i for i, k in enumerate(head) if k.startswith("xfront_over_H_at_T")]
+    T_front = np.array([float(head[i][len("xfront_over_H_at_T") :]) for i in cols])
+    x_front = np.array([float(row[i]) for i in cols])
+    T, pn = _table("decourcy2024_P1.csv")[2].T
+    order = np.argsort(T)
+    T, pn = T[order], pn[order]
+    w = (T >= 4.0) & (T <= 5.0)
+    return {
+        "T_front": T_front,
+        "x_front": x_front,
+        "p1_mean": float(row[head.index("P1_mean_T4to5")]),
+        "p1_mean_decourcy": float(pn[w].mean()),
+        "impact_T": errors.impact_time(T, pn),
+    }
 
 
 def front_error(t, front, a=1.0, x0=0.0, max_shift=0.2):
@@ -64,6 +93,8 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
             "steps": int(at["steps"]),
             "t_end": float(st.time.values[-1]),
             "wall_s": float(at["wall_time_s"]),
+            # the time stepping alone: the first step (numba's compilation or cache load) left out
+            "stepping_s": float(at["wall_time_s"]) - float(at["startup_s"]),
             "benchmark_s": benchmark_seconds(benchmark_tsv),
             "steady": int(at.get("steady", 0)),
             "time_to_steady_s": float(at.get("time_to_steady_s", -1.0)),
@@ -75,11 +106,50 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
         elif kind == "steady_value":
             rec["steady_quantity"] = steady_value(mon, reference["quantity"], window)
             rec["error"] = abs(rec["steady_quantity"] / reference["value"] - 1)
+        elif kind in MEASURES:
+            rec.update(MEASURES[kind](reference, st, mon))
         else:
             rec["error"] = math.nan
         if quantity and quantity in mon:
             rec.setdefault("steady_quantity", steady_value(mon, quantity, window))
     return rec
+
+
+def startup_profile(ref, st, mon):
+    """error: the start-up profile's L2 error averaged over ref's taus (errors.startup_error)."""
+    taus = ref.get("taus") or errors.MORRIS_TAUS
+    args = (ref["L"], ref["nu"], ref["u_ref"], ref["flow"], taus)
+    return {"error": errors.startup_error(st.time.values, st.pos.values, st.vel.values, st.kind.values, *args)}
+
+
+def hydrostatic(ref, st, mon):
+    """Per time of ref's times: the first wall layer's pressure error and the gap [dp]; error: the
+    pressure error's magnitude at the last time."""
+    out, rho0, dp = {}, float(st.attrs["rho0"]), float(st.attrs["dp"])
+    for t in ref["times"]:
+        k = errors.snapshot_at(st.time.values, t, "hydrostatic reference")
+        p_err, gap = errors.hydrostatic_errors(st.pos.values[k], st.p.values[k], st.kind.values, rho0, G, ref["H"], dp, ref["margin"])
+        out.update({f"p_wall_error_{t:g}s": p_err, f"gap_dp_{t:g}s": gap})
+    out["error"] = abs(p_err)
+    return out
+
+
+def dambreak_colagrossi(ref, st, mon):
+    """The front against the H/400 run (RMS of x/H over T = 0.5..2.25), the P1 mean over T = 4..5
+    against that run and De Courcy et al., and the impact time at P1; error: ref's measure (front,
+    p1_mean or impact)."""
+    d, H, rho0 = dambreak_reference(), ref["H"], float(st.attrs["rho0"])
+    t = mon.time.values
+    out = {"front_error_H": errors.front_error(t, mon.front.values, H, d["T_front"], d["x_front"])}
+    p1 = mon[ref["gauge"]].values
+    out["p1_mean_error"], out["impact_T_error"] = errors.wall_pressure_errors(t, p1, rho0, H, d["p1_mean"], d["impact_T"])
+    out["p1_mean_error_decourcy"] = errors.wall_pressure_errors(t, p1, rho0, H, d["p1_mean_decourcy"], d["impact_T"])[0]
+    out["error"] = abs(out[{"front": "front_error_H", "p1_mean": "p1_mean_error", "impact": "impact_T_error"}[ref["measure"]]])
+    return out
+
+
+# reference kinds measured by sphcore.analysis.errors: kind -> f(reference, state, monitors) -> columns
+MEASURES = {"startup_profile": startup_profile, "hydrostatic": hydrostatic, "dambreak_colagrossi": dambreak_colagrossi}
 
 
 def write_tsv(path, rows):
@@ -93,11 +163,36 @@ def write_tsv(path, rows):
         w.writerows(rows)
 
 
-def chain_saving(rows, coarse_dp, quantity):
+def time_within(t, v, target, tol):
+    """The first simulated time [s] from which v stays within tol (relative) of target to the end
+    of the record; NaN when its last value lies outside."""
+    off = np.abs(np.asarray(v) / target - 1.0) > tol
+    if len(off) == 0 or off[-1]:
+        return math.nan
+    k = np.flatnonzero(off)
+    return float(t[0] if len(k) == 0 else t[k[-1] + 1])
+
+
+def cost_until(rec, series, t_sim):
+    """The cost [s] of a run up to simulated time t_sim: its whole cost less the share of its time
+    stepping after t_sim (steps are counted by the `step` monitor, series = (t, v, step))."""
+    t, _, step = series
+    if math.isnan(t_sim):
+        return math.nan
+    done = (np.interp(t_sim, t, step) - step[0]) / max(step[-1] - step[0], 1)
+    return rec["cost_s"] - rec["stepping_s"] * (1.0 - done)
+
+
+def chain_saving(rows, coarse_dp, quantity, series=None, tol=None):
     """Per fine dp and variant: coarse + IC + fine restart against the direct fine run, in
     seconds and as a fraction, and the relative difference of their steady `quantity`.
 
-    rows: {(stage, dp, variant): record} with stages coarse, ic, restart, direct."""
+    At equal accuracy (series and tol given): the cost each route needs until its `quantity`
+    stays within tol of the converged fine value (the direct run's steady value) - the direct run
+    up to that time, the chain with its whole coarse run and IC and the restart up to it.
+
+    rows: {(stage, dp, variant): record} with stages coarse, ic, restart, direct; series:
+    {(stage, dp, variant): (t, quantity, step)} of the restart and direct runs."""
     out = []
     for (stage, dp, variant), r in rows.items():
         if stage != "restart":
@@ -105,6 +200,17 @@ def chain_saving(rows, coarse_dp, quantity):
         c, ic, d = rows[("coarse", coarse_dp, variant)], rows[("ic", dp, variant)], rows[("direct", dp, variant)]
         chain = c["cost_s"] + ic["cost_s"] + r["cost_s"]
         qr, qd = r.get("steady_quantity", math.nan), d.get("steady_quantity", math.nan)
+        at_tol = {}
+        if series is not None and tol is not None:
+            sr, sd = series[("restart", dp, variant)], series[("direct", dp, variant)]
+            direct_tol = cost_until(d, sd, time_within(sd[0], sd[1], qd, tol))
+            chain_tol = c["cost_s"] + ic["cost_s"] + cost_until(r, sr, time_within(sr[0], sr[1], qd, tol))
+            at_tol = {
+                "tolerance": tol,
+                "chain_s_to_tolerance": chain_tol,
+                "direct_s_to_tolerance": direct_tol,
+                "chain_over_direct_at_tolerance": chain_tol / direct_tol if direct_tol else math.nan,
+            }
         out.append(
             {
                 "variant": variant,
@@ -123,9 +229,61 @@ def chain_saving(rows, coarse_dp, quantity):
                 "direct_value": qd,
                 "relative_difference": qr / qd - 1 if qd else math.nan,
                 "restart_error": r["error"],
+                **at_tol,
             }
         )
     return out
+
+
+def convergence_fits(rows):
+    """Per variant, over its direct runs: the order of convergence p (error ~ dp^p), the cost
+    exponent a (time stepping seconds ~ particles^a; the compilation, which the first job of a
+    study pays, left out), their number and dp range. rows: run records."""
+    out = []
+    for variant in sorted({r["variant"] for r in rows}):
+        d = sorted((r for r in rows if r["variant"] == variant and r["stage"] == "direct"), key=lambda r: -r["dp"])
+        if not d:
+            continue
+        order, _ = errors.power_fit([r["dp"] for r in d], [r["error"] for r in d])
+        cost_exponent, _ = errors.power_fit([r["particles"] for r in d], [r["stepping_s"] for r in d])
+        out.append(
+            {
+                "variant": variant,
+                "runs": len(d),
+                "dp_max": d[0]["dp"],
+                "dp_min": d[-1]["dp"],
+                "error_at_dp_max": d[0]["error"],
+                "error_at_dp_min": d[-1]["error"],
+                "order": order,
+                "cost_exponent": cost_exponent,
+            }
+        )
+    return out
+
+
+def option_costs(rows, baseline):
+    """Per dp and variant (direct runs): cost and error relative to the baseline variant's run at
+    the same dp - cost as the whole step (cost_s) and as its time stepping alone (stepping_s,
+    compilation left out)."""
+    base = {r["dp"]: r for r in rows if r["stage"] == "direct" and r["variant"] == baseline}
+    out = []
+    for r in rows:
+        b = base.get(r["dp"])
+        if r["stage"] != "direct" or b is None:
+            continue
+        out.append(
+            {
+                "variant": r["variant"],
+                "dp": r["dp"],
+                "cost_s": r["cost_s"],
+                "stepping_s": r["stepping_s"],
+                "error": r["error"],
+                "cost_over_baseline": r["cost_s"] / b["cost_s"],
+                "stepping_over_baseline": r["stepping_s"] / b["stepping_s"],
+                "error_over_baseline": r["error"] / b["error"] if b["error"] else math.nan,
+            }
+        )
+    return sorted(out, key=lambda o: (-o["dp"], o["variant"] != baseline))
 
 
 def study_quantity(study: dict) -> str:
@@ -135,11 +293,12 @@ def study_quantity(study: dict) -> str:
 
 
 def study_rows(jobs, study: dict, root="."):
-    """{(stage, dp, variant): record} of a study's jobs (layout.Job) under root; the cost of
-    each step, cost_s, is its benchmark's wall time."""
+    """({(stage, dp, variant): record}, {(stage, dp, variant): (t, quantity, step)}) of a study's
+    jobs (layout.Job) under root: the cost of each step, cost_s, is its benchmark's wall time;
+    the series are the compared monitor of each run that has it."""
     ref, quantity = study["reference"], study_quantity(study)
     window = (study.get("steady") or {}).get("window", 0.2)
-    rows = {}
+    rows, series = {}, {}
     for j in jobs:
         run, bench = Path(fill(RUN, j, root)), fill(BENCHMARK, j, root)
         rec = {"study": j.study, "variant": j.variant, "stage": j.stage, "dp": j.dp}
@@ -147,22 +306,31 @@ def study_rows(jobs, study: dict, root="."):
             rec.update(benchmark_s=benchmark_seconds(bench), error=math.nan)
         else:
             rec.update(run_record(run / "state.nc", run / "monitors.nc", bench, ref, window, quantity))
+            with xr.open_dataset(run / "monitors.nc") as mon:
+                if quantity in mon:
+                    series[(j.stage, j.dp, j.variant)] = (mon.time.values, mon[quantity].values, mon.step.values.astype(float))
         rec["cost_s"] = rec["benchmark_s"]
         rows[(j.stage, j.dp, j.variant)] = rec
-    return rows
+    return rows, series
 
 
 def write_study(jobs, study: dict, outputs: dict, root="."):
     """The tables and pictures of a study: outputs names the files cost (TSV, one row per step),
-    saving (TSV, the chain against the direct run), accuracy and monitors (PNG). Returns the
-    saving rows."""
-    rows = study_rows(jobs, study, root)
+    saving (TSV, the chain against the direct run), convergence (TSV, the fitted order and cost
+    exponent per variant), options (TSV, each variant's cost and error relative to the first
+    variant's, the baseline), accuracy (error against wall time), particles (error against
+    particles) and monitors (PNG). Returns the saving rows."""
+    rows, series = study_rows(jobs, study, root)
     quantity = study_quantity(study)
-    saving = chain_saving(rows, study["coarse"]["dp"], quantity)
+    saving = chain_saving(rows, study["coarse"]["dp"], quantity, series, study["fine"]["tolerance"])
+    fits = convergence_fits(list(rows.values()))
     write_tsv(outputs["cost"], list(rows.values()))
     write_tsv(outputs["saving"], saving)
+    write_tsv(outputs["convergence"], fits)
+    write_tsv(outputs["options"], option_costs(list(rows.values()), study["variants"][0]["name"]))
     title = f"study {jobs[0].study}: {jobs[0].scene}, reference {study['reference'].get('kind', 'none')}"
-    plots.accuracy_vs_cost(list(rows.values()), saving, outputs["accuracy"], title)
+    plots.accuracy_vs_cost(list(rows.values()), saving, fits, outputs["accuracy"], title)
+    plots.accuracy_vs_particles(list(rows.values()), fits, outputs["particles"], title)
     series = [(f"{j.stage} dp {j.dp:g} ({j.variant})", Path(fill(RUN, j, root)) / "monitors.nc") for j in jobs if j.stage != "ic"]
     plots.monitors_over_time(series, quantity, outputs["monitors"], title)
     return saving

@@ -60,7 +60,8 @@ properties:
           required: [dp, direct_tmax]
           properties:
             dp: {description: "fine particle spacings [m]", type: array, minItems: 1, uniqueItems: true, items: {type: number, exclusiveMinimum: 0}}
-            restart_tmax: {description: "duration of the fine restart from the coarse state [s]", type: number, exclusiveMinimum: 0, default: 0.2}
+            restart_tmax: {description: "longest fine restart from the coarse state [s] (it stops earlier once steady, by the study's `steady` block)", type: number, exclusiveMinimum: 0, default: 0.2}
+            tolerance: {description: "the saving at equal accuracy: each route's cost until the compared monitor stays within this relative tolerance of the direct fine run's steady value", type: number, exclusiveMinimum: 0, default: 0.01}
             direct_tmax: {description: "longest direct fine run from rest [s] (stops earlier when steady)", type: number, exclusiveMinimum: 0}
         set:
           description: scene overrides for every run of the study (KEY=VALUE, as sphcore run --set)
@@ -76,9 +77,28 @@ properties:
           additionalProperties: false
           default: {kind: none}
           properties:
-            kind: {description: "martin_moyce_front (dam-break front, Martin & Moyce 1952) | steady_value (a monitor's steady value) | none", enum: [martin_moyce_front, steady_value, none]}
+            kind:
+              description: "martin_moyce_front (dam-break front, Martin & Moyce 1952) | steady_value (a monitor's steady value) | startup_profile (the start-up Poiseuille or Couette profile against Morris et al. 1997) | hydrostatic (still water: first wall layer's pressure and the gap) | dambreak_colagrossi (front and P1 wall pressure against H/400 runs) | none (sphcore.analysis.errors)"
+              enum: [martin_moyce_front, steady_value, startup_profile, hydrostatic, dambreak_colagrossi, none]
             quantity: {description: "steady_value - the monitor", type: string}
             value: {description: "steady_value - its exact value", type: number}
+            flow: {description: "startup_profile - poiseuille (body force, u_ref = F L^2/(8 nu)) or couette (upper plate at u_ref)", enum: [poiseuille, couette], default: poiseuille}
+            L: {description: "startup_profile - the channel width [m] (plates at y = 0 and L)", type: number, exclusiveMinimum: 0}
+            nu: {description: "startup_profile - the kinematic viscosity [m^2/s]", type: number, exclusiveMinimum: 0}
+            u_ref: {description: "startup_profile - the steady centreline (Poiseuille) or plate (Couette) speed [m/s]", type: number, exclusiveMinimum: 0}
+            taus: {description: "startup_profile - the times tau = nu t / L^2 the error is averaged over (default Morris et al.'s 0.0225, 0.045, 0.1125)", type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
+            H: {description: "hydrostatic - the water depth [m]; dambreak_colagrossi - the column height [m]", type: number, exclusiveMinimum: 0}
+            times: {description: "hydrostatic - the times [s] the wall pressure and gap are read at (the error is the last one's)", type: array, minItems: 1, items: {type: number, minimum: 0}}
+            margin: {description: "hydrostatic - wall particles this close [m] to the fluid's side ends are left out", type: number, minimum: 0, default: 0.0}
+            gauge: {description: "dambreak_colagrossi - the pressure gauge at P1 (6 mm above the floor on the downstream wall)", type: string, default: p1}
+            measure: {description: "dambreak_colagrossi - the error the plots show: front (RMS x/H), p1_mean (relative) or impact (T)", enum: [front, p1_mean, impact], default: front}
+          allOf:
+            - if: {properties: {kind: {const: startup_profile}}}
+              then: {required: [L, nu, u_ref]}
+            - if: {properties: {kind: {const: hydrostatic}}}
+              then: {required: [H, times]}
+            - if: {properties: {kind: {const: dambreak_colagrossi}}}
+              then: {required: [H]}
         variants:
           description: parameter sweep - each variant is a name (used in paths) and its scene overrides
           type: array

@@ -20,9 +20,27 @@ rule analyse:
             category="Cost and accuracy",
             subcategory="{study}",
         ),
+        convergence=report(
+            "results/{study}/convergence.tsv",
+            caption="../report/convergence.rst",
+            category="Cost and accuracy",
+            subcategory="{study}",
+        ),
+        options=report(
+            "results/{study}/options.tsv",
+            caption="../report/options.rst",
+            category="Cost and accuracy",
+            subcategory="{study}",
+        ),
         accuracy=report(
             "results/{study}/accuracy_vs_cost.png",
             caption="../report/accuracy_vs_cost.rst",
+            category="Cost and accuracy",
+            subcategory="{study}",
+        ),
+        particles=report(
+            "results/{study}/accuracy_vs_particles.png",
+            caption="../report/accuracy_vs_particles.rst",
             category="Cost and accuracy",
             subcategory="{study}",
         ),

@@ -7,7 +7,18 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from sphcore.analysis.layout import BENCHMARK, LOG, RUN, SIMULATIONS, Job, config_schema_path, dp_tag, fill, study_jobs
+from sphcore.analysis.layout import (
+    BENCHMARK,
+    LOG,
+    RUN,
+    SIMULATIONS,
+    STUDY_OUTPUTS,
+    Job,
+    config_schema_path,
+    dp_tag,
+    fill,
+    study_jobs,
+)
 
 validate(config, schema=config_schema_path())
 
@@ -74,7 +85,7 @@ def overrides(job):
         "direct": f"time.tmax={s['fine']['direct_tmax']}",
     }[job.stage]
     out = ic_overrides(job) + [end]
-    if "steady" in s and job.stage != "restart":
+    if "steady" in s:  # the restart too stops at its own steady state, restart_tmax at the latest
         out.append(f"steady={json.dumps(s['steady'])}")
     return out
 
@@ -116,7 +127,7 @@ def analysed(template, name=""):
 def all_targets():
     out = []
     for name in STUDIES:
-        out += [f"results/{name}/{f}" for f in ("cost.tsv", "accuracy_vs_cost.png", "monitors.png", "chain_saving.tsv")]
+        out += [f"results/{name}/{f}" for f in STUDY_OUTPUTS.values()]
     return out
 
 
