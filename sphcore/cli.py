@@ -187,6 +187,7 @@ def cmd_info(a):
             "integrator",
             "boundary_modes",
             "sphcore_version",
+            "machine",
             "wall_time_s",
             "steps",
             "particle_steps_per_s",

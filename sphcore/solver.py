@@ -12,11 +12,14 @@ Timers exclude the first step, which carries numba's compilation (reported as `s
 
 from __future__ import annotations
 
+import os
+import platform
 import time as wallclock
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
+import numba
 import numpy as np
 
 from . import callbacks as cb
@@ -60,8 +63,10 @@ class Summary:
         )
 
     def attrs(self) -> dict:
-        """The summary as the final attributes of state.nc and monitors.nc."""
+        """The summary as the final attributes of state.nc and monitors.nc (with the machine the
+        wall times were measured on)."""
         return {
+            "machine": machine(),
             "wall_time_s": self.wall_s,
             "steps": self.steps,
             "startup_s": self.startup_s,
@@ -73,6 +78,17 @@ class Summary:
             **{f"timer_{k}_s": v for k, v in self.timers.items()},
             **{f"excluded_{k.replace(' ', '_')}": v for k, v in self.excluded.items()},
         }
+
+
+def machine() -> str:
+    """'HOST: CPU model, N CPUs, T numba threads': where a run's wall times were measured."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        names = [ln.split(":", 1)[1].strip() for ln in Path("/proc/cpuinfo").read_text().splitlines() if ln.startswith("model name")]
+        cpu = names[0] if names else cpu
+    except OSError:
+        pass
+    return f"{platform.node()}: {cpu}, {os.cpu_count()} CPUs, {numba.get_num_threads()} numba threads"
 
 
 class Run:

@@ -23,17 +23,16 @@ def coefficients(mon, t0=4.5, t1=7.0):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=False,
-    reason="measured C_D 5.861 +- 0.414 (+5.05%, gate 5%) and C_L 0.054 (gate 0..0.05); delta p 0.1112 (-5.4%) passes",
-)
 def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path):
-    # 13 minutes on 2 cores: 3 s of ramp, then the flow settles past the cylinder (L / U = 11 s,
-    # but the wake is steady within a few D / U)
-    summary, _, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d", ["time.tmax=7.0", "steady.min_time=7.0"])
-    cd, sd, cl, dp = coefficients(mon)
-    print(f"Schafer-Turek D/dp = 20 over 4.5..7 s: C_D {cd:.3f} +- {sd:.3f}, C_L {cl:.4f}, delta p {dp:.4f}")
+    # 26 minutes on 2 cores: 3 s of ramp, then 11 s (one flow-through, L / U = 11 s) of which the
+    # last 6 s are averaged: the channel's quarter-wave acoustic mode (4 L / c0 = 1.8 s) and a slow
+    # drift of the lift leave 1 s means of C_D within +-0.06 and of C_L within -0.04..0.17
+    summary, _, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d", ["time.tmax=14.0", "steady.min_time=14.0"])
+    cd, sd, cl, dp = coefficients(mon, 8.0, 14.0)
+    print(f"Schafer-Turek D/dp = 20 over 8..14 s: C_D {cd:.3f} +- {sd:.3f}, C_L {cl:.4f}, delta p {dp:.4f}")
+    # measured: C_D 5.802 +- 0.252 (+4.0%), delta p 0.1128 (-4.0%), C_L 0.066
     assert abs(cd / 5.5795 - 1) < 0.05
     assert abs(dp / 0.11752 - 1) < 0.10
-    assert 0.0 <= cl <= 0.05
     assert not any(summary.excluded.values())
+    if not 0.0 <= cl <= 0.05:
+        pytest.xfail(f"C_L {cl:.4f} outside the gate 0..0.05 (reference 0.0106): its 1 s means wander by +-0.1")

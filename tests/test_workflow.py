@@ -3,6 +3,7 @@
 config errors before any job."""
 
 import csv
+import math
 import os
 import re
 import subprocess
@@ -11,6 +12,8 @@ import sys
 import numpy as np
 import pytest
 import yaml
+
+from sphcore.analysis.layout import STUDY_OUTPUTS
 
 from .conftest import ROOT
 
@@ -24,6 +27,7 @@ TINY = {
             "scene": "config/scenes/poiseuille_2d.yaml",
             "coarse": {"dp": 5e-5, "tmax": 1.5},
             "fine": {"dp": [2.5e-5], "restart_tmax": 0.2, "direct_tmax": 1.5},
+            "ladder": [3.33333e-5, 2.5e-5],  # L/30, then L/40
             "steady": {"quantities": ["u_centre_x"], "window": 0.2, "rtol": 0.002},
             "reference": {"kind": "steady_value", "quantity": "u_centre_x", "value": 1.25e-5},
         }
@@ -70,14 +74,14 @@ def job_counts(stdout):
 
 def expected_jobs(cfg):
     """The jobs a study config asks for: per variant one coarse run, and per fine dp a direct run,
-    plus (with the chain) initial conditions and a restart (the runs are all `simulate` jobs);
-    one analyse per study, one all."""
+    plus (with the chain) initial conditions and a restart, and per level of a ladder its initial
+    conditions and its run (the runs are all `simulate` jobs); one analyse per study, one all."""
     jobs = {"analyse": 0, "all": 1}
     for s in cfg["studies"].values():
-        nv, nf = max(1, len(s.get("variants", []))), len(s["fine"]["dp"])
+        nv, nf, nl = max(1, len(s.get("variants", []))), len(s["fine"]["dp"]), len(s.get("ladder", []))
         chain = s.get("chain", True)
-        runs = nv * chain + nv * nf + nv * nf * chain  # coarse, direct, restart
-        for rule, n in (("simulate", runs), ("initial_conditions", nv * nf * chain), ("analyse", 1)):
+        runs = nv * (chain or nl > 0) + nv * nf + nv * nf * chain + nv * nl  # coarse, direct, restart, ladder
+        for rule, n in (("simulate", runs), ("initial_conditions", nv * nf * chain + nv * nl), ("analyse", 1)):
             if n:
                 jobs[rule] = jobs.get(rule, 0) + n
     jobs["total"] = sum(jobs.values())
@@ -96,18 +100,31 @@ def tiny_study(tmp_path_factory):
 def test_tiny_study_end_to_end(tiny_study):
     work, cfg = tiny_study
     res = work / "results" / "tiny"
-    for f in ("cost.tsv", "chain_saving.tsv", "accuracy_vs_cost.png", "monitors.png"):
+    for f in STUDY_OUTPUTS.values():
         assert (res / f).is_file(), f
     run = res / "poiseuille_2d"
-    for stage, dp in (("coarse", "dp5em05"), ("ic", "dp2p5em05"), ("restart", "dp2p5em05"), ("direct", "dp2p5em05")):
+    steps = [("coarse", "dp5em05"), ("ic", "dp2p5em05"), ("restart", "dp2p5em05"), ("direct", "dp2p5em05")]
+    steps += [("ladder_ic", "dp3p33333em05"), ("ladder", "dp3p33333em05"), ("ladder_ic", "dp2p5em05"), ("ladder", "dp2p5em05")]
+    for stage, dp in steps:
         assert (run / dp / "base" / stage / "state.nc").is_file(), stage
     rows = list(csv.DictReader((res / "cost.tsv").open(), delimiter="\t"))
-    assert sorted(r["stage"] for r in rows) == ["coarse", "direct", "ic", "restart"]  # one row per run
+    assert sorted(r["stage"] for r in rows) == sorted(s for s, _ in steps)  # one row per step
     assert all(float(r["cost_s"]) > 0 for r in rows)
     coarse = next(r for r in rows if r["stage"] == "coarse")
     assert coarse["steady"] == "1" and 0 < float(coarse["time_to_steady_s"]) < 1.5
-    saving = next(csv.DictReader((res / "chain_saving.tsv").open(), delimiter="\t"))
-    print("tiny study:", dict(saving))
+    saving, ladder = csv.DictReader((res / "chain_saving.tsv").open(), delimiter="\t")
+    print("tiny study:", dict(saving), dict(ladder))
+    assert (saving["route"], saving["levels"], ladder["route"], ladder["levels"]) == ("chain", "1", "ladder", "2")
+    # the ladder's cost is the coarse run and both levels' initial conditions and runs
+    cost = {(r["stage"], r["dp"]): float(r["cost_s"]) for r in rows}
+    levels = sum(v for (stage, _), v in cost.items() if stage.startswith("ladder"))
+    assert float(ladder["chain_s"]) == pytest.approx(cost[("coarse", "5e-05")] + levels, rel=1e-9)
+    # the direct run is within its 1% tolerance by the time it is steady; a 0.2 s restart may end
+    # outside it (then it has no cost to it: NaN), else it got there within its own cost
+    assert 0 < float(saving["direct_s_to_tolerance"]) <= float(saving["direct_s"])
+    for route in (saving, ladder):
+        at_tol = float(route["chain_s_to_tolerance"])
+        assert math.isnan(at_tol) or float(route["chain_s"]) - float(route["restart_s"]) < at_tol <= float(route["chain_s"])
     # a 0.2 s restart has not fully relaxed from the coarse (L/20) to the fine (L/40) steady state,
     # but it moved from the coarse value towards the direct fine run's
     direct = next(r for r in rows if r["stage"] == "direct")

@@ -68,7 +68,8 @@ def startup_error(times, pos, vel, kind, L, nu, u_ref, flow="poiseuille", taus=M
     errs = []
     for tau in taus:
         k = snapshot_at(times, tau * L * L / nu, f"start-up profile at tau = {tau:g}")
-        errs.append(profile_error(pos[k, fluid, 1], vel[k, fluid, 0] / u_ref, tau, L, flow, y0))
+        # against the series at the record's own time: an output falls on the step after its time
+        errs.append(profile_error(pos[k, fluid, 1], vel[k, fluid, 0] / u_ref, times[k] * nu / (L * L), L, flow, y0))
     return float(np.mean(errs))
 
 

@@ -5,7 +5,9 @@ both take their paths from here, so the layout is written once.
     results/STUDY/SCENE/DP/VARIANT/STAGE/{state.nc, monitors.nc, ...}   (RUN)
     benchmarks/STAGE/STUDY/SCENE/DP/VARIANT.tsv                           (BENCHMARK)
     logs/STAGE/STUDY/SCENE/DP/VARIANT.log                                 (LOG)
-STAGE is coarse, ic (initial conditions), restart or direct; DP is dp_tag(dp).
+STAGE is coarse, ic (initial conditions), restart or direct, and on a ladder of resolutions
+ladder_ic and ladder (each level's initial conditions from the level before, and its run); DP is
+dp_tag(dp).
 """
 
 from collections import namedtuple
@@ -20,7 +22,10 @@ from ..scene import fill_defaults, key_path
 RUN = "results/{study}/{scene}/{dp}/{variant}/{stage}"
 BENCHMARK = "benchmarks/{stage}/{study}/{scene}/{dp}/{variant}.tsv"
 LOG = "logs/{stage}/{study}/{scene}/{dp}/{variant}.log"
-SIMULATIONS = ("coarse", "restart", "direct")  # the stages that run the solver; "ic" remaps
+SIMULATIONS = ("coarse", "restart", "direct", "ladder")  # the stages that run the solver
+REMAPS = ("ic", "ladder_ic")  # the stages that make initial conditions (sphcore init-from)
+# the stage whose initial conditions a restarted stage starts from
+STARTS_FROM = {"restart": "ic", "ladder": "ladder_ic"}
 # a study's tables and pictures, in results/STUDY/ (sphcore.analysis.study.write_study)
 STUDY_OUTPUTS = {
     "cost": "cost.tsv",
@@ -50,16 +55,30 @@ def fill(template: str, job: Job, root=None) -> str:
 
 def study_jobs(name: str, study: dict, scene: str) -> list:
     """Every step of a study (a validated config entry), in the order the chain runs them: per
-    variant the coarse run, then per fine dp the direct run, the initial conditions and the restart."""
+    variant the coarse run, then per fine dp the direct run, the initial conditions and the
+    restart, then per level of the ladder its initial conditions and its run."""
     out = []
     for v in study["variants"]:
-        if study["chain"]:
+        if study["chain"] or study["ladder"]:
             out.append(Job(name, scene, "coarse", study["coarse"]["dp"], v["name"]))
         for dp in study["fine"]["dp"]:
             out.append(Job(name, scene, "direct", dp, v["name"]))
             if study["chain"]:
                 out += [Job(name, scene, "ic", dp, v["name"]), Job(name, scene, "restart", dp, v["name"])]
+        for dp in study["ladder"]:
+            out += [Job(name, scene, "ladder_ic", dp, v["name"]), Job(name, scene, "ladder", dp, v["name"])]
     return out
+
+
+def source_of(job: Job, study: dict) -> Job:
+    """The run an initial-conditions step (ic, ladder_ic) remaps: the coarse run, or on the ladder
+    the level before (the coarse run for the first level)."""
+    dp = study["coarse"]["dp"]
+    if job.stage == "ladder_ic":
+        k = study["ladder"].index(job.dp)
+        if k > 0:
+            return job._replace(stage="ladder", dp=study["ladder"][k - 1])
+    return job._replace(stage="coarse", dp=dp)
 
 
 def config_schema_path() -> str:

@@ -23,10 +23,24 @@ def _fit_label(fits, variant):
     f = next((f for f in fits if f["variant"] == variant), None)
     if f is None or math.isnan(f["order"]):
         return ""
-    return f", order {f['order']:.2f}, time ~ N^{f['cost_exponent']:.2f}"
+    return f" (order {f['order']:.2f}, time ~ N^{f['cost_exponent']:.2f})"
 
 
-def _error_axes(ax, rows, xlabel, title):
+def _error_against(x, rows, fits, path, title, xlabel, label, saving=()):
+    """Error against the record's x (cost_s, particles), log-log: per variant its direct runs
+    joined over dp (each point labelled with dp, the fitted order and cost exponent in the
+    legend) and its routes from saving: the chains (squares) and the ladder (triangles)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    for variant in sorted({r["variant"] for r in rows}):
+        d = sorted((r for r in rows if r["variant"] == variant and r["stage"] == "direct"), key=lambda r: -r["dp"])
+        ax.plot([r[x] for r in d], [r["error"] for r in d], "o-", label=label(variant) + _fit_label(fits, variant))
+        for r in d:
+            ax.annotate(f"dp {r['dp']:g}", (r[x], r["error"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
+        for route, marker, what in (("chain", "s", "coarse + IC + fine restart"), ("ladder", "^", "ladder of resolutions")):
+            c = [s for s in saving if s["variant"] == variant and s["route"] == route]
+            if c:
+                ax.plot([s["chain_s"] for s in c], [s["restart_error"] for s in c], marker, ms=8, label=f"{what} ({variant})")
     ax.set_xscale("log")
     if any(r["error"] > 0 for r in rows if not math.isnan(r["error"])):
         ax.set_yscale("log")
@@ -35,44 +49,19 @@ def _error_axes(ax, rows, xlabel, title):
     ax.set_title(title, fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-
-
-def _direct_runs(rows, variant):
-    return sorted((r for r in rows if r["variant"] == variant and r["stage"] == "direct"), key=lambda r: -r["dp"])
-
-
-def accuracy_vs_cost(rows, saving, fits, path, title):
-    """Error against wall time, log-log: per variant the direct runs joined over dp (labelled with
-    dp; the fitted order and cost exponent in the legend), and each coarse->fine chain."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
-    for variant in sorted({r["variant"] for r in rows}):
-        d = _direct_runs(rows, variant)
-        ax.plot([r["cost_s"] for r in d], [r["error"] for r in d], "o-", label=f"direct from rest ({variant}{_fit_label(fits, variant)})")
-        for r in d:
-            ax.annotate(f"dp {r['dp']:g}", (r["cost_s"], r["error"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
-        c = [s for s in saving if s["variant"] == variant]
-        if c:
-            ax.plot([s["chain_s"] for s in c], [s["restart_error"] for s in c], "s", ms=8, label=f"coarse + IC + fine restart ({variant})")
-    _error_axes(ax, rows, "wall time [s]", title)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def accuracy_vs_cost(rows, saving, fits, path, title):
+    """Error against wall time: the direct runs, the coarse->fine chains and the ladder."""
+    _error_against("cost_s", rows, fits, path, title, "wall time [s]", lambda v: f"direct from rest ({v})", saving)
 
 
 def accuracy_vs_particles(rows, fits, path, title):
     """Error against the number of particles (hardware drops out), per variant's direct runs."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
-    for variant in sorted({r["variant"] for r in rows}):
-        d = _direct_runs(rows, variant)
-        ax.plot([r["particles"] for r in d], [r["error"] for r in d], "o-", label=f"{variant}{_fit_label(fits, variant)}")
-        for r in d:
-            ax.annotate(f"dp {r['dp']:g}", (r["particles"], r["error"]), fontsize=7, xytext=(4, 4), textcoords="offset points")
-    _error_axes(ax, rows, "particles", title)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _error_against("particles", rows, fits, path, title, "particles", str)
 
 
 def monitors_over_time(series, quantity, path, title):

@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from . import errors, plots
-from .layout import BENCHMARK, RUN, fill
+from .layout import BENCHMARK, REMAPS, RUN, fill
 
 G = 9.81
 
@@ -99,6 +99,7 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
             "steady": int(at.get("steady", 0)),
             "time_to_steady_s": float(at.get("time_to_steady_s", -1.0)),
             "particle_steps_per_s": float(at["particle_steps_per_s"]),
+            "machine": str(at.get("machine", "unknown")),
         }
         kind = reference.get("kind", "none")
         if kind == "martin_moyce_front" and "front" in mon:
@@ -183,55 +184,74 @@ def cost_until(rec, series, t_sim):
     return rec["cost_s"] - rec["stepping_s"] * (1.0 - done)
 
 
-def chain_saving(rows, coarse_dp, quantity, series=None, tol=None):
-    """Per fine dp and variant: coarse + IC + fine restart against the direct fine run, in
-    seconds and as a fraction, and the relative difference of their steady `quantity`.
+def route_record(route, key, levels, coarse, direct, last_series, direct_series, quantity, tol):
+    """One route to a fine dp against the direct run there (key: (dp, variant)): the coarse run, then levels
+    [(initial conditions, run), ...] (one for the two-level chain, more for a ladder), in
+    seconds and as a fraction of the direct run, the relative difference of their steady
+    `quantity`, and (tol given) the saving at equal accuracy: the cost each route needs until its
+    `quantity` stays within tol of the converged fine value (the direct run's steady value) - the
+    direct run up to that time, the route with everything before its last run and that run up
+    to it."""
+    r, d = levels[-1][1], direct
+    ic_s, runs_s = sum(ic["cost_s"] for ic, _ in levels), sum(run["cost_s"] for _, run in levels)
+    total = coarse["cost_s"] + ic_s + runs_s
+    qr, qd = r.get("steady_quantity", math.nan), d.get("steady_quantity", math.nan)
+    rec = {
+        "route": route,
+        "levels": len(levels),
+        "variant": key[1],
+        "dp": key[0],
+        "coarse_s": coarse["cost_s"],
+        "ic_s": ic_s,
+        "restart_s": runs_s,
+        "chain_s": total,
+        "direct_s": d["cost_s"],
+        "chain_over_direct": total / d["cost_s"] if d["cost_s"] else math.nan,
+        "coarse_steady": coarse["steady"],
+        "direct_steady": d["steady"],
+        "direct_time_to_steady_s": d["time_to_steady_s"],
+        "quantity": quantity,
+        "restart_value": qr,
+        "direct_value": qd,
+        "relative_difference": qr / qd - 1 if qd else math.nan,
+        "restart_error": r["error"],
+    }
+    if tol is not None and last_series is not None and direct_series is not None:
+        direct_tol = cost_until(d, direct_series, time_within(direct_series[0], direct_series[1], qd, tol))
+        route_tol = total - r["cost_s"] + cost_until(r, last_series, time_within(last_series[0], last_series[1], qd, tol))
+        rec.update(
+            {
+                "tolerance": tol,
+                "chain_s_to_tolerance": route_tol,
+                "direct_s_to_tolerance": direct_tol,
+                "chain_over_direct_at_tolerance": route_tol / direct_tol if direct_tol else math.nan,
+            }
+        )
+    return rec
 
-    At equal accuracy (series and tol given): the cost each route needs until its `quantity`
-    stays within tol of the converged fine value (the direct run's steady value) - the direct run
-    up to that time, the chain with its whole coarse run and IC and the restart up to it.
 
-    rows: {(stage, dp, variant): record} with stages coarse, ic, restart, direct; series:
-    {(stage, dp, variant): (t, quantity, step)} of the restart and direct runs."""
+def chain_saving(rows, coarse_dp, quantity, series=None, tol=None, ladder=()):
+    """Per fine dp and variant: coarse + IC + fine restart against the direct fine run (route
+    "chain"), and per variant the ladder of resolutions against the direct run at its last dp
+    (route "ladder", when the study has a ladder and a direct run there): route_record's columns.
+
+    rows: {(stage, dp, variant): record}; series: {(stage, dp, variant): (t, quantity, step)} of
+    the runs (none: no saving at equal accuracy)."""
+    series = series or {}
     out = []
     for (stage, dp, variant), r in rows.items():
         if stage != "restart":
             continue
-        c, ic, d = rows[("coarse", coarse_dp, variant)], rows[("ic", dp, variant)], rows[("direct", dp, variant)]
-        chain = c["cost_s"] + ic["cost_s"] + r["cost_s"]
-        qr, qd = r.get("steady_quantity", math.nan), d.get("steady_quantity", math.nan)
-        at_tol = {}
-        if series is not None and tol is not None:
-            sr, sd = series[("restart", dp, variant)], series[("direct", dp, variant)]
-            direct_tol = cost_until(d, sd, time_within(sd[0], sd[1], qd, tol))
-            chain_tol = c["cost_s"] + ic["cost_s"] + cost_until(r, sr, time_within(sr[0], sr[1], qd, tol))
-            at_tol = {
-                "tolerance": tol,
-                "chain_s_to_tolerance": chain_tol,
-                "direct_s_to_tolerance": direct_tol,
-                "chain_over_direct_at_tolerance": chain_tol / direct_tol if direct_tol else math.nan,
-            }
-        out.append(
-            {
-                "variant": variant,
-                "dp": dp,
-                "coarse_s": c["cost_s"],
-                "ic_s": ic["cost_s"],
-                "restart_s": r["cost_s"],
-                "chain_s": chain,
-                "direct_s": d["cost_s"],
-                "chain_over_direct": chain / d["cost_s"] if d["cost_s"] else math.nan,
-                "coarse_steady": c["steady"],
-                "direct_steady": d["steady"],
-                "direct_time_to_steady_s": d["time_to_steady_s"],
-                "quantity": quantity,
-                "restart_value": qr,
-                "direct_value": qd,
-                "relative_difference": qr / qd - 1 if qd else math.nan,
-                "restart_error": r["error"],
-                **at_tol,
-            }
-        )
+        levels = [(rows[("ic", dp, variant)], r)]
+        d = rows[("direct", dp, variant)]
+        last, direct = series.get(("restart", dp, variant)), series.get(("direct", dp, variant))
+        out.append(route_record("chain", (dp, variant), levels, rows[("coarse", coarse_dp, variant)], d, last, direct, quantity, tol))
+    for (stage, dp, variant), d in rows.items():
+        if not ladder or stage != "direct" or dp != ladder[-1]:
+            continue
+        levels = [(rows[("ladder_ic", k, variant)], rows[("ladder", k, variant)]) for k in ladder]
+        last, direct = series.get(("ladder", dp, variant)), series.get(("direct", dp, variant))
+        out.append(route_record("ladder", (dp, variant), levels, rows[("coarse", coarse_dp, variant)], d, last, direct, quantity, tol))
     return out
 
 
@@ -302,7 +322,7 @@ def study_rows(jobs, study: dict, root="."):
     for j in jobs:
         run, bench = Path(fill(RUN, j, root)), fill(BENCHMARK, j, root)
         rec = {"study": j.study, "variant": j.variant, "stage": j.stage, "dp": j.dp}
-        if j.stage == "ic":
+        if j.stage in REMAPS:
             rec.update(benchmark_s=benchmark_seconds(bench), error=math.nan)
         else:
             rec.update(run_record(run / "state.nc", run / "monitors.nc", bench, ref, window, quantity))
@@ -322,15 +342,16 @@ def write_study(jobs, study: dict, outputs: dict, root="."):
     particles) and monitors (PNG). Returns the saving rows."""
     rows, series = study_rows(jobs, study, root)
     quantity = study_quantity(study)
-    saving = chain_saving(rows, study["coarse"]["dp"], quantity, series, study["fine"]["tolerance"])
+    saving = chain_saving(rows, study["coarse"]["dp"], quantity, series, study["fine"]["tolerance"], study["ladder"])
     fits = convergence_fits(list(rows.values()))
     write_tsv(outputs["cost"], list(rows.values()))
     write_tsv(outputs["saving"], saving)
     write_tsv(outputs["convergence"], fits)
     write_tsv(outputs["options"], option_costs(list(rows.values()), study["variants"][0]["name"]))
-    title = f"study {jobs[0].study}: {jobs[0].scene}, reference {study['reference'].get('kind', 'none')}"
+    machines = sorted({r["machine"] for r in rows.values() if "machine" in r})
+    title = f"study {jobs[0].study}: {jobs[0].scene}, reference {study['reference'].get('kind', 'none')}\non {'; '.join(machines)}"
     plots.accuracy_vs_cost(list(rows.values()), saving, fits, outputs["accuracy"], title)
     plots.accuracy_vs_particles(list(rows.values()), fits, outputs["particles"], title)
-    series = [(f"{j.stage} dp {j.dp:g} ({j.variant})", Path(fill(RUN, j, root)) / "monitors.nc") for j in jobs if j.stage != "ic"]
+    series = [(f"{j.stage} dp {j.dp:g} ({j.variant})", Path(fill(RUN, j, root)) / "monitors.nc") for j in jobs if j.stage not in REMAPS]
     plots.monitors_over_time(series, quantity, outputs["monitors"], title)
     return saving

@@ -63,6 +63,12 @@ properties:
             restart_tmax: {description: "longest fine restart from the coarse state [s] (it stops earlier once steady, by the study's `steady` block)", type: number, exclusiveMinimum: 0, default: 0.2}
             tolerance: {description: "the saving at equal accuracy: each route's cost until the compared monitor stays within this relative tolerance of the direct fine run's steady value", type: number, exclusiveMinimum: 0, default: 0.01}
             direct_tmax: {description: "longest direct fine run from rest [s] (stops earlier when steady)", type: number, exclusiveMinimum: 0}
+        ladder:
+          description: "a ladder of resolutions: dp of each level [m], each finer than the one before (the first finer than the coarse dp); each level starts from the previous level's steady state (the first from the coarse run's) and runs like the restart (restart_tmax at most, stopping once steady); put the last level at a fine dp to compare it with that dp's direct run and chain"
+          type: array
+          items: {type: number, exclusiveMinimum: 0}
+          uniqueItems: true
+          default: []
         set:
           description: scene overrides for every run of the study (KEY=VALUE, as sphcore run --set)
           type: array

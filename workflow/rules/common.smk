@@ -10,13 +10,16 @@ from snakemake.utils import validate
 from sphcore.analysis.layout import (
     BENCHMARK,
     LOG,
+    REMAPS,
     RUN,
     SIMULATIONS,
+    STARTS_FROM,
     STUDY_OUTPUTS,
     Job,
     config_schema_path,
     dp_tag,
     fill,
+    source_of,
     study_jobs,
 )
 
@@ -38,7 +41,12 @@ for _name, _s in config["studies"].items():
     for _i, _dp in enumerate(_s["fine"]["dp"]):
         if _s["chain"] and _s["refine"] and _dp >= _cdp:
             _config_error(_name, f"fine.dp[{_i}]", f"{_dp:g} is not finer than the coarse dp {_cdp:g} (refine: true)")
-    _all_dp = [_cdp, *_s["fine"]["dp"]]
+    _prev = _cdp
+    for _i, _dp in enumerate(_s["ladder"]):
+        if _dp >= _prev:
+            _config_error(_name, f"ladder[{_i}]", f"{_dp:g} is not finer than the level before it ({_prev:g})")
+        _prev = _dp
+    _all_dp = [_cdp, *_s["fine"]["dp"], *_s["ladder"]]
     _tags = {dp_tag(d): d for d in _all_dp}
     if len(_tags) != len(set(_all_dp)):
         _config_error(_name, "fine.dp", "two spacings give the same path tag")
@@ -58,9 +66,25 @@ def run_file(name, stage=None):
     return at_stage(pattern, stage) if stage else pattern
 
 
+def stage_of(w):
+    """The stage of a rule's wildcards: {stage} for a simulation, {remap} for initial conditions."""
+    return w.stage if hasattr(w, "stage") else w.remap
+
+
 def job_of(w, stage=None):
     """The Job of a rule's wildcards (the stage from the wildcards unless given)."""
-    return Job(w.study, STUDIES[w.study]["scene_name"], stage or w.stage, dp_of(w), w.variant)
+    return Job(w.study, STUDIES[w.study]["scene_name"], stage or stage_of(w), dp_of(w), w.variant)
+
+
+def initial_state(w):
+    """The initial conditions a restarted stage (restart, ladder) starts from; none otherwise."""
+    stage = STARTS_FROM.get(w.stage)
+    return fill(run_file("state.nc"), job_of(w, stage)) if stage else []
+
+
+def source_state(w):
+    """The state an initial-conditions step remaps: the coarse run's, or the ladder's level before."""
+    return fill(run_file("state.nc"), source_of(job_of(w), STUDIES[w.study]))
 
 
 def jobs_of(study):
@@ -78,10 +102,12 @@ def ic_overrides(job):
 def overrides(job):
     """Scene overrides of a run: the study's, the variant's, its end time, steady block, outputs."""
     s = STUDIES[job.study]
-    # the restart continues the coarse run's clock: it runs restart_tmax seconds from there
+    # a restart (and a ladder's level) continues the clock of the run it starts from: it runs
+    # restart_tmax seconds from there
     end = {
         "coarse": f"time.tmax={s['coarse']['tmax']}",
         "restart": f"time.duration={s['fine']['restart_tmax']}",
+        "ladder": f"time.duration={s['fine']['restart_tmax']}",
         "direct": f"time.tmax={s['fine']['direct_tmax']}",
     }[job.stage]
     out = ic_overrides(job) + [end]
@@ -102,18 +128,18 @@ def _estimate(job):
     from sphcore.scene import load_scene
 
     path = STUDIES[job.study]["scene_path"]
-    if job.stage == "ic":  # the target particles; no time stepping
+    if job.stage in REMAPS:  # the target particles; no time stepping
         return estimate(load_scene(path, ic_overrides(job), job.dp), tmax=0.0)
     return estimate(load_scene(path, overrides(job), job.dp))
 
 
-def job_resources(stage=None):
+def job_resources():
     """Rule resources estimated from the scene at the job's dp and the job's own threads,
-    doubled on each retry (stage: fixed for the rule, else from the wildcards)."""
+    doubled on each retry."""
     from sphcore.estimate import job_resources as sized
 
     def pick(k):
-        return lambda w, threads, attempt: sized(_estimate(job_of(w, stage)), threads, config["resources"], attempt)[k]
+        return lambda w, threads, attempt: sized(_estimate(job_of(w)), threads, config["resources"], attempt)[k]
 
     return {"mem_mb": pick(0), "runtime": pick(1)}
 
@@ -136,3 +162,4 @@ wildcard_constraints:
     variant="[A-Za-z0-9_.-]+",
     dp="dp[0-9a-z]+",
     stage="|".join(SIMULATIONS),
+    remap="|".join(REMAPS),

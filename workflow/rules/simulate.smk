@@ -1,11 +1,12 @@
 # Simulations, one rule for every stage: the coarse run to steady state, the fine restart from
-# the initial conditions, and the direct fine run from rest (the baseline the chain saves time against).
+# the initial conditions, each level of a ladder from its own, and the direct fine run from rest
+# (the baseline the chain saves time against).
 
 
 rule simulate:
     input:
         scene=lambda w: STUDIES[w.study]["scene_path"],
-        initial=lambda w: fill(rules.initial_conditions.output.state, job_of(w)) if w.stage == "restart" else [],
+        initial=initial_state,
     output:
         state=run_file("state.nc"),
         monitors=run_file("monitors.nc"),

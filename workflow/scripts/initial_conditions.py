@@ -1,4 +1,4 @@
-"""Snakemake adaptor: initial conditions at the fine dp from the coarse run's last snapshot."""
+"""Snakemake adaptor: initial conditions at the fine dp from the last snapshot of the run before (coarse, or a ladder's level)."""
 
 import sys
 
@@ -11,6 +11,6 @@ from sphcore.scene import load_scene  # noqa: E402
 sm = snakemake  # noqa: F821
 set_threads(sm.threads)
 scene = load_scene(sm.input.scene, sm.params.overrides, sm.params.dp)
-ic = remap(read_source(sm.input.coarse), scene)
+ic = remap(read_source(sm.input.source), scene)
 write_initial_state(ic, scene, sm.output.state, picture=True)
 print(ic.report)
