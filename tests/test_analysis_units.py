@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from numba import njit
 
-from sphcore.analysis.study import chain_saving, front_error, martin_moyce
+from sphcore.analysis.references import front_error, martin_moyce
+from sphcore.analysis.study import chain_saving
 from sphcore.callbacks import is_steady
 from sphcore.estimate import Estimate, job_resources
 from sphcore.physics.density_diffusion import pow1m

@@ -101,7 +101,7 @@ def test_power_fit():
 
 
 def test_dambreak_reference_reads_the_shipped_tables():
-    from sphcore.analysis.study import dambreak_reference
+    from sphcore.analysis.references import dambreak_reference
 
     d = dambreak_reference()
     trixi = reference("trixi_dambreak_sph_convergence.csv")  # the wcsph H/400 row is the third

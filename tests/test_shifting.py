@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 from sphcore.analysis.disorder import spread
-from sphcore.analysis.study import front_error
+from sphcore.analysis.references import front_error
 from sphcore.constants import FLUID
 from sphcore.flows import decay_rate
 from sphcore.physics import shifting

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.analysis.study import front_error
+from sphcore.analysis.references import front_error
 
 from .conftest import POISEUILLE, reference, run_scene, still_tank
 

@@ -3,7 +3,6 @@ study's reference), and the coarse-to-fine saving against the direct fine run.""
 
 import csv
 import math
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -11,57 +10,7 @@ import xarray as xr
 
 from . import errors, plots
 from .layout import BENCHMARK, REMAPS, RUN, fill
-
-G = 9.81
-
-
-def _table(name):
-    """A reference table shipped in sphcore/data (comment lines start with #): its header list,
-    the rows as strings split on commas, and the rows as numbers (NaN where empty or text)."""
-    text = resources.files("sphcore").joinpath(f"data/{name}").read_text()
-    lines = [r for r in text.splitlines() if r.strip() and not r.startswith("#")]
-    return lines[0].split(","), [r.split(",") for r in lines[1:]], np.genfromtxt(lines[1:], delimiter=",", ndmin=2)
-
-
-def martin_moyce():
-    """Martin & Moyce (1952) surge front, n^2 = 2: (T = t sqrt(2g/a), Z = x/a)."""
-    data = _table("martin_moyce_front.csv")[2]
-    return data[:, 0], data[:, 1]
-
-
-def dambreak_reference():
-    """The Colagrossi/Marrone dam break's references: the H/400 WCSPH run of TrixiParticles
-    (front x/H at T = t sqrt(g/H) = 0.5..2.25 and the P1 mean over T = 4..5) and De Courcy et al.
-    (2024)'s H/400 delta-SPH P1 record (its mean over T = 4..5 and its impact time). Returns a
-    dict: T_front, x_front, p1_mean, p1_mean_decourcy, impact_T."""
-    head, rows, _ = _table("trixi_dambreak_sph_convergence.csv")
-    row = next(r for r in rows if r[0] == "wcsph" and r[1] == "400")
-    cols = [i for i, k in enumerate(head) if k.startswith("xfront_over_H_at_T")]
-    T_front = np.array([float(head[i][len("xfront_over_H_at_T") :]) for i in cols])
-    x_front = np.array([float(row[i]) for i in cols])
-    T, pn = _table("decourcy2024_P1.csv")[2].T
-    order = np.argsort(T)
-    T, pn = T[order], pn[order]
-    w = (T >= 4.0) & (T <= 5.0)
-    return {
-        "T_front": T_front,
-        "x_front": x_front,
-        "p1_mean": float(row[head.index("P1_mean_T4to5")]),
-        "p1_mean_decourcy": float(pn[w].mean()),
-        "impact_T": errors.impact_time(T, pn),
-    }
-
-
-def front_error(t, front, a=1.0, x0=0.0, max_shift=0.2):
-    """Largest relative error of the front Z = (x - x0)/a against Martin & Moyce over 1.5 < T < 3,
-    for the best time shift in [0, max_shift] (SPH has no gate and leads the experiment)."""
-    T_ref, Z_ref = martin_moyce()
-    T = np.asarray(t) * math.sqrt(2 * G / a)
-    Z = (np.asarray(front) - x0) / a
-    sel = (T_ref > 1.5) & (T_ref < 3.0) & (T_ref < T.max())
-    if not sel.any():
-        return math.nan
-    return min(float(np.max(abs(np.interp(T_ref[sel] - s, T, Z) / Z_ref[sel] - 1))) for s in np.linspace(0.0, max_shift, 21))
+from .references import MEASURES
 
 
 def steady_value(monitors, quantity, window):
@@ -102,9 +51,7 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
             "machine": str(at.get("machine", "unknown")),
         }
         kind = reference.get("kind", "none")
-        if kind == "martin_moyce_front" and "front" in mon:
-            rec["error"] = front_error(mon.time.values, mon.front.values)
-        elif kind == "steady_value":
+        if kind == "steady_value":
             rec["steady_quantity"] = steady_value(mon, reference["quantity"], window)
             rec["error"] = abs(rec["steady_quantity"] / reference["value"] - 1)
         elif kind in MEASURES:
@@ -114,43 +61,6 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
         if quantity and quantity in mon:
             rec.setdefault("steady_quantity", steady_value(mon, quantity, window))
     return rec
-
-
-def startup_profile(ref, st, mon):
-    """error: the start-up profile's L2 error averaged over ref's taus (errors.startup_error)."""
-    taus = ref.get("taus") or errors.MORRIS_TAUS
-    args = (ref["L"], ref["nu"], ref["u_ref"], ref["flow"], taus)
-    return {"error": errors.startup_error(st.time.values, st.pos.values, st.vel.values, st.kind.values, *args)}
-
-
-def hydrostatic(ref, st, mon):
-    """Per time of ref's times: the first wall layer's pressure error and the gap [dp]; error: the
-    pressure error's magnitude at the last time."""
-    out, rho0, dp = {}, float(st.attrs["rho0"]), float(st.attrs["dp"])
-    for t in ref["times"]:
-        k = errors.snapshot_at(st.time.values, t, "hydrostatic reference")
-        p_err, gap = errors.hydrostatic_errors(st.pos.values[k], st.p.values[k], st.kind.values, rho0, G, ref["H"], dp, ref["margin"])
-        out.update({f"p_wall_error_{t:g}s": p_err, f"gap_dp_{t:g}s": gap})
-    out["error"] = abs(p_err)
-    return out
-
-
-def dambreak_colagrossi(ref, st, mon):
-    """The front against the H/400 run (RMS of x/H over T = 0.5..2.25), the P1 mean over T = 4..5
-    against that run and De Courcy et al., and the impact time at P1; error: ref's measure (front,
-    p1_mean or impact)."""
-    d, H, rho0 = dambreak_reference(), ref["H"], float(st.attrs["rho0"])
-    t = mon.time.values
-    out = {"front_error_H": errors.front_error(t, mon.front.values, H, d["T_front"], d["x_front"])}
-    p1 = mon[ref["gauge"]].values
-    out["p1_mean_error"], out["impact_T_error"] = errors.wall_pressure_errors(t, p1, rho0, H, d["p1_mean"], d["impact_T"])
-    out["p1_mean_error_decourcy"] = errors.wall_pressure_errors(t, p1, rho0, H, d["p1_mean_decourcy"], d["impact_T"])[0]
-    out["error"] = abs(out[{"front": "front_error_H", "p1_mean": "p1_mean_error", "impact": "impact_T_error"}[ref["measure"]]])
-    return out
-
-
-# reference kinds measured by sphcore.analysis.errors: kind -> f(reference, state, monitors) -> columns
-MEASURES = {"startup_profile": startup_profile, "hydrostatic": hydrostatic, "dambreak_colagrossi": dambreak_colagrossi}
 
 
 def write_tsv(path, rows):
