@@ -111,7 +111,7 @@ STEP = (
 )
 
 
-@pytest.mark.parametrize("slip", [1, 2])
+@pytest.mark.parametrize("slip", [pytest.param(1, marks=pytest.mark.slow), 2])  # slip 1 slow: the default suite under 15 minutes
 def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip):
     figs = {
         name: tank_figures(shared_runs, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
@@ -160,6 +160,7 @@ def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
         assert abs(wall - 1) < 0.05 and abs(centre - 1) < 0.05
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_couette_mdbc(tmp_path):
     ref = reference("couette_startup_series.csv")
     L, v0, dp = 1e-3, 1.25e-5, 2.5e-5
@@ -198,6 +199,7 @@ def test_mixed_free_slip_walls_and_no_slip_cylinder(tmp_path):
     assert sum(s.excluded.values()) == 0
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_no_penetration_keeps_the_fluid_off_the_walls(tmp_path):
     # the violent impacts of a dam break (dp = 0.04) on slip-2 walls; interfaces at x = 0, 4 and y = 0
     dp = 0.04
@@ -226,6 +228,7 @@ def test_no_penetration_keeps_the_fluid_off_the_walls(tmp_path):
     assert min(figs["nopen"]) > min(figs["plain"])
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_free_sloshing_period(tmp_path):
     # the tank at rest, the surface tilted by +-2 cm (mostly mode 1): linear theory
     # omega^2 = g k tanh(k h), k = pi / L, L = 1 m, h = 0.5 m gives T1 = 1.1818 s

@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from .conftest import SCENES
@@ -65,6 +66,7 @@ def test_t_plus_t_resumed_equals_2t(tmp_path):
     same(two / "state.nc", one / "state.nc")
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_resume_with_advanced_shifting_and_ale(tmp_path):
     # the advanced shift lives in the state between predictor and corrector (aux "shift"), the
     # ALE terms read it: T + T resumed equals 2T with both on

@@ -55,6 +55,7 @@ def test_off_is_never_computed(tmp_path, monkeypatch):
     assert tg_run(tmp_path, ["physics.shifting.ale=true"], "l").model.term_names()["shifting"] == "advanced+ale"
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_fickian_moves_a_displaced_particle_back(tmp_path):
     # a periodic lattice at rest; one particle moved 0.2 dp towards +x: grad C points towards
     # the crowded side, and the shift (A < 0) points back, |v| dt-scaled and clamped at 0.1 dp
@@ -221,7 +222,8 @@ def test_taylor_green_with_the_ale_terms(tmp_path):
     assert figures["advanced+ale"][4] < 1e-8 and figures["advanced+ale"][0] < 0.03 and figures["advanced+ale"][1] < 0.05
 
 
-@pytest.mark.parametrize("model", ["fickian", pytest.param("advanced", marks=pytest.mark.slow)])
+@pytest.mark.slow  # both models: moved out of the default suite to keep it under 15 minutes
+@pytest.mark.parametrize("model", ["fickian", "advanced"])
 def test_still_water_stays_still_with_shifting(shared_runs, model):
     # the DBC tank of test_validation (20 layers, 5 sqrt(H/g)) with and without shifting
     dp = 0.045

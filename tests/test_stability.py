@@ -4,6 +4,7 @@ the splash, so no particle can leave over them: any excluded particle is a failu
 where it went."""
 
 import numpy as np
+import pytest
 
 from .conftest import run_scene
 
@@ -58,6 +59,7 @@ def test_dambreak_3d(tmp_path):
     assert float(mon.front.values[-1]) > 0.9
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_mdbc_dambreak_to_T8(tmp_path):
     # T = t sqrt(2 g / a) = 8 with a = 1 m: t = 1.81 s; mDBC no-slip walls (slip 2)
     dp = 0.05
@@ -72,6 +74,7 @@ def test_mdbc_dambreak_to_T8(tmp_path):
     assert np.isfinite(mon.kinetic_energy.values).all() and s.t_end >= 1.81
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_resonant_sloshing_tank_10_periods(tmp_path):
     # the tank moves as x = 0.005 sin(2 pi f1 t) at its first natural frequency for 10 periods
     dp, f, A = 0.05, 0.8462, 0.005
@@ -87,6 +90,7 @@ def test_resonant_sloshing_tank_10_periods(tmp_path):
     assert sum(s.excluded.values()) == 0
 
 
+@pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
 def test_piston_wavemaker_makes_waves(tmp_path):
     # the piston (mk 1, x = 0.03 sin(2 pi 0.8 t)) pushes waves down the flume towards the beach
     dp = 0.04
