@@ -234,6 +234,7 @@ BAD = {
     "missing scene": (lambda s: s.update(scene="config/scenes/nope.yaml"), "no such scene file"),
     "empty dp list": (lambda s: s["fine"].update(dp=[]), "dp"),
     "fine coarser than coarse": (lambda s: s["fine"].update(dp=[1e-4]), "not finer than the coarse dp"),
+    "ladder going coarser": (lambda s: s.update(ladder=[2e-5, 3e-5]), "ladder[1]: 3e-05 is not finer than the level before it"),
 }
 
 

@@ -77,7 +77,7 @@ def write_tsv(path, rows):
 def time_within(t, v, target, tol):
     """The first simulated time [s] from which v stays within tol (relative) of target to the end
     of the record; NaN when its last value lies outside."""
-    off = np.abs(np.asarray(v) / target - 1.0) > tol
+    off = ~(np.abs(np.asarray(v) / target - 1.0) <= tol)  # a NaN reading counts as outside
     if len(off) == 0 or off[-1]:
         return math.nan
     k = np.flatnonzero(off)
