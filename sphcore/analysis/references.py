@@ -2,6 +2,7 @@
 their sources) and, per `reference.kind`, the measure of one run (sphcore.analysis.errors)."""
 
 import math
+from functools import lru_cache
 from importlib import resources
 
 import numpy as np
@@ -25,6 +26,7 @@ def martin_moyce():
     return data[:, 0], data[:, 1]
 
 
+@lru_cache(maxsize=1)  # read once per process, not once per run of a study (callers only read it)
 def dambreak_reference():
     """The Colagrossi/Marrone dam break's references: the H/400 WCSPH run of TrixiParticles
     (front x/H at T = t sqrt(g/H) = 0.5..2.25 and the P1 mean over T = 4..5) and De Courcy et al.

@@ -32,7 +32,8 @@ def benchmark_seconds(path):
 
 
 def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quantity=None):
-    """One row of the cost table for a simulation."""
+    """One row of the cost table for a simulation, and the series (t, quantity, step) of its
+    compared monitor (None when the run has no such monitor)."""
     with xr.open_dataset(state_nc) as st, xr.open_dataset(monitors_nc) as mon:
         at = st.attrs
         rec = {
@@ -58,9 +59,11 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
             rec.update(MEASURES[kind](reference, st, mon))
         else:
             rec["error"] = math.nan
+        series = None
         if quantity and quantity in mon:
             rec.setdefault("steady_quantity", steady_value(mon, quantity, window))
-    return rec
+            series = (mon.time.values, mon[quantity].values, mon.step.values.astype(float))
+    return rec, series
 
 
 def write_tsv(path, rows):
@@ -95,9 +98,9 @@ def cost_until(rec, series, t_sim):
 
 
 def route_record(route, key, levels, coarse, direct, last_series, direct_series, quantity, tol):
-    """One route to a fine dp against the direct run there (key: (dp, variant)): the coarse run, then levels
-    [(initial conditions, run), ...] (one for the two-level chain, more for a ladder), in
-    seconds and as a fraction of the direct run, the relative difference of their steady
+    """One route to a fine dp against the direct run there (key: (dp, variant)): the coarse run,
+    then levels [(initial conditions, run), ...] (one for the two-level chain, more for a
+    ladder), in seconds and as a fraction of the direct run, the relative difference of their steady
     `quantity`, and (tol given) the saving at equal accuracy: the cost each route needs until its
     `quantity` stays within tol of the converged fine value (the direct run's steady value) - the
     direct run up to that time, the route with everything before its last run and that run up
@@ -235,10 +238,10 @@ def study_rows(jobs, study: dict, root="."):
         if j.stage in REMAPS:
             rec.update(benchmark_s=benchmark_seconds(bench), error=math.nan)
         else:
-            rec.update(run_record(run / "state.nc", run / "monitors.nc", bench, ref, window, quantity))
-            with xr.open_dataset(run / "monitors.nc") as mon:
-                if quantity in mon:
-                    series[(j.stage, j.dp, j.variant)] = (mon.time.values, mon[quantity].values, mon.step.values.astype(float))
+            record, compared = run_record(run / "state.nc", run / "monitors.nc", bench, ref, window, quantity)
+            rec.update(record)
+            if compared is not None:
+                series[(j.stage, j.dp, j.variant)] = compared
         rec["cost_s"] = rec["benchmark_s"]
         rows[(j.stage, j.dp, j.variant)] = rec
     return rows, series
