@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 from sphcore.analysis.disorder import spread
+from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import front_error
 from sphcore.constants import FLUID
 from sphcore.flows import decay_rate
@@ -305,6 +306,40 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
         assert 70 < Re < 140
     assert figures["fickian"][0] > 0.8  # no void
     assert figures["fickian"][2] > 0.5 > figures["none"][2]  # the unshifted particles pair up, the shifted ones do not
+
+
+@pytest.mark.slow
+def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path):
+    # the open-boundary wake: cylinder_schafer_turek_2d2 (Re = 100, D/dp = 10, Fickian shifting) for
+    # 60 D/U. After 20 D/U no interior fluid point (0.05 m off the openings) has a kernel sum below
+    # 0.8 of the median, and the wake sheds near the benchmark's St = 0.295..0.305 (Schafer & Turek
+    # 1996) in the transverse velocity behind the cylinder (the median period between its upward
+    # crossings over 2..6 s). Measured: kernel sum down to 0.859, closest pair 0.35 dp; St 0.317,
+    # wake v std 0.19 m/s, C_D mean 2.25 (unshifted: 0.843, 0.19 dp, St 0.294)
+    D, U = 0.1, 1.0
+    sc = load_scene(SCENES / "cylinder_schafer_turek_2d2.yaml", TG)
+    run = Run(sc, tmp_path / "st2")
+    s = run.run()
+    assert sum(s.excluded.values()) == 0
+    st = xr.open_dataset(tmp_path / "st2" / "state.nc")
+    worst, closest = np.inf, np.inf
+    for k in np.flatnonzero(st.time.values >= 20 * D / U - 1e-9):
+        near, phi, where = spread(run.model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
+        inside = (where[:, 0] > 0.05) & (where[:, 0] < 2.15)
+        worst = min(worst, float(phi[inside].min() / np.median(phi[inside])))
+        closest = min(closest, float(near[inside].min()))
+    mon = xr.open_dataset(tmp_path / "st2" / "monitors.nc")
+    t, v = mon.time.values, mon.v_wake_y.values
+    late = t > 20 * D / U
+    St = D / (U * oscillation_period(t[late], v[late]))
+    cd = 2.0 * mon.drag_x.values[late] / (1000.0 * U**2 * D)  # rho0 = 1000
+    print(
+        f"Schafer-Turek 2D-2, Fickian shifting, D/dp = 10: after 20 D/U kernel sum down to {worst:.3f} of the median, "
+        f"closest pair {closest:.2f} dp; wake v std {v[late].std():.3f} m/s, St {St:.3f}; C_D mean {cd.mean():.2f} "
+        "(benchmark about 3.2)"
+    )
+    assert worst > 0.8
+    assert v[late].std() > 0.05 and abs(St / 0.30 - 1) < 0.15
 
 
 @pytest.mark.slow

@@ -5,8 +5,12 @@
 # shifting the particles pair up in the wake (closest pair 0.1 dp) and the wake sheds strongly
 # (St 0.25); with Fickian shifting they stay spread (kernel sum >= 0.97 of the median, closest
 # pair 0.7 dp), but the wake hardly sheds and the mean flow slows (Re 100 -> 68 over 50 D/U),
-# at D/dp = 20 as at 10; with slip 1 or DBC walls it holds its speed: shifting with slip 2
-# around a body is at fault, why is not yet found (README, section Particle shifting).
+# at D/dp = 20 as at 10; with slip 1 or DBC walls it holds its speed. Not the ghost
+# interpolation, not the plates (the channel alone is unaffected): the extra drag is on the
+# cylinder and the plates, and grows with the coefficient. Advanced shifting with ALE holds the
+# speed and sheds (St 0.27) but pairs particles at the cylinder's rear shoulder (a void, 0.76);
+# with an imposed inflow (cylinder_schafer_turek_2d2) Fickian shifting sheds at St 0.32
+# (README, section Particle shifting).
 name: cylinder_wake_2d
 description: periodic channel past a no-slip cylinder at Re ~ 100 (mDBC slip 2), Fickian shifting
 dim: 2
