@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from sphcore.analysis.errors import startup_series
-from sphcore.analysis.lattice import lattice_poiseuille, row_sums
+from sphcore.analysis.lattice import convergence_table, lattice_poiseuille, row_sums
 from sphcore.constants import FLUID
 from sphcore.kernels import evaluate, make_kernel
 
@@ -77,3 +77,11 @@ def test_poiseuille_run_matches_its_lattice_solution(shared_runs, walls):
         f"Poiseuille {walls} L/40, {layers} wall layers: max |run - lattice| {worst:.1e} u_max, max |run - series| {worst_series:.1e} u_max"
     )
     assert worst < 1e-3 and worst_series > 1e-2
+
+
+def test_lattice_errors_are_the_convergence_study_s():
+    # results/walls_poiseuille/cost.tsv of `snakemake --configfile config/studies/convergence_walls.yaml`
+    # (the runs at L/20): mDBC slip 2 0.0034427, DBC 0.0301941; the discrete solution gives the same
+    rows = {(w, n): err for w, eta2, n, err, centre, first in convergence_table((20,), eta2s=(0.01,))}
+    assert abs(rows["mirror", 20] / 0.0034427 - 1) < 0.01
+    assert abs(rows["rest", 20] / 0.0301941 - 1) < 0.01

@@ -90,3 +90,27 @@ def lattice_poiseuille(n, taus, coefh=1.0, kernel="wendland", layers=None, walls
         else:  # u = u_s - exp(M t) u_s: the flow starts from rest
             out.append(steady - (vec @ (np.exp(lam * tau) * coef)).real)
     return y, np.array(out)
+
+
+def convergence_table(resolutions=(10, 20, 40, 80, 160, 320), coefh=1.0, eta2s=(ETA2, 0.0)):
+    """Rows (walls, eta2, L/dp, start-up error, steady centre and first-row speed over the series'):
+    the start-up error is the studies' (errors.startup_error: L2 over the rows, mean over Morris'
+    taus), of the discrete solution against the series."""
+    from .errors import MORRIS_TAUS, startup_series
+
+    taus = [*MORRIS_TAUS, math.inf]
+    rows = []
+    for walls in ("mirror", "rest"):
+        for eta2 in eta2s:
+            for n in resolutions:
+                y, u = lattice_poiseuille(n, taus, coefh, walls=walls, eta2=eta2)
+                err = np.mean([np.sqrt(np.mean((u[k] - startup_series(y, tau)) ** 2)) for k, tau in enumerate(MORRIS_TAUS)])
+                exact = startup_series(y, math.inf)
+                rows.append((walls, eta2, n, float(err), float(u[-1][n // 2 - 1] / exact[n // 2 - 1] - 1), float(u[-1][0] / exact[0] - 1)))
+    return rows
+
+
+if __name__ == "__main__":  # python -m sphcore.analysis.lattice: the table of README, "What accuracy costs"
+    print("walls   eta^2/h^2  L/dp  start-up error  steady centre  steady first row")
+    for walls, eta2, n, err, centre, first in convergence_table():
+        print(f"{walls:7s} {eta2:9.2g} {n:5d}  {100 * err:13.3f}%  {100 * centre:+12.2f}%  {100 * first:+15.1f}%")
