@@ -315,7 +315,7 @@ def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path):
     # 0.8 of the median, and the wake sheds near the benchmark's St = 0.295..0.305 (Schafer & Turek
     # 1996) in the transverse velocity behind the cylinder (the median period between its upward
     # crossings over 2..6 s). Measured: kernel sum down to 0.859, closest pair 0.35 dp; St 0.317,
-    # wake v std 0.19 m/s, C_D mean 2.25 (unshifted: 0.843, 0.19 dp, St 0.294)
+    # wake v std 0.18 m/s, C_D mean 2.29 (unshifted: 0.843, 0.19 dp, St 0.294, C_D 2.37)
     D, U = 0.1, 1.0
     sc = load_scene(SCENES / "cylinder_schafer_turek_2d2.yaml", TG)
     run = Run(sc, tmp_path / "st2")
