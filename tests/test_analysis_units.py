@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from sphcore.analysis.references import front_error, martin_moyce
+from sphcore.analysis.references import martin_moyce, martin_moyce_error
 from sphcore.analysis.study import chain_saving
 from sphcore.callbacks import is_steady
 from sphcore.estimate import Estimate, job_resources
@@ -59,14 +59,14 @@ def test_front_error_against_martin_moyce():
     t = np.linspace(0, 1.0, 4001)  # the front sampled like a run's monitors (resampling costs < 1e-4)
     T = t * math.sqrt(2 * 9.81 / a)
     exact = np.interp(T, T_ref, Z_ref)
-    assert front_error(t, exact * a) < 1e-4
+    assert martin_moyce_error(t, exact * a) < 1e-4
     # a run that leads the experiment by dT = 0.1: the free shift takes it out
-    assert front_error(t, np.interp(T + 0.1, T_ref, Z_ref) * a) < 1e-4
-    assert front_error(t, np.interp(T + 0.1, T_ref, Z_ref) * a, max_shift=0.0) > 0.02
+    assert martin_moyce_error(t, np.interp(T + 0.1, T_ref, Z_ref) * a) < 1e-4
+    assert martin_moyce_error(t, np.interp(T + 0.1, T_ref, Z_ref) * a, max_shift=0.0) > 0.02
     # 5% too far everywhere: 5% without the shift; the free shift hides two thirds of it (1.6%)
-    assert front_error(t, 1.05 * exact * a, max_shift=0.0) == pytest.approx(0.05, abs=1e-4)
-    assert front_error(t, 1.05 * exact * a) < 0.02
-    assert math.isnan(front_error(t[:20], exact[:20]))  # the run ends before T = 1.5
+    assert martin_moyce_error(t, 1.05 * exact * a, max_shift=0.0) == pytest.approx(0.05, abs=1e-4)
+    assert martin_moyce_error(t, 1.05 * exact * a) < 0.02
+    assert math.isnan(martin_moyce_error(t[:20], exact[:20]))  # the run ends before T = 1.5
 
 
 def test_chain_saving():

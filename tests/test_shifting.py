@@ -10,7 +10,7 @@ import xarray as xr
 
 from sphcore.analysis.disorder import spread
 from sphcore.analysis.errors import oscillation_period
-from sphcore.analysis.references import front_error
+from sphcore.analysis.references import martin_moyce_error
 from sphcore.constants import FLUID
 from sphcore.flows import decay_rate
 from sphcore.physics import shifting
@@ -252,7 +252,7 @@ def test_dambreak_front_with_shifting(tmp_path, model):
     s, st, mon = run_scene(
         tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005", f"physics.shifting.model={model}"], dp=0.04
     )
-    err = front_error(mon.time.values, mon.front.values)
+    err = martin_moyce_error(mon.time.values, mon.front.values)
     print(f"dam break dp = 0.04, {model} shifting: front error {err:.3f} (best time shift up to T = 0.2)")
     assert err < 0.10
     assert sum(s.excluded.values()) == 0
@@ -265,6 +265,19 @@ def wake_box(st, box=((0.3, 0.5), (0.1, 0.3))):
     p, v = st.pos.values[:, fl], st.vel.values[:, fl]
     inside = (p[..., 0] > box[0][0]) & (p[..., 0] < box[0][1]) & (p[..., 1] > box[1][0]) & (p[..., 1] < box[1][1])
     return (v[..., 1] * inside).sum(1) / inside.sum(1), v[..., 0].mean(1)
+
+
+def worst_disorder(run, st, t0, x_range=(-np.inf, np.inf)):
+    """Over the snapshots from t0 [s] on, of the fluid with x in x_range [m]: the smallest kernel
+    sum against the snapshot's median, where it lies (x, y) [m], and the closest pair [dp]."""
+    worst = (np.inf, None, np.inf)
+    for k in np.flatnonzero(st.time.values >= t0 - 1e-9):
+        near, phi, where = spread(run.model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
+        keep = (where[:, 0] > x_range[0]) & (where[:, 0] < x_range[1])
+        near, phi, where = near[keep], phi[keep], where[keep]
+        ratio = float(phi.min() / np.median(phi))
+        worst = (min(worst[0], ratio), where[np.argmin(phi), :2] if ratio < worst[0] else worst[1], min(worst[2], float(near.min())))
+    return worst
 
 
 @pytest.mark.slow
@@ -284,11 +297,7 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
         assert sum(s.excluded.values()) == 0
         st = xr.open_dataset(tmp_path / model / "state.nc")
         t = st.time.values
-        worst = (np.inf, None, np.inf)
-        for k in np.flatnonzero(t >= 20 * D / 1.0 - 1e-9):
-            near, phi, where = spread(run.model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
-            ratio = float(phi.min() / np.median(phi))
-            worst = (min(worst[0], ratio), where[np.argmin(phi), :2] if ratio < worst[0] else worst[1], min(worst[2], float(near.min())))
+        worst = worst_disorder(run, st, 20 * D / 1.0)
         vy, U = wake_box(st)
         late = t > 1.0
         x = vy[late] - vy[late].mean()
@@ -322,12 +331,7 @@ def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path):
     s = run.run()
     assert sum(s.excluded.values()) == 0
     st = xr.open_dataset(tmp_path / "st2" / "state.nc")
-    worst, closest = np.inf, np.inf
-    for k in np.flatnonzero(st.time.values >= 20 * D / U - 1e-9):
-        near, phi, where = spread(run.model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
-        inside = (where[:, 0] > 0.05) & (where[:, 0] < 2.15)
-        worst = min(worst, float(phi[inside].min() / np.median(phi[inside])))
-        closest = min(closest, float(near[inside].min()))
+    worst, _, closest = worst_disorder(run, st, 20 * D / U, x_range=(0.05, 2.15))
     mon = xr.open_dataset(tmp_path / "st2" / "monitors.nc")
     t, v = mon.time.values, mon.v_wake_y.values
     late = t > 20 * D / U

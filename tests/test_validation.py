@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.analysis.references import front_error
+from sphcore.analysis.references import martin_moyce_error
 
 from .conftest import POISEUILLE, reference, run_scene, still_tank
 
@@ -65,7 +65,7 @@ def test_poiseuille_dbc(shared_runs):
 
 def test_dambreak_front_coarse(tmp_path):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.04)
-    err = front_error(mon.time.values, mon.front.values)
+    err = martin_moyce_error(mon.time.values, mon.front.values)
     print(f"dam break dp = 0.04: front error {err:.3f} (best time shift up to T = 0.2)")
     assert err < 0.10
 
@@ -73,6 +73,6 @@ def test_dambreak_front_coarse(tmp_path):
 @pytest.mark.slow
 def test_dambreak_front_fine(tmp_path):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.02)
-    err = front_error(mon.time.values, mon.front.values)
+    err = martin_moyce_error(mon.time.values, mon.front.values)
     print(f"dam break dp = 0.02: front error {err:.3f} (best time shift up to T = 0.2)")
     assert err < 0.10

@@ -26,8 +26,8 @@ import math
 import numpy as np
 
 from ..kernels import evaluate, make_kernel
-
-ETA2 = 0.01  # eta^2 / h^2, as in physics/forces.py
+from ..physics.viscosity import ETA2
+from .errors import MORRIS_TAUS, profile_error, startup_series
 
 
 def row_sums(kernel, dp, reach, eta2=ETA2):
@@ -96,15 +96,13 @@ def convergence_table(resolutions=(10, 20, 40, 80, 160, 320), coefh=1.0, eta2s=(
     """Rows (walls, eta2, L/dp, start-up error, steady centre and first-row speed over the series'):
     the start-up error is the studies' (errors.startup_error: L2 over the rows, mean over Morris'
     taus), of the discrete solution against the series."""
-    from .errors import MORRIS_TAUS, startup_series
-
     taus = [*MORRIS_TAUS, math.inf]
     rows = []
     for walls in ("mirror", "rest"):
         for eta2 in eta2s:
             for n in resolutions:
                 y, u = lattice_poiseuille(n, taus, coefh, walls=walls, eta2=eta2)
-                err = np.mean([np.sqrt(np.mean((u[k] - startup_series(y, tau)) ** 2)) for k, tau in enumerate(MORRIS_TAUS)])
+                err = np.mean([profile_error(y, u[k], tau, 1.0) for k, tau in enumerate(MORRIS_TAUS)])
                 exact = startup_series(y, math.inf)
                 rows.append((walls, eta2, n, float(err), float(u[-1][n // 2 - 1] / exact[n // 2 - 1] - 1), float(u[-1][0] / exact[0] - 1)))
     return rows

@@ -50,7 +50,7 @@ def dambreak_reference():
     }
 
 
-def front_error(t, front, a=1.0, x0=0.0, max_shift=0.2):
+def martin_moyce_error(t, front, a=1.0, x0=0.0, max_shift=0.2):
     """Largest relative error of the front Z = (x - x0)/a against Martin & Moyce over 1.5 < T < 3,
     for the best time shift in [0, max_shift] (SPH has no gate and leads the experiment)."""
     T_ref, Z_ref = martin_moyce()
@@ -63,8 +63,8 @@ def front_error(t, front, a=1.0, x0=0.0, max_shift=0.2):
 
 
 def martin_moyce_front(ref, st, mon):
-    """error: the front's largest relative error against Martin & Moyce (front_error)."""
-    return {"error": front_error(mon.time.values, mon.front.values) if "front" in mon else math.nan}
+    """error: the front's largest relative error against Martin & Moyce (martin_moyce_error)."""
+    return {"error": martin_moyce_error(mon.time.values, mon.front.values) if "front" in mon else math.nan}
 
 
 def startup_profile(ref, st, mon):

@@ -20,7 +20,7 @@ from .._jit import pjit
 from ..constants import FLUID
 from ..kernels import kernel_f
 from ..neighbours import BLOCK, within
-from ..physics.viscosity import acts_along_velocity, viscous_scalars
+from ..physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 
 @pjit
@@ -31,7 +31,7 @@ def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tvel
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
+    eta2 = ETA2 * h * h
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
         rel = np.empty((cells.most, 4))

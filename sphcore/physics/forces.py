@@ -46,7 +46,7 @@ from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, any_in_reach, within
 from .density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
 from .shifting import own_shift, shift_pair
-from .viscosity import acts_along_velocity, viscous_scalars
+from .viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
@@ -84,7 +84,7 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
-    eta2 = 0.01 * h * h
+    eta2 = ETA2 * h * h
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
         rel = np.empty((cells.most, 4))

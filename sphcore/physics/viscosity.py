@@ -16,6 +16,7 @@ from .._jit import term_class, type_flag
 Artificial = namedtuple("Artificial", ["alpha_c0_h"])  # alpha c0 h [m^2/s]
 Laminar = namedtuple("Laminar", ["nu4"])  # 4 nu [m^2/s]
 
+ETA2 = 0.01  # eta^2 / h^2 in 1/(r^2 + eta^2): keeps the terms finite as r -> 0 (DualSPHysics' value)
 MODELS = ("none", "artificial", "laminar")
 COEFFICIENT = {"artificial": "alpha", "laminar": "nu"}  # the scene key that scales each model
 
