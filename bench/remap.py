@@ -45,9 +45,10 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
     from sphcore.geometry.build import build_particles
-    from sphcore.initial_conditions import make_source, remap
+    from sphcore.initial_conditions import remap
     from sphcore.model import initial_density, make_model
     from sphcore.physics.eos import pressure
+    from sphcore.previous_run import make_source
     from sphcore.scene import load_scene
 
     with tempfile.TemporaryDirectory() as tmp:

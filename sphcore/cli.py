@@ -84,7 +84,8 @@ def cmd_run(a):
 
 
 def cmd_init_from(a):
-    from .initial_conditions import read_source, remap, write_initial_state
+    from .initial_conditions import remap, write_initial_state
+    from .previous_run import read_source
     from .scene import load_scene
 
     set_threads(a.threads)

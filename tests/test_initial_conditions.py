@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphcore.initial_conditions import make_source, read_source, remap, shepard, write_initial_state
+from sphcore.initial_conditions import remap, write_initial_state
 from sphcore.kernels import evaluate, make_kernel
+from sphcore.previous_run import make_source, read_source, shepard
 from sphcore.scene import SceneError, load_scene
 from sphcore.solver import Run
 

@@ -526,7 +526,8 @@ def chain(tmp_path, name, over, coarse_dp, t_coarse, t_fine):
     the initial state, its attributes)."""
     import xarray as xr
 
-    from sphcore.initial_conditions import read_source, remap, write_initial_state
+    from sphcore.initial_conditions import remap, write_initial_state
+    from sphcore.previous_run import read_source
 
     path = SCENES / f"{name}.yaml"
     Run(load_scene(path, [*over, f"time.tmax={t_coarse}"], dp=coarse_dp), tmp_path / "coarse").run()

@@ -5,7 +5,8 @@ import sys
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
 from sphcore._jit import set_threads  # noqa: E402
-from sphcore.initial_conditions import read_source, remap, write_initial_state  # noqa: E402
+from sphcore.initial_conditions import remap, write_initial_state  # noqa: E402
+from sphcore.previous_run import read_source  # noqa: E402
 from sphcore.scene import load_scene  # noqa: E402
 
 sm = snakemake  # noqa: F821
