@@ -66,11 +66,17 @@ class Model:
             "tensile_correction": "on" if self.tensile else "off",
             "mdbc": "on" if self.mdbc else "off",
             "moving_boundaries": "on" if self.moving else "off",
-            "shifting": type(self.shifting).__name__.lower() + ("+ale" if getattr(self.shifting, "ale", False) else "")
-            if self.shifting
-            else "none",
+            "shifting": shifting_name(self.shifting),
             "open_boundaries": ", ".join(z.name for z in self.scene.zones) or "none",
         }
+
+
+def shifting_name(shifting) -> str:
+    """The shifting model's name with its options: none, fickian, advanced, +ale, +taylor."""
+    if shifting is None:
+        return "none"
+    extras = ("+ale" if getattr(shifting, "ale", False) else "") + ("+taylor" if shifting.taylor else "")
+    return type(shifting).__name__.lower() + extras
 
 
 def fluid_height(pos, kind, dim, dp):

@@ -210,6 +210,10 @@ def _check_shifting(sh: dict, dim: int, src):
     """Options of `physics.shifting` that belong to one model only, and a threshold below dim."""
     if sh["ale"] and sh["model"] != "advanced":
         raise SceneError(src, "physics.shifting.ale", f"the ALE terms belong to the advanced model (model is {sh['model']!r})")
+    if sh["ale"] and sh["correction"] == "taylor":
+        raise SceneError(
+            src, "physics.shifting.correction", "taylor with ale: true would carry the shift's convection twice (the ALE terms already do)"
+        )
     tfs = sh["free_surface_threshold"]
     if tfs is not None and tfs >= dim:
         raise SceneError(

@@ -25,7 +25,7 @@ from .openbc.boundaries import OpenBoundaries
 from .openbc.buffers import zero_buffer_rows
 from .physics.eos import pressure
 from .physics.forces import Rates, count_fluid, interact
-from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term
+from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term, taylor_correct
 
 
 class Stepper:
@@ -135,7 +135,7 @@ class Stepper:
 
     def _shifting(self, dt, t0, position=True):
         """With shifting on, add the ALE terms at dt [s] to the rates and, for the position update
-        (`position`), compute the Fickian shift. Returns (the shift of the step (N, 3) [m], or
+        (`position`), compute the Fickian shift and (taylor) its correction of the rates. Returns (the shift of the step (N, 3) [m], or
         None without shifting; the clock after it)."""
         sh, r, n = self.model.shifting, self.rates, self.n_active()
         if sh is None:
@@ -146,6 +146,12 @@ class Stepper:
             fickian_shift(sh, dt, n, self.state.kind, self.state.vel, r.shift_sums, self.shift_dr)
         if position and self.open is not None:  # either model's shift, in the corrector's order
             zero_buffer_rows(n, self.state.aux["zone"], self.shift_dr)
+        if position and sh.taylor:
+            st = self.state
+            tvel = self.walls.tvel if self.walls is not None else st.vel
+            taylor_correct(
+                self.model.kernel, st.pos, st.vel, st.rho, st.mass, st.kind, tvel, self.cells, self.shift_dr, r.ace, r.drho, 1.0 / dt
+            )
         return self.shift_dr, self._tick("shifting", t0)
 
     def _time_step(self):

@@ -41,7 +41,7 @@ def test_off_is_never_computed(tmp_path, monkeypatch):
     def forbidden(*a, **k):
         raise AssertionError("shifting computed although the scene switches it off")
 
-    for f in ("fickian_shift", "advanced_shift", "add_ale"):
+    for f in ("fickian_shift", "advanced_shift", "add_ale", "taylor_correct"):
         monkeypatch.setattr(stepper, f, forbidden)
     r = tg_run(tmp_path, ["physics.shifting.model=none", "time.tmax=0.01", "time.output_interval=0.005"])
     assert r.model.shifting is None and r.stepper.rates.shift_sums is None and r.stepper.shift_dr is None
@@ -54,6 +54,44 @@ def test_off_is_never_computed(tmp_path, monkeypatch):
     adv = tg_run(tmp_path, [], "a")
     assert adv.stepper.rates.shift_sums is None and adv.state.aux["shift"].shape == (len(adv.state), 3)
     assert tg_run(tmp_path, ["physics.shifting.ale=true"], "l").model.term_names()["shifting"] == "advanced+ale"
+
+
+def test_taylor_correction_is_the_sph_gradient_along_the_shift(tmp_path):
+    # on the periodic Taylor-Green lattice with a smooth velocity and density and a random shift
+    # (up to 0.1 dp) per particle: taylor_correct adds dr . grad phi / dt to the rates, with
+    # grad phi = sum_b V_b (phi_b - phi_a) grad W_ab. Checked against the same sum done by brute
+    # force over all pairs (Wendland's gradient written out here), and against the exact
+    # dr . grad phi of the fields (the SPH gradient's error on this lattice is a few percent).
+    r = tg_run(tmp_path, ["physics.shifting.model=fickian", "physics.shifting.correction=taylor"])
+    assert r.model.shifting.taylor and r.model.term_names()["shifting"] == "fickian+taylor"
+    st, dp, h = r.state, r.model.dp, r.model.h
+    r.stepper.sync()
+    x, y = st.pos[:, 0], st.pos[:, 1]
+    k = 2 * np.pi
+    st.vel[:, 0], st.vel[:, 1] = np.sin(k * y), np.cos(k * x)
+    st.rho[:] = 1000.0 * (1 + 0.01 * np.sin(k * (x + y)))
+    dr = np.random.default_rng(1).uniform(-0.1 * dp, 0.1 * dp, (len(st), 3))
+    dr[:, 2] = 0.0
+    ace, drho, inv_dt = np.zeros((len(st), 3)), np.zeros(len(st)), 1.0e3
+    kern = r.model.kernel
+    shifting.taylor_correct(kern, st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, r.stepper.cells, dr, ace, drho, inv_dt)
+    want_u, want_rho = np.zeros((len(st), 2)), np.zeros(len(st))
+    for i in range(len(st)):
+        d = st.pos[i, :2] - st.pos[:, :2]
+        d -= np.round(d)  # the periodic image (the box is 1 m)
+        rr = np.hypot(d[:, 0], d[:, 1])
+        q = rr / h
+        near = (q < 2) & (rr > 0)
+        F = -5 * kern.ad / h**2 * (1 - q[near] / 2) ** 3
+        w = st.mass[near] / st.rho[near] * F * (d[near] @ dr[i, :2])
+        want_u[i] = w @ (st.vel[near, :2] - st.vel[i, :2])
+        want_rho[i] = w @ (st.rho[near] - st.rho[i])
+    assert np.abs(ace[:, :2] / inv_dt - want_u).max() < 1e-12
+    assert np.abs(drho / inv_dt - want_rho).max() < 1e-12 * 1000
+    exact_u = np.stack([dr[:, 1] * k * np.cos(k * y), -dr[:, 0] * k * np.sin(k * x)], 1)
+    err = np.abs(ace[:, :2] / inv_dt - exact_u).max() / np.abs(exact_u).max()
+    print(f"taylor correction against the exact dr . grad u: {err:.4f} of its largest value")
+    assert err < 0.05
 
 
 @pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
@@ -156,14 +194,14 @@ def test_ale_terms_vanish_without_a_shift(tmp_path):
         ("physics.shifting.free_surface_threshold", "2.0", "not below 2"),
         ("physics.shifting.coefficient", "2.0", "coefficient"),
         ("physics.shifting.model", "lagrangian", "model"),
+        ("physics.shifting.correction", "taylor", "twice"),
     ],
 )
 def test_bad_shifting_options_are_refused(key, value, words):
+    model = "fickian" if key.endswith("ale") else "advanced"
+    ale = ["physics.shifting.ale=true"] if key.endswith("correction") else []
     with pytest.raises(SceneError) as e:
-        load_scene(
-            SCENES / "taylor_green_2d.yaml",
-            [f"physics.shifting.model={'fickian' if key.endswith('ale') else 'advanced'}", f"{key}={value}"],
-        )
+        load_scene(SCENES / "taylor_green_2d.yaml", [f"physics.shifting.model={model}", *ale, f"{key}={value}"])
     assert "physics.shifting" in str(e.value) and words in str(e.value)
 
 

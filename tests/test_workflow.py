@@ -248,6 +248,7 @@ def test_bad_config_fails_before_any_job(tmp_path, case):
     assert not (tmp_path / "results").exists()
 
 
+@pytest.mark.slow  # 66 s: moved out of the default suite to keep it under 15 minutes
 def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
     import os
     import signal
@@ -281,6 +282,7 @@ def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
         assert ds.attrs["complete"] == 1 and ds.attrs["steady"] == 1
 
 
+@pytest.mark.slow  # 49 s: moved out of the default suite to keep it under 15 minutes
 def test_slurm_profile_lints_and_sizes_jobs_by_dp(tmp_path):
     # the dam-break convergence study (four direct runs, dp 0.08 .. 0.025) dry-run with the
     # SLURM profile: each job prints what it will ask for; finer runs must ask for more

@@ -15,6 +15,9 @@ fickian (Lind et al. 2012; DualSPHysics `Shifting`, coefficient A = -2):
     threshold TFS, 1.5 in 2D and 2.75 in 3D unless given; 0 turns it off). grad C and div r are
     summed in the pair loop (forces.py, the `Fickian` term) at the positions of the corrector
     (of the step for Verlet); the shift is added to that position update.
+correction: taylor (either model, not with ALE; Lind et al. 2012): what a shifted particle carries
+    is corrected to its new place, phi_a' = phi_a + dr_a . grad phi_a for v and rho, by one more
+    neighbour pass (`taylor_correct`). DualSPHysics does not correct.
 advanced (DualSPHysics 5.4 `ShiftingAdv`, after Sun et al. 2017 and 2019, coefficient A = -0.01):
     before the step (positions at n) every fluid particle is classified: div r < T_splash
     (1.1 in 2D, 1.8 in 3D) splash; div r < TFS (0: no surface treatment, all inside) (1.7 in 2D, 2.75 in 3D) free-surface candidate,
@@ -59,10 +62,11 @@ MAX_SHIFT = 0.1  # the largest shift per component, in dp
 CORNER = 0.52  # [rad] surface normals further apart than this mark a corner (no shift)
 
 # walls: wall neighbours count in the sums; stop: STOP code; ah = A h [m]; tfs: the threshold
-# (0: off); dim; max_shift [m]
-Fickian = namedtuple("Fickian", ["walls", "stop", "ah", "tfs", "dim", "max_shift"])
+# (0: off); dim; max_shift [m]; taylor: the shifted particles' velocity and density are
+# corrected along the shift (taylor_correct)
+Fickian = namedtuple("Fickian", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "taylor"])
 # as Fickian, plus h [m], the splash threshold and whether the ALE terms are on
-Advanced = namedtuple("Advanced", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "h", "splash", "ale"])
+Advanced = namedtuple("Advanced", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "taylor", "h", "splash", "ale"])
 # the pair loop's ALE term: dr (N, 3) [m], the shift of this step in the sorted order
 Ale = namedtuple("Ale", ["dr"])
 
@@ -74,7 +78,8 @@ def make_shifting(spec: dict, h: float, dp: float, dim: int):
         return None
     coef = COEFFICIENT[model] if spec["coefficient"] is None else float(spec["coefficient"])
     tfs = THRESHOLD[model][dim] if spec["free_surface_threshold"] is None else float(spec["free_surface_threshold"])
-    common = (spec["neighbours"] == "fluid_and_walls", STOP[spec["particles"]], coef * h, tfs, dim, MAX_SHIFT * dp)
+    walls = spec["neighbours"] == "fluid_and_walls"
+    common = (walls, STOP[spec["particles"]], coef * h, tfs, dim, MAX_SHIFT * dp, spec["correction"] == "taylor")
     if model == "fickian":
         return Fickian(*common)
     return Advanced(*common, h, SPLASH[dim], bool(spec["ale"]))
@@ -160,6 +165,39 @@ def fickian_shift(term, dt, n, kind, vel, sums, dr):
             u = 0.0 if divr < term.tfs else u * (divr - term.tfs) / (term.dim - term.tfs)
         for d in range(term.dim):
             dr[i, d] = _clamp(u * sums[i, d], term.max_shift)
+
+
+@pjit
+def taylor_correct(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho, inv_dt):
+    """Lind et al. (2012)'s correction of what a shifted particle carries to its new place,
+        phi_a' = phi_a + dr_a . grad phi_a,   grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab,
+    for the velocity and the density, over the sorted active fluid with a shift dr (N, 3) [m].
+    Every neighbour counts, walls with the velocity the viscous terms see (tvel (N, 3) [m/s]);
+    the change is added to the rates (ace, drho) as change x inv_dt [1/s], so that the
+    corrector carries it with the step."""
+    n_active = cells.start[cells.start.size - 2]
+    s2 = 4.0 * kernel.h * kernel.h
+    for block in prange((n_active + BLOCK - 1) // BLOCK):
+        nb = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+            sx, sy, sz = dr[i, 0], dr[i, 1], dr[i, 2]
+            if kind[i] != FLUID or sx == 0.0 and sy == 0.0 and sz == 0.0:
+                continue
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            du, dv, dw, dr_ = 0.0, 0.0, 0.0, 0.0
+            for q in range(m):
+                j = nb[q]
+                w = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(rel[q, 3])) * (sx * rel[q, 0] + sy * rel[q, 1] + sz * rel[q, 2])
+                vj = vel if kind[j] == FLUID else tvel
+                du += w * (vj[j, 0] - vel[i, 0])
+                dv += w * (vj[j, 1] - vel[i, 1])
+                dw += w * (vj[j, 2] - vel[i, 2])
+                dr_ += w * (rho[j] - rho[i])
+            ace[i, 0] += inv_dt * du
+            ace[i, 1] += inv_dt * dv
+            ace[i, 2] += inv_dt * dw
+            drho[i] += inv_dt * dr_
 
 
 @pjit

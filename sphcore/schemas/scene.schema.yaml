@@ -126,6 +126,7 @@ properties:
           free_surface_threshold: {description: "div r below which a particle counts as on the free surface: fickian scales its shift down to 0 there, advanced shifts tangentially (null: 1.5 / 2.75 fickian, 1.7 / 2.75 advanced in 2D / 3D; 0: no free-surface treatment) [-]", type: [number, "null"], minimum: 0, default: null}
           particles: {description: "which fluid particles are shifted: all | away_from_walls (none with a wall neighbour) | away_from_fixed_walls (none with a fixed-wall neighbour)", enum: [all, away_from_walls, away_from_fixed_walls], default: all}
           neighbours: {description: "which neighbours count in the concentration gradient: fluid | fluid_and_walls", enum: [fluid, fluid_and_walls], default: fluid_and_walls}
+          correction: {description: "what a shifted particle carries to its new place: none (DualSPHysics) | taylor (Lind et al. 2012: its velocity and density corrected by dr . grad, so that a shift across a shear layer moves no momentum; not with ale)", enum: [none, taylor], default: none}
           ale: {description: "advanced only: the ALE correction terms of the shifting velocity in the continuity and momentum equations (Sun et al. 2019)", type: boolean, default: false}
       body_force:
         description: "extra acceleration on the fluid [m/s^2], e.g. the driving force of a channel (not part of the hydrostatics)"
