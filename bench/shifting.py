@@ -34,6 +34,12 @@ MODELS = {
     "none": ["physics.shifting.model=none"],
     "fickian": ["physics.shifting.model=fickian", "physics.shifting.coefficient=null", "physics.shifting.free_surface_threshold=null"],
     "advanced": ["physics.shifting.model=advanced", "physics.shifting.coefficient=null", "physics.shifting.free_surface_threshold=null"],
+    "fickian+volume": [
+        "physics.shifting.model=fickian",
+        "physics.shifting.coefficient=null",
+        "physics.shifting.free_surface_threshold=null",
+        "physics.shifting.correction=volume",
+    ],
     "advanced+ale": [
         "physics.shifting.model=advanced",
         "physics.shifting.coefficient=null",
@@ -53,6 +59,8 @@ TG_RUNS = {
     "advanced (A = -0.01)": MODELS["advanced"][:2] + ["physics.shifting.free_surface_threshold=0"],
     "advanced (A = -0.2), the scene": [],
     "advanced (A = -0.2) + ALE": ["physics.shifting.ale=true"],
+    "advanced (A = -0.2) + Taylor": ["physics.shifting.correction=taylor"],
+    "advanced (A = -0.2) + volume": ["physics.shifting.correction=volume"],
 }
 
 
@@ -82,7 +90,7 @@ def cost(steps, repeat, out):
         for m in MODELS:
             med = statistics.median(per_step[m])
             print(
-                f"  {m:13s} {med * 1e3:8.3f} ms/step  x{med / base:5.3f} of none   "
+                f"  {m:14s} {med * 1e3:8.3f} ms/step  x{med / base:5.3f} of none   "
                 f"(+{100 * (med / base - 1):5.1f}%; shifting timer {100 * statistics.median(share[m]):4.1f}% of a step)"
             )
 

@@ -20,7 +20,7 @@ from .openbc.zones import add_zones
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from .physics.forces import Tensile, Terms
-from .physics.shifting import make_shifting
+from .physics.shifting import CORRECTION, make_shifting
 from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
 from .state import State
@@ -72,10 +72,11 @@ class Model:
 
 
 def shifting_name(shifting) -> str:
-    """The shifting model's name with its options: none, fickian, advanced, +ale, +taylor."""
+    """The shifting model's name with its options: none, fickian, advanced, +ale, +taylor, +volume."""
     if shifting is None:
         return "none"
-    extras = ("+ale" if getattr(shifting, "ale", False) else "") + ("+taylor" if shifting.taylor else "")
+    correction = {v: k for k, v in CORRECTION.items()}[shifting.correction]
+    extras = ("+ale" if shifting.ale else "") + ("" if correction == "none" else f"+{correction}")
     return type(shifting).__name__.lower() + extras
 
 

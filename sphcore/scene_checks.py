@@ -208,11 +208,13 @@ def _check_boundary(d: dict, src):
 
 def _check_shifting(sh: dict, dim: int, src):
     """Options of `physics.shifting` that belong to one model only, and a threshold below dim."""
-    if sh["ale"] and sh["model"] != "advanced":
-        raise SceneError(src, "physics.shifting.ale", f"the ALE terms belong to the advanced model (model is {sh['model']!r})")
-    if sh["ale"] and sh["correction"] == "taylor":
+    if sh["ale"] and sh["model"] == "none":
+        raise SceneError(src, "physics.shifting.ale", "the ALE terms need a shifting model (model is 'none')")
+    if sh["ale"] and sh["correction"] != "none":
         raise SceneError(
-            src, "physics.shifting.correction", "taylor with ale: true would carry the shift's convection twice (the ALE terms already do)"
+            src,
+            "physics.shifting.correction",
+            f"{sh['correction']} with ale: true would count the shift twice (the ALE terms carry its convection and volume)",
         )
     tfs = sh["free_surface_threshold"]
     if tfs is not None and tfs >= dim:

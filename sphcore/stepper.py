@@ -25,7 +25,7 @@ from .openbc.boundaries import OpenBoundaries
 from .openbc.buffers import zero_buffer_rows
 from .physics.eos import pressure
 from .physics.forces import Rates, count_fluid, interact
-from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term, taylor_correct
+from .physics.shifting import FULL_ALE, Advanced, Fickian, add_ale, advanced_shift, advanced_work, correct_shift, fickian_shift, pair_term
 
 
 class Stepper:
@@ -48,7 +48,7 @@ class Stepper:
             self.shift_work = advanced_work(n)
         elif sh is not None:
             self.shift_dr = np.zeros((n, 3))
-        self.ale = bool(getattr(sh, "ale", False))  # the advanced model's ALE terms are on
+        self.ale = isinstance(sh, Advanced) and sh.ale  # the advanced model's ALE terms (in the pair loop)
         sums = np.zeros((n, 4)) if isinstance(sh, Fickian) or self.ale else None
         self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None, sums)
         self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
@@ -135,8 +135,9 @@ class Stepper:
 
     def _shifting(self, dt, t0, position=True):
         """With shifting on, add the ALE terms at dt [s] to the rates and, for the position update
-        (`position`), compute the Fickian shift and (taylor) its correction of the rates. Returns (the shift of the step (N, 3) [m], or
-        None without shifting; the clock after it)."""
+        (`position`), compute the Fickian shift and the shift's corrections of the rates (taylor,
+        volume, or the Fickian model's ALE terms). Returns (the shift of the step (N, 3) [m], or None without
+        shifting; the clock after it)."""
         sh, r, n = self.model.shifting, self.rates, self.n_active()
         if sh is None:
             return None, t0
@@ -146,12 +147,12 @@ class Stepper:
             fickian_shift(sh, dt, n, self.state.kind, self.state.vel, r.shift_sums, self.shift_dr)
         if position and self.open is not None:  # either model's shift, in the corrector's order
             zero_buffer_rows(n, self.state.aux["zone"], self.shift_dr)
-        if position and sh.taylor:
+        mode = FULL_ALE if isinstance(sh, Fickian) and sh.ale else sh.correction  # Fickian ALE needs the shift
+        if position and mode:
             st = self.state
             tvel = self.walls.tvel if self.walls is not None else st.vel
-            taylor_correct(
-                self.model.kernel, st.pos, st.vel, st.rho, st.mass, st.kind, tvel, self.cells, self.shift_dr, r.ace, r.drho, 1.0 / dt
-            )
+            args = (st.pos, st.vel, st.rho, st.mass, st.kind, tvel, self.cells, self.shift_dr, r.ace, r.drho, 1.0 / dt)
+            correct_shift(self.model.kernel, *args, mode)
         return self.shift_dr, self._tick("shifting", t0)
 
     def _time_step(self):

@@ -111,3 +111,29 @@ def test_dambreak_reference_reads_the_shipped_tables():
     # De Courcy's P1 rises from 0 to 2.5 rho g H between T = 2.370 and 2.408; mean over T = 4..5
     assert 2.370 < d["impact_T"] < 2.408
     assert 0.85 < d["p1_mean_decourcy"] < 1.0
+
+
+def test_sloshing_reference_of_a_synthetic_swing():
+    # two fluid particles and a wall particle; the fluid swings at 1.01 T1 (T1 = 1.1818 s for
+    # L = 1 m, h = 0.5 m, linear theory); the second fluid particle leaves the run at t = 4 s and
+    # is parked far away, where it must not count
+    import xarray as xr
+
+    from sphcore.analysis.references import MEASURES
+    from sphcore.constants import ACTIVE
+
+    T1 = errors.sloshing_period(1.0, 0.5)
+    t = np.linspace(0.0, 6.0, 601)
+    x = 0.5 + 0.02 * np.sin(2 * math.pi * t / (1.01 * T1))
+    pos = np.zeros((len(t), 3, 3))
+    pos[:, 0, 0], pos[:, 1, 0], pos[:, 2, 0] = x, x, -0.05
+    status = np.full((len(t), 3), ACTIVE)
+    status[t >= 4.0, 1] = ACTIVE + 1
+    pos[t >= 4.0, 1, 0] = 7.0  # where an excluded particle is parked
+    st = xr.Dataset(
+        {"pos": (("time", "particle", "dim"), pos), "status": (("time", "particle"), status), "kind": ("particle", [FLUID, FLUID, FIXED])},
+        coords={"time": t},
+    )
+    out = MEASURES["sloshing"]({"L": 1.0, "H": 0.5}, st, None)
+    assert out["period_s"] == pytest.approx(1.01 * T1, rel=1e-3)
+    assert out["error"] == pytest.approx(0.01, abs=1e-3) and out["period_error"] > 0

@@ -247,15 +247,14 @@ def test_free_sloshing_period(tmp_path):
         ],
         dp=0.025,
     )
-    # the centre of mass of the fluid swings with mode 1 (mode 3 weighs 1/27 in it)
-    t = st.time.values
-    x = st.pos.values[:, st.kind.values == FLUID, 0].mean(1)
-    x = x - x.mean()
-    k = np.flatnonzero(np.sign(x[:-1]) != np.sign(x[1:]))
-    crossings = t[k] - x[k] * (t[k + 1] - t[k]) / (x[k + 1] - x[k])
-    T = 2 * float(np.diff(crossings[1:]).mean())  # after the first half swing, which starts off-mode
-    print(f"free sloshing: period {T:.4f} s vs linear theory {T1:.4f} s ({T / T1 - 1:+.3f}) over {len(crossings) - 1} half periods")
-    assert len(crossings) >= 5
+    # the centre of mass of the fluid swings with mode 1 (mode 3 weighs 1/81 in it): its period is
+    # the study's sloshing measure (median of the upward crossings' intervals)
+    from sphcore.analysis.references import MEASURES
+
+    out = MEASURES["sloshing"]({"L": L, "H": h}, st, mon)
+    T = out["period_s"]
+    print(f"free sloshing: period {T:.4f} s vs linear theory {T1:.4f} s ({T / T1 - 1:+.4f})")
+    assert out["period_error"] == pytest.approx(T / T1 - 1, abs=1e-4)  # the measure's T1 is this one
     assert abs(T / T1 - 1) < 0.03
 
 

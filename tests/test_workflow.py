@@ -151,7 +151,7 @@ def test_tiny_study_end_to_end(tiny_study):
 
 def tiny_convergence(work):
     """config/studies/convergence_walls.yaml cut to its two coarsest dp, DBC and mDBC slip 2, and
-    (still water) 1 s, beside options_cost.yaml at dp 0.06 and 0.04 with the baseline and Verlet:
+    (still water) 1 s and (sloshing) 2.5 s, beside options_cost.yaml at dp 0.06 and 0.04 with the baseline and Verlet:
     seconds per run."""
     studies = ROOT / "config" / "studies"
     cfg = yaml.safe_load((studies / "convergence_walls.yaml").read_text())
@@ -161,6 +161,7 @@ def tiny_convergence(work):
     still = cfg["studies"]["walls_hydrostatic"]
     still["fine"]["direct_tmax"] = 1.0
     still["reference"]["times"] = [0.5, 1.0]
+    cfg["studies"]["walls_sloshing"]["fine"]["direct_tmax"] = 2.5  # two upward crossings
     options = yaml.safe_load((studies / "options_cost.yaml").read_text())["studies"]["options_cost"]
     options["fine"]["dp"] = [0.06, 0.04]
     options["variants"] = options["variants"][:2]
@@ -178,6 +179,7 @@ def test_tiny_convergence_study_end_to_end(tmp_path):
         "walls_poiseuille": [],
         "walls_hydrostatic": ["p_wall_error_0.5s", "gap_dp_0.5s", "p_wall_error_1s", "gap_dp_1s"],
         "walls_dambreak": ["front_error_H", "p1_mean_error", "p1_mean_error_decourcy", "impact_T_error"],
+        "walls_sloshing": ["period_s", "period_error"],
     }
     for study, columns in extra.items():
         res = tmp_path / "results" / study

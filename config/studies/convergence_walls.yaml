@@ -1,4 +1,4 @@
-# What accuracy costs, per wall condition: three cases with analytic or H/400 references, each at
+# What accuracy costs, per wall condition: four cases with analytic or H/400 references, each at
 # four dp spanning a factor 4 (8 for Poiseuille), with DBC, mDBC slip 1 and mDBC slip 2 walls (the dam break also
 # with free-slip mDBC, slip 3), all other terms the scene's. Direct runs only (chain: false); the
 # errors come from sphcore.analysis.errors and results/STUDY/convergence.tsv holds the fitted
@@ -12,7 +12,11 @@
 #   - the Colagrossi/Marrone dam break (dambreak_2d_colagrossi, H/10 .. H/40, to T = t sqrt(g/H)
 #     = 5.1): the front against the H/400 WCSPH run of TrixiParticles (RMS of x/H over T = 0.5 ..
 #     2.25, the error shown), the P1 pressure's mean over T = 4..5 against it and De Courcy et al.
-#     (2024), and the impact time at P1 (columns in cost.tsv).
+#     (2024), and the impact time at P1 (columns in cost.tsv);
+#   - free sloshing (sloshing_2d at rest, L = 1 m, depth 0.5 m, the surface tilted by +-5 cm,
+#     L/20 .. L/80, 4.8 s: four periods; DBC and mDBC slip 2): the period of the fluid's centre
+#     of mass against linear theory's mode 1, T1 = 1.1818 s (|T/T1 - 1| the error, period_s and
+#     period_error in cost.tsv).
 # Run with
 #   snakemake --cores 2 --configfile config/studies/convergence_walls.yaml
 threads: 1          # two runs at a time on 2 cores: the small runs do not use 2 threads well
@@ -61,3 +65,17 @@ studies:
       - {name: mdbc_slip1, set: ["boundary.default.method=mdbc", "boundary.default.slip=1"]}
       - {name: mdbc_slip2, set: ["boundary.default.method=mdbc", "boundary.default.slip=2"]}
       - {name: mdbc_slip3, set: ["boundary.default.method=mdbc", "boundary.default.slip=3"]}
+  walls_sloshing:
+    scene: config/scenes/sloshing_2d.yaml
+    chain: false
+    coarse: {dp: 0.05, tmax: 4.8}
+    fine: {dp: [0.05, 0.0333333, 0.025, 0.0125], direct_tmax: 4.8}
+    set:  # the tank at rest, the surface tilted by +-5 cm (a dp at the coarsest), four periods
+      - "motion=[]"
+      - "fluid.coefsound=10"
+      - "time.output_interval=0.01"
+      - "geometry[1]={type: polygon, role: fluid, vertices: [[0, 0], [1, 0], [1, 0.45], [0, 0.55]]}"
+    reference: {kind: sloshing, L: 1.0, H: 0.5}
+    variants:  # the scene's walls are mDBC slip 2: each variant sets the whole condition
+      - {name: dbc, set: ["boundary.default={method: dbc}"]}
+      - {name: mdbc_slip2, set: ["boundary.default={method: mdbc, slip: 2}"]}

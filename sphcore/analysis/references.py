@@ -7,6 +7,7 @@ from importlib import resources
 
 import numpy as np
 
+from ..constants import ACTIVE, FLUID
 from . import errors
 
 G = 9.81
@@ -100,10 +101,21 @@ def dambreak_colagrossi(ref, st, mon):
     return out
 
 
+def sloshing(ref, st, mon):
+    """The free oscillation of a 2D tank of length L and depth H: the period of the active fluid's
+    centre of mass x (median between upward crossings over the snapshots, errors.oscillation_period)
+    against linear theory's mode 1 (errors.sloshing_period); error: |T / T1 - 1|."""
+    inside = (st.kind.values == FLUID) & (st.status.values == ACTIVE)  # per snapshot
+    x = np.nanmean(np.where(inside, st.pos.values[..., 0], np.nan), axis=1)
+    T, T1 = errors.oscillation_period(st.time.values, x), errors.sloshing_period(ref["L"], ref["H"])
+    return {"period_s": T, "period_error": T / T1 - 1, "error": abs(T / T1 - 1)}
+
+
 # reference kinds measured by sphcore.analysis.errors: kind -> f(reference, state, monitors) -> columns
 MEASURES = {
     "martin_moyce_front": martin_moyce_front,
     "startup_profile": startup_profile,
     "hydrostatic": hydrostatic,
     "dambreak_colagrossi": dambreak_colagrossi,
+    "sloshing": sloshing,
 }

@@ -15,9 +15,11 @@ fickian (Lind et al. 2012; DualSPHysics `Shifting`, coefficient A = -2):
     threshold TFS, 1.5 in 2D and 2.75 in 3D unless given; 0 turns it off). grad C and div r are
     summed in the pair loop (forces.py, the `Fickian` term) at the positions of the corrector
     (of the step for Verlet); the shift is added to that position update.
-correction: taylor (either model, not with ALE; Lind et al. 2012): what a shifted particle carries
-    is corrected to its new place, phi_a' = phi_a + dr_a . grad phi_a for v and rho, by one more
-    neighbour pass (`taylor_correct`). DualSPHysics does not correct.
+correction (either model, not with ALE), by one more neighbour pass (`correct_shift`); DualSPHysics
+    corrects neither: taylor (Lind et al. 2012) corrects what a shifted particle carries to its new
+    place, phi_a' = phi_a + dr_a . grad phi_a for v and rho; volume adds the ALE continuity term
+    below alone, so that the density follows the volume the shift gives each particle (without it
+    the mean density drifts in a closed domain).
 advanced (DualSPHysics 5.4 `ShiftingAdv`, after Sun et al. 2017 and 2019, coefficient A = -0.01):
     before the step (positions at n) every fluid particle is classified: div r < T_splash
     (1.1 in 2D, 1.8 in 3D) splash; div r < TFS (0: no surface treatment, all inside) (1.7 in 2D, 2.75 in 3D) free-surface candidate,
@@ -32,12 +34,14 @@ advanced (DualSPHysics 5.4 `ShiftingAdv`, after Sun et al. 2017 and 2019, coeffi
     splash particles, for surface particles that touch a wall or sit on a sharp corner (normals
     more than 0.52 rad apart), and for near-surface particles that touch a wall.
     The shift computed at n is added in the corrector (in the step for Verlet).
-    With `ale: true` the shifting velocity du = dr/dt enters the equations as the ALE
+    With `ale: true` (either model) the shifting velocity du = dr/dt enters the equations as the ALE
     corrections of Sun et al. (2019), d/dt = D/Dt + du . grad:
         drho_a/dt += sum_b V_b F_ab [rho_b du_b + rho_a du_a + rho_a (du_a - du_b)] . r_ab
         dv_a/dt   += sum_b V_b F_ab [v_b (du_b . r_ab) + v_a (du_a . r_ab) + v_a ((du_a - du_b) . r_ab)]
     the conservative form of div(rho du) and div(v du) and the consistent one of div du. The pair
     loop sums them per unit 1/dt (the `Ale` term) and `add_ale` scales them once dt is known.
+    The Fickian model's shift is known only after the corrector's pair loop, so with `ale: true`
+    its ALE terms are summed by `correct_shift` after it.
 """
 
 import math
@@ -59,14 +63,16 @@ THRESHOLD = {"fickian": {2: 1.5, 3: 2.75}, "advanced": {2: 1.7, 3: 2.75}}
 SPLASH = {2: 1.1, 3: 1.8}
 STOP = {"all": 0, "away_from_walls": 1, "away_from_fixed_walls": 2}  # which particles are shifted
 MAX_SHIFT = 0.1  # the largest shift per component, in dp
+TAYLOR, VOLUME, FULL_ALE = 1, 2, 3  # correct_shift's modes (FULL_ALE: the Fickian model's ALE terms)
+CORRECTION = {"none": 0, "taylor": TAYLOR, "volume": VOLUME}  # physics.shifting.correction
 CORNER = 0.52  # [rad] surface normals further apart than this mark a corner (no shift)
 
 # walls: wall neighbours count in the sums; stop: STOP code; ah = A h [m]; tfs: the threshold
-# (0: off); dim; max_shift [m]; taylor: the shifted particles' velocity and density are
-# corrected along the shift (taylor_correct)
-Fickian = namedtuple("Fickian", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "taylor"])
+# (0: off); dim; max_shift [m]; correction: CORRECTION code (correct_shift); ale: the ALE terms
+# are on (fickian: in correct_shift)
+Fickian = namedtuple("Fickian", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "correction", "ale"])
 # as Fickian, plus h [m], the splash threshold and whether the ALE terms are on
-Advanced = namedtuple("Advanced", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "taylor", "h", "splash", "ale"])
+Advanced = namedtuple("Advanced", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "correction", "h", "splash", "ale"])
 # the pair loop's ALE term: dr (N, 3) [m], the shift of this step in the sorted order
 Ale = namedtuple("Ale", ["dr"])
 
@@ -79,9 +85,9 @@ def make_shifting(spec: dict, h: float, dp: float, dim: int):
     coef = COEFFICIENT[model] if spec["coefficient"] is None else float(spec["coefficient"])
     tfs = THRESHOLD[model][dim] if spec["free_surface_threshold"] is None else float(spec["free_surface_threshold"])
     walls = spec["neighbours"] == "fluid_and_walls"
-    common = (walls, STOP[spec["particles"]], coef * h, tfs, dim, MAX_SHIFT * dp, spec["correction"] == "taylor")
+    common = (walls, STOP[spec["particles"]], coef * h, tfs, dim, MAX_SHIFT * dp, CORRECTION[spec["correction"]])
     if model == "fickian":
-        return Fickian(*common)
+        return Fickian(*common, bool(spec["ale"]))
     return Advanced(*common, h, SPLASH[dim], bool(spec["ale"]))
 
 
@@ -168,32 +174,47 @@ def fickian_shift(term, dt, n, kind, vel, sums, dr):
 
 
 @pjit
-def taylor_correct(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho, inv_dt):
-    """Lind et al. (2012)'s correction of what a shifted particle carries to its new place,
-        phi_a' = phi_a + dr_a . grad phi_a,   grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab,
-    for the velocity and the density, over the sorted active fluid with a shift dr (N, 3) [m].
-    Every neighbour counts, walls with the velocity the viscous terms see (tvel (N, 3) [m/s]);
-    the change is added to the rates (ace, drho) as change x inv_dt [1/s], so that the
-    corrector carries it with the step."""
+def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho, inv_dt, mode):
+    """What the shift dr (N, 3) [m] of the sorted active fluid changes in the rates (ace, drho), as
+    change x inv_dt [1/s], so that the corrector carries it with the step, in one neighbour pass
+    after the shift is known; mode (CORRECTION, or FULL_ALE):
+    - taylor: Lind et al. (2012)'s correction of what a shifted particle carries to its new
+      place, phi_a' = phi_a + dr_a . grad phi_a with grad phi_a = sum_b V_b (phi_b - phi_a)
+      grad_a W_ab, for v and rho, over every neighbour (walls with the velocity the viscous terms
+      see, tvel (N, 3) [m/s]);
+    - FULL_ALE: the ALE terms of Sun et al. (2019) with du = dr/dt, as the pair loop's `Ale` term
+      sums them for the advanced model (fluid neighbours only);
+    - volume: their continuity term alone."""
     n_active = cells.start[cells.start.size - 2]
     s2 = 4.0 * kernel.h * kernel.h
+    taylor, momentum = mode == TAYLOR, mode == FULL_ALE
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
         rel = np.empty((cells.most, 4))
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             sx, sy, sz = dr[i, 0], dr[i, 1], dr[i, 2]
-            if kind[i] != FLUID or sx == 0.0 and sy == 0.0 and sz == 0.0:
+            if kind[i] != FLUID or taylor and sx == 0.0 and sy == 0.0 and sz == 0.0:
                 continue
             m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
             du, dv, dw, dr_ = 0.0, 0.0, 0.0, 0.0
             for q in range(m):
                 j = nb[q]
-                w = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(rel[q, 3])) * (sx * rel[q, 0] + sy * rel[q, 1] + sz * rel[q, 2])
-                vj = vel if kind[j] == FLUID else tvel
-                du += w * (vj[j, 0] - vel[i, 0])
-                dv += w * (vj[j, 1] - vel[i, 1])
-                dw += w * (vj[j, 2] - vel[i, 2])
-                dr_ += w * (rho[j] - rho[i])
+                vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(rel[q, 3]))
+                ar = vF * (sx * rel[q, 0] + sy * rel[q, 1] + sz * rel[q, 2])  # V_j F (dr_i . r_ij)
+                if taylor:
+                    vj = vel if kind[j] == FLUID else tvel
+                    du += ar * (vj[j, 0] - vel[i, 0])
+                    dv += ar * (vj[j, 1] - vel[i, 1])
+                    dw += ar * (vj[j, 2] - vel[i, 2])
+                    dr_ += ar * (rho[j] - rho[i])
+                elif kind[j] == FLUID:  # walls are not shifted and carry no shifting flux
+                    br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2])
+                    ci = 2.0 * ar - br
+                    dr_ += rho[j] * br + rho[i] * ci
+                    if momentum:
+                        du += vel[j, 0] * br + vel[i, 0] * ci
+                        dv += vel[j, 1] * br + vel[i, 1] * ci
+                        dw += vel[j, 2] * br + vel[i, 2] * ci
             ace[i, 0] += inv_dt * du
             ace[i, 1] += inv_dt * dv
             ace[i, 2] += inv_dt * dw

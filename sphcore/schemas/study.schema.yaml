@@ -84,16 +84,16 @@ properties:
           default: {kind: none}
           properties:
             kind:
-              description: "martin_moyce_front (dam-break front, Martin & Moyce 1952) | steady_value (a monitor's steady value) | startup_profile (the start-up Poiseuille or Couette profile against Morris et al. 1997) | hydrostatic (still water: first wall layer's pressure and the gap) | dambreak_colagrossi (front and P1 wall pressure against H/400 runs) | none (sphcore.analysis.errors)"
-              enum: [martin_moyce_front, steady_value, startup_profile, hydrostatic, dambreak_colagrossi, none]
+              description: "martin_moyce_front (dam-break front, Martin & Moyce 1952) | steady_value (a monitor's steady value) | startup_profile (the start-up Poiseuille or Couette profile against Morris et al. 1997) | hydrostatic (still water: first wall layer's pressure and the gap) | dambreak_colagrossi (front and P1 wall pressure against H/400 runs) | sloshing (the free-oscillation period of the fluid's centre of mass against linear theory) | none (sphcore.analysis.errors)"
+              enum: [martin_moyce_front, steady_value, startup_profile, hydrostatic, dambreak_colagrossi, sloshing, none]
             quantity: {description: "steady_value - the monitor", type: string}
             value: {description: "steady_value - its exact value", type: number}
             flow: {description: "startup_profile - poiseuille (body force, u_ref = F L^2/(8 nu)) or couette (upper plate at u_ref)", enum: [poiseuille, couette], default: poiseuille}
-            L: {description: "startup_profile - the channel width [m] (plates at y = 0 and L)", type: number, exclusiveMinimum: 0}
+            L: {description: "startup_profile - the channel width [m] (plates at y = 0 and L); sloshing - the tank's length [m]", type: number, exclusiveMinimum: 0}
             nu: {description: "startup_profile - the kinematic viscosity [m^2/s]", type: number, exclusiveMinimum: 0}
             u_ref: {description: "startup_profile - the steady centreline (Poiseuille) or plate (Couette) speed [m/s]", type: number, exclusiveMinimum: 0}
             taus: {description: "startup_profile - the times tau = nu t / L^2 the error is averaged over (default Morris et al.'s 0.0225, 0.045, 0.1125)", type: array, minItems: 1, items: {type: number, exclusiveMinimum: 0}}
-            H: {description: "hydrostatic - the water depth [m]; dambreak_colagrossi - the column height [m]", type: number, exclusiveMinimum: 0}
+            H: {description: "hydrostatic, sloshing - the water depth [m]; dambreak_colagrossi - the column height [m]", type: number, exclusiveMinimum: 0}
             times: {description: "hydrostatic - the times [s] the wall pressure and gap are read at (the error is the last one's)", type: array, minItems: 1, items: {type: number, minimum: 0}}
             margin: {description: "hydrostatic - wall particles this close [m] to the fluid's side ends are left out", type: number, minimum: 0, default: 0.0}
             gauge: {description: "dambreak_colagrossi - the pressure gauge at P1 (6 mm above the floor on the downstream wall)", type: string, default: p1}
@@ -105,6 +105,8 @@ properties:
               then: {required: [H, times]}
             - if: {properties: {kind: {const: dambreak_colagrossi}}}
               then: {required: [H]}
+            - if: {properties: {kind: {const: sloshing}}}
+              then: {required: [L, H]}
         variants:
           description: parameter sweep - each variant is a name (used in paths) and its scene overrides
           type: array
