@@ -6,7 +6,8 @@
 # (+4.8% by 5 s), the pressure level rises with it, the flow slows (Re 100 -> 62) and the wake
 # does not shed. A background pressure of 3000 Pa (above the wake's suction) keeps the rear of
 # the cylinder out of tension. Measured at D/dp = 10 over 25 D/U (tests/test_shifting.py,
-# README section Particle shifting).
+# README section Particle shifting). Over the full 5 s the corrected density still falls by 0.7%,
+# the background pressure erodes and particles pair behind the cylinder after 3 s: not solved.
 name: cylinder_wake_2d
 description: periodic channel past a no-slip cylinder at Re ~ 100 (mDBC slip 2), Fickian shifting with the volume correction
 dim: 2
