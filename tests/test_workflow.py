@@ -319,6 +319,7 @@ def test_slurm_profile_lints_and_sizes_jobs_by_dp(tmp_path):
     assert more[0] == 2 and fewer[0] == 1 and fewer[2] > more[2], (more, fewer)
 
 
+@pytest.mark.slow  # 41-46 s: moved out of the default suite to keep it under 15 minutes
 def test_jobs_compiling_at_once_share_the_numba_cache(tmp_path):
     # several jobs start at once with an empty, shared NUMBA_CACHE_DIR: numba writes every cache
     # file under a unique temporary name and renames it (numba.core.caching._open_for_write), so
