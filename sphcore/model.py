@@ -20,7 +20,8 @@ from .openbc.zones import add_zones
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from .physics.forces import Tensile, Terms
-from .physics.shifting import CORRECTION, make_shifting
+from .physics.shift_corrections import CORRECTION
+from .physics.shifting import make_shifting
 from .physics.viscosity import Laminar, make_viscosity
 from .scene import Scene, SceneError
 from .state import State

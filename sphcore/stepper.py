@@ -25,7 +25,8 @@ from .openbc.boundaries import OpenBoundaries
 from .openbc.buffers import zero_buffer_rows
 from .physics.eos import pressure
 from .physics.forces import Rates, count_fluid, interact
-from .physics.shifting import FULL_ALE, Advanced, Fickian, add_ale, advanced_shift, advanced_work, correct_shift, fickian_shift, pair_term
+from .physics.shift_corrections import FULL_ALE, correct_shift
+from .physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term
 
 
 class Stepper:

@@ -13,7 +13,7 @@ from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import martin_moyce_error
 from sphcore.constants import FLUID
 from sphcore.flows import decay_rate
-from sphcore.physics import shifting
+from sphcore.physics import shift_corrections, shifting
 from sphcore.physics.forces import interact
 from sphcore.scene import SceneError, load_scene
 from sphcore.solver import Run
@@ -63,7 +63,7 @@ def test_taylor_correction_is_the_sph_gradient_along_the_shift(tmp_path):
     # force over all pairs (Wendland's gradient written out here), and against the exact
     # dr . grad phi of the fields (the SPH gradient's error on this lattice is a few percent).
     r = tg_run(tmp_path, ["physics.shifting.model=fickian", "physics.shifting.correction=taylor"])
-    assert r.model.shifting.correction == shifting.TAYLOR and r.model.term_names()["shifting"] == "fickian+taylor"
+    assert r.model.shifting.correction == shift_corrections.TAYLOR and r.model.term_names()["shifting"] == "fickian+taylor"
     st, dp, h = r.state, r.model.dp, r.model.h
     r.stepper.sync()
     x, y = st.pos[:, 0], st.pos[:, 1]
@@ -74,7 +74,9 @@ def test_taylor_correction_is_the_sph_gradient_along_the_shift(tmp_path):
     dr[:, 2] = 0.0
     ace, drho, inv_dt = np.zeros((len(st), 3)), np.zeros(len(st)), 1.0e3
     kern = r.model.kernel
-    shifting.correct_shift(kern, st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, r.stepper.cells, dr, ace, drho, inv_dt, shifting.TAYLOR)
+    shift_corrections.correct_shift(
+        kern, st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, r.stepper.cells, dr, ace, drho, inv_dt, shift_corrections.TAYLOR
+    )
     want_u, want_rho = np.zeros((len(st), 2)), np.zeros(len(st))
     for i in range(len(st)):
         d = st.pos[i, :2] - st.pos[:, :2]
@@ -206,14 +208,14 @@ def test_fickian_ale_pass_equals_the_pair_loop_ale_term(tmp_path):
     ace, drho = np.zeros((n, 3)), np.zeros(n)
     s_ = r.state
     args = (s_.pos, s_.vel, s_.rho, s_.mass, s_.kind, s_.vel, st.cells, dr, ace, drho, 1.0)
-    shifting.correct_shift(r.model.kernel, *args, shifting.FULL_ALE)
+    shift_corrections.correct_shift(r.model.kernel, *args, shift_corrections.FULL_ALE)
     sums = st.rates.shift_sums
     assert np.abs(sums[:, 3]).max() > 0.1  # not trivially zero (0.24 here)
     assert np.abs(ace - sums[:, :3]).max() < 1e-9 * np.abs(sums[:, :3]).max()
     assert np.abs(drho - sums[:, 3]).max() < 1e-9 * np.abs(sums[:, 3]).max()
     # the volume correction is the continuity part alone
     ace[:], drho[:] = 0.0, 0.0
-    shifting.correct_shift(r.model.kernel, *args, shifting.VOLUME)
+    shift_corrections.correct_shift(r.model.kernel, *args, shift_corrections.VOLUME)
     assert np.abs(ace).max() == 0.0 and np.abs(drho - sums[:, 3]).max() < 1e-9 * np.abs(sums[:, 3]).max()
     fick = tg_run(tmp_path, ["physics.shifting.model=fickian", "physics.shifting.ale=true"], "f")
     assert fick.model.shifting.ale and fick.model.term_names()["shifting"] == "fickian+ale"

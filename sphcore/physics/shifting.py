@@ -15,7 +15,7 @@ fickian (Lind et al. 2012; DualSPHysics `Shifting`, coefficient A = -2):
     threshold TFS, 1.5 in 2D and 2.75 in 3D unless given; 0 turns it off). grad C and div r are
     summed in the pair loop (forces.py, the `Fickian` term) at the positions of the corrector
     (of the step for Verlet); the shift is added to that position update.
-correction (either model, not with ALE), by one more neighbour pass (`correct_shift`); DualSPHysics
+correction (either model, not with ALE), by one more neighbour pass (shift_corrections.py); DualSPHysics
     corrects neither: taylor (Lind et al. 2012) corrects what a shifted particle carries to its new
     place, phi_a' = phi_a + dr_a . grad phi_a for v and rho; volume adds the ALE continuity term
     below alone, so that the density follows the volume the shift gives each particle (without it
@@ -41,7 +41,7 @@ advanced (DualSPHysics 5.4 `ShiftingAdv`, after Sun et al. 2017 and 2019, coeffi
     the conservative form of div(rho du) and div(v du) and the consistent one of div du. The pair
     loop sums them per unit 1/dt (the `Ale` term) and `add_ale` scales them once dt is known.
     The Fickian model's shift is known only after the corrector's pair loop, so with `ale: true`
-    its ALE terms are summed by `correct_shift` after it.
+    its ALE terms are summed by shift_corrections.correct_shift after it.
 """
 
 import math
@@ -55,6 +55,7 @@ from .._jit import jit, pjit, term_class
 from ..constants import FIXED, FLUID
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, any_in_reach, within
+from .shift_corrections import CORRECTION
 
 MODELS = ("none", "fickian", "advanced")
 COEFFICIENT = {"fickian": -2.0, "advanced": -0.01}  # DualSPHysics' ShiftCoef and ShiftAdvCoef
@@ -63,13 +64,11 @@ THRESHOLD = {"fickian": {2: 1.5, 3: 2.75}, "advanced": {2: 1.7, 3: 2.75}}
 SPLASH = {2: 1.1, 3: 1.8}
 STOP = {"all": 0, "away_from_walls": 1, "away_from_fixed_walls": 2}  # which particles are shifted
 MAX_SHIFT = 0.1  # the largest shift per component, in dp
-TAYLOR, VOLUME, FULL_ALE = 1, 2, 3  # correct_shift's modes (FULL_ALE: the Fickian model's ALE terms)
-CORRECTION = {"none": 0, "taylor": TAYLOR, "volume": VOLUME}  # physics.shifting.correction
 CORNER = 0.52  # [rad] surface normals further apart than this mark a corner (no shift)
 
 # walls: wall neighbours count in the sums; stop: STOP code; ah = A h [m]; tfs: the threshold
-# (0: off); dim; max_shift [m]; correction: CORRECTION code (correct_shift); ale: the ALE terms
-# are on (fickian: in correct_shift)
+# (0: off); dim; max_shift [m]; correction: shift_corrections.CORRECTION code; ale: the ALE terms
+# are on (fickian: in shift_corrections.correct_shift)
 Fickian = namedtuple("Fickian", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "correction", "ale"])
 # as Fickian, plus h [m], the splash threshold and whether the ALE terms are on
 Advanced = namedtuple("Advanced", ["walls", "stop", "ah", "tfs", "dim", "max_shift", "correction", "h", "splash", "ale"])
@@ -171,54 +170,6 @@ def fickian_shift(term, dt, n, kind, vel, sums, dr):
             u = 0.0 if divr < term.tfs else u * (divr - term.tfs) / (term.dim - term.tfs)
         for d in range(term.dim):
             dr[i, d] = _clamp(u * sums[i, d], term.max_shift)
-
-
-@pjit
-def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho, inv_dt, mode):
-    """What the shift dr (N, 3) [m] of the sorted active fluid changes in the rates (ace, drho), as
-    change x inv_dt [1/s], so that the corrector carries it with the step, in one neighbour pass
-    after the shift is known; mode (CORRECTION, or FULL_ALE):
-    - taylor: Lind et al. (2012)'s correction of what a shifted particle carries to its new
-      place, phi_a' = phi_a + dr_a . grad phi_a with grad phi_a = sum_b V_b (phi_b - phi_a)
-      grad_a W_ab, for v and rho, over every neighbour (walls with the velocity the viscous terms
-      see, tvel (N, 3) [m/s]);
-    - FULL_ALE: the ALE terms of Sun et al. (2019) with du = dr/dt, as the pair loop's `Ale` term
-      sums them for the advanced model (fluid neighbours only);
-    - volume: their continuity term alone."""
-    n_active = cells.start[cells.start.size - 2]
-    s2 = 4.0 * kernel.h * kernel.h
-    taylor, momentum = mode == TAYLOR, mode == FULL_ALE
-    for block in prange((n_active + BLOCK - 1) // BLOCK):
-        nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
-        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
-            sx, sy, sz = dr[i, 0], dr[i, 1], dr[i, 2]
-            if kind[i] != FLUID or taylor and sx == 0.0 and sy == 0.0 and sz == 0.0:
-                continue
-            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
-            du, dv, dw, dr_ = 0.0, 0.0, 0.0, 0.0
-            for q in range(m):
-                j = nb[q]
-                vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(rel[q, 3]))
-                ar = vF * (sx * rel[q, 0] + sy * rel[q, 1] + sz * rel[q, 2])  # V_j F (dr_i . r_ij)
-                if taylor:
-                    vj = vel if kind[j] == FLUID else tvel
-                    du += ar * (vj[j, 0] - vel[i, 0])
-                    dv += ar * (vj[j, 1] - vel[i, 1])
-                    dw += ar * (vj[j, 2] - vel[i, 2])
-                    dr_ += ar * (rho[j] - rho[i])
-                elif kind[j] == FLUID:  # walls are not shifted and carry no shifting flux
-                    br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2])
-                    ci = 2.0 * ar - br
-                    dr_ += rho[j] * br + rho[i] * ci
-                    if momentum:
-                        du += vel[j, 0] * br + vel[i, 0] * ci
-                        dv += vel[j, 1] * br + vel[i, 1] * ci
-                        dw += vel[j, 2] * br + vel[i, 2] * ci
-            ace[i, 0] += inv_dt * du
-            ace[i, 1] += inv_dt * dv
-            ace[i, 2] += inv_dt * dw
-            drho[i] += inv_dt * dr_
 
 
 @pjit

@@ -1,0 +1,65 @@
+"""What a particle shift changes besides the positions (docs/physics.md §13): one neighbour pass
+after the shift of the step is known, adding its corrections to the corrector's rates.
+`physics.shifting.correction` picks taylor or volume; the Fickian model's ALE terms (`ale: true`)
+are summed here too, since its shift is known only after the corrector's pair loop."""
+
+import math
+
+import numpy as np
+from numba import prange
+
+from .._jit import pjit
+from ..constants import FLUID
+from ..kernels import kernel_f
+from ..neighbours import BLOCK, within
+
+TAYLOR, VOLUME, FULL_ALE = 1, 2, 3  # correct_shift's modes (FULL_ALE: the Fickian model's ALE terms)
+CORRECTION = {"none": 0, "taylor": TAYLOR, "volume": VOLUME}  # physics.shifting.correction
+
+
+@pjit
+def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho, inv_dt, mode):
+    """What the shift dr (N, 3) [m] of the sorted active fluid changes in the rates (ace, drho), as
+    change x inv_dt [1/s], so that the corrector carries it with the step, in one neighbour pass
+    after the shift is known; mode (CORRECTION, or FULL_ALE):
+    - taylor: Lind et al. (2012)'s correction of what a shifted particle carries to its new
+      place, phi_a' = phi_a + dr_a . grad phi_a with grad phi_a = sum_b V_b (phi_b - phi_a)
+      grad_a W_ab, for v and rho, over every neighbour (walls with the velocity the viscous terms
+      see, tvel (N, 3) [m/s]);
+    - FULL_ALE: the ALE terms of Sun et al. (2019) with du = dr/dt, as the pair loop's `Ale` term
+      sums them for the advanced model (fluid neighbours only);
+    - volume: their continuity term alone."""
+    n_active = cells.start[cells.start.size - 2]
+    s2 = 4.0 * kernel.h * kernel.h
+    taylor, momentum = mode == TAYLOR, mode == FULL_ALE
+    for block in prange((n_active + BLOCK - 1) // BLOCK):
+        nb = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+            sx, sy, sz = dr[i, 0], dr[i, 1], dr[i, 2]
+            if kind[i] != FLUID or taylor and sx == 0.0 and sy == 0.0 and sz == 0.0:
+                continue
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            du, dv, dw, dr_ = 0.0, 0.0, 0.0, 0.0
+            for q in range(m):
+                j = nb[q]
+                vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(rel[q, 3]))
+                ar = vF * (sx * rel[q, 0] + sy * rel[q, 1] + sz * rel[q, 2])  # V_j F (dr_i . r_ij)
+                if taylor:
+                    vj = vel if kind[j] == FLUID else tvel
+                    du += ar * (vj[j, 0] - vel[i, 0])
+                    dv += ar * (vj[j, 1] - vel[i, 1])
+                    dw += ar * (vj[j, 2] - vel[i, 2])
+                    dr_ += ar * (rho[j] - rho[i])
+                elif kind[j] == FLUID:  # walls are not shifted and carry no shifting flux
+                    br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2])
+                    ci = 2.0 * ar - br
+                    dr_ += rho[j] * br + rho[i] * ci
+                    if momentum:
+                        du += vel[j, 0] * br + vel[i, 0] * ci
+                        dv += vel[j, 1] * br + vel[i, 1] * ci
+                        dw += vel[j, 2] * br + vel[i, 2] * ci
+            ace[i, 0] += inv_dt * du
+            ace[i, 1] += inv_dt * dv
+            ace[i, 2] += inv_dt * dw
+            drho[i] += inv_dt * dr_
