@@ -8,13 +8,21 @@ import math
 import numpy as np
 from numba import prange
 
-from .._jit import pjit
+from .._jit import jit, pjit
 from ..constants import FLUID
 from ..kernels import kernel_f
 from ..neighbours import BLOCK, within
 
 TAYLOR, VOLUME, FULL_ALE = 1, 2, 3  # correct_shift's modes (FULL_ALE: the Fickian model's ALE terms)
 CORRECTION = {"none": 0, "taylor": TAYLOR, "volume": VOLUME}  # physics.shifting.correction
+
+
+@jit(inline="always")
+def ale_pair(ar, br, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
+    """One fluid neighbour's ALE terms (ace x, y, z and drho, per unit 1/dt) from ar = V_j F
+    (du_i . r_ij) and br = V_j F (du_j . r_ij): v_j br + v_i (2 ar - br), rho_j br + rho_i (2 ar - br)."""
+    ci = 2.0 * ar - br
+    return uj * br + ui * ci, vj * br + vi * ci, wj * br + wi * ci, rho_j * br + rho_i * ci
 
 
 @pjit
@@ -53,12 +61,12 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho,
                     dr_ += ar * (rho[j] - rho[i])
                 elif kind[j] == FLUID:  # walls are not shifted and carry no shifting flux
                     br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2])
-                    ci = 2.0 * ar - br
-                    dr_ += rho[j] * br + rho[i] * ci
+                    a0, a1, a2, a3 = ale_pair(ar, br, vel[i, 0], vel[i, 1], vel[i, 2], rho[i], vel[j, 0], vel[j, 1], vel[j, 2], rho[j])
+                    dr_ += a3
                     if momentum:
-                        du += vel[j, 0] * br + vel[i, 0] * ci
-                        dv += vel[j, 1] * br + vel[i, 1] * ci
-                        dw += vel[j, 2] * br + vel[i, 2] * ci
+                        du += a0
+                        dv += a1
+                        dw += a2
             ace[i, 0] += inv_dt * du
             ace[i, 1] += inv_dt * dv
             ace[i, 2] += inv_dt * dw

@@ -55,7 +55,7 @@ from .._jit import jit, pjit, term_class
 from ..constants import FIXED, FLUID
 from ..kernels import kernel_f, kernel_w
 from ..neighbours import BLOCK, any_in_reach, within
-from .shift_corrections import CORRECTION
+from .shift_corrections import CORRECTION, ale_pair
 
 MODELS = ("none", "fickian", "advanced")
 COEFFICIENT = {"fickian": -2.0, "advanced": -0.01}  # DualSPHysics' ShiftCoef and ShiftAdvCoef
@@ -142,8 +142,8 @@ def _shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui
                 return 0.0, 0.0, 0.0, 0.0, False
             ar = vF * (dui * dx + dvi * dy + dwi * dz)  # V_j F (du_i . r_ij)
             br = vF * (shift.dr[j, 0] * dx + shift.dr[j, 1] * dy + shift.dr[j, 2] * dz)
-            ci = 2.0 * ar - br
-            return uj * br + ui * ci, vj * br + vi * ci, wj * br + wi * ci, rho_j * br + rho_i * ci, False
+            a0, a1, a2, a3 = ale_pair(ar, br, ui, vi, wi, rho_i, uj, vj, wj, rho_j)
+            return a0, a1, a2, a3, False
 
         return ale
 
