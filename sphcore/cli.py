@@ -201,7 +201,7 @@ def cmd_info(a):
 
 
 def cmd_analyse(a):
-    from .analysis.layout import STUDY_OUTPUTS, load_config, study_jobs
+    from .analysis.layout import STEP_TIMING, STUDY_OUTPUTS, load_config, study_jobs
     from .analysis.study import write_study
 
     root = Path(a.workdir)
@@ -216,6 +216,10 @@ def cmd_analyse(a):
         study = config["studies"][name]
         out = root / "results" / name
         outputs = {k: out / f for k, f in STUDY_OUTPUTS.items()}
+        timing = root / STEP_TIMING.format(study=name)
+        if study.get("timing") and not timing.is_file():
+            return _fail(StateFileError(f"study {name}: {timing}: no step timing (the workflow's time_steps job writes it)"))
+        outputs["timing"] = timing
         try:
             saving = write_study(study_jobs(name, study, Path(study["scene"]).stem), study, outputs, root)
         except (OSError, KeyError) as e:

@@ -1,6 +1,6 @@
 """Units of the small functions every study figure rests on, on synthetic inputs with known
 answers: the steady-state test, the Fourtakas series (its 1e-9 claim), the Martin & Moyce front
-error, the chain saving and the cluster resource estimate."""
+error, the chain saving, the options table's timed ratios and the cluster resource estimate."""
 
 import dataclasses
 import math
@@ -10,7 +10,8 @@ import pytest
 from numba import njit
 
 from sphcore.analysis.references import martin_moyce, martin_moyce_error
-from sphcore.analysis.study import chain_saving
+from sphcore.analysis.study import chain_saving, option_costs
+from sphcore.analysis.timing import round_times, step_rows
 from sphcore.callbacks import is_steady
 from sphcore.estimate import Estimate, job_resources
 from sphcore.physics.density_diffusion import pow1m
@@ -112,6 +113,63 @@ def test_chain_saving_at_equal_accuracy():
     series[("restart", "f", "base")] = (t_r, np.full_like(t_r, 1.05), t_r)
     (s,) = chain_saving(rows, "c", "u", series, tol=0.01)
     assert math.isnan(s["chain_s_to_tolerance"])
+
+
+def test_round_times_alternate_the_variants_and_leave_out_the_first_round():
+    order = []
+
+    class Stepper:
+        def __init__(self, name):
+            self.name, self.steps = name, 0
+
+        def advance(self):
+            self.steps += 1
+            if self.steps % 3 == 1:  # each variant's first step of a round
+                order.append(self.name)
+
+    class FakeRun:
+        def __init__(self, name):
+            self.stepper = Stepper(name)
+
+    runs = {n: FakeRun(n) for n in "abc"}
+    times = round_times(runs, steps=3, rounds=4)
+    assert {n: len(t) for n, t in times.items()} == {"a": 4, "b": 4, "c": 4}
+    assert all(r.stepper.steps == 15 for r in runs.values())  # 3 steps x (4 rounds + the first)
+    # round k starts with the k-th name, so each variant is timed first, middle and last
+    assert "".join(order) == "abc" + "bca" + "cab" + "abc" + "bca"
+
+
+def test_step_rows_take_the_median_of_each_rounds_ratio():
+    # b costs 1.5 a; the machine slows 3x from round 3, which b (timed after a) meets first: the
+    # paired ratios are 1.5 but for the one round the spell split, where a ratio of medians reads 4.5
+    times = {"a": [1.0, 1.0, 1.0, 3.0, 3.0], "b": [1.5, 1.5, 4.5, 4.5, 4.5]}
+    rows = {r["variant"]: r for r in step_rows(times, "a", steps=10, dp=0.02, particles={"a": 5, "b": 5})}
+    assert rows["a"]["step_over_baseline"] == 1.0 and rows["a"]["step_ms"] == 100.0
+    assert rows["b"]["step_over_baseline"] == 1.5 and rows["b"]["step_ms"] == 450.0
+    assert (rows["b"]["step_over_baseline_low"], rows["b"]["step_over_baseline_high"]) == (1.5, 4.5)
+    assert rows["b"]["step_ms_min"] == 150.0 and rows["b"]["rounds"] == 5
+
+
+def test_option_costs_multiply_the_timed_step_ratio_by_the_step_count_ratio():
+    def rec(variant, steps, stepping, error):
+        run = {"stage": "direct", "variant": variant, "dp": 0.02, "steps": steps}
+        return {**run, "cost_s": stepping + 5.0, "stepping_s": stepping, "error": error}
+
+    rows = [rec("base", 1000, 40.0, 0.02), rec("verlet", 1000, 10.0, 0.021), rec("laminar", 1500, 90.0, 0.008)]
+    timing = [
+        {"variant": "base", "dp": "0.02", "step_ms": "4.0", "step_over_baseline": "1.0"},
+        {"variant": "verlet", "dp": "0.02", "step_ms": "2.2", "step_over_baseline": "0.55"},
+        {"variant": "laminar", "dp": "0.02", "step_ms": "4.4", "step_over_baseline": "1.1"},
+    ]
+    out = {o["variant"]: o for o in option_costs(rows, "base", timing)}
+    assert out["verlet"]["stepping_over_baseline"] == 0.25  # the runs' own (noisy) ratio
+    assert out["verlet"]["timed_stepping_over_baseline"] == pytest.approx(0.55, rel=1e-12)
+    assert out["laminar"]["steps_over_baseline"] == 1.5
+    assert out["laminar"]["timed_stepping_over_baseline"] == pytest.approx(1.65, rel=1e-12)
+    assert out["laminar"]["error_over_baseline"] == pytest.approx(0.4, rel=1e-12)
+    assert "timed_stepping_over_baseline" not in option_costs(rows, "base")[0]
+    with pytest.raises(KeyError, match="no row for variant laminar at dp 0.02"):
+        option_costs(rows, "base", timing[:2])
 
 
 def test_job_resources():

@@ -165,6 +165,7 @@ def tiny_convergence(work):
     options = yaml.safe_load((studies / "options_cost.yaml").read_text())["studies"]["options_cost"]
     options["fine"]["dp"] = [0.06, 0.04]
     options["variants"] = options["variants"][:2]
+    options["timing"] = {"steps": 20, "rounds": 3}
     cfg["studies"]["options_cost"] = options
     for s in cfg["studies"].values():
         s["scene"] = str(ROOT / s["scene"])
@@ -201,8 +202,18 @@ def test_tiny_convergence_study_end_to_end(tmp_path):
     assert [(o["dp"], o["variant"]) for o in options] == [(dp, v) for dp in ("0.06", "0.04") for v in ("baseline", "verlet")]
     for o in options:
         print("options", o)
-        ratios = [float(o[k]) for k in ("cost_over_baseline", "stepping_over_baseline", "error_over_baseline")]
-        assert ratios == [1.0, 1.0, 1.0] if o["variant"] == "baseline" else all(np.isfinite(ratios) & (np.array(ratios) > 0))
+        keys = ("cost_over_baseline", "stepping_over_baseline", "error_over_baseline", "step_over_baseline", "timed_stepping_over_baseline")
+        ratios = [float(o[k]) for k in keys]
+        assert ratios == [1.0] * 5 if o["variant"] == "baseline" else all(np.isfinite(ratios) & (np.array(ratios) > 0))
+    # one step of Verlet evaluates the forces once, the symplectic scheme twice, over the same
+    # number of steps (the same CFL step): its step takes about half as long (0.4-0.7 allows
+    # for the shared machine; the median of 3 paired rounds)
+    for o in options[1::2]:
+        assert float(o["steps_over_baseline"]) == pytest.approx(1.0, abs=0.02)
+        assert 0.4 < float(o["step_over_baseline"]) < 0.7, o
+    timing = list(csv.DictReader((tmp_path / "results" / "options_cost" / "step_timing.tsv").open(), delimiter="\t"))
+    expected = [(dp, v, "3") for dp in ("0.06", "0.04") for v in ("baseline", "verlet")]
+    assert [(t["dp"], t["variant"], t["rounds"]) for t in timing] == expected
     # the start-up profile converges from L/10 to L/20 with either wall
     poiseuille = list(csv.DictReader((tmp_path / "results" / "walls_poiseuille" / "convergence.tsv").open(), delimiter="\t"))
     assert all(float(f["order"]) > 0 for f in poiseuille)

@@ -4,7 +4,9 @@
 # walls with the scene's terms (symplectic, artificial viscosity alpha = 0.02, Fourtakas DDT
 # delta = 0.1). The error is the front against the H/400 WCSPH run of TrixiParticles (RMS of x/H
 # over T = 0.5..2.25, docs/physics.md §15); cost.tsv also has the P1 pressure's mean and impact
-# time. results/options_cost/options.tsv gives each variant's cost and error over the baseline's.
+# time. results/options_cost/options.tsv gives each variant's cost and error over the baseline's;
+# its timed_stepping_over_baseline comes from step_timing.tsv (every variant's step timed in one
+# process, alternated over 20 rounds of 50 steps) times the runs' step counts.
 # Run with
 #   snakemake --cores 2 --configfile config/studies/options_cost.yaml
 threads: 1
@@ -22,6 +24,7 @@ studies:
       - "boundary.default.method=mdbc"
       - "boundary.default.slip=2"
     reference: {kind: dambreak_colagrossi, H: 0.6, gauge: p1, measure: front}
+    timing: {steps: 50, rounds: 20}
     variants:
       - {name: baseline, set: []}
       - {name: verlet, set: ["time.integrator=verlet"]}

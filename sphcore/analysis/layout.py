@@ -36,6 +36,8 @@ STUDY_OUTPUTS = {
     "particles": "accuracy_vs_particles.png",
     "monitors": "monitors.png",
 }
+# a study with a `timing` block: every variant's step time, alternated in one process (analysis.timing)
+STEP_TIMING = "results/{study}/step_timing.tsv"
 
 # One step of a study: study name, scene name (the scene file's stem), stage, dp [m], variant
 Job = namedtuple("Job", ["study", "scene", "stage", "dp", "variant"])

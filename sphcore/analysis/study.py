@@ -194,29 +194,49 @@ def convergence_fits(rows):
     return out
 
 
-def option_costs(rows, baseline):
+def option_costs(rows, baseline, timing=None):
     """Per dp and variant (direct runs): cost and error relative to the baseline variant's run at
     the same dp - cost as the whole step (cost_s) and as its time stepping alone (stepping_s,
-    compilation left out)."""
+    compilation left out), both from the one run, so as noisy as the machine. With timing (the
+    rows of a study's step_timing.tsv, analysis.timing), also the measured ratio of one step's
+    time (step_over_baseline, in one process) and the stepping-time ratio it gives with the runs'
+    step counts, timed_stepping_over_baseline = step_over_baseline x steps_over_baseline."""
     base = {r["dp"]: r for r in rows if r["stage"] == "direct" and r["variant"] == baseline}
+    timed = {(float(t["dp"]), t["variant"]): t for t in timing or []}
     out = []
     for r in rows:
         b = base.get(r["dp"])
         if r["stage"] != "direct" or b is None:
             continue
-        out.append(
-            {
-                "variant": r["variant"],
-                "dp": r["dp"],
-                "cost_s": r["cost_s"],
-                "stepping_s": r["stepping_s"],
-                "error": r["error"],
-                "cost_over_baseline": r["cost_s"] / b["cost_s"],
-                "stepping_over_baseline": r["stepping_s"] / b["stepping_s"],
-                "error_over_baseline": r["error"] / b["error"] if b["error"] else math.nan,
-            }
-        )
+        o = {
+            "variant": r["variant"],
+            "dp": r["dp"],
+            "cost_s": r["cost_s"],
+            "stepping_s": r["stepping_s"],
+            "error": r["error"],
+            "cost_over_baseline": r["cost_s"] / b["cost_s"],
+            "stepping_over_baseline": r["stepping_s"] / b["stepping_s"],
+            "error_over_baseline": r["error"] / b["error"] if b["error"] else math.nan,
+        }
+        if timing is not None:
+            t = timed.get((r["dp"], r["variant"]))
+            if t is None:
+                raise KeyError(f"the step timing has no row for variant {r['variant']} at dp {r['dp']:g}")
+            steps = r["steps"] / b["steps"]
+            o.update(
+                steps_over_baseline=steps,
+                step_ms=float(t["step_ms"]),
+                step_over_baseline=float(t["step_over_baseline"]),
+                timed_stepping_over_baseline=steps * float(t["step_over_baseline"]),
+            )
+        out.append(o)
     return sorted(out, key=lambda o: (-o["dp"], o["variant"] != baseline))
+
+
+def read_tsv(path) -> list:
+    """The rows (dicts of strings) of a tab-separated table."""
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f, delimiter="\t"))
 
 
 def study_quantity(study: dict) -> str:
@@ -252,7 +272,8 @@ def write_study(jobs, study: dict, outputs: dict, root="."):
     saving (TSV, the chain against the direct run), convergence (TSV, the fitted order and cost
     exponent per variant), options (TSV, each variant's cost and error relative to the first
     variant's, the baseline), accuracy (error against wall time), particles (error against
-    particles) and monitors (PNG). Returns the saving rows."""
+    particles) and monitors (PNG); a study with a `timing` block also needs outputs["timing"], its
+    step_timing.tsv (read). Returns the saving rows."""
     rows, series = study_rows(jobs, study, root)
     quantity = study_quantity(study)
     saving = chain_saving(rows, study["coarse"]["dp"], quantity, series, study["fine"]["tolerance"], study["ladder"])
@@ -260,7 +281,8 @@ def write_study(jobs, study: dict, outputs: dict, root="."):
     write_tsv(outputs["cost"], list(rows.values()))
     write_tsv(outputs["saving"], saving)
     write_tsv(outputs["convergence"], fits)
-    write_tsv(outputs["options"], option_costs(list(rows.values()), study["variants"][0]["name"]))
+    timing = read_tsv(outputs["timing"]) if study.get("timing") else None
+    write_tsv(outputs["options"], option_costs(list(rows.values()), study["variants"][0]["name"], timing))
     machines = sorted({r["machine"] for r in rows.values() if "machine" in r})
     title = f"study {jobs[0].study}: {jobs[0].scene}, reference {study['reference'].get('kind', 'none')}\non {'; '.join(machines)}"
     plots.accuracy_vs_cost(list(rows.values()), saving, fits, outputs["accuracy"], title)

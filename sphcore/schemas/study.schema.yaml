@@ -107,6 +107,13 @@ properties:
               then: {required: [H]}
             - if: {properties: {kind: {const: sloshing}}}
               then: {required: [L, H]}
+        timing:
+          description: "time one step of every variant at each fine dp in one process, alternated over rounds (results/STUDY/step_timing.tsv, sphcore.analysis.timing), so that options.tsv gets a stepping-time ratio that machine noise does not swamp: the per-step ratio times the runs' step-count ratio"
+          type: object
+          additionalProperties: false
+          properties:
+            steps: {description: "steps per variant and round", type: integer, minimum: 1, default: 50}
+            rounds: {description: "timed rounds (after one that loads or compiles the kernels)", type: integer, minimum: 1, default: 20}
         variants:
           description: parameter sweep - each variant is a name (used in paths) and its scene overrides
           type: array

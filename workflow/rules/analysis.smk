@@ -2,8 +2,34 @@
 # by sphcore.analysis.study from every step's outputs and benchmark (a missing one is an error).
 
 
+rule time_steps:
+    input:
+        # after the study's runs, so that it loads their compiled kernels from numba's cache
+        states=analysed(RUN, "state.nc"),
+    output:
+        timing=report(
+            STEP_TIMING,
+            caption="../report/step_timing.rst",
+            category="Cost and accuracy",
+            subcategory="{study}",
+        ),
+    log:
+        "logs/time_steps/{study}.log",
+    # every core, so that no other job shares the machine while it times; numba uses the
+    # simulations' own thread count
+    threads: workflow.cores
+    params:
+        study=lambda w: STUDIES[w.study],
+        sim_threads=config["threads"],
+    message:
+        "one step's time of every variant of {wildcards.study}, alternated in one process"
+    script:
+        "../scripts/time_steps.py"
+
+
 rule analyse:
     input:
+        unpack(timing_input),
         states=analysed(RUN, "state.nc"),
         monitors=analysed(RUN, "monitors.nc"),
         benchmarks=analysed(BENCHMARK),

@@ -14,6 +14,7 @@ from sphcore.analysis.layout import (
     RUN,
     SIMULATIONS,
     STARTS_FROM,
+    STEP_TIMING,
     STUDY_OUTPUTS,
     Job,
     config_schema_path,
@@ -148,6 +149,11 @@ def analysed(template, name=""):
     """The files of every step of a study that the analysis reads: `name` in each run directory
     (template RUN), or each step's benchmark (template BENCHMARK)."""
     return lambda w: [os.path.join(fill(template, j), name) if name else fill(template, j) for j in jobs_of(w.study)]
+
+
+def timing_input(w):
+    """The analysis' step timing input ({"timing": path}) for a study with a `timing` block."""
+    return {"timing": STEP_TIMING.format(study=w.study)} if STUDIES[w.study].get("timing") else {}
 
 
 def all_targets():

@@ -7,5 +7,8 @@ sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 from sphcore.analysis.study import write_study  # noqa: E402
 
 sm = snakemake  # noqa: F821
-for row in write_study(sm.params.jobs, sm.params.study, dict(sm.output.items())):
+outputs = dict(sm.output.items())
+if "timing" in sm.input.keys():
+    outputs["timing"] = sm.input.timing
+for row in write_study(sm.params.jobs, sm.params.study, outputs):
     print(row)
