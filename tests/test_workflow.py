@@ -176,6 +176,7 @@ def test_tiny_convergence_study_end_to_end(tmp_path):
     cfg = tiny_convergence(tmp_path)
     r = smk(tmp_path, "--cores", "2", config=cfg)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert "alternated in one process [2 cores held]" in r.stdout + r.stderr  # nothing runs beside the timing
     extra = {
         "walls_poiseuille": [],
         "walls_hydrostatic": ["p_wall_error_0.5s", "gap_dp_0.5s", "p_wall_error_1s", "gap_dp_1s"],
@@ -214,6 +215,16 @@ def test_tiny_convergence_study_end_to_end(tmp_path):
     timing = list(csv.DictReader((tmp_path / "results" / "options_cost" / "step_timing.tsv").open(), delimiter="\t"))
     expected = [(dp, v, "3") for dp in ("0.06", "0.04") for v in ("baseline", "verlet")]
     assert [(t["dp"], t["variant"], t["rounds"]) for t in timing] == expected
+    # outside Snakemake the same table comes back from the timing; without it, a clear error
+    cli = [sys.executable, "-m", "sphcore", "analyse", str(tmp_path), "--config", str(cfg), "--study", "options_cost"]
+    r = subprocess.run(cli, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    again = list(csv.DictReader((tmp_path / "results" / "options_cost" / "options.tsv").open(), delimiter="\t"))
+    assert [a["timed_stepping_over_baseline"] for a in again] == [o["timed_stepping_over_baseline"] for o in options]
+    step_timing = tmp_path / "results" / "options_cost" / "step_timing.tsv"
+    step_timing.rename(step_timing.with_suffix(".away"))
+    r = subprocess.run(cli, capture_output=True, text=True)
+    assert r.returncode == 2 and "no step timing" in r.stderr and str(step_timing) in r.stderr, r.stderr
     # the start-up profile converges from L/10 to L/20 with either wall
     poiseuille = list(csv.DictReader((tmp_path / "results" / "walls_poiseuille" / "convergence.tsv").open(), delimiter="\t"))
     assert all(float(f["order"]) > 0 for f in poiseuille)

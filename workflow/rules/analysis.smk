@@ -17,12 +17,12 @@ rule time_steps:
         "logs/time_steps/{study}.log",
     # every core, so that no other job shares the machine while it times; numba uses the
     # simulations' own thread count
-    threads: workflow.cores
+    threads: machine_threads
     params:
         study=lambda w: STUDIES[w.study],
         sim_threads=config["threads"],
     message:
-        "one step's time of every variant of {wildcards.study}, alternated in one process"
+        "one step's time of every variant of {wildcards.study}, alternated in one process [{threads} cores held]"
     script:
         "../scripts/time_steps.py"
 

@@ -5,6 +5,7 @@ import os
 from functools import lru_cache
 from pathlib import Path
 
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from sphcore.analysis.layout import (
@@ -149,6 +150,17 @@ def analysed(template, name=""):
     """The files of every step of a study that the analysis reads: `name` in each run directory
     (template RUN), or each step's benchmark (template BENCHMARK)."""
     return lambda w: [os.path.join(fill(template, j), name) if name else fill(template, j) for j in jobs_of(w.study)]
+
+
+def machine_threads(w):
+    """Every core of a local run, so that no other job runs beside a timing job; on a cluster
+    (an allocation of its own) and without --cores (a dry run, --report) the simulations' threads."""
+    if workflow.local_exec:
+        try:
+            return workflow.cores
+        except WorkflowError:
+            pass
+    return config["threads"]
 
 
 def timing_input(w):
