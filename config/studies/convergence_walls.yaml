@@ -6,7 +6,7 @@
 #   - Poiseuille start-up (config/scenes/poiseuille_2d.yaml, L = 1 mm, L/10 .. L/80): the
 #     L2 error of u(y) against Morris et al. (1997), averaged over tau = 0.0225, 0.045, 0.1125,
 #     relative to u_max = F L^2 / (8 nu) = 1.25e-5 m/s;
-#   - still water (hydrostatic_tank_2d, narrowed to a 0.9 m square of water, H/10 .. H/40): the
+#   - still water (hydrostatic_tank_2d, narrowed to a 0.9 m square of water, coefsound 10, H/10 .. H/40): the
 #     first wall layer's pressure against rho0 g (H + dp/2) and the gap above it, after 1 s and
 #     10 s (the error shown: the pressure at 10 s);
 #   - the Colagrossi/Marrone dam break (dambreak_2d_colagrossi, H/10 .. H/40, to T = t sqrt(g/H)
@@ -50,6 +50,7 @@ studies:
       - "gauges[0].point=[0.45, 0.45]"
       - "gauges[1].point=[0.45, 0.0]"
       - "gauges[2].point=[0.45]"
+      - "fluid.coefsound=10"  # half the steps of the scene's 20: still water needs no more
       - "time.output_interval=0.5"
     reference: {kind: hydrostatic, H: 0.9, times: [1.0, 10.0], margin: 0.15}
     variants: *walls

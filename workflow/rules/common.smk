@@ -146,6 +146,13 @@ def job_resources():
     return {"mem_mb": pick(0), "runtime": pick(1)}
 
 
+def run_priority(w):
+    """A simulation's scheduling priority: its estimated particle steps in millions, so that the
+    longest runs start first and short ones fill in beside them (not a long run at the end
+    with one core idle)."""
+    return int(_estimate(job_of(w)).particle_steps // 1e6)
+
+
 def analysed(template, name=""):
     """The files of every step of a study that the analysis reads: `name` in each run directory
     (template RUN), or each step's benchmark (template BENCHMARK)."""

@@ -14,6 +14,7 @@ rule simulate:
         LOG,
     benchmark:
         BENCHMARK
+    priority: run_priority
     threads: config["threads"]
     resources:
         **job_resources(),
