@@ -75,13 +75,15 @@ def job_counts(stdout):
 def expected_jobs(cfg):
     """The jobs a study config asks for: per variant one coarse run, and per fine dp a direct run,
     plus (with the chain) initial conditions and a restart, and per level of a ladder its initial
-    conditions and its run (the runs are all `simulate` jobs); one analyse per study, one all."""
+    conditions and its run (the runs are all `simulate` jobs); one time_steps per study with a
+    `timing` block, one analyse per study, one all."""
     jobs = {"analyse": 0, "all": 1}
     for s in cfg["studies"].values():
         nv, nf, nl = max(1, len(s.get("variants", []))), len(s["fine"]["dp"]), len(s.get("ladder", []))
         chain = s.get("chain", True)
         runs = nv * (chain or nl > 0) + nv * nf + nv * nf * chain + nv * nl  # coarse, direct, restart, ladder
-        for rule, n in (("simulate", runs), ("initial_conditions", nv * nf * chain + nv * nl), ("analyse", 1)):
+        ics, timing = nv * nf * chain + nv * nl, int("timing" in s)
+        for rule, n in (("simulate", runs), ("initial_conditions", ics), ("time_steps", timing), ("analyse", 1)):
             if n:
                 jobs[rule] = jobs.get(rule, 0) + n
     jobs["total"] = sum(jobs.values())
