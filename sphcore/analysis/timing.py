@@ -5,8 +5,9 @@ a new order each round. A variant's ratio to the baseline is the median over the
 round time over the baseline's in the same round, so a slow spell of a shared machine, which
 lasts longer than a round, cancels.
 
-Timing runs from rest keeps them short and alike; a step's cost hardly depends on the flow
-(the neighbour counts of a WCSPH fluid stay within a few per cent of their start)."""
+Timing from rest keeps the runs short and alike. It leaves out how the flow changes a step's
+cost later (a splash thins the neighbour lists), for every variant alike; the runs' step counts,
+which options.tsv multiplies by, carry the rest."""
 
 import statistics
 import tempfile
