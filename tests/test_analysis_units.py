@@ -180,3 +180,25 @@ def test_job_resources():
     big = Estimate(particles=10240, steps=300000, particle_steps=10240 * 300000.0)
     assert job_resources(big, 2, spec) == (1020, 52)  # 3072 s = 51.2 min, rounded up
     assert job_resources(big, 2, spec, attempt=2) == (2040, 103)  # a retry doubles both
+
+
+def test_window_mean_gives_the_standard_error_of_a_correlated_signal():
+    from sphcore.analysis.errors import window_mean
+
+    # AR(1) noise x_k = phi x_(k-1) + e_k, sd(e) = 1: the variance of the mean of N records is
+    # 1 / ((1 - phi)^2 N) for N much longer than the correlation (1 / (1 - phi) = 4 records)
+    rng = np.random.default_rng(7)
+    phi, n, dt = 0.75, 40000, 0.01
+    x = np.zeros(n)
+    e = rng.standard_normal(n)
+    for k in range(1, n):
+        x[k] = phi * x[k - 1] + e[k]
+    t = np.arange(n) * dt
+    mean, se, batches = window_mean(t, 3.0 + x, 0.0, t[-1], batch=8.0)  # 800 records a batch
+    assert batches == 49  # 399.99 s hold 49 whole batches of 8 s; the last 7.99 s are dropped
+    expected = 1.0 / ((1 - phi) * math.sqrt(49 * 800))
+    assert abs(se / expected - 1) < 0.3, (se, expected)  # a batch-means estimate from 49 batches: +-10% sd
+    assert abs(mean - 3.0) < 4 * expected
+    naive = x.std() / math.sqrt(n)
+    assert se > 2.0 * naive  # sd / sqrt(N) understates it by sqrt((1 + phi) / (1 - phi)) = 2.6
+    assert math.isnan(window_mean(t, x, 0.0, 5.0, batch=8.0)[1])  # no whole batch

@@ -6,20 +6,24 @@ rho0 = 1000 kg/m^3 is 117.52 Pa."""
 
 import pytest
 
+from sphcore.analysis.errors import window_mean
+
 from .conftest import run_scene
 
 RHO0, U, D = 1000.0, 0.2, 0.1
 
 
-def coefficients(mon, t0=4.5, t1=7.0):
-    """Mean C_D, its standard deviation, mean C_L and mean delta p / rho0 over t0..t1 [s]."""
+def coefficients(mon, t0, t1):
+    """Mean C_D, its standard deviation, mean C_L with the standard error of that mean (batch
+    means over 1 s batches: the lift's records are not independent, the channel's transverse
+    acoustic mode c0 / 2H = 6 Hz spans several) and mean delta p / rho0 over t0..t1 [s]."""
     t = mon.time.values
     w = (t >= t0) & (t <= t1)
     q = 0.5 * RHO0 * U**2 * D  # [N/m]
     cd = mon.drag_x.values[w] / q
-    cl = mon.drag_y.values[w] / q
+    cl, cl_se, _ = window_mean(t, mon.drag_y.values / q, t0, t1, batch=1.0)
     dp = (mon.p_front.values[w] - mon.p_back.values[w]) / RHO0
-    return float(cd.mean()), float(cd.std()), float(cl.mean()), float(dp.mean())
+    return float(cd.mean()), float(cd.std()), cl, cl_se, float(dp.mean())
 
 
 @pytest.mark.slow
@@ -28,11 +32,13 @@ def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path):
     # last 6 s are averaged: the channel's quarter-wave acoustic mode (4 L / c0 = 1.8 s) and a slow
     # drift of the lift leave 1 s means of C_D within +-0.06 and of C_L within -0.04..0.17
     summary, _, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d", ["time.tmax=14.0", "steady.min_time=14.0"])
-    cd, sd, cl, dp = coefficients(mon, 8.0, 14.0)
-    print(f"Schafer-Turek D/dp = 20 over 8..14 s: C_D {cd:.3f} +- {sd:.3f}, C_L {cl:.4f}, delta p {dp:.4f}")
-    # measured: C_D 5.802 +- 0.252 (+4.0%), delta p 0.1128 (-4.0%), C_L 0.066
+    cd, sd, cl, cl_se, dp = coefficients(mon, 8.0, 14.0)
+    print(f"Schafer-Turek D/dp = 20 over 8..14 s: C_D {cd:.3f} +- {sd:.3f}, C_L {cl:.4f} +- {cl_se:.4f}, delta p {dp:.4f}")
+    # measured: C_D 5.802 +- 0.252 (+4.0%), delta p 0.1128 (-4.0%), C_L 0.066 +- 0.028
     assert abs(cd / 5.5795 - 1) < 0.05
     assert abs(dp / 0.11752 - 1) < 0.10
     assert not any(summary.excluded.values())
+    # the lift gate 0..0.05: failed when the whole 3-standard-error band lies outside it
+    assert cl - 3 * cl_se <= 0.05 and cl + 3 * cl_se >= 0.0, (cl, cl_se)
     if not 0.0 <= cl <= 0.05:
-        pytest.xfail(f"C_L {cl:.4f} outside the gate 0..0.05 (reference 0.0106): its 1 s means wander by +-0.1")
+        pytest.xfail(f"C_L {cl:.4f} +- {cl_se:.4f} (standard error) is outside the gate 0..0.05 but within its noise (reference 0.0106)")

@@ -8,7 +8,8 @@
 - the Colagrossi/Marrone dam break: the front at fixed times T = t sqrt(g/H) against a
   H/400 WCSPH reference, and the wall pressure at P1 (its mean over T = 4..5 and the impact time)
   against the same reference and De Courcy et al. (2024);
-- sloshing: the free-oscillation period against linear theory.
+- sloshing: the free-oscillation period against linear theory;
+- any steady monitor: its mean over a window and the standard error of that mean (batch means).
 
 Every function takes plain arrays (or a state dataset's arrays) and returns plain floats.
 """
@@ -134,6 +135,26 @@ def oscillation_period(t, signal):
         return math.nan
     crossings = t[k] - s[k] * (t[k + 1] - t[k]) / (s[k + 1] - s[k])
     return float(np.median(np.diff(crossings)))
+
+
+def window_mean(t, x, t0, t1, batch):
+    """(mean, standard error of the mean, batches) of a monitor x over t0 <= t <= t1 [s].
+
+    The window is cut into whole batches of `batch` seconds (a part left over at the end is
+    dropped); the mean is that of the records in them and its standard error is
+    sd(batch means) / sqrt(batches) (Flyvbjerg & Petersen 1989), right once a batch is much
+    longer than the signal's correlation time. A run's output records are not independent
+    samples (an acoustic mode spans several), so sd(records) / sqrt(records) would understate
+    the error. NaN error with fewer than two batches."""
+    t, x = np.asarray(t, dtype=float), np.asarray(x, dtype=float)
+    n = int(math.floor((t1 - t0) / batch + 1e-9))
+    k = np.floor((t - t0) / batch + 1e-9).astype(int)
+    inside = (t >= t0) & (t <= t1) & (k >= 0) & (k < n)
+    means = np.array([x[inside & (k == b)].mean() for b in range(n) if (inside & (k == b)).any()])
+    if means.size == 0:
+        return math.nan, math.nan, 0
+    se = float(means.std(ddof=1) / math.sqrt(means.size)) if means.size > 1 else math.nan
+    return float(x[inside].mean()), se, int(means.size)
 
 
 def sloshing_period(L, h, mode=1, g=9.81):
