@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from ..io import finish, part_name
 from . import errors, plots
 from .layout import BENCHMARK, REMAPS, RUN, fill
 from .references import MEASURES
@@ -26,9 +27,7 @@ def benchmark_seconds(path):
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no benchmark of this step (the workflow writes one per job; rerun the job to measure its cost)")
-    with path.open() as f:
-        row = next(csv.DictReader(f, delimiter="\t"))
-    return float(row["s"])
+    return float(read_tsv(path)[0]["s"])
 
 
 def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quantity=None):
@@ -67,14 +66,16 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
 
 
 def write_tsv(path, rows):
-    """Rows (dicts) as a tab-separated table with the union of their keys."""
+    """Rows (dicts) as a tab-separated table with the union of their keys, written under a
+    temporary name and renamed once complete."""
     keys = []
     for r in rows:
         keys += [k for k in r if k not in keys]
-    with open(path, "w", newline="") as f:
+    with open(part_name(path), "w", newline="") as f:
         w = csv.DictWriter(f, keys, delimiter="\t", restval="")
         w.writeheader()
         w.writerows(rows)
+    finish(path)
 
 
 def time_within(t, v, target, tol):
