@@ -15,8 +15,8 @@ RHO0, U, D = 1000.0, 0.2, 0.1
 
 def coefficients(mon, t0, t1):
     """Mean C_D, its standard deviation, mean C_L with the standard error of that mean (batch
-    means over 1 s batches: the lift's records are not independent, the channel's transverse
-    acoustic mode c0 / 2H = 6 Hz spans several) and mean delta p / rho0 over t0..t1 [s]."""
+    means over 1 s batches, which hold whatever correlation the records have) and mean
+    delta p / rho0 over t0..t1 [s]."""
     t = mon.time.values
     w = (t >= t0) & (t <= t1)
     q = 0.5 * RHO0 * U**2 * D  # [N/m]
