@@ -150,7 +150,8 @@ def window_mean(t, x, t0, t1, batch):
     n = int(math.floor((t1 - t0) / batch + 1e-9))
     k = np.floor((t - t0) / batch + 1e-9).astype(int)
     inside = (t >= t0) & (t <= t1) & (k >= 0) & (k < n)
-    means = np.array([x[inside & (k == b)].mean() for b in range(n) if (inside & (k == b)).any()])
+    counts = np.bincount(k[inside], minlength=n)
+    means = np.bincount(k[inside], x[inside], n)[counts > 0] / counts[counts > 0]
     if means.size == 0:
         return math.nan, math.nan, 0
     se = float(means.std(ddof=1) / math.sqrt(means.size)) if means.size > 1 else math.nan
