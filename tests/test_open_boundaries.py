@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import yaml
 
+from sphcore.analysis.errors import window_mean
 from sphcore.errors import SceneError
 from sphcore.model import fresh_state
 from sphcore.openbc.zones import buffer_points
@@ -49,6 +50,11 @@ PLUG = {
     "time": {"tmax": 0.1, "output_interval": 0.01},
 }
 
+
+# The plug channel's inlet velocity reversing: u = U cos(2 pi t / T_REV) over two periods.
+T_REV = 0.4
+_t = np.linspace(0.0, 2 * T_REV, 81)
+REVERSING = {"mode": "series", "series": {"time": _t.tolist(), "value": (U * np.cos(2 * np.pi * _t / T_REV)).tolist()}}
 
 # A layer of water 0.1 m deep at rest on a DBC bed, between an inlet that imposes a discharge
 # under a calculated level and an outlet at a fixed level (the subcritical pair).
@@ -160,6 +166,19 @@ def counts(st):
     return int((act & (zone < 0)).sum()), int(act.sum())
 
 
+def advance_and_balance(s):
+    """One step of stepper s, asserting its zones' bookkeeping: created - removed = change in
+    particles, crossed in - out = change in fluid, exactly. Returns the fluid count after it."""
+    c0 = s.open.counts.copy()
+    f0, a0 = counts(s.state)
+    s.advance()
+    f1, a1 = counts(s.state)
+    dc = s.open.counts - c0
+    assert a1 - a0 == dc[:, 2].sum() - dc[:, 3].sum()
+    assert f1 - f0 == dc[:, 0].sum() - dc[:, 1].sum()
+    return f1
+
+
 def test_bookkeeping_holds_every_step():
     sc = plug()
     st = fresh_state(sc)
@@ -168,14 +187,7 @@ def test_bookkeeping_holds_every_step():
     mass = 1000.0 * sc.dp**2
     fluid0, active0 = counts(st)
     for _ in range(300):
-        c0 = ob.counts.copy()
-        f0, a0 = counts(st)
-        s.advance()
-        f1, a1 = counts(st)
-        dc = ob.counts - c0
-        # created - removed = change in particles, crossed in - out = change in fluid, exactly
-        assert a1 - a0 == dc[:, 2].sum() - dc[:, 3].sum()
-        assert f1 - f0 == dc[:, 0].sum() - dc[:, 1].sum()
+        advance_and_balance(s)
     assert (st.status <= 5).all() and not np.isin(st.status, (1, 2, 3)).any()
     created = ob.counts[0, 2]
     assert np.all(st.mass[st.aux["serial"] >= len(st)] == mass)
@@ -188,6 +200,58 @@ def test_bookkeeping_holds_every_step():
     # the fluid stays a plug: nothing but the zones acts on it
     fl = (st.status == 0) & (st.aux["zone"] < 0)
     np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
+
+
+def test_a_reversing_inlet_drives_the_fluid_back_and_forth():
+    # Pulling the 0.3 m column back takes rho L du/dt = 1000 x 0.3 x 7.85 = 2.4 kPa below the
+    # outlet's pressure: with the outlet at 0 Pa the fluid near the inlet goes into tension, parts
+    # from the buffer and coasts on (measured: u stays at 0.4 m/s and the inlet's buffer empties).
+    # A background pressure of 5 kPa keeps it in compression.
+    p0 = 5000.0
+    outlet_p = {"mode": "fixed", "pressure": p0}
+    sc = plug(**{"open_boundaries.zones[0].velocity": REVERSING, "open_boundaries.zones[1].density": outlet_p, "initial.pressure": p0})
+    assert sc.zones[0].entering == "convert"  # auto: the zone flows out too
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    ob = s.open
+    rows = round(0.1 / sc.dp)
+    fluid0, _ = counts(st)
+    t, u, passed, least = [], [], [], rows * sc.zones[0].layers
+    while s.t < 2 * T_REV:
+        f1 = advance_and_balance(s)
+        fl = (st.status == 0) & (st.aux["zone"] < 0)
+        t.append(s.t)
+        u.append(st.vel[fl, 0].mean())
+        passed.append(ob.counts[0, 0] - ob.counts[0, 1])  # crossed in less converted at the inlet
+        for z in range(2):
+            least = min(least, int(((st.status == 0) & (st.aux["zone"] == z)).sum()))
+        assert abs(f1 - fluid0) <= 2 * rows, (s.t, f1)
+    t, u, passed = map(np.asarray, (t, u, passed))
+    # the volume through the inlet follows the series' integral, within one particle per row
+    expect = U * T_REV / (2 * np.pi) * np.sin(2 * np.pi * t / T_REV) * 0.1 / sc.dp**2
+    lag = np.max(np.abs(passed - expect))
+    # The fluid follows the inlet as a compressible column does: velocity U cos(w t) imposed at
+    # x = 0 and the pressure held at x = L give u(x) = U cos(k (L - x)) / cos(k L) cos(w t),
+    # k = w / c, whose mean over the column is U tan(k L) / (k L) in phase with the inlet; c is
+    # the speed of sound at the background density, c0 (rho / rho0)^((gamma - 1) / 2) for Tait.
+    rho_b = 1000.0 * (1 + p0 * 7 / (1000.0 * 10.0**2)) ** (1 / 7)
+    kL = 2 * np.pi / T_REV * 0.3 / (10.0 * (rho_b / 1000.0) ** 3)
+    column = np.tan(kL) / kL  # 1.062 (incompressible: 1)
+    late = t >= T_REV  # u = A cos(w t - phi) + c fitted over the second period
+    w = 2 * np.pi / T_REV
+    M = np.column_stack([np.cos(w * t[late]), np.sin(w * t[late]), np.ones(late.sum())])
+    a, b, c = np.linalg.lstsq(M, u[late], rcond=None)[0]
+    amp, phi = np.hypot(a, b), np.arctan2(b, a)
+    print(
+        f"reversing inlet: volume through it within {lag:.1f} particles of the series' integral, "
+        f"u = {amp / U:.4f} U cos(w t - {phi:.4f}) {c / U:+.4f} U against the column's {column:.4f} U, "
+        f"least buffer {least} of {rows * sc.zones[0].layers}"
+    )
+    assert lag <= rows
+    # measured: A = 1.084 U (+2.1%; the three periods of a longer run read +1.2, +2.1, +0.8%:
+    # the column's own mode, 4 L / c = 0.11 s, rings on), phi = 0.007
+    assert abs(amp / U / column - 1) < 0.04 and abs(phi) < 0.05 and abs(c) < 0.02 * U
+    assert least >= rows * (sc.zones[0].layers - 1)  # the buffers stay full within a row
 
 
 def test_capacity_exhausted_is_an_error():
@@ -225,6 +289,11 @@ def test_resume_is_bit_identical_with_zones(tmp_path, base):
         ({"open_boundaries.zones[1].density": {"mode": "hydrostatic"}}, "open_boundaries.zones[1].density.mode"),
         ({"open_boundaries.zones[1].mk": 5}, "open_boundaries.zones[1].mk"),
         ({"open_boundaries.zones[0].velocity": {"mode": "profile"}}, "open_boundaries.zones[0].velocity.profile"),
+        ({"open_boundaries.zones[1].entering_fluid": "remove"}, "open_boundaries.zones[1].entering_fluid"),
+        (
+            {"open_boundaries.zones[0].velocity": REVERSING, "open_boundaries.zones[0].entering_fluid": "keep"},
+            "open_boundaries.zones[0].entering_fluid",
+        ),
     ],
 )
 def test_bad_zones_are_refused_naming_the_key(changes, key, tmp_path):
@@ -318,7 +387,9 @@ def test_buffers_on_a_wall_and_walls_short_of_the_back_are_refused():
 
 def poiseuille_figures(state, t_from, H=0.1, U=0.1):
     """(L2 error of the time-averaged u(y) over 0.2 < x < 0.3 against the parabola, relative to
-    U; mean dp/dx [Pa/m] of a line fitted to p over 0.1 < x < 0.4) over the snapshots from t_from."""
+    U; mean dp/dx [Pa/m] of a line fitted to p over 0.1 < x < 0.4; the time-averaged u(y) in
+    H/20 bins [m/s]; the standard error of that dp/dx over 1 s batches [Pa/m]) over the snapshots
+    from t_from."""
     ks = np.flatnonzero(state.time.values >= t_from)
     nb = int(round(H / 0.005))
     ub, grads = np.zeros(nb), []
@@ -331,14 +402,16 @@ def poiseuille_figures(state, t_from, H=0.1, U=0.1):
         c = fl & (pos[:, 0] > 0.1) & (pos[:, 0] < 0.4)
         grads.append(np.polyfit(pos[c, 0], p[c], 1)[0])
     y = (np.arange(nb) + 0.5) * H / nb
-    return float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U), float(np.mean(grads)), ub
+    t = state.time.values[ks]
+    _, se, _ = window_mean(t, np.asarray(grads), t[0], t[-1] + 1e-9, 1.0)
+    return float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U), float(np.mean(grads)), ub, se
 
 
 def test_poiseuille_through_open_ends(tmp_path):
     from .conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=3.0"])
-    err, grad, _ = poiseuille_figures(st, 2.0)
+    err, grad, _, _ = poiseuille_figures(st, 2.0)
     # measured at dp = H/20, t = 2..3 s: 1.01 % and -79.9 Pa/m (gates: 2 %, 5 % of
     # G = 8 rho0 nu U / H^2 = 80 Pa/m); over 2..4 s:
     # 0.90 % and -80.5 Pa/m, over 2..10 s (the slow test) 0.83 % and -81.2 Pa/m
@@ -378,7 +451,7 @@ def test_poiseuille_open_over_a_flow_through(tmp_path):
     from .conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=10.0", "steady.min_time=10.0"])
-    err, grad, _ = poiseuille_figures(st, 2.0)
+    err, grad, _, _ = poiseuille_figures(st, 2.0)
     t = mon.time.values
     late = t >= 2.0  # 8 s after the ramp: more than a flow-through (L / U_mean = 7.5 s)
     ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
@@ -401,22 +474,23 @@ def test_poiseuille_open_matches_the_periodic_body_force_run(tmp_path):
     # pair up (spacings 1.12 and 0.89 dp, the first row 0.40 dp from the wall) and it runs 4%
     # faster than the lattice solution (sphcore.analysis.lattice); at 1.2 its rows stay put and
     # its centre speed is within 0.13% of the lattice's
-    _, st, _ = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=4.0", "sph.coefh=1.2"])
-    _, _, u_open = poiseuille_figures(st, 2.0)
+    _, st, _ = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=10.0", "steady.min_time=10.0", "sph.coefh=1.2"])
+    # the open run's gradient rings with the channel's quarter-wave mode (4 L / c0 = 0.67 s;
+    # snapshots from -61 to -101 Pa/m): over 2..4 s it reads -80.2 +- 3.2 Pa/m, so the mean is
+    # taken over 4..10 s
+    _, grad, u_open, se = poiseuille_figures(st, 4.0)
     Run(periodic_twin(coefh=1.2), tmp_path / "twin").run()
     twin = xr.open_dataset(tmp_path / "twin" / "state.nc")
-    _, _, u_twin = poiseuille_figures(twin.assign(zone=xr.full_like(twin.status, -1)), 6.0)
-    diff = float(np.sqrt(np.mean((u_open - u_twin) ** 2)) / 0.1)
-    flux = float(u_open.mean() / u_twin.mean())
-    shape = float(np.sqrt(np.mean((u_open - flux * u_twin) ** 2)) / 0.1)
-    print(f"open - periodic: {diff:.4f} U; flux ratio {flux:.4f}; at equal flux {shape:.4f} U")
-    # measured: 0.0157 U apart, flux ratio 1.0214, 0.0014 U at equal flux. The open ends add
-    # nothing to the developed profile's shape; what differs is the flux a pressure gradient of G
-    # drives against the flux the body force G drives (the open run holds the parabola's flux at
-    # dp/dx = -80.2 Pa/m, the periodic one carries 2.7% less at 80 Pa/m)
-    assert shape < 0.01, shape
-    if diff >= 0.01:
-        pytest.xfail(f"open and periodic runs {diff:.4f} U apart at the same G (gate 0.01): their fluxes differ by {flux - 1:+.2%}")
+    _, _, u_twin, _ = poiseuille_figures(twin.assign(zone=xr.full_like(twin.status, -1)), 6.0)
+    # developed creeping flow is linear in its forcing: the periodic run at G = 80 Pa/m, scaled to
+    # the open run's gradient, is the periodic run at the open run's G
+    u_same_g = u_twin * grad / -80.0
+    diff = float(np.sqrt(np.mean((u_open - u_same_g) ** 2)) / 0.1)
+    flux = float(u_open.mean() / u_same_g.mean())
+    print(f"open over 4..10 s: dp/dx {grad:.2f} +- {se:.2f} Pa/m; against the periodic run at that G: {diff:.4f} U, flux ratio {flux:.4f}")
+    # measured (snapshots 0.1 s apart): -82.24 +- 0.45 Pa/m; 0.0034 U, flux ratio 0.9966 (unscaled,
+    # at 80 Pa/m: 0.017 U). The gradient's standard error, 0.5%, carries into diff as about 0.004 U
+    assert diff < 0.01, diff
 
 
 @pytest.mark.slow

@@ -206,9 +206,17 @@ def zones_of(raw: dict, src) -> list[Zone]:
         zone = Zone(
             i, z["name"], z["mk"], key, axis, sign, plane, lo, hi, layers, depth, vel, den, surf, refill, entering, series, level_series
         )
+        r = zone.u_range()
         if zone.entering == "auto":
-            r = zone.u_range()
             zone.entering = "remove" if r is not None and r[0] >= 0.0 and r[1] > 0.0 else "convert"
+        elif zone.entering != "convert" and (r is None or r[0] < 0.0):
+            # fluid that leaves through the zone must become buffer: removed at the opening it
+            # would take the buffer's supply with it, left alone it would pile into the buffer
+            # (DualSPHysics refuses the same for outlet and reverse zones)
+            how = "its velocity is extrapolated" if r is None else f"its imposed velocity reaches {r[0]:g} (outward)"
+            raise SceneError(
+                src, f"{key}.entering_fluid", f"{zone.entering!r} on a zone that fluid can leave through ({how}): use convert or auto"
+            )
         out.append(zone)
     return out
 
@@ -351,9 +359,12 @@ def add_zones(zones, scene, pos, vel, kind, mk, capacity=None, t=0.0) -> Pool:
     V = [vel[keep]]
     K, M, Z, S, slots = [kind[keep]], [mk[keep]], [np.full(keep.sum(), -1, np.int32)], [np.zeros(keep.sum(), np.int32)], []
     start = int(keep.sum())
+    # where an imposed velocity flows out somewhere, the flow may come in through the zones
+    # whose velocity is extrapolated
+    outward = any(r is not None and r[0] < 0.0 for r in (z.u_range() for z in zones))
     for z, b in zip(zones, bufs):
         r = z.u_range()
-        inflow = r is not None and r[1] > 0.0  # an outlet spawns only when its buffer crosses back in
+        inflow = r[1] > 0.0 if r is not None else outward  # an outlet spawns only when its buffer crosses back in
         # an inlet's particles replace the initial fluid: room for all of it, a quarter more (the
         # domain may fill up), and its buffer twice over
         cap = capacity if capacity is not None else 2 * len(b) + (int(SLOT_MARGIN * nfluid) if inflow else 0)

@@ -280,7 +280,7 @@ properties:
     additionalProperties: false
     properties:
       extrapolation: {description: "how extrapolated values are taken from the fluid at the buffer's ghost node (mirrored across the opening): shepard (zeroth order, DualSPHysics' default) | first_order (the corrected interpolation of mDBC where its matrix allows, else Shepard)", enum: [shepard, first_order], default: shepard}
-      capacity: {description: "particle slots per zone (null: twice its buffer particles, plus 1.25 times the initial fluid count for a zone with an inflow); every particle a zone creates takes one of its slots, freed when that particle leaves the run", type: [integer, "null"], minimum: 1, default: null}
+      capacity: {description: "particle slots per zone (null: twice its buffer particles, plus 1.25 times the initial fluid count for a zone with an inflow, and for an extrapolated one where another zone's imposed velocity flows out); every particle a zone creates takes one of its slots, freed when that particle leaves the run", type: [integer, "null"], minimum: 1, default: null}
       time_origin: {description: "added to the run's time in time series [s] (null: 0, or the source time of an initial condition from another run)", type: [number, "null"], default: null}
       zones:
         description: the zones, each with a distinct name and mk
