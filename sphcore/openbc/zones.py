@@ -213,7 +213,7 @@ def zones_of(raw: dict, src) -> list[Zone]:
             # fluid that leaves through the zone must become buffer: removed at the opening it
             # would take the buffer's supply with it, left alone it would pile into the buffer
             # (DualSPHysics refuses the same for outlet and reverse zones)
-            how = "its velocity is extrapolated" if r is None else f"its imposed velocity reaches {r[0]:g} (outward)"
+            how = "its velocity is extrapolated" if r is None else f"its imposed {zone.velocity['mode']} reaches {r[0]:g}, outward"
             raise SceneError(
                 src, f"{key}.entering_fluid", f"{zone.entering!r} on a zone that fluid can leave through ({how}): use convert or auto"
             )
