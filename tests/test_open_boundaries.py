@@ -12,6 +12,7 @@ from sphcore.analysis.errors import window_mean
 from sphcore.errors import SceneError
 from sphcore.model import fresh_state
 from sphcore.openbc.zones import buffer_points
+from sphcore.physics.eos import density_of
 from sphcore.scene import load_scene, scene_from_dict
 from sphcore.solver import Run
 from sphcore.stepper import make_stepper
@@ -234,8 +235,9 @@ def test_a_reversing_inlet_drives_the_fluid_back_and_forth():
     # x = 0 and the pressure held at x = L give u(x) = U cos(k (L - x)) / cos(k L) cos(w t),
     # k = w / c, whose mean over the column is U tan(k L) / (k L) in phase with the inlet; c is
     # the speed of sound at the background density, c0 (rho / rho0)^((gamma - 1) / 2) for Tait.
-    rho_b = 1000.0 * (1 + p0 * 7 / (1000.0 * 10.0**2)) ** (1 / 7)
-    kL = 2 * np.pi / T_REV * 0.3 / (10.0 * (rho_b / 1000.0) ** 3)
+    eos = s.model.eos  # c^2 = dp/drho = B gamma rho^(gamma - 1) / rho0^gamma
+    c_b = np.sqrt(eos.B * eos.gamma / eos.rho0 * (density_of(eos, p0) / eos.rho0) ** (eos.gamma - 1))
+    kL = 2 * np.pi / T_REV * 0.3 / c_b
     column = np.tan(kL) / kL  # 1.062 (incompressible: 1)
     late = t >= T_REV  # u = A cos(w t - phi) + c fitted over the second period
     w = 2 * np.pi / T_REV

@@ -116,6 +116,12 @@ class Zone:
             vals.append(0.0)
         return min(vals), max(vals)
 
+    def can_leave(self) -> bool:
+        """Whether fluid can leave the domain through this zone: its velocity is extrapolated,
+        or its imposed velocity is outward somewhere."""
+        r = self.u_range()
+        return r is None or r[0] < 0.0
+
 
 def _series_of(s, key, src, what):
     """The series (time (K,), value (K,)) of a mapping {time, value} or {file}; `what` names the
@@ -208,8 +214,8 @@ def zones_of(raw: dict, src) -> list[Zone]:
         )
         r = zone.u_range()
         if zone.entering == "auto":
-            zone.entering = "remove" if r is not None and r[0] >= 0.0 and r[1] > 0.0 else "convert"
-        elif zone.entering != "convert" and (r is None or r[0] < 0.0):
+            zone.entering = "remove" if not zone.can_leave() and r[1] > 0.0 else "convert"
+        elif zone.entering != "convert" and zone.can_leave():
             # fluid that leaves through the zone must become buffer: removed at the opening it
             # would take the buffer's supply with it, left alone it would pile into the buffer
             # (DualSPHysics refuses the same for outlet and reverse zones)
@@ -361,9 +367,9 @@ def add_zones(zones, scene, pos, vel, kind, mk, capacity=None, t=0.0) -> Pool:
     start = int(keep.sum())
     # where an imposed velocity flows out somewhere, the flow may come in through the zones
     # whose velocity is extrapolated
-    outward = any(r is not None and r[0] < 0.0 for r in (z.u_range() for z in zones))
-    for z, b in zip(zones, bufs):
-        r = z.u_range()
+    ranges = [z.u_range() for z in zones]
+    outward = any(r is not None and r[0] < 0.0 for r in ranges)
+    for z, b, r in zip(zones, bufs, ranges):
         inflow = r[1] > 0.0 if r is not None else outward  # an outlet spawns only when its buffer crosses back in
         # an inlet's particles replace the initial fluid: room for all of it, a quarter more (the
         # domain may fill up), and its buffer twice over
