@@ -2,7 +2,7 @@
 steady flow past a cylinder at Re = 20 between no-slip plates, with a parabolic inlet and a
 pressure outlet. Reference values (the benchmark's, rho = 1, U = 0.2 m/s mean, D = 0.1 m):
 C_D = 5.5795, C_L = 0.010619, delta p = p(0.15, 0.2) - p(0.25, 0.2) = 0.11752 Pa, which for
-rho0 = 1000 kg/m^3 is 117.52 Pa."""
+rho = 1000 kg/m^3 is 117.52 Pa; the coefficients here take the fluid's own density."""
 
 import pytest
 
@@ -10,19 +10,23 @@ from sphcore.analysis.errors import window_mean
 
 from .conftest import run_scene
 
-RHO0, U, D = 1000.0, 0.2, 0.1
+U, D = 0.2, 0.1
 
 
 def coefficients(mon, t0, t1):
     """Mean C_D, its standard deviation, mean C_L with the standard error of that mean (batch
     means over 1 s batches, which hold whatever correlation the records have) and mean
-    delta p / rho0 over t0..t1 [s]."""
+    delta p / rho over t0..t1 [s], with rho the fluid's mean density over the window. The
+    forces scale with the density the fluid has (pressure and viscous stress alike), and the
+    scene's 200 Pa background holds it 0.87% above rho0 = 1000 kg/m^3 at every dp
+    (1008.65..1008.79 over 8..14 s at D/dp = 10, 20 and 40)."""
     t = mon.time.values
     w = (t >= t0) & (t <= t1)
-    q = 0.5 * RHO0 * U**2 * D  # [N/m]
+    rho = float(mon.mean_density.values[w].mean())
+    q = 0.5 * rho * U**2 * D  # [N/m]
     cd = mon.drag_x.values[w] / q
     cl, cl_se, _ = window_mean(t, mon.drag_y.values / q, t0, t1, batch=1.0)
-    dp = (mon.p_front.values[w] - mon.p_back.values[w]) / RHO0
+    dp = (mon.p_front.values[w] - mon.p_back.values[w]) / rho
     return float(cd.mean()), float(cd.std()), cl, cl_se, float(dp.mean())
 
 
@@ -34,7 +38,8 @@ def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path):
     summary, _, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d", ["time.tmax=14.0", "steady.min_time=14.0"])
     cd, sd, cl, cl_se, dp = coefficients(mon, 8.0, 14.0)
     print(f"Schafer-Turek D/dp = 20 over 8..14 s: C_D {cd:.3f} +- {sd:.3f}, C_L {cl:.4f} +- {cl_se:.4f}, delta p {dp:.4f}")
-    # measured: C_D 5.802 +- 0.252 (+4.0%), delta p 0.1128 (-4.0%), C_L 0.066 +- 0.028
+    # measured: C_D 5.752 +- 0.250 (+3.1%), delta p 0.1118 (-4.9%), C_L 0.065 +- 0.028 (by rho0 = 1000:
+    # C_D 5.802, +4.0%)
     assert abs(cd / 5.5795 - 1) < 0.05
     assert abs(dp / 0.11752 - 1) < 0.10
     assert not any(summary.excluded.values())
