@@ -103,6 +103,8 @@ def check(d: dict, src):
             raise SceneError(src, f"{key}.layers", "layers are for boundary shapes")
         if s.get("layers") is None and s.get("role") == "boundary":
             s["layers"] = int(math.ceil(2 * h / dp - 1e-9))
+        if s.get("conformal") and s.get("role") != "boundary":
+            raise SceneError(src, f"{key}.conformal", "conformal is for boundary polygons (a fluid polygon fills the lattice)")
         if s.get("inside") and s.get("role") != "boundary":
             raise SceneError(src, f"{key}.inside", "inside is for boundary circles, cylinders and meshes")
     names = set()

@@ -104,3 +104,59 @@ def test_polygon_layers_and_fill():
     x, y = shell[:, 0], shell[:, 1]
     dist = np.minimum(np.minimum(x, y), (2 - x - y) / np.sqrt(2))
     assert dist.min() >= 0.025 - 1e-12 and dist.max() < 0.125
+
+
+def test_conformal_polygon_layers_follow_the_outline():
+    # the same triangle drawn along its outline: layer k lies (k + 1/2) dp inside every edge, and
+    # its length is the inward offset's, a similar triangle scaled by (r - delta) / r about the
+    # incentre (inradius r = 2 - sqrt 2): round(length / dp) points, less at most one per corner
+    # where two would sit nearer than 3/4 dp
+    tri, dp = np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]), 0.05
+    pts = shapes.polygon(tri, dp, "boundary", layers=2, conformal=True)
+    d = shapes.distance_to_edges(pts[:, 0], pts[:, 1], tri[:, 0], tri[:, 1]) / dp
+    r, perimeter = 2 - math.sqrt(2), 4 + 2 * math.sqrt(2)
+    for k in (0, 1):
+        on = np.abs(d - (k + 0.5)) < 1e-9
+        expected = round(perimeter * (r - (k + 0.5) * dp) / r / dp)  # 131 and 119
+        assert expected - 3 <= on.sum() <= expected, (k, on.sum(), expected)
+    assert (np.abs(d - 0.5) < 1e-9).sum() + (np.abs(d - 1.5) < 1e-9).sum() == len(pts)
+    gap = np.sqrt(((pts[:, None, :2] - pts[None, :, :2]) ** 2).sum(-1)) + np.eye(len(pts))
+    assert gap.min() >= 0.75 * dp
+
+
+def test_conformal_layers_leave_no_staircase_under_a_slope():
+    # a bed with a triangular bump: on the lattice the outer layer sinks up to 2.5 dp below the
+    # slopes (the staircase); drawn along the outline it lies dp/2 below them everywhere (within
+    # the arcs' sampling round the reflex feet of the bump, dp / 4000), and mDBC gives every
+    # outer particle d = dp/2
+    bed = [[0, 0], [0.5, 0], [1.0, 0.37], [1.5, 0], [2, 0], [2, -0.3], [0, -0.3]]
+    v = np.array(bed, float)
+    lattice = shapes.polygon(v, 0.05, "boundary", layers=2)
+    assert shapes.distance_to_edges(lattice[:, 0], lattice[:, 1], v[:, 0], v[:, 1]).max() > 2.4 * 0.05
+    d = dict(
+        TANK,
+        geometry=[
+            {"type": "box", "role": "boundary", "min": [0, 0], "max": [2, 2], "hollow": True, "faces": ["xmin", "xmax"], "layers": 2},
+            {"type": "polygon", "role": "boundary", "vertices": bed, "conformal": True, "layers": 2},
+            {"type": "fillbox", "seed": [0.3, 1.5], "min": [0, 0], "max": [2, 2]},
+        ],
+    )
+    scene = scene_from_dict(d)
+    parts = build_particles(scene)
+    bed_pts = parts.pos[parts.shape == 1]
+    dist = shapes.distance_to_edges(bed_pts[:, 0], bed_pts[:, 1], v[:, 0], v[:, 1]) / 0.1
+    layer = np.round(dist - 0.5)
+    assert set(layer) == {0.0, 1.0} and np.allclose(dist, layer + 0.5, atol=1 / 4000)
+    fluid = parts.pos[parts.kind == 0]
+    assert not shapes.inside_polygon(fluid[:, 0], fluid[:, 1], v[:, 0], v[:, 1]).any()
+    from sphcore.boundary.normals import compute_normals
+
+    _, nd = compute_normals(scene, parts.pos, parts.kind, 2 * 0.1)
+    outer = np.flatnonzero(parts.shape == 1)[layer == 0]
+    assert np.allclose(nd[outer], 0.05, atol=0.1 / 4000)
+
+
+def test_conformal_is_for_boundary_polygons():
+    d = dict(TANK, geometry=[{"type": "polygon", "role": "fluid", "vertices": [[0, 0], [1, 0], [0, 1]], "conformal": True}])
+    with pytest.raises(SceneError, match=r"geometry\[0\]\.conformal"):
+        scene_from_dict(d)

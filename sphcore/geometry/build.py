@@ -50,7 +50,7 @@ def _shape_points(s, dp, dim, scene=None):
     if t == "cylinder":
         return shapes.cylinder(s["center"], s["radius"], s["length"], s["axis"], dp, role, s.get("layers"), s.get("inside", False))
     if t == "polygon":
-        return shapes.polygon(s["vertices"], dp, role, s.get("layers"))
+        return shapes.polygon(s["vertices"], dp, role, s.get("layers"), s.get("conformal", False))
     if t == "mesh":
         surf = mesh.load_surface(mesh.mesh_path(scene, s))
         return mesh.mesh_points(surf, dp, role, s.get("layers"), s.get("inside", False))

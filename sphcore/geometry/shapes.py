@@ -128,11 +128,14 @@ def distance_to_edges(x, y, vx, vy):
     return d
 
 
-def polygon(vertices, dp, role, layers=None):
+def polygon(vertices, dp, role, layers=None, conformal=False):
     """2D polygon on the global lattice (i + 1/2) dp: every point inside for fluid; for a
     boundary, the points inside between dp/2 and (layers + 1/2) dp from its edges (the interface),
-    so that on sloping edges too the interface lies at least dp/2 beyond the outer layer."""
+    so that on sloping edges too the interface lies at least dp/2 beyond the outer layer.
+    conformal=True draws a boundary's layers along the outline instead (polygon_layers)."""
     v = np.asarray(vertices, float)
+    if role == "boundary" and conformal:
+        return polygon_layers(v, dp, layers)
     pts = box_solid(v.min(0) - dp, v.max(0) + dp, dp, 2)
     x, y = pts[:, 0], pts[:, 1]
     keep = inside_polygon(x, y, v[:, 0], v[:, 1])
@@ -140,3 +143,64 @@ def polygon(vertices, dp, role, layers=None):
         dist = distance_to_edges(x, y, v[:, 0], v[:, 1])
         keep &= (dist >= 0.5 * dp * (1 - 1e-9)) & (dist < (layers + 0.5) * dp * (1 - 1e-6))
     return pts[keep]
+
+
+def _level_curve(v, delta, step):
+    """Points in order along the curve inside the polygon v (n, 2) at distance delta [m] from its
+    edges, sampled about `step` apart: each edge shifted inward by delta, cut where another edge
+    comes nearer (convex corners), joined by arcs of radius delta round reflex corners."""
+    n = len(v)
+    area2 = np.sum(v[:, 0] * np.roll(v[:, 1], -1) - np.roll(v[:, 0], -1) * v[:, 1])
+    turn = 1.0 if area2 > 0 else -1.0  # counter-clockwise: the inside lies left of every edge
+    e = np.roll(v, -1, axis=0) - v
+    t = e / np.linalg.norm(e, axis=1)[:, None]
+    inward = turn * np.column_stack([-t[:, 1], t[:, 0]])
+    pieces = []
+    for i in range(n):
+        j = (i + 1) % n
+        m = max(2, math.ceil(np.linalg.norm(e[i]) / step))
+        u = np.arange(m)[:, None] / m
+        pieces.append(v[i] + u * e[i] + delta * inward[i])
+        cross = t[i, 0] * t[j, 1] - t[i, 1] * t[j, 0]
+        if turn * cross < 0:  # reflex corner at v[j]: the curve bends round it
+            a0, a1 = math.atan2(inward[i, 1], inward[i, 0]), math.atan2(inward[j, 1], inward[j, 0])
+            da = (a1 - a0 + math.pi) % (2 * math.pi) - math.pi
+            m = max(2, math.ceil(abs(da) * delta / step))
+            a = a0 + da * np.arange(m) / m
+            pieces.append(v[j] + delta * np.column_stack([np.cos(a), np.sin(a)]))
+    c = np.concatenate(pieces)
+    keep = distance_to_edges(c[:, 0], c[:, 1], v[:, 0], v[:, 1]) >= delta * (1 - 1e-9)
+    return c[keep & inside_polygon(c[:, 0], c[:, 1], v[:, 0], v[:, 1])]
+
+
+def _resample_closed(c, dp):
+    """round(L / dp) points evenly along the closed polyline c (m, 2) of length L."""
+    seg = np.linalg.norm(np.roll(c, -1, axis=0) - c, axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    count = max(1, round(s[-1] / dp))
+    q = (np.arange(count) + 0.5) * s[-1] / count
+    closed = np.vstack([c, c[:1]])
+    return np.column_stack([np.interp(q, s, closed[:, 0]), np.interp(q, s, closed[:, 1])])
+
+
+def polygon_layers(v, dp, layers):
+    """Boundary particles of the 2D polygon v (n, 2) drawn along its outline: layer k on the curve
+    (k + 1/2) dp inside the edges, spaced as near dp as its length allows, so a sloping interface
+    lies dp/2 beyond the outer layer everywhere (no lattice staircase under it). Where the
+    polygon is thinner than its layers, a point nearer than 3/4 dp to one already drawn (outer
+    layers first) is left out."""
+    near = 0.75 * dp
+    cells, kept = {}, []
+    for k in range(layers):
+        c = _level_curve(v, (k + 0.5) * dp, dp / 32)
+        if len(c) < 2:
+            break
+        for p in _resample_closed(c, dp):
+            i, j = math.floor(p[0] / near), math.floor(p[1] / near)
+            around = (q for a in (i - 1, i, i + 1) for b in (j - 1, j, j + 1) for q in cells.get((a, b), ()))
+            if all(math.hypot(p[0] - q[0], p[1] - q[1]) >= near for q in around):
+                cells.setdefault((i, j), []).append(p)
+                kept.append(p)
+    out = np.zeros((len(kept), 3))
+    out[:, :2] = np.reshape(kept, (-1, 2))
+    return out

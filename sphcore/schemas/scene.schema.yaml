@@ -205,6 +205,7 @@ properties:
               mk: {$ref: "#/$defs/mk"}
               vertices: {description: "2D only: the corners [m], in order", type: array, minItems: 3, items: {$ref: "#/$defs/vec"}}
               layers: {$ref: "#/$defs/layers"}
+              conformal: {description: "boundary only: draw the layers along the outline, (k + 1/2) dp inside its edges and about dp apart, instead of on the lattice (where a slope leaves a staircase up to 1.5 dp below its interface)", type: boolean, default: false}
               velocity: {$ref: "#/$defs/velocity"}
   boundary:
     description: "boundary condition per mkbound: `default` for every boundary mk not named, and any number of named entries {mk: [...], method, ...}"
