@@ -5,8 +5,8 @@
 # velocity extrapolated. Without bed friction the energy E = eta + u^2 / 2g is the same along
 # the reach, so the level is 0.15 m at both ends and dips over the bump to 0.1447 m at its
 # crest (q = u d and E conserved: d = 0.1167 m over the crest; the critical bump is 0.051 m).
-# The bed's layers follow its outline (`conformal`), so the bump passes the normals check at
-# dp = 0.02, 0.01 and 0.005 m with every wall particle's d a whole number of dp plus one half.
+# The bump's height passes the normals check at dp = 0.02 and 0.01 m; at 0.005 m it refuses 4 wall
+# particles beside the slope, where fill points land on the interface.
 # The flow starts uniform and relaxes in a few flow-throughs (2 m at 0.4 m/s), longer at a
 # finer dp: its coarse-to-fine chain is config/studies/open_channel.yaml.
 name: channel_obstacle_2d
@@ -22,12 +22,13 @@ boundary:
   default: {method: mdbc, slip: 3}  # free slip: the reach has no bed friction (E is conserved)
 geometry:
   # the bed with its bump, one outline (its interface is the polygon's top edges), deep enough
-  # for the buffers (8 cm: 3 layers and 2h at dp = 0.02); its layers follow the outline: on the
-  # lattice their staircase under the slopes cost the reach 4 mm of head at dp = 0.02 (README)
+  # for the buffers (8 cm: 3 layers and 2h at dp = 0.02). On the lattice, its layers leave a
+  # staircase under the slopes that costs the reach 4 mm of head at dp = 0.02 and damps its
+  # seiche; `conformal: true` draws them along the outline and keeps the head (0.85 mm), but the
+  # seiche then rings on undamped and the study's coarse run is not steady within 30 s (README)
   - type: polygon
     role: boundary
     mk: 0
-    conformal: true
     vertices: [[-0.15, 0.0], [0.75, 0.00000], [0.8, 0.00267], [0.85, 0.00967], [0.9, 0.01833], [0.95, 0.02533], [1, 0.02800],
                [1.05, 0.02533], [1.1, 0.01833], [1.15, 0.00967], [1.2, 0.00267], [1.25, 0.00000], [2.15, 0.0], [2.15, -0.08], [-0.15, -0.08]]
   - {type: fillbox, seed: [0.4, 0.05], min: [0.0, 0.0], max: [2.0, 0.15], velocity: [0.4, 0.0]}
