@@ -122,6 +122,8 @@ def test_conformal_polygon_layers_follow_the_outline():
     assert (np.abs(d - 0.5) < 1e-9).sum() + (np.abs(d - 1.5) < 1e-9).sum() == len(pts)
     gap = np.sqrt(((pts[:, None, :2] - pts[None, :, :2]) ** 2).sum(-1)) + np.eye(len(pts))
     assert gap.min() >= 0.75 * dp
+    twice = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.0], [0.0, 2.0]])  # a corner given twice
+    assert np.array_equal(shapes.polygon(twice, dp, "boundary", layers=2, conformal=True), pts)
 
 
 def test_conformal_layers_leave_no_staircase_under_a_slope():

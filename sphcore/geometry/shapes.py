@@ -189,6 +189,7 @@ def polygon_layers(v, dp, layers):
     lies dp/2 beyond the outer layer everywhere (no lattice staircase under it). Where the
     polygon is thinner than its layers, a point nearer than 3/4 dp to one already drawn (outer
     layers first) is left out."""
+    v = v[np.any(np.roll(v, -1, axis=0) != v, axis=1)]  # a repeated corner has no edge to follow
     near = 0.75 * dp
     cells, kept = {}, []
     for k in range(layers):
