@@ -547,12 +547,14 @@ def test_crest_level_of_the_shipped_bump():
     assert crest_level(0.06, 0.15, 0.0) == pytest.approx(0.15)
 
 
-@pytest.mark.slow
-def test_subcritical_flow_over_a_bump(tmp_path):
-    from .conftest import run_scene
+BUMP_DIRECT = ("channel_obstacle_2d", ("time.tmax=24.0", "steady.min_time=24.0"))  # the direct fine run to 24 s
+SEICHE = 6.6  # [s] the reach's seiche, 4 L / sqrt(g d) with L = 2 m, d = 0.15 m
 
+
+@pytest.mark.slow
+def test_subcritical_flow_over_a_bump(shared_runs):
     # 10 minutes on 2 cores: the reach's seiche (period about 6.6 s) rings for some 15 s
-    summary, st, mon = run_scene(tmp_path, "channel_obstacle_2d", ["time.tmax=24.0", "steady.min_time=24.0"])
+    summary, st, mon = shared_runs(*BUMP_DIRECT)
     dp, t = 0.01, mon.time.values
     late = t >= 16.0  # the last 8 s, more than a flow-through (2 m at 0.4 m/s, 5 s)
     mean = {k: float(np.mean(mon[k].values[late])) for k in ("eta_up", "eta_bump", "eta_down", "level_inlet", "fluid_volume")}
@@ -683,6 +685,40 @@ def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
     # the discharge, 0.06 m^2/s: the buffer crosses in whole layers of 16 particles (or 15)
     assert_discharge(t, q, 0.06, 16 * 0.01**2)
     assert np.all(abs(level - 0.15) < 0.02)
+
+
+@pytest.mark.slow
+def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_path, shared_runs):
+    # the gate for the coarse-to-fine chain on channel_obstacle_2d: after one flow-through
+    # (2 m at 0.4 m/s, 5 s) the restart's outflow within 2% and its level gauges within one dp of
+    # the direct fine run. Both are compared over one whole seiche period, whose 2 s means of the
+    # outflow swing by +-3% in the direct run too: the restart over 25.0..31.6 s (from the remap at
+    # 20 s), the direct run over 17.4..24 s. 10 minutes on 2 cores beside the shared direct run.
+    import xarray as xr
+
+    t_remap, t_end = 20.0, 20.0 + 5.0 + SEICHE
+    over = ["output.vtk=false", "steady.min_time=100"]  # the whole spans, not stopped when steady
+    fine, (_, _, _, _, vol_prev, vol_new), _ = chain(tmp_path, "channel_obstacle_2d", over, 0.02, t_remap, t_end)
+    assert abs(vol_new - vol_prev) < 0.01 * vol_prev + 2.0 * 0.01
+    summary = Run.from_initial(fine, tmp_path / "ic" / "state.nc", tmp_path / "fine").run()
+    assert not any(summary.excluded.values())
+    _, _, direct = shared_runs(*BUMP_DIRECT)
+
+    def means(m, t0, t1):
+        t = m.time.values
+        w = (t >= t0 - 1e-6) & (t <= t1 + 1e-6)
+        return {k: float(m[k].values[w].mean()) for k in ("outflow_outlet", "eta_up", "eta_bump", "eta_down", "fluid_volume")}
+
+    with xr.open_dataset(tmp_path / "fine" / "monitors.nc") as m:
+        r = means(m, t_end - SEICHE, t_end)
+    d = means(direct, 24.0 - SEICHE, 24.0)
+    print("chain on the reach, restart against direct: " + ", ".join(f"{k} {r[k]:.5f} / {d[k]:.5f}" for k in r))
+    # measured: outflow 0.05909 against 0.05971 (-1.0%), levels -0.46, +0.15, +0.16 mm, volume
+    # +0.17% (with the study's remap at 23.7 s, README: -0.5%, -0.3, +0.3, +0.3 mm)
+    assert abs(r["outflow_outlet"] / d["outflow_outlet"] - 1) < 0.02
+    for k in ("eta_up", "eta_bump", "eta_down"):
+        assert abs(r[k] - d[k]) < 0.01, k
+    assert abs(r["fluid_volume"] / d["fluid_volume"] - 1) < 0.01
 
 
 def test_plug_flow_through_zones_in_3d():
