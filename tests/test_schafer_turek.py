@@ -19,7 +19,7 @@ def coefficients(mon, t0, t1):
     delta p / rho over t0..t1 [s], with rho the fluid's mean density over the window. The
     forces scale with the density the fluid has (pressure and viscous stress alike), and the
     scene's 200 Pa background holds it 0.87% above rho0 = 1000 kg/m^3 at every dp
-    (1008.65..1008.79 over 8..14 s at D/dp = 10, 20 and 40)."""
+    (1008.65..1008.79 over the averaged windows at D/dp = 10, 20 and 40)."""
     t = mon.time.values
     w = (t >= t0) & (t <= t1)
     rho = float(mon.mean_density.values[w].mean())
