@@ -265,7 +265,11 @@ def test_capacity_exhausted_is_an_error():
             s.advance()
 
 
-@pytest.mark.parametrize("base", [PLUG, POOL], ids=["plug", "calculated-level"])
+ABSORBING_POOL = copy.deepcopy(POOL)
+ABSORBING_POOL["open_boundaries"]["zones"][1]["surface"] = {"mode": "absorbing", "level": 0.1, "relax": 0.02}
+
+
+@pytest.mark.parametrize("base", [PLUG, POOL, ABSORBING_POOL], ids=["plug", "calculated-level", "absorbing-level"])
 def test_resume_is_bit_identical_with_zones(tmp_path, base):
     from .test_resume import same, sphcore
 
@@ -366,11 +370,61 @@ def test_a_level_series_lowers_the_buffer():
             {"open_boundaries.zones[0].surface": {"mode": "series", "series": {"time": [0.0, 0.0], "value": [0.1, 0.1]}}},
             "surface.series.time",
         ),
+        ({"open_boundaries.zones[1].surface": {"mode": "absorbing"}}, "open_boundaries.zones[1].surface.level"),
+        ({"open_boundaries.zones[0].surface": {"mode": "absorbing", "level": 0.1}}, "open_boundaries.zones[0].surface.mode"),
     ],
 )
 def test_bad_surfaces_are_refused_naming_the_key(changes, key):
     with pytest.raises(SceneError, match=re.escape(key)):
         plug(POOL, **changes)
+
+
+def basin(surface, L=0.5, d=0.1, a=0.01):
+    """A basin L long, d deep, a wall at x = 0 and an outlet zone at x = L with `surface`, its
+    water at rest under the quarter-wave mode eta = a cos(pi x / 2L) of a fixed-level end."""
+    x = np.linspace(0.0, L, 21)
+    top = [[float(v), float(d + a * np.cos(np.pi * v / (2 * L)))] for v in x[::-1]]
+    outlet = {"name": "outlet", "mk": 11, "box": {"min": [L, 0.0], "max": [L + 0.04, 0.2]}, "direction": "-x"}
+    outlet.update(velocity={"mode": "extrapolated"}, density={"mode": "hydrostatic"}, surface=surface)
+    return scene_from_dict(
+        {
+            "dim": 2,
+            "dp": 0.01,
+            "domain": {"min": [-0.1, -0.05], "max": [L + 0.1, 0.25]},
+            "fluid": {"c0": 10.0},
+            "physics": {"viscosity": {"model": "artificial", "alpha": 0.01}, "density_diffusion": {"model": "fourtakas"}},
+            "boundary": {"default": {"method": "mdbc", "slip": 3}},
+            "geometry": [
+                {"type": "box", "role": "boundary", "min": [0.0, 0.0], "max": [L + 0.08, 0.2], "hollow": True, "faces": ["xmin", "ymin"]},
+                {"type": "polygon", "role": "fluid", "vertices": [[0.0, 0.0], [L, 0.0], *top]},
+            ],
+            "open_boundaries": {"zones": [outlet], "capacity": 600},
+            "time": {"tmax": 2.0, "output_interval": 0.02},
+            "gauges": [{"name": "eta_wall", "type": "elevation", "point": [0.05]}],
+            "output": {"vtk": False},
+        },
+        source="basin.yaml",
+    )
+
+
+def test_an_absorbing_outlet_lets_the_basins_wave_out(tmp_path):
+    import xarray as xr
+
+    # The quarter-wave mode of a basin whose open end holds its level rings on with period
+    # 4 L / sqrt(g d) = 2.0 s: at the wall eta - d = a cos(2 pi t / T), a range of 1.6 a over
+    # 1.3..2 s. Under Flather's condition it splits into two waves that leave within
+    # 2 L / sqrt(g d) = 1.0 s. Measured over 1.3..2 s at the wall gauge: absorbing 0.22 a, a fixed
+    # level 1.36 a (`surface: {mode: fixed, level: 0.1}`); the fluid volume ends 0.7% below L d.
+    Run(basin({"mode": "absorbing", "level": 0.1}), tmp_path / "r").run()
+    mon = xr.open_dataset(tmp_path / "r" / "monitors.nc")
+    late = mon.time.values >= 1.3
+    eta = mon.eta_wall.values[late]
+    assert eta.max() - eta.min() < 0.35 * 0.01, (eta.max() - eta.min()) / 0.01
+    # the gauge reads a flat surface up to dp/4 high (test_gauges)
+    assert 0.1 - 0.002 < eta.mean() < 0.1 + 0.25 * 0.01 + 0.002, eta.mean()
+    assert abs(mon.fluid_volume.values[-1] / (0.5 * 0.1) - 1) < 0.01, mon.fluid_volume.values[-1]
+    level = mon.level_outlet.values
+    assert level.max() - level.min() > 0.3 * 0.01  # the level moved with the outgoing wave
 
 
 def test_buffers_on_a_wall_and_walls_short_of_the_back_are_refused():

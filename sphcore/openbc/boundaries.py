@@ -8,6 +8,10 @@ counters, and what the stepper calls once per step.
 A calculated surface level is the free-surface elevation of the fluid 2h inside the opening
 (analysis.gauges.elevation_columns: where the kernel sum falls to 0.4 in 2D, 0.5 in 3D; in 3D
 the mean over columns dp apart along the opening) plus the zone's offset, measured every step.
+An absorbing one is Flather's radiation condition for long waves, z_s = z_0 - (w - w_mean)
+sqrt(d / |g|), with w the buffer's mean velocity along n after the extrapolation, w_mean its
+running mean over `relax` seconds and d = z_0 - the opening's floor: a wave that reaches the
+opening leaves through it instead of being reflected, and the mean level stays z_0.
 
 `clock()` / `set_clock()` carry the counters, the serial counter and the levels through a checkpoint;
 `monitors(state, t)` gives the per-output monitors: inflow_/outflow_<zone> [m^dim/s] (particle
@@ -27,7 +31,7 @@ from ..constants import ACTIVE, FLUID
 from ..errors import SceneError
 from ..physics.eos import density_of
 from ..state import AUX_START
-from .buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose
+from .buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose, mean_normal_velocity
 from .zones import DENSITY, ENTERING, PROFILE, REFILL
 
 SPEED_MARGIN = 10.0  # c0 must be at least this many times the largest imposed speed
@@ -97,6 +101,9 @@ class OpenBoundaries:
         self.next_serial = int(state.aux["serial"].max()) + 1
         self.last = (None, self.counts.copy())  # (time [s], counts) at the last output
         self.spawned = np.empty(len(state), np.int64)
+        self.absorbing = [z for z in zones if z.surface["mode"] == "absorbing"]
+        self.w_mean = np.full(nz, math.nan)  # an absorbing zone's running mean of w [m/s]
+        self.t_absorbed = math.nan  # the run time [s] of its last update
 
     @staticmethod
     def _check_speed(zones, model):
@@ -171,6 +178,27 @@ class OpenBoundaries:
                 n, st.pos, st.vel, st.rho, st.p, st.mass, st.kind, st.aux["zone"], self.za, self.vz, cells, m.grid, m.kernel, m.eos,
                 self.first_order,
             )  # fmt: skip
+        if self.absorbing:
+            self.absorb(st, n, t)
+
+    def absorb(self, state, n, t):
+        """Set each absorbing zone's level from its buffer's mean normal velocity w at run time t
+        [s] (module docstring), for the next step: w is the velocity the extrapolation gave."""
+        m = self.model
+        up = m.dim - 1
+        w = mean_normal_velocity(n, state.vel, state.aux["zone"], self.za)
+        dt = 0.0 if math.isnan(self.t_absorbed) else t - self.t_absorbed
+        for z in self.absorbing:
+            k, sf = z.index, z.surface
+            if math.isnan(w[k]):
+                continue
+            if math.isnan(self.w_mean[k]):
+                self.w_mean[k] = w[k]
+            else:
+                self.w_mean[k] += (w[k] - self.w_mean[k]) * min(dt / sf["relax"], 1.0)
+            d = sf["level"] - z.lo[up]
+            self.za.level[k] = max(sf["level"] - (w[k] - self.w_mean[k]) * math.sqrt(d / self.vz.g), z.lo[up] + m.dp)
+        self.t_absorbed = t
 
     def clock(self) -> dict:
         return {
@@ -179,6 +207,8 @@ class OpenBoundaries:
             "last_t": self.last[0],
             "last": self.last[1].tolist(),
             "level": self.za.level.tolist(),
+            "w_mean": self.w_mean.tolist(),
+            "t_absorbed": self.t_absorbed,
         }
 
     def set_clock(self, c: dict):
@@ -186,6 +216,8 @@ class OpenBoundaries:
         self.next_serial = int(c["next_serial"])
         self.last = (c["last_t"], np.array(c["last"], np.int64))
         self.za.level[:] = c["level"]
+        self.w_mean[:] = c.get("w_mean", math.nan)
+        self.t_absorbed = c.get("t_absorbed", math.nan)
 
     def monitors(self, state, t) -> dict:
         """The monitors of this output (module docstring); starts the next interval."""

@@ -286,3 +286,19 @@ def zero_buffer_rows(n, zone, a):
             a[i, 0] = 0.0
             a[i, 1] = 0.0
             a[i, 2] = 0.0
+
+
+@jit
+def mean_normal_velocity(n, vel, zone, za):
+    """Each zone's mean velocity along its inward normal [m/s] over its buffer particles among
+    the first n (sorted, active) particles; NaN for a zone without any."""
+    nz = za.axis.size
+    total, count = np.zeros(nz), np.zeros(nz)
+    for i in range(n):
+        z = zone[i]
+        if z >= 0:
+            total[z] += za.sign[z] * vel[i, za.axis[z]]
+            count[z] += 1.0
+    for z in range(nz):
+        total[z] = total[z] / count[z] if count[z] > 0.0 else np.nan
+    return total

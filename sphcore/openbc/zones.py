@@ -78,7 +78,7 @@ class Zone:
         mode = self.surface["mode"]
         if mode == "series":
             return float(np.interp(t, *self.level_series))
-        return self.surface["level"] if mode in ("fixed", "calculated") else None
+        return self.surface["level"] if mode in ("fixed", "calculated", "absorbing") else None
 
     def gauge_columns(self, dp, dim, dist) -> np.ndarray:
         """The horizontal positions (M, dim-1) [m] of a calculated surface's gauge: dist [m]
@@ -201,6 +201,10 @@ def zones_of(raw: dict, src) -> list[Zone]:
         vel, den, surf = z["velocity"], z["density"], z["surface"]
         series = _velocity_checks(vel, key, src, dim)
         level_series = _surface_checks(surf, key, src, dim, axis)
+        if surf["mode"] == "absorbing" and vel["mode"] != "extrapolated":
+            raise SceneError(
+                src, f"{key}.surface.mode", "an absorbing surface takes its velocity from the fluid: it needs velocity.mode extrapolated"
+            )
         if den["mode"] == "hydrostatic" and surf["mode"] == "none":
             raise SceneError(src, f"{key}.density.mode", "hydrostatic density needs the zone's free surface (surface.mode)")
         refill = z["refill"]
@@ -263,10 +267,11 @@ def _velocity_checks(vel, key, src, dim):
 def _surface_checks(surf, key, src, dim, axis):
     """The surface settings a mode needs; returns the level series (time, level) or None."""
     mode = surf["mode"]
-    if mode == "fixed" and surf["level"] is None:
-        raise SceneError(src, f"{key}.surface.level", "a fixed surface needs its level")
-    if mode == "calculated" and axis == dim - 1:
-        raise SceneError(src, f"{key}.surface.mode", "a calculated surface needs a horizontal normal (the gauge is a vertical line)")
+    if mode in ("fixed", "absorbing") and surf["level"] is None:
+        raise SceneError(src, f"{key}.surface.level", f"a{'n' * (mode == 'absorbing')} {mode} surface needs its level")
+    if mode in ("calculated", "absorbing") and axis == dim - 1:
+        why = "the gauge is a vertical line" if mode == "calculated" else "it absorbs waves that run along the bed"
+        raise SceneError(src, f"{key}.surface.mode", f"a{'n' * (mode == 'absorbing')} {mode} surface needs a horizontal normal ({why})")
     if mode == "series":
         if surf.get("series") is None:
             raise SceneError(src, f"{key}.surface.series", "surface mode series needs its series (time and value, or file)")
