@@ -53,18 +53,30 @@ class Output(Callback):
 
 
 def is_steady(history, spec) -> bool:
-    """True when every quantity of spec (a scene.Steady) varies by at most rtol |mean| (or atol)
-    over the last spec.window seconds of the (t, monitors) history, after spec.min_time."""
+    """True when every quantity of spec (a scene.Steady) holds over the (t, monitors) history,
+    after spec.min_time: with test `range`, it varies by at most rtol |mean| (or atol) over the
+    last spec.window seconds; with `means`, its means over the last two windows differ by at
+    most that (a flow steady only in the mean, its monitors noisy or periodic)."""
     t_now = history[-1][0]
-    t0 = t_now - spec.window
+    means = spec.test == "means"
+    t0 = t_now - spec.window * (2 if means else 1)
     if t0 < max(spec.min_time, history[0][0]) - 1e-12:
         return False
+    t = np.array([h[0] for h in history])
+    last = t >= t0 - 1e-12
     for q in spec.quantities:
-        v = np.array([m[q] for t, m in history if t >= t0 - 1e-12])
+        v = np.array([m[q] for (_, m), keep in zip(history, last) if keep])
         if len(v) < 3 or not np.isfinite(v).all():
             return False
-        spread = v.max() - v.min()
-        if not (spread <= spec.rtol * abs(v.mean()) or spread <= spec.atol):
+        if means:
+            second = t[last] >= t_now - spec.window - 1e-12
+            if second.all() or not second.any():
+                return False
+            a, b = v[~second].mean(), v[second].mean()
+            change, scale = abs(b - a), abs(0.5 * (a + b))
+        else:
+            change, scale = v.max() - v.min(), abs(v.mean())
+        if not (change <= spec.rtol * scale or change <= spec.atol):
             return False
     return True
 

@@ -157,13 +157,15 @@ class Exclusion:
 @dataclass(frozen=True)
 class Steady:
     """`steady`: the run stops when every quantity varies by at most rtol |mean| (or atol) over
-    the last window [s], after min_time [s]."""
+    the last window [s] (test range), or its means over the last two windows differ by at most
+    that (test means), after min_time [s]."""
 
     quantities: list
     window: float
     rtol: float
     atol: float
     min_time: float
+    test: str
 
 
 @dataclass

@@ -17,7 +17,7 @@ from sphcore.estimate import Estimate, job_resources
 from sphcore.physics.density_diffusion import pow1m
 from sphcore.scene import Steady
 
-SPEC = Steady(quantities=["u"], window=0.5, rtol=0.01, atol=0.0, min_time=0.0)
+SPEC = Steady(quantities=["u"], window=0.5, rtol=0.01, atol=0.0, min_time=0.0, test="range")
 
 
 def history(t, u):
@@ -36,6 +36,20 @@ def test_is_steady():
     assert is_steady(history(t, wobble), dataclasses.replace(SPEC, atol=3e-4))
     assert not is_steady(history(t, np.where(t > 1.9, np.nan, settling)), SPEC)
     assert not is_steady(history([0.0, 0.6], [1.0, 1.0]), SPEC)  # fewer than 3 samples in the window
+
+
+def test_is_steady_on_the_means_of_a_noisy_flow():
+    t = np.linspace(0, 3, 301)  # outputs every 0.01 s
+    ring = 0.05 * np.sin(2 * np.pi * t / 0.1)  # a 10% swing, five periods to a window
+    means = dataclasses.replace(SPEC, test="means")
+    settling = 1 - np.exp(-t / 0.2) + ring
+    assert not is_steady(history(t, settling), SPEC)  # its range never falls within 1%
+    assert is_steady(history(t, settling), means)  # its means over 2..2.5 and 2.5..3 s agree
+    assert not is_steady(history(t[t <= 1.0], settling[t <= 1.0]), means)  # mean 0.97 over 0.5..1 s, 0.63 before
+    assert not is_steady(history(t[t <= 0.95], np.ones(96)), means)  # two windows are not yet covered
+    drifting = 1 + 0.05 * t + ring  # its means rise by 0.025 a window, 2% of the mean
+    assert not is_steady(history(t, drifting), means)
+    assert is_steady(history(t, drifting), dataclasses.replace(means, rtol=0.03))
 
 
 @njit

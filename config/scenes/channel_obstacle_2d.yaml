@@ -51,9 +51,10 @@ open_boundaries:
       density: {mode: hydrostatic}
       surface: {mode: absorbing, level: 0.15}  # its mean over 30 s (relax)
 time: {tmax: 30.0, output_interval: 0.1}
-# steady: the volume and the levels within 2% over 2 s (the outflow counts whole particles, too
-# coarse a signal for the test; it is compared over a window in the tests and the study)
-steady: {quantities: [fluid_volume, level_inlet, eta_bump], window: 2.0, rtol: 0.02, min_time: 4.0}
+# steady: the means of the volume and the levels over successive 1.5 s within 0.5% (their
+# instantaneous values are noisy, 3 to 6% at dp = 0.02; the outflow counts whole particles, too
+# coarse a signal for the test: it is compared over a window in the tests and the study)
+steady: {quantities: [fluid_volume, level_inlet, eta_bump], test: means, window: 1.5, rtol: 0.005, min_time: 4.0}
 gauges:
   - {name: eta_up, type: elevation, point: [0.5]}
   - {name: eta_bump, type: elevation, point: [1.0]}

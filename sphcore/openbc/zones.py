@@ -268,10 +268,10 @@ def _surface_checks(surf, key, src, dim, axis):
     """The surface settings a mode needs; returns the level series (time, level) or None."""
     mode = surf["mode"]
     if mode in ("fixed", "absorbing") and surf["level"] is None:
-        raise SceneError(src, f"{key}.surface.level", f"a{'n' * (mode == 'absorbing')} {mode} surface needs its level")
+        raise SceneError(src, f"{key}.surface.level", f"surface mode {mode} needs its level")
     if mode in ("calculated", "absorbing") and axis == dim - 1:
         why = "the gauge is a vertical line" if mode == "calculated" else "it absorbs waves that run along the bed"
-        raise SceneError(src, f"{key}.surface.mode", f"a{'n' * (mode == 'absorbing')} {mode} surface needs a horizontal normal ({why})")
+        raise SceneError(src, f"{key}.surface.mode", f"surface mode {mode} needs a horizontal normal ({why})")
     if mode == "series":
         if surf.get("series") is None:
             raise SceneError(src, f"{key}.surface.series", "surface mode series needs its series (time and value, or file)")

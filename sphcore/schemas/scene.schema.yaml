@@ -420,15 +420,16 @@ properties:
         kclimit: {description: "smallest kernel sum for a valid point value (else NaN)", type: number, minimum: 0, default: 0.5}
         of: {description: "pressure/velocity: interpolate the fluid, or the boundary particles (the wall's own pressure; meaningful with mDBC walls)", enum: [fluid, boundary], default: fluid}
   steady:
-    description: "stop the run once it is steady: every listed monitor varies by at most rtol (relative to its mean, or atol) over the last `window` seconds"
+    description: "stop the run once it is steady: every listed monitor varies by at most rtol (relative to its mean, or atol) over the last `window` seconds (test range), or its means over the last two windows differ by at most that (test means)"
     type: object
     additionalProperties: false
     required: [quantities]
     properties:
       quantities: {description: "monitors.nc variables to watch (kinetic_energy, max_speed, a gauge name, ...)", type: array, minItems: 1, items: {type: string}}
+      test: {description: "range (max - min over the last window) | means (the change of the mean from the window before the last to the last: for flows steady only in the mean, whose monitors are noisy or periodic; it needs two windows of the run)", enum: [range, means], default: range}
       window: {description: "time window [s] over which they must hold", type: number, exclusiveMinimum: 0, default: 0.5}
-      rtol: {description: "largest (max - min) / |mean| over the window", type: number, exclusiveMinimum: 0, default: 0.01}
-      atol: {description: "or largest max - min over the window, in the quantity's units (0: off)", type: number, minimum: 0, default: 0.0}
+      rtol: {description: "largest (max - min) / |mean| over the window (range), or |change of the mean| / |mean| (means)", type: number, exclusiveMinimum: 0, default: 0.01}
+      atol: {description: "or largest max - min over the window (range) or change of the mean (means), in the quantity's units (0: off)", type: number, minimum: 0, default: 0.0}
       min_time: {description: "no detection before this time [s]", type: number, minimum: 0, default: 0.0}
   checkpoint:
     description: HDF5 checkpoints for --resume (also written on SIGTERM / SIGINT)
