@@ -6,9 +6,9 @@
 # the same along the reach, so the level is 0.15 m at both ends and dips over the bump to
 # 0.1447 m at its crest (q = u d and E conserved: d = 0.1167 m over the crest; the critical bump
 # is 0.051 m).
-# The outlet absorbs the long waves that reach it (Flather's condition, surface mode absorbing):
-# with a fixed level there, the reach's seiche (4 L / sqrt(g d) = 6.6 s) reflects at both ends
-# and rings on for tens of seconds over a free-slip bed.
+# The outlet absorbs the long waves that reach it (Flather's condition, surface mode absorbing,
+# about the inlet's discharge): with a fixed level there, the reach's seiche (4 L / sqrt(g d) =
+# 6.6 s) reflects at both ends and rings on for tens of seconds over a free-slip bed.
 # The bed is drawn along its outline (conformal): on the lattice its layers leave a staircase
 # under the bump's slopes that costs the reach 4 mm of head at dp = 0.02 (README).
 # The flow starts uniform and settles within two flow-throughs (2 m at 0.4 m/s): its
@@ -49,7 +49,7 @@ open_boundaries:
       direction: -x
       velocity: {mode: extrapolated}
       density: {mode: hydrostatic}
-      surface: {mode: absorbing, level: 0.15}  # its mean over 30 s (relax)
+      surface: {mode: absorbing, level: 0.15, discharge: 0.06}  # the mean outflow is the inlet's
 time: {tmax: 30.0, output_interval: 0.1}
 # steady: the means of the volume and the levels over successive 1.5 s within 0.5% (their
 # instantaneous values are noisy, 3 to 6% at dp = 0.02; the outflow counts whole particles, too

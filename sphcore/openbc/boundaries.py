@@ -9,9 +9,10 @@ A calculated surface level is the free-surface elevation of the fluid 2h inside 
 (analysis.gauges.elevation_columns: where the kernel sum falls to 0.4 in 2D, 0.5 in 3D; in 3D
 the mean over columns dp apart along the opening) plus the zone's offset, measured every step.
 An absorbing one is Flather's radiation condition for long waves, z_s = z_0 - (w - w_mean)
-sqrt(d / |g|), with w the buffer's mean velocity along n after the extrapolation, w_mean its
-running mean over `relax` seconds and d = z_0 - the opening's floor: a wave that reaches the
-opening leaves through it instead of being reflected, and the mean level stays z_0.
+sqrt(d / |g|), with w the buffer's mean velocity along n after the extrapolation, d = z_0 - the
+opening's floor and w_mean the given outflow's, -Q / (d x the opening's width), or else w's
+running mean over `relax` seconds: a wave that reaches the opening leaves through it instead of
+being reflected, and the mean level is z_0 (with a running mean, over times longer than relax).
 
 `clock()` / `set_clock()` carry the counters, the serial counter and the levels through a checkpoint;
 `monitors(state, t)` gives the per-output monitors: inflow_/outflow_<zone> [m^dim/s] (particle
@@ -192,11 +193,14 @@ class OpenBoundaries:
             k, sf = z.index, z.surface
             if math.isnan(w[k]):
                 continue
-            if math.isnan(self.w_mean[k]):
+            d = sf["level"] - z.lo[up]
+            if sf["discharge"] is not None:  # the mean outflow is given: w_mean = -Q / (d x the width)
+                width = math.prod(z.hi[e] - z.lo[e] for e in range(up) if e != z.axis)  # 1 in 2D
+                self.w_mean[k] = -sf["discharge"] / (d * width)
+            elif math.isnan(self.w_mean[k]):
                 self.w_mean[k] = w[k]
             else:
                 self.w_mean[k] += (w[k] - self.w_mean[k]) * min(dt / sf["relax"], 1.0)
-            d = sf["level"] - z.lo[up]
             self.za.level[k] = max(sf["level"] - (w[k] - self.w_mean[k]) * math.sqrt(d / self.vz.g), z.lo[up] + m.dp)
         self.t_absorbed = t
 

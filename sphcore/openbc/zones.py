@@ -269,6 +269,8 @@ def _surface_checks(surf, key, src, dim, axis):
     mode = surf["mode"]
     if mode in ("fixed", "absorbing") and surf["level"] is None:
         raise SceneError(src, f"{key}.surface.level", f"surface mode {mode} needs its level")
+    if surf["discharge"] is not None and mode != "absorbing":
+        raise SceneError(src, f"{key}.surface.discharge", f"only an absorbing surface takes a discharge (this one is {mode})")
     if mode in ("calculated", "absorbing") and axis == dim - 1:
         why = "the gauge is a vertical line" if mode == "calculated" else "it absorbs waves that run along the bed"
         raise SceneError(src, f"{key}.surface.mode", f"surface mode {mode} needs a horizontal normal ({why})")

@@ -350,7 +350,8 @@ properties:
               properties:
                 mode: {description: "none | fixed (at `level`) | series (level(t)) | calculated (measured in the fluid 2h inside the opening, every step, plus `offset`; horizontal normals only) | absorbing (an outlet that lets long waves out, Flather's radiation condition: `level` - (w - its running mean over `relax`) sqrt(d/g), w the buffer's mean velocity along the inward normal, d the depth at `level`; needs an extrapolated velocity and a horizontal normal)", enum: [none, fixed, series, calculated, absorbing], default: none}
                 level: {description: "fixed: the surface elevation [m] along the vertical (last) axis; absorbing: its mean; calculated: its value before the first measurement (null: the buffers are drawn up to the box's top)", type: [number, "null"], default: null}
-                relax: {description: "absorbing: the time over which the mean of w is taken [s], longer than the waves it should absorb (a wave of period T leaves a part of about T / (2 pi relax) reflected)", type: number, exclusiveMinimum: 0, default: 30.0}
+                discharge: {description: "absorbing: the mean outflow through the opening [m^2/s in 2D, m^3/s in 3D], e.g. the inlet's discharge; it sets the mean of w, -discharge / (d x the opening's width) (null: w's running mean over `relax`)", type: [number, "null"], minimum: 0, default: null}
+                relax: {description: "absorbing without a discharge: the time over which the mean of w is taken [s], longer than the waves it should absorb (a wave of period T leaves a part of about T / (2 pi relax) reflected); the mean state settles over about this time", type: number, exclusiveMinimum: 0, default: 30.0}
                 series:
                   description: "series: the level(t), linear between the times, held outside them; inline (time, value) or a CSV file of two columns time,level"
                   type: object
