@@ -605,17 +605,16 @@ def test_crest_level_of_the_shipped_bump():
     assert crest_level(0.06, 0.15, 0.0) == pytest.approx(0.15)
 
 
-BUMP_DIRECT = ("channel_obstacle_2d", ("time.tmax=16.0", "steady.min_time=16.0"))  # the direct fine run to 16 s
-BUMP_STEADY = 8.0  # [s] from here on the direct run is steady (the study's test: at 9.x s)
+BUMP_DIRECT = ("channel_obstacle_2d", ("time.tmax=24.0", "steady.min_time=24.0"))  # the direct fine run to 24 s
+SEICHE = 6.6  # [s] the reach's seiche, 4 L / sqrt(g d) with L = 2 m, d = 0.15 m
 
 
 @pytest.mark.slow
 def test_subcritical_flow_over_a_bump(shared_runs):
-    # 16 s of flow at dp = 0.01, its last 8 s (more than a flow-through, 2 m at 0.4 m/s, 5 s)
-    # after the start-up; the outlet absorbs the reach's seiche
+    # 10 minutes on 2 cores: the reach's seiche (period about 6.6 s) rings for some 15 s
     summary, st, mon = shared_runs(*BUMP_DIRECT)
     dp, t = 0.01, mon.time.values
-    late = t >= BUMP_STEADY
+    late = t >= 16.0  # the last 8 s, more than a flow-through (2 m at 0.4 m/s, 5 s)
     mean = {k: float(np.mean(mon[k].values[late])) for k in ("eta_up", "eta_bump", "eta_down", "level_inlet", "fluid_volume")}
     ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
     bias = float(mon.eta_up.values[0]) - 0.15  # the gauges' reading of the flat start, 0.15 m
@@ -750,12 +749,12 @@ def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
 def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_path, shared_runs):
     # the issue's gate for the coarse-to-fine chain on channel_obstacle_2d: after one flow-through
     # (2 m at 0.4 m/s, 5 s) the restart's outflow within 2% and its level gauges within one dp of
-    # the direct fine run. The coarse run at dp = 0.02 to 10 s (steady at 9.x s by the study's
-    # test), the restart at dp = 0.01 from there to 15 s; its last 3 s against the direct run's
-    # steady 8 s (shared with test_subcritical_flow_over_a_bump).
+    # the direct fine run. Both are compared over one whole seiche period, whose 2 s means of the
+    # outflow swing by +-3% in the direct run too: the restart over 25.0..31.6 s (from the remap at
+    # 20 s), the direct run over 17.4..24 s. 10 minutes on 2 cores beside the shared direct run.
     import xarray as xr
 
-    t_remap, t_end = 10.0, 15.0
+    t_remap, t_end = 20.0, 20.0 + 5.0 + SEICHE
     over = ["output.vtk=false", "steady.min_time=100"]  # the whole spans, not stopped when steady
     fine, (_, _, _, _, vol_prev, vol_new), _ = chain(tmp_path, "channel_obstacle_2d", over, 0.02, t_remap, t_end)
     assert abs(vol_new - vol_prev) < 0.01 * vol_prev + 2.0 * 0.01
@@ -769,10 +768,11 @@ def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_
         return {k: float(m[k].values[w].mean()) for k in ("outflow_outlet", "eta_up", "eta_bump", "eta_down", "fluid_volume")}
 
     with xr.open_dataset(tmp_path / "fine" / "monitors.nc") as m:
-        r = means(m, t_end - 3.0, t_end)
-    d = means(direct, BUMP_STEADY, 16.0)
+        r = means(m, t_end - SEICHE, t_end)
+    d = means(direct, 24.0 - SEICHE, 24.0)
     print("chain on the reach, restart against direct: " + ", ".join(f"{k} {r[k]:.5f} / {d[k]:.5f}" for k in r))
-    # measured: outflow MEASURED
+    # measured: outflow 0.05909 against 0.05971 (-1.0%), levels -0.46, +0.15, +0.16 mm, volume
+    # +0.17% (with the study's remap at 23.7 s, README: -0.5%, -0.3, +0.3, +0.3 mm)
     assert abs(r["outflow_outlet"] / d["outflow_outlet"] - 1) < 0.02
     for k in ("eta_up", "eta_bump", "eta_down"):
         assert abs(r[k] - d[k]) < 0.01, k

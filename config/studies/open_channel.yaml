@@ -3,9 +3,8 @@
 # dp = 0.02 m runs from the uniform start until the reach is steady (the scene's `steady` block:
 # fluid volume, inlet level and the level over the bump), its last snapshot becomes the initial
 # condition at dp = 0.01 m (init-from redraws the zones and keeps the clock, so the inlet stays
-# in phase), and the fine restart runs until it is steady again (at most one flow-through, 2 m
-# at 0.4 m/s, 5 s), against the direct fine run from the uniform start, which runs until it is
-# steady. Steady is the scene's test on means: those of successive 1.5 s within 0.5%.
+# in phase), and the fine restart runs one flow-through (2 m at 0.4 m/s, 5 s), against the direct
+# fine run from the uniform start, which runs until it is steady.
 # The reference is the level over the bump's crest for a frictionless reach, 0.1447 m (q = u d
 # and E = eta + u^2 / 2g conserved, scene header). Run it with
 #   snakemake --cores 2 --configfile config/studies/open_channel.yaml
@@ -18,4 +17,4 @@ studies:
     coarse: {dp: 0.02, tmax: 30.0}
     fine: {dp: [0.01], restart_tmax: 5.0, direct_tmax: 30.0}
     reference: {kind: steady_value, quantity: eta_bump, value: 0.1447}
-    steady: {quantities: [fluid_volume, level_inlet, eta_bump], test: means, window: 1.5, rtol: 0.005, min_time: 4.0}
+    steady: {quantities: [fluid_volume, level_inlet, eta_bump], window: 2.0, rtol: 0.02, min_time: 4.0}
