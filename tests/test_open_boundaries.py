@@ -415,9 +415,9 @@ def test_an_absorbing_outlet_lets_the_basins_wave_out(tmp_path, mean):
     # The quarter-wave mode of a basin whose open end holds its level rings on with period
     # 4 L / sqrt(g d) = 2.0 s: at the wall eta - d = a cos(2 pi t / T), a range of 1.6 a over
     # 1.3..2 s. Under Flather's condition it splits into two waves that leave within
-    # 2 L / sqrt(g d) = 1.0 s. Measured over 1.3..2 s at the wall gauge: absorbing 0.22 a, a fixed
-    # level 1.36 a (`surface: {mode: fixed, level: 0.1}`); the fluid volume ends 0.7% below L d
-    # (1.1% with the discharge given, 0).
+    # 2 L / sqrt(g d) = 1.0 s. Measured over 1.3..2 s at the wall gauge: absorbing 0.22 a (0.23 a
+    # with the discharge given, 0), a fixed level 1.36 a (`surface: {mode: fixed, level: 0.1}`);
+    # the fluid volume ends 0.7% (1.1%) below L d.
     Run(basin({"mode": "absorbing", "level": 0.1, **mean}), tmp_path / "r").run()
     mon = xr.open_dataset(tmp_path / "r" / "monitors.nc")
     late = mon.time.values >= 1.3
