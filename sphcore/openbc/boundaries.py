@@ -103,8 +103,14 @@ class OpenBoundaries:
         self.last = (None, self.counts.copy())  # (time [s], counts) at the last output
         self.spawned = np.empty(len(state), np.int64)
         self.absorbing = [z for z in zones if z.surface["mode"] == "absorbing"]
-        self.w_mean = np.full(nz, math.nan)  # an absorbing zone's running mean of w [m/s]
-        self.t_absorbed = math.nan  # the run time [s] of its last update
+        # an absorbing zone's mean of w [m/s]: the given discharge's, -Q / (d x the width), or
+        # w's running mean (NaN until the first w)
+        self.w_mean = np.full(nz, math.nan)
+        for z in self.absorbing:
+            if z.surface["discharge"] is not None:
+                width = math.prod(z.hi[e] - z.lo[e] for e in range(dim - 1) if e != z.axis)  # 1 in 2D
+                self.w_mean[z.index] = -z.surface["discharge"] / ((z.surface["level"] - z.lo[dim - 1]) * width)
+        self.t_absorbed = math.nan  # the run time [s] of the running means' last update
 
     @staticmethod
     def _check_speed(zones, model):
@@ -193,14 +199,12 @@ class OpenBoundaries:
             k, sf = z.index, z.surface
             if math.isnan(w[k]):
                 continue
+            if sf["discharge"] is None:  # else w_mean is the discharge's (set up front)
+                if math.isnan(self.w_mean[k]):
+                    self.w_mean[k] = w[k]
+                else:
+                    self.w_mean[k] += (w[k] - self.w_mean[k]) * min(dt / sf["relax"], 1.0)
             d = sf["level"] - z.lo[up]
-            if sf["discharge"] is not None:  # the mean outflow is given: w_mean = -Q / (d x the width)
-                width = math.prod(z.hi[e] - z.lo[e] for e in range(up) if e != z.axis)  # 1 in 2D
-                self.w_mean[k] = -sf["discharge"] / (d * width)
-            elif math.isnan(self.w_mean[k]):
-                self.w_mean[k] = w[k]
-            else:
-                self.w_mean[k] += (w[k] - self.w_mean[k]) * min(dt / sf["relax"], 1.0)
             self.za.level[k] = max(sf["level"] - (w[k] - self.w_mean[k]) * math.sqrt(d / self.vz.g), z.lo[up] + m.dp)
         self.t_absorbed = t
 
