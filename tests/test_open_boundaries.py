@@ -256,6 +256,71 @@ def test_a_reversing_inlet_drives_the_fluid_back_and_forth():
     assert least >= rows * (sc.zones[0].layers - 1)  # the buffers stay full within a row
 
 
+def test_advanced_refilling_tops_up_each_column_from_behind():
+    # The plug inlet's buffer: 10 columns (y = (c + 1/2) dp) of 3 particles at depths 0.5, 1.5,
+    # 2.5 dp behind x = 0. Take the back two of column 3 and all of column 6: each pass puts one
+    # particle a dp behind the column's last (an empty column starts at dp, as DualSPHysics),
+    # while the depth stays below W = 3 dp; full columns get nothing.
+    sc = plug(**{"open_boundaries.zones[0].refill": "advanced"})
+    st = fresh_state(sc)
+    ob = make_stepper(sc, st).open
+    dp, zone = sc.dp, st.aux["zone"]
+
+    def columns():
+        b = np.flatnonzero((st.status == 0) & (zone == 0))
+        col = np.round(st.pos[b, 1] / dp - 0.5).astype(int)
+        return {c: np.sort(-st.pos[b[col == c], 0] / dp) for c in range(10)}
+
+    serial0 = st.aux["serial"].max()
+    y, buf = st.pos[:, 1], (st.status == 0) & (zone == 0)
+    gone = np.flatnonzero(buf & (((np.abs(y - 3.5 * dp) < 0.1 * dp) & (st.pos[:, 0] < -dp)) | (np.abs(y - 6.5 * dp) < 0.1 * dp)))
+    assert len(gone) == 5
+    st.status[gone], zone[gone] = 4, -1  # left the run
+    ob.classify(st)
+    after = columns()
+    np.testing.assert_allclose(after[3], [0.5, 1.5], atol=1e-12)
+    np.testing.assert_allclose(after[6], [1.0], atol=1e-12)
+    for _ in range(3):
+        ob.classify(st)
+    after = columns()
+    for c in range(10):
+        want = [1.0, 2.0] if c == 6 else [0.5, 1.5, 2.5]
+        np.testing.assert_allclose(after[c], want, atol=1e-12, err_msg=f"column {c}")
+    assert ob.counts[0, 2] == 4 and ob.counts[1, 2] == 0  # created: 2 + 2, none at the outlet
+    new = (st.status == 0) & (zone == 0) & (st.aux["serial"] > serial0)
+    assert new.sum() == 4 and np.all(st.mass[new] == 1000.0 * dp**2)
+    # A surface: the pool's inlet box reaches 0.2 m but its buffer stops at the level 0.1 m, and
+    # no column above it is filled; a full buffer gets nothing.
+    sc = plug(POOL, **{"open_boundaries.zones[0].refill": "advanced", "open_boundaries.zones[1].refill": "advanced"})
+    st = fresh_state(sc)
+    ob = make_stepper(sc, st).open
+    before = st.pos[st.aux["zone"] >= 0].copy()
+    for _ in range(3):
+        ob.classify(st)
+    assert ob.counts[:, 2].sum() == 0
+    np.testing.assert_array_equal(st.pos[st.aux["zone"] >= 0], before)
+    assert before[:, 1].max() < 0.1
+
+
+def test_advanced_refilling_keeps_a_parted_inlets_buffer_from_emptying():
+    # The reversing inlet with the outlet at 0 Pa: pulled back, the fluid parts from the buffer
+    # (test above) and the buffer runs out through its back. Refilled by crossings alone
+    # (simple), some column of it was empty in 1466 of 3346 steps (measured); topped up from
+    # behind, every column keeps a particle every step, so the inlet has something to push with
+    # when it turns inward again.
+    sc = plug(**{"open_boundaries.zones[0].velocity": REVERSING, "open_boundaries.zones[0].refill": "advanced",
+                 "open_boundaries.zones[1].density": {"mode": "fixed", "pressure": 0.0}})  # fmt: skip
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    fewest = []
+    while s.t < 2 * T_REV:
+        advance_and_balance(s)
+        b = (st.status == 0) & (st.aux["zone"] == 0)
+        fewest.append(np.bincount(np.round(st.pos[b, 1] / sc.dp - 0.5).astype(int), minlength=10).min())
+    print(f"parted inlet, advanced refilling: fewest particles in a column {min(fewest)} over {len(fewest)} steps")
+    assert min(fewest) >= 1
+
+
 def test_capacity_exhausted_is_an_error():
     sc = plug(**{"open_boundaries.capacity": 31})  # one free slot per zone
     st = fresh_state(sc)
@@ -267,9 +332,11 @@ def test_capacity_exhausted_is_an_error():
 
 ABSORBING_POOL = copy.deepcopy(POOL)
 ABSORBING_POOL["open_boundaries"]["zones"][1]["surface"] = {"mode": "absorbing", "level": 0.1, "relax": 0.02}
+for _z in ABSORBING_POOL["open_boundaries"]["zones"]:
+    _z["refill"] = "advanced"
 
 
-@pytest.mark.parametrize("base", [PLUG, POOL, ABSORBING_POOL], ids=["plug", "calculated-level", "absorbing-level"])
+@pytest.mark.parametrize("base", [PLUG, POOL, ABSORBING_POOL], ids=["plug", "calculated-level", "absorbing-level-advanced-refill"])
 def test_resume_is_bit_identical_with_zones(tmp_path, base):
     from .test_resume import same, sphcore
 

@@ -62,9 +62,11 @@ class OpenBoundaries:
             f(lambda z: REFILL[z.refill], np.int64),
             level,
             f(lambda z: bool(z.surface["remove_above"]) and z.surface["mode"] != "none", np.bool_),
+            np.array([z.columns(dp, dim) for z in zones], np.int64).reshape(nz, 3),
             dim - 1,
             float(dp),
             dim,
+            float(model.eos.rho0),
         )
         ntab = max([len(z.velocity.get("profile", {}).get("coords", [])) for z in zones] + [1])
         tab_x, tab_u = np.zeros((nz, ntab)), np.zeros((nz, ntab))

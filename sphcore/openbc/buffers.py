@@ -7,6 +7,8 @@ particles at the zones, then set the buffer particles' velocity and density.
     fluid in a zone -> buffer (convert), removed (remove) or left alone (keep)
     refill surface, and the level a row dp above the buffer's top row or more -> that row is
     added (copies of the top row's particles, dp higher), so the buffer follows a rising level
+    refill advanced (a crossing leaves nothing behind) -> each column of the opening's dp
+    lattice is topped up from behind (`_top_up`), below the zone's surface
 `impose` sets the imposed values of every buffer particle, `extrapolate` the extrapolated ones:
 the ghost node x_g = x_b + 2|s| n mirrors the buffer particle across the opening, and over the
 fluid (no buffers, no walls) within 2h of it, with V_j = m_j / rho_j and y_j = (x_j - x_g) / dp,
@@ -30,10 +32,12 @@ from ..physics.eos import density_of, pressure_of
 
 # Per zone (arrays of Z): normal axis, sign of the inward normal, plane coordinate [m], depth W
 # [m], lateral extent lo/hi (Z, 3) [m], mk of its slots, entering-fluid code (zones.ENTERING),
-# refill code (zones.REFILL), surface level [m] (NaN: none), remove_above; and the vertical axis
-# `up`, dp [m] and dim.
+# refill code (zones.REFILL), surface level [m] (NaN: none), remove_above, the opening's lattice
+# columns along each axis (Z, 3) (1 along the normal and beyond dim); and the vertical axis `up`,
+# dp [m], dim and rho0 [kg/m^3] (a new particle's density before the zone sets it).
 ZoneArrays = namedtuple(
-    "ZoneArrays", ["axis", "sign", "plane", "depth", "lo", "hi", "mk", "entering", "refill", "level", "remove_above", "up", "dp", "dim"]
+    "ZoneArrays",
+    ["axis", "sign", "plane", "depth", "lo", "hi", "mk", "entering", "refill", "level", "remove_above", "ncol", "up", "dp", "dim", "rho0"],
 )
 # Per zone: profile code (zones.PROFILE), u scale (the fixed value, peak or series value [m/s]),
 # profile axis, parabola ends pa, pb [m], table coords / values (Z, K) and lengths, velocity
@@ -107,7 +111,7 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
                 zone[i] = -1
                 counts[z, 0] += 1
                 r = za.refill[z]
-                if r == 1 or (r == 2 and pos[i, za.up] < za.level[z]):
+                if r == 1 or (r == 2 and pos[i, za.up] < za.level[z]):  # (3, advanced: _top_up)
                     if used[z] == offs[z + 1] - offs[z]:
                         return -1 - z, next_serial
                     j = free[offs[z] + used[z]]
@@ -152,6 +156,79 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
             counts[z, 2] += 1
             spawned[k] = j
             k += 1
+    for z in range(nz):
+        if za.refill[z] == 3:
+            k, next_serial = _top_up(z, pos, vel, rho, status, zone, serial, za, next_serial, counts, spawned, k, free, offs, used)
+            if k < 0:
+                return k, next_serial
+    return k, next_serial
+
+
+@jit
+def _top_up(z, pos, vel, rho, status, zone, serial, za, next_serial, counts, spawned, k, free, offs, used):
+    """Top up zone z's buffer from behind (DualSPHysics' advanced refilling): over the opening's
+    dp lattice (points dp/2 inside its lateral edges, as the buffer is drawn), each buffer
+    particle at depth d_i = -s behind the plane and lateral distance r < dp from a point
+    reaches d_i + sqrt(dp^2 - r^2) behind it; where the deepest reach d of a point below the
+    surface (dp where no particle reaches it) is less than W, a new particle is put at depth d,
+    a dp behind the column's last one. Lateral distances are not wrapped across a periodic
+    axis. Returns (k, next serial) as classify."""
+    dp, ax, dim = za.dp, za.axis[z], za.dim
+    n0, n1, n2 = za.ncol[z, 0], za.ncol[z, 1], za.ncol[z, 2]
+    reach = np.zeros(n0 * n1 * n2)
+    src = np.full(n0 * n1 * n2, -1, np.int64)  # the particle that reaches deepest: the new one's v, rho
+    r2max = dp * dp * (1.0 - 1e-9)  # a lattice neighbour, dp to the side, does not shadow a column
+    lo = np.zeros(3, np.int64)
+    hi = np.zeros(3, np.int64)
+    for i in range(pos.shape[0]):
+        if status[i] != ACTIVE or zone[i] != z:
+            continue
+        d_i = -signed_distance(za, z, pos, i)
+        for d in range(3):  # the columns within dp of the particle, along each lateral axis
+            if d == ax or d >= dim:
+                lo[d], hi[d] = 0, 0
+            else:
+                c = (pos[i, d] - za.lo[z, d]) / dp - 0.5
+                lo[d] = max(int(np.ceil(c - 1.0)), 0)
+                hi[d] = min(int(np.floor(c + 1.0)), za.ncol[z, d] - 1)
+        for c0 in range(lo[0], hi[0] + 1):
+            for c1 in range(lo[1], hi[1] + 1):
+                for c2 in range(lo[2], hi[2] + 1):
+                    r2 = 0.0
+                    for d, c in ((0, c0), (1, c1), (2, c2)):
+                        if d != ax and d < dim:
+                            r2 += (pos[i, d] - za.lo[z, d] - (c + 0.5) * dp) ** 2
+                    if r2 < r2max:
+                        q = (c0 * n1 + c1) * n2 + c2
+                        e = d_i + np.sqrt(dp * dp - r2)
+                        if e > reach[q]:
+                            reach[q], src[q] = e, i
+    for c0 in range(n0):
+        for c1 in range(n1):
+            for c2 in range(n2):
+                q = (c0 * n1 + c1) * n2 + c2
+                d = reach[q] if src[q] >= 0 else dp
+                if d >= za.depth[z]:
+                    continue
+                x = np.zeros(3)
+                for e, c in ((0, c0), (1, c1), (2, c2)):
+                    x[e] = za.lo[z, e] + (c + 0.5) * dp if e < dim else 0.0
+                x[ax] = za.plane[z] - za.sign[z] * d
+                if x[za.up] > za.level[z]:  # (False for NaN: no surface)
+                    continue
+                if used[z] == offs[z + 1] - offs[z]:
+                    return -1 - z, next_serial
+                j = free[offs[z] + used[z]]
+                used[z] += 1
+                _copy(src[q] if src[q] >= 0 else j, j, pos, vel, rho, status, zone, serial, z, next_serial)
+                if src[q] < 0:  # an empty column: the zone sets v and rho after the sort
+                    vel[j, 0], vel[j, 1], vel[j, 2], rho[j] = 0.0, 0.0, 0.0, za.rho0
+                for e in range(3):
+                    pos[j, e] = x[e]
+                next_serial += 1
+                counts[z, 2] += 1
+                spawned[k] = j
+                k += 1
     return k, next_serial
 
 

@@ -31,7 +31,7 @@ SLOT_MARGIN = 1.25  # an inflow zone's slots: its buffer twice plus this many ti
 
 # codes the jitted kernels read (openbc/buffers.py)
 ENTERING = {"keep": 0, "convert": 1, "remove": 2}
-REFILL = {"simple": 1, "surface": 2}
+REFILL = {"simple": 1, "surface": 2, "advanced": 3}
 PROFILE = {"uniform": 0, "parabolic": 1, "table": 2}
 DENSITY = {"fixed": 0, "hydrostatic": 1, "extrapolated": 2}
 
@@ -91,6 +91,11 @@ class Zone:
         cols[:, self.axis] = self.plane + self.sign * dist
         cols[:, e] = self.lo[e] + (np.arange(n) + 0.5) * (self.hi[e] - self.lo[e]) / n
         return cols
+
+    def columns(self, dp, dim) -> tuple:
+        """The number of the opening's dp lattice columns along each axis (3,): its lateral
+        extent over dp, and 1 along the normal and beyond dim."""
+        return tuple(1 if d == self.axis or d >= dim else int(round((self.hi[d] - self.lo[d]) / dp)) for d in range(3))
 
     def normal(self) -> np.ndarray:
         n = np.zeros(3)
@@ -286,13 +291,12 @@ def buffer_points(zone: Zone, dp: float, dim: int, t: float = 0.0) -> np.ndarray
     planes at s = -(k + 1/2) dp, on a dp lattice over the opening (points dp/2 inside its lateral
     edges), up to the zone's surface level at t with `remove_above`."""
     axes = []
-    for d in range(3):
+    for d, n in enumerate(zone.columns(dp, dim)):
         if d >= dim:
             axes.append(np.zeros(1))
         elif d == zone.axis:
             axes.append(zone.plane - zone.sign * (np.arange(zone.layers) + 0.5) * dp)
         else:
-            n = int(round((zone.hi[d] - zone.lo[d]) / dp))
             axes.append(zone.lo[d] + (np.arange(n) + 0.5) * dp)
     grid = np.meshgrid(*axes, indexing="ij")
     pts = np.stack([g.ravel() for g in grid], axis=1)

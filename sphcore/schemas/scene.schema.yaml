@@ -362,7 +362,7 @@ properties:
                     file: {description: "CSV with a header line and columns time [s], level [m] (relative to the scene file)", type: string}
                 offset: {description: "calculated: added to the measured elevation (the height where the fluid's kernel sum falls to 0.4 in 2D, 0.5 in 3D) [m]", type: number, default: 0.0}
                 remove_above: {description: "buffer particles above the surface are removed", type: boolean, default: true}
-            refill: {description: "simple (a buffer particle that crosses the opening leaves a new one W = layers dp behind it) | surface (the same, only below the zone's surface) | auto (surface when the zone has one, else simple)", enum: [auto, simple, surface], default: auto}
+            refill: {description: "simple (a buffer particle that crosses the opening leaves a new one W = layers dp behind it) | surface (the same, only below the zone's surface) | advanced (DualSPHysics' third mode: each step every column of the opening's dp lattice below the surface is topped up from behind, a dp behind its last particle, so a buffer that drained fills again) | auto (surface when the zone has one, else simple)", enum: [auto, simple, surface, advanced], default: auto}
             entering_fluid: {description: "what happens to fluid that enters the zone: convert (becomes buffer, outlets) | remove | keep (left alone) | auto (remove when the imposed velocity never flows out and somewhere flows in, else convert); remove and keep are refused where fluid can leave through the zone (its velocity extrapolated or outward somewhere)", enum: [auto, convert, remove, keep], default: auto}
   initial:
     description: initial state
