@@ -173,7 +173,7 @@ def test_restart_is_quiescent(coarse_tank, tmp_path):
     assert st.attrs["provenance_source_file"] == str(path.resolve()) and st.attrs["provenance_dp_ratio"] == 0.5
 
 
-@pytest.mark.parametrize("walls", ["dbc", "mdbc"])
+@pytest.mark.parametrize("walls", ["dbc", pytest.param("mdbc", marks=pytest.mark.slow)])  # mdbc slow: the default suite under 15 minutes
 def test_channel_at_steady_state_keeps_its_flow(tmp_path, shared_runs, walls):
     # Poiseuille at L/20 run to steady state, remapped to L/40 and restarted until steady; the
     # restart must sit on the fine steady state (the direct L/40 run the validation tests use),

@@ -90,7 +90,7 @@ def tank_figures(shared_runs, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(
     return gap, p_err, ke / (G * H)
 
 
-@pytest.mark.parametrize("slip", [1, 2])
+@pytest.mark.parametrize("slip", [pytest.param(1, marks=pytest.mark.slow), 2])  # slip 1 slow: the default suite under 15 minutes
 def test_hydrostatic_tank_mdbc(shared_runs, slip):
     dbc = tank_figures(shared_runs, [])
     m = tank_figures(shared_runs, [*MDBC, f"boundary.default.slip={slip}"])
@@ -111,7 +111,8 @@ STEP = (
 )
 
 
-@pytest.mark.parametrize("slip", [pytest.param(1, marks=pytest.mark.slow), 2])  # slip 1 slow: the default suite under 15 minutes
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
+@pytest.mark.parametrize("slip", [1, 2])
 def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip):
     figs = {
         name: tank_figures(shared_runs, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
@@ -135,6 +136,7 @@ def channel_profile(st, k, L, dp, u_ref, at=(0.5,)):
     return [float(u[abs(y - e) < 0.6 * dp / L].mean()) for e in at]
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
     ref = reference("poiseuille_startup_series.csv")
     L, umax, dp, F = 1e-3, 1.25e-5, 2.5e-5, 1e-4
@@ -179,6 +181,7 @@ def test_couette_mdbc(tmp_path):
     assert umax < 0.01
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_mixed_free_slip_walls_and_no_slip_cylinder(tmp_path):
     # without the cylinder free-slip plates let the channel accelerate as u = F t (test above);
     # the no-slip cylinder must hold the flow back while the plates still do not slow it

@@ -475,7 +475,7 @@ def basin(surface, L=0.5, d=0.1, a=0.01):
     )
 
 
-@pytest.mark.parametrize("mean", [{}, {"discharge": 0.0}], ids=["running-mean", "given-discharge"])
+@pytest.mark.parametrize("mean", [{}, pytest.param({"discharge": 0.0}, marks=pytest.mark.slow)], ids=["running-mean", "given-discharge"])
 def test_an_absorbing_outlet_lets_the_basins_wave_out(tmp_path, mean):
     import xarray as xr
 
@@ -534,6 +534,7 @@ def poiseuille_figures(state, t_from, H=0.1, U=0.1):
     return float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U), float(np.mean(grads)), ub, se
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_poiseuille_through_open_ends(tmp_path):
     from .conftest import run_scene
 
@@ -788,6 +789,7 @@ def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path
     assert np.nanmean(q[1:]) == pytest.approx(expect, rel=0.1)
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
     import xarray as xr
 

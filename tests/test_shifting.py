@@ -317,6 +317,7 @@ def taylor_green_figures(tmp_path, runs):
     return figures
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
     # Re = 100, L/dp = 50, t U/L = 0..2 (max|u| falls to 0.21 U): the gates are on the shifted run
     figures = taylor_green_figures(tmp_path, {"advanced": [], "none": ["physics.shifting.model=none"]})

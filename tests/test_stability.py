@@ -43,6 +43,7 @@ def check_contained(st, lo, hi, dim, dp, shift=None, open_top=False):
 HIGH_WALLS = ["geometry[0].max=[4.0, 6.0]", "domain.max=[4.2, 8.0]"]
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_violent_dambreak_2d_to_3s(tmp_path):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=3.0", "time.output_interval=0.1", *HIGH_WALLS], dp=0.05)
     print(s.text())

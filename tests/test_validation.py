@@ -63,6 +63,7 @@ def test_poiseuille_dbc(shared_runs):
         assert abs(got / want - 1) < 0.10
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_dambreak_front_coarse(tmp_path):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.04)
     err = martin_moyce_error(mon.time.values, mon.front.values)

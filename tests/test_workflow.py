@@ -174,6 +174,7 @@ def tiny_convergence(work):
     return write(work / "tiny_convergence.yaml", cfg)
 
 
+@pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_tiny_convergence_study_end_to_end(tmp_path):
     cfg = tiny_convergence(tmp_path)
     r = smk(tmp_path, "--cores", "2", config=cfg)
