@@ -127,7 +127,7 @@ def cmd_normals(a):
     from .boundary.report import analyse, report, write_normals_files
     from .constants import FREE
     from .geometry.build import Particles, build_particles
-    from .openbc.zones import add_zones
+    from .openbc.pool import add_zones
     from .scene import load_scene
 
     try:

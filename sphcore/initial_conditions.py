@@ -34,7 +34,7 @@ from .io.run_files import RunFiles, file_attrs
 from .model import column_top, initial_density, make_model
 from .monitors import measure
 from .neighbours import nearest_to
-from .openbc.zones import add_zones
+from .openbc.pool import add_zones
 from .physics.eos import density
 from .previous_run import Source, free_surface, shepard, surface_of_points
 from .scene import Scene, SceneError

@@ -16,7 +16,7 @@ from .geometry.build import build_particles
 from .integrators import Limits
 from .kernels import evaluate, make_kernel
 from .neighbours import Grid, make_grid
-from .openbc.zones import add_zones
+from .openbc.pool import add_zones
 from .physics.density_diffusion import make_ddt
 from .physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from .physics.forces import Tensile, Terms
@@ -183,7 +183,7 @@ def fresh_state(scene: Scene):
     """The state of a new run: the scene's particles, at rest unless a shape or the scene's
     initial flow gives them a velocity, with the scene's initial density (hydrostatic by
     default) plus the background pressure and the flow's. With open boundaries, each zone's buffer particles and
-    slots follow the scene's particles (openbc/zones.py), with aux arrays `zone` and `serial`."""
+    slots follow the scene's particles (openbc/pool.py), with aux arrays `zone` and `serial`."""
     parts = build_particles(scene)
     pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
     if scene.zones:

@@ -164,6 +164,12 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
     return k, next_serial
 
 
+@jit(inline="always")
+def _column_at(za, z, d, c):
+    """Coordinate d [m] of column c of zone z's opening lattice (dp/2 inside its lateral edge)."""
+    return za.lo[z, d] + (c + 0.5) * za.dp
+
+
 @jit
 def _top_up(z, pos, vel, rho, status, zone, serial, za, next_serial, counts, spawned, k, free, offs, used):
     """Top up zone z's buffer from behind (DualSPHysics' advanced refilling): over the opening's
@@ -180,6 +186,7 @@ def _top_up(z, pos, vel, rho, status, zone, serial, za, next_serial, counts, spa
     r2max = dp * dp * (1.0 - 1e-9)  # a lattice neighbour, dp to the side, does not shadow a column
     lo = np.zeros(3, np.int64)
     hi = np.zeros(3, np.int64)
+    x = np.zeros(3)  # a new particle's position [m]
     for i in range(pos.shape[0]):
         if status[i] != ACTIVE or zone[i] != z:
             continue
@@ -197,7 +204,7 @@ def _top_up(z, pos, vel, rho, status, zone, serial, za, next_serial, counts, spa
                     r2 = 0.0
                     for d, c in ((0, c0), (1, c1), (2, c2)):
                         if d != ax and d < dim:
-                            r2 += (pos[i, d] - za.lo[z, d] - (c + 0.5) * dp) ** 2
+                            r2 += (pos[i, d] - _column_at(za, z, d, c)) ** 2
                     if r2 < r2max:
                         q = (c0 * n1 + c1) * n2 + c2
                         e = d_i + np.sqrt(dp * dp - r2)
@@ -210,9 +217,8 @@ def _top_up(z, pos, vel, rho, status, zone, serial, za, next_serial, counts, spa
                 d = reach[q] if src[q] >= 0 else dp
                 if d >= za.depth[z]:
                     continue
-                x = np.zeros(3)
                 for e, c in ((0, c0), (1, c1), (2, c2)):
-                    x[e] = za.lo[z, e] + (c + 0.5) * dp if e < dim else 0.0
+                    x[e] = _column_at(za, z, e, c) if e < dim else 0.0
                 x[ax] = za.plane[z] - za.sign[z] * d
                 if x[za.up] > za.level[z]:  # (False for NaN: no surface)
                     continue
