@@ -8,6 +8,9 @@ Build one with a named constructor, never field by field:
 `aux` holds the arrays that only some runs need (the integrator's previous step, the walls'
 normals and modes, moving walls' reference positions): they are sorted and checkpointed with
 the rest.
+Never keep a reference to one of its arrays across a sort: `permute` swaps every array with a
+spare buffer, so the state (`state.pos`, `state.aux[name]`) is the one place that hands out
+the current arrays; look them up there at each use.
 """
 
 from __future__ import annotations

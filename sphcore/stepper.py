@@ -41,14 +41,13 @@ class Stepper:
         state.for_integrator(self.integrator)
         n = len(state)
         sh = model.shifting
-        self.shift_dr = None  # the shifting displacement of the step (N, 3) [m]
         self.shift_work = None  # the advanced model's scratch arrays
+        self._fickian_dr = None  # the Fickian shift, computed after the step's last sort
         if isinstance(sh, Advanced):
             state.aux.setdefault("shift", np.zeros((n, 3)))  # sorted with the state between predictor and corrector
-            self.shift_dr = state.aux["shift"]
             self.shift_work = advanced_work(n)
         elif sh is not None:
-            self.shift_dr = np.zeros((n, 3))
+            self._fickian_dr = np.zeros((n, 3))
         self.ale = isinstance(sh, Advanced) and sh.ale  # the advanced model's ALE terms (in the pair loop)
         # the pass after the shift (shift_corrections.correct_shift): the correction, or the
         # Fickian model's ALE terms, which need its shift; 0: none
@@ -64,6 +63,14 @@ class Stepper:
         self.dt_min_hits = 0
         self.timers = Counter()
         self.timing = False
+
+    @property
+    def shift_dr(self):
+        """The shifting displacement of the step (N, 3) [m] in the current order, None without
+        shifting. The advanced model's lives in the state (computed before the predictor, sorted
+        with the particles after it), so it is looked up there at each use: every sort swaps the
+        state's arrays with their spare buffers, and a reference kept across one is stale."""
+        return self.state.aux["shift"] if self.shift_work is not None else self._fickian_dr
 
     def clock(self) -> dict:
         """What a checkpoint keeps of the stepper to continue bit for bit (JSON-able)."""

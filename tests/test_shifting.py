@@ -56,6 +56,56 @@ def test_off_is_never_computed(tmp_path, monkeypatch):
     assert tg_run(tmp_path, ["physics.shifting.ale=true"], "l").model.term_names()["shifting"] == "advanced+ale"
 
 
+@pytest.mark.parametrize("integrator", ["symplectic", "verlet"])
+def test_each_particle_is_moved_by_its_own_advanced_shift(tmp_path, monkeypatch, integrator):
+    # the advanced shift is computed before the predictor and applied in the corrector (in the
+    # step for Verlet); every sort in between, and every extra one an output makes, swaps the
+    # state's arrays with spare buffers: the shift that reaches the position update must be, by
+    # particle id, the one computed for that particle, with extra sorts after odd steps
+    import sphcore.stepper as stepper
+
+    r = tg_run(tmp_path, [f"time.integrator={integrator}", "sph.coefh=0.9"])
+    st = r.state
+    rng = np.random.default_rng(3)
+    st.pos[:, :2] += rng.uniform(-0.1, 0.1, (len(st), 2)) * 0.02  # disordered: each particle its own shift
+    seen = {}
+
+    def computed(term, kernel, state, cells, work):
+        shifting.advanced_shift(term, kernel, state, cells, work)
+        seen["computed"] = state.by_id(state.aux["shift"]).copy()
+
+    def applied(name):
+        integrate = getattr(stepper, name)
+
+        def spy(*args):
+            seen["applied"] = st.by_id(args[-2]).copy()  # (..., npen, shift, zone)
+            return integrate(*args)
+
+        return spy
+
+    monkeypatch.setattr(stepper, "advanced_shift", computed)
+    monkeypatch.setattr(stepper, "symplectic_correct", applied("symplectic_correct"))
+    monkeypatch.setattr(stepper, "verlet_step", applied("verlet_step"))
+    for k in range(5):
+        r.stepper.advance()
+        assert np.abs(seen["computed"]).max() > 1e-3 * 0.02
+        np.testing.assert_array_equal(seen["applied"], seen["computed"], err_msg=f"step {k + 1}")
+        if k % 2 == 0:
+            r.stepper.sync()  # what an output does
+
+
+def test_a_run_with_advanced_shifting_cut_after_odd_outputs_resumes_bit_identically(tmp_path):
+    # three outputs (t = 0, 0.01, 0.02) before the cut: an odd number of extra sorts
+    sets = ["time.output_interval=0.01", "sph.coefh=0.9"]
+    Run(load_scene(SCENES / "taylor_green_2d.yaml", [*TG, *sets, "time.tmax=0.04"], dp=0.04), tmp_path / "whole").run()
+    Run(load_scene(SCENES / "taylor_green_2d.yaml", [*TG, *sets, "time.tmax=0.02"], dp=0.04), tmp_path / "cut").run()
+    Run.resume(tmp_path / "cut", ["time.tmax=0.04"]).run()
+    with xr.open_dataset(tmp_path / "whole" / "state.nc") as a, xr.open_dataset(tmp_path / "cut" / "state.nc") as b:
+        np.testing.assert_array_equal(a.time.values, b.time.values)
+        for v in ("pos", "vel", "rho"):
+            np.testing.assert_array_equal(a[v].values, b[v].values, err_msg=v)
+
+
 def test_taylor_correction_is_the_sph_gradient_along_the_shift(tmp_path):
     # on the periodic Taylor-Green lattice with a smooth velocity and density and a random shift
     # (up to 0.1 dp) per particle: correct_shift (taylor) adds dr . grad phi / dt to the rates, with
