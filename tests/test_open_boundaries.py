@@ -406,6 +406,22 @@ def test_a_calculated_level_follows_the_fluid_and_the_buffer_follows_it():
     assert s.open.monitors(st, s.t)["level_inlet"] == level
 
 
+def test_a_hydrostatic_buffer_carries_the_background_pressure():
+    # with initial.pressure = 2 kPa the fluid starts at 2 kPa + rho0 g depth; the outlet's
+    # hydrostatic buffer (fixed level 0.1 m) must carry the same, or the opening is a 2 kPa step
+    sc = plug(POOL, **{"initial.pressure": 2000.0})
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    s.sync()
+    s.open.impose(st, s.cells, s.t)
+    on = (st.status == 0) & (st.aux["zone"] == 1)
+    want = 2000.0 + 1000.0 * 9.81 * (0.1 - st.pos[on, 1])
+    np.testing.assert_allclose(st.p[on], want, rtol=1e-9)
+    inside = (st.aux["zone"] < 0) & (st.kind == 0) & (st.pos[:, 0] > 0.35) & (st.pos[:, 0] < 0.4)
+    p_in = st.p[inside] - 1000.0 * 9.81 * (0.1 - st.pos[inside, 1])  # the fluid beside it, less its hydrostatics
+    np.testing.assert_allclose(p_in, 2000.0, atol=1e-6 * 2000.0)
+
+
 def test_a_level_series_lowers_the_buffer():
     series = {"mode": "series", "series": {"time": [0.0, 0.02], "value": [0.1, 0.06]}}
     sc = plug(POOL, **{"open_boundaries.zones[0].surface": series})

@@ -86,19 +86,20 @@ class OpenBoundaries:
                 self.scale[k] = max(abs(v) for v in prof["values"]) or 1.0
         eos = model.eos
         self.vz = ZoneValues(
-            ptype,
-            np.zeros(nz),
-            paxis,
-            pa,
-            pb,
-            tab_x,
-            tab_u,
-            n_tab,
-            f(lambda z: z.velocity["mode"] == "extrapolated", np.bool_),
-            f(lambda z: bool(z.velocity["project_normal"]), np.bool_),
-            f(lambda z: DENSITY[z.density["mode"]], np.int64),
-            f(lambda z: density_of(eos, float(z.density["pressure"]))),
-            float(np.linalg.norm(sc.gravity)),
+            ptype=ptype,
+            uval=np.zeros(nz),
+            paxis=paxis,
+            pa=pa,
+            pb=pb,
+            tab_x=tab_x,
+            tab_u=tab_u,
+            ntab=n_tab,
+            vextrap=f(lambda z: z.velocity["mode"] == "extrapolated", np.bool_),
+            project=f(lambda z: bool(z.velocity["project_normal"]), np.bool_),
+            dmode=f(lambda z: DENSITY[z.density["mode"]], np.int64),
+            rho_fixed=f(lambda z: density_of(eos, float(z.density["pressure"]))),
+            g=float(np.linalg.norm(sc.gravity)),
+            p_back=float(sc.initial.pressure),
         )
         self.counts = np.zeros((nz, 4), np.int64)  # crossed in, out, created, removed
         self.next_serial = int(state.aux["serial"].max()) + 1

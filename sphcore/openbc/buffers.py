@@ -42,9 +42,11 @@ ZoneArrays = namedtuple(
 # Per zone: profile code (zones.PROFILE), u scale (the fixed value, peak or series value [m/s]),
 # profile axis, parabola ends pa, pb [m], table coords / values (Z, K) and lengths, velocity
 # extrapolated, extrapolated velocity kept along the normal only, density code (zones.DENSITY),
-# fixed density [kg/m^3]; |g| [m/s^2] for hydrostatic density.
+# fixed density [kg/m^3]; |g| [m/s^2] and the background pressure p_back [Pa] (the scene's
+# initial.pressure, which the fluid carries) for hydrostatic density.
 ZoneValues = namedtuple(
-    "ZoneValues", ["ptype", "uval", "paxis", "pa", "pb", "tab_x", "tab_u", "ntab", "vextrap", "project", "dmode", "rho_fixed", "g"]
+    "ZoneValues",
+    ["ptype", "uval", "paxis", "pa", "pb", "tab_x", "tab_u", "ntab", "vextrap", "project", "dmode", "rho_fixed", "g", "p_back"],
 )
 
 
@@ -298,7 +300,7 @@ def impose(n, pos, vel, rho, p, zone, za, vz, eos):
             rho[i] = vz.rho_fixed[z]
         elif dm == 1:
             depth = max(za.level[z] - pos[i, za.up], 0.0)
-            rho[i] = density_of(eos, eos.rho0 * vz.g * depth)
+            rho[i] = density_of(eos, vz.p_back + eos.rho0 * vz.g * depth)
         if dm != 2:
             p[i] = pressure_of(eos, rho[i])
 

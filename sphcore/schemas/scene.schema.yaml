@@ -340,7 +340,7 @@ properties:
               additionalProperties: false
               default: {}
               properties:
-                mode: {description: "fixed (the density of `pressure`) | hydrostatic (below the zone's free surface) | extrapolated (from the fluid)", enum: [fixed, hydrostatic, extrapolated], default: extrapolated}
+                mode: {description: "fixed (the density of `pressure`) | hydrostatic (rho0 |g| depth below the zone's free surface, plus initial.pressure, as the fluid) | extrapolated (from the fluid)", enum: [fixed, hydrostatic, extrapolated], default: extrapolated}
                 pressure: {description: "fixed: the pressure [Pa]", type: number, default: 0.0}
             surface:
               description: the free surface over the zone (none in a closed duct)
