@@ -441,6 +441,26 @@ def test_a_level_series_lowers_the_buffer():
     np.testing.assert_allclose(st.vel[on, 0], 0.01 / (6 * sc.dp), rtol=1e-12)
 
 
+def test_a_restart_starts_with_the_levels_of_its_start_time():
+    # a run that starts at t = 0.02 s (a restart) classifies its first step with the series'
+    # level then, 0.06 m, so the buffer rows above it go in that first step
+    series = {"mode": "series", "series": {"time": [0.0, 0.02], "value": [0.1, 0.06]}}
+    sc = plug(POOL, **{"open_boundaries.zones[0].surface": series})
+    st = fresh_state(sc)
+    s = make_stepper(sc, st, t=0.02)
+    assert s.open.za.level[0] == 0.06
+    s.advance()
+    assert buffer_rows(st, 0).max() == pytest.approx(0.055)
+    # a calculated level with no given start is read from the fluid (0.12 m deep) before the
+    # first classify, not left unset; the state's order is untouched by the reading
+    sc = plug(POOL, **{"geometry[1].max": [0.4, 0.12], "open_boundaries.zones[0].surface": {"mode": "calculated", "level": None}})
+    st = fresh_state(sc)
+    ids = st.idp.copy()
+    s = make_stepper(sc, st)
+    assert 0.12 <= s.open.za.level[0] <= 0.12 + 0.25 * sc.dp
+    np.testing.assert_array_equal(st.idp, ids)
+
+
 @pytest.mark.parametrize(
     "changes, key",
     [

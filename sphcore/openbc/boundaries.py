@@ -24,12 +24,14 @@ level_<zone> [m] for each zone with a surface.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
 from ..analysis.gauges import elevation_columns
 from ..constants import ACTIVE, FLUID
 from ..errors import SceneError
+from ..neighbours import sort_by_cell
 from ..physics.eos import density_of
 from ..state import AUX_START
 from .buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose, mean_normal_velocity
@@ -39,9 +41,12 @@ SPEED_MARGIN = 10.0  # c0 must be at least this many times the largest imposed s
 
 
 class OpenBoundaries:
-    """The zones (zones.Zone) of `model`'s scene over `state` (which has aux zone and serial)."""
+    """The zones (zones.Zone) of `model`'s scene over `state` (which has aux zone and serial), for
+    a run that starts at run time t [s]: the levels are those of t before the first classify
+    (a series' value at t, a calculated level measured on the state when the run starts later
+    than 0 or has no given start)."""
 
-    def __init__(self, zones, model, state):
+    def __init__(self, zones, model, state, t=0.0):
         sc, dim, dp = model.scene, model.dim, model.dp
         self.zones, self.model = zones, model
         self.first_order = sc.raw["open_boundaries"]["extrapolation"] == "first_order"
@@ -49,7 +54,7 @@ class OpenBoundaries:
         self._check_speed(zones, model)
         nz = len(zones)
         f = lambda key, dtype=float: np.array([key(z) for z in zones], dtype)  # noqa: E731
-        level = f(lambda z: math.nan if (v := z.initial_level(self.t_origin)) is None else v)
+        level = f(lambda z: math.nan if (v := z.initial_level(t + self.t_origin)) is None else v)
         self.za = ZoneArrays(
             f(lambda z: z.axis, np.int64),
             f(lambda z: z.sign),
@@ -114,6 +119,15 @@ class OpenBoundaries:
                 width = math.prod(z.hi[e] - z.lo[e] for e in range(dim - 1) if e != z.axis)  # 1 in 2D
                 self.w_mean[z.index] = -z.surface["discharge"] / ((z.surface["level"] - z.lo[dim - 1]) * width)
         self.t_absorbed = math.nan  # the run time [s] of the running means' last update
+        if any(z.surface["mode"] == "calculated" and (t != 0.0 or z.surface["level"] is None) for z in zones):
+            self._measure_levels(state, t)
+
+    def _measure_levels(self, state, t):
+        """The calculated levels read on the state as it stands (sorted into cells apart from it,
+        so that its order is untouched)."""
+        order, cells = sort_by_cell(state.pos, state.status == ACTIVE, self.model.grid)
+        view = SimpleNamespace(**{k: getattr(state, k)[order] for k in ("pos", "vel", "p", "rho", "mass", "kind")})
+        self.levels(view, cells, t)
 
     @staticmethod
     def _check_speed(zones, model):
