@@ -1,16 +1,18 @@
 """Initial conditions from a previous run at a new particle spacing (docs/physics.md §11).
 
 Given a previous state (a snapshot of its state.nc), a target scene and a new dp:
-1. the target's boundaries and fluid shapes are drawn at the new dp, and the region the walls
-   enclose is flood-filled at the new dp from the previous fluid (so fluid that moved away from
-   the initial shapes is found again);
+1. the target's boundaries and fluid shapes are drawn at the new dp, moving walls where their
+   motion has them at the source's time (a tank that translates as one: the whole remap in its
+   frame, moved with it at the end), and the region the walls enclose is flood-filled at the new
+   dp from the previous fluid (so fluid that moved away from the initial shapes is found again);
 2. the previous free surface eta(x) (2D) or eta(x, y) (3D) is found per column by the kernel-sum
    threshold (0.4 in 2D, 0.5 in 3D) and new fluid particles of the chosen mkfluid above
    eta - dp_new/2 are removed (the surface is redrawn);
 3. pressure, velocity and any other named per-particle field of the previous state are
    Shepard-interpolated from the previous fluid with the previous h,
        F_i = sum_j F_j V_j W_ij / sum_j V_j W_ij,
-   and density follows from the pressure through the new run's EOS (a new c0 causes no jump).
+   and density follows from the pressure through the new run's EOS, with the source's hswl and
+   so, for a `coefsound` scene, the source's c0.
    The pressure is interpolated as its non-hydrostatic part p - rho0 |g| (top - z), top being
    the top of the fluid column (top particle + dp/2) in the previous and in the new particles,
    and the hydrostatic part is added back exactly at the new positions: Shepard's first-order
@@ -29,14 +31,15 @@ import numpy as np
 
 from .analysis import plots
 from .constants import FLUID
-from .geometry.build import Particles, build_particles, check_particles, clear_of_polygons, fill_lattice
+from .geometry.build import FILL_CLEARANCE, Particles, build_particles, check_particles, clear_of_polygons, fill_lattice
 from .io.run_files import RunFiles, file_attrs
 from .model import column_top, initial_density, make_model
 from .monitors import measure
+from .motion import tank_translation, walls_at
 from .neighbours import nearest_to
 from .openbc.pool import add_zones
 from .physics.eos import density
-from .previous_run import Source, free_surface, shepard, surface_of_points
+from .previous_run import Source, free_surface, shepard, surface_of_points, translated
 from .scene import Scene, SceneError
 from .state import State
 from .stepper import make_stepper
@@ -91,13 +94,19 @@ def lattice_key(pos, dp):
     return (ijk[:, 0] << 42) | (ijk[:, 1] << 21) | ijk[:, 2]
 
 
-def target_particles(scene: Scene, src: Source) -> Particles:
-    """The target scene drawn at its dp, plus the region under the previous free surface
-    flood-filled at the new dp from the previous particles, clear of the walls and out of the
-    boundary polygons (the surface bounds the fill, so it cannot spill over a wall); the new points take the previous fluid's
-    most common mk."""
-    parts = build_particles(scene)
+def target_particles(scene: Scene, src: Source, parts: Particles, walls_time=None) -> Particles:
+    """The target scene drawn at its dp (`parts`, with its moving walls placed where their motion
+    has them at walls_time [s] when given, and the scene's own fluid kept clear of them), plus the
+    region under the previous free surface flood-filled at the new dp from the previous
+    particles, clear of the walls and out of the boundary polygons (the surface bounds the fill,
+    so it cannot spill over a wall); the new points take the previous fluid's most common mk."""
     dim, dp = scene.dim, scene.dp
+    if walls_time is not None:
+        pos = walls_at(scene.motion, parts.pos, parts.kind, parts.mk, walls_time)
+        wall = parts.kind != FLUID
+        clear = wall.copy()
+        clear[~wall] = nearest_to(pos[~wall], pos[wall], 2 * dp) >= FILL_CLEARANCE * dp
+        parts = Particles(pos[clear], parts.vel[clear], parts.kind[clear], parts.mk[clear], parts.shape[clear])
     up = dim - 1
     bound = parts.kind != FLUID
     lo = list(scene.domain_min)
@@ -143,7 +152,15 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
     """Initial state of `scene` at its dp from the previous run `src` (module docstring)."""
     if scene.dim != src.dim:
         raise SceneError(scene.source, "dim", f"the scene is {scene.dim}D but {src.path} is {src.dim}D")
-    parts = target_particles(scene, src)
+    source, parts = src, build_particles(scene)
+    # moving walls stand where their motion has them at the source's time before anything is
+    # filled against them: a translating tank by drawing it all in the tank's frame (the source
+    # moved back by the tank's displacement b, the new particles moved by b at the end), so the
+    # fluid lattice sits against the walls as in a fresh run; other motions by moving those walls
+    frame = tank_translation(scene.motion, parts.kind, parts.mk, src.time) if scene.motion else None
+    if frame is not None:
+        src = translated(src, -frame)
+    parts = target_particles(scene, src, parts, src.time if scene.motion and frame is None else None)
     dim, dp = scene.dim, scene.dp
     up = dim - 1
     fluid = parts.kind == FLUID
@@ -157,9 +174,13 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
     keep = ~above
     parts = Particles(parts.pos[keep], parts.vel[keep], parts.kind[keep], parts.mk[keep], parts.shape[keep])
     eta, fluid = eta[keep], fluid[keep]
+    if frame is not None:
+        parts.pos[:] += frame
+        src = source
     check_particles(scene, parts)
-    # 3. Shepard pressure (its non-hydrostatic part) and velocity with the previous h
-    model = make_model(scene, parts.pos, parts.kind)
+    # 3. Shepard pressure (its non-hydrostatic part) and velocity with the previous h; the
+    # model keeps the source's hswl, so that c0 = coefsound sqrt(g hswl) and B stay the run's
+    model = make_model(scene, parts.pos, parts.kind, src.hswl)
     g = float(np.linalg.norm(scene.gravity))
     src_top = column_top(src.pos, np.ones(len(src.pos), bool), src.dp, dim)
     p_dyn = src.p - scene.rho0 * g * (src_top - src.pos[:, up])
@@ -221,7 +242,8 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
         state.status, state.aux["zone"], state.aux["serial"] = pool.status, pool.zone, state.idp.copy()
     prov = {k: v for k, v in ic.report.items() if k in ("source_file", "source_time", "dp_ratio", "dp_prev")}
     counts = {f"ic_{k}": v for k, v in ic.report.items() if k not in prov}
-    stepper = make_stepper(scene, state, ic.hswl, t=ic.report["source_time"], check_dir=out_path.parent / "normals")
+    t = ic.report["source_time"]  # moving walls were drawn where their motion has them then (remap)
+    stepper = make_stepper(scene, state, ic.hswl, t=t, walls_time=t if scene.motion else None, check_dir=out_path.parent / "normals")
     stepper.sync()
     model = stepper.model
     fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units) for name, (v, units) in extra.items()}

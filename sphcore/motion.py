@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .constants import MOVING
+from .constants import FLUID, MOVING
 from .neighbours import wrap_periodic
 
 
@@ -77,6 +77,32 @@ def reference_positions(spec, pos, t):
     return (pos - b[0]) @ R
 
 
+def moving_rows(spec, kind, mk):
+    """Indices of the particles that motion `spec` moves (moving boundary of its mk)."""
+    return np.flatnonzero((kind == MOVING) & np.isin(mk, spec["mk"]))
+
+
+def walls_at(specs, pos, kind, mk, t):
+    """Positions (n, 3) [m] with the moving walls where their motions have them at time t [s],
+    from their scene (t = 0) positions `pos`; everything else as given."""
+    out = np.array(pos, float)
+    for spec in specs:
+        sel = moving_rows(spec, kind, mk)
+        out[sel] = kinematics(spec, out[sel], t)[0]
+    return out
+
+
+def tank_translation(specs, kind, mk, t):
+    """The displacement b (3,) [m] at time t [s] when every boundary particle moves with one
+    translation (a moving tank: linear, sinusoidal or table), so that the fluid can be drawn in
+    the tank's frame and moved with it; None otherwise (fixed walls, several motions, a rotation)."""
+    bound = kind != FLUID
+    for spec in specs:
+        if spec["type"] != "rotation" and bound.any() and len(moving_rows(spec, kind, mk)) == bound.sum():
+            return kinematics(spec, np.zeros((1, 3)), t)[0][0]
+    return None
+
+
 class Motions:
     """The scene's prescribed motions applied to a state. The first time they meet a state they
     store its moving walls' reference (t = 0) positions in aux['pos_ref'], from walls that stand
@@ -96,8 +122,7 @@ class Motions:
 
     def sets(self, state):
         """(motion spec, indices of its particles) for each motion."""
-        moving = state.kind == MOVING
-        return [(spec, np.flatnonzero(moving & np.isin(state.mk, spec["mk"]))) for spec in self.specs]
+        return [(spec, moving_rows(spec, state.kind, state.mk)) for spec in self.specs]
 
     def carry_normals(self, state):
         """Let the walls' normals (aux['normal'], given at the reference positions) turn with them."""

@@ -40,6 +40,7 @@ class Source:
     fluid_mass: float  # [kg]
     fields: dict = None  # more named per-particle fields: name -> (values (n,) or (n, k), units)
     order: np.ndarray = None  # input row of each (cell-sorted) particle
+    hswl: float | None = None  # [m] the height the run's c0 was set from (None: not known)
 
 
 REMAPPED = ("pos", "vel", "rho", "p", "status", "kind", "mk", "idp", "mass")  # handled as state
@@ -75,6 +76,7 @@ def read_source(path, time=None, fields=()) -> Source:
         str(path),
     )
     src.fields = {f: (np.asarray(arrays[f], float)[keep][src.order], arrays["units"][f]) for f in fields}
+    src.hswl = float(attrs["hswl"]) if "hswl" in attrs else None
     return src
 
 
@@ -114,6 +116,17 @@ def make_source(pos, vel, p, rho, mass, mk, dim, dp, h, kernel="wendland", time=
         order,
     )
     return src
+
+
+def translated(src: Source, offset) -> Source:
+    """The source with every position moved by offset (3,) [m] (velocities, fields and the rest
+    as they are): a moving tank's fluid seen in the tank's frame."""
+    dim = src.dim
+    out = make_source(src.pos[:, :dim] + np.asarray(offset)[:dim], src.vel[:, :dim], src.p, src.rho, src.mass, src.mk, dim, src.dp,
+                      src.h, name_of(src.kernel), src.time, src.path)  # fmt: skip
+    out.fields = {k: (v[out.order], units) for k, (v, units) in (src.fields or {}).items()}
+    out.order, out.hswl = src.order[out.order], src.hswl
+    return out
 
 
 def shepard(points, src: Source, field=None):

@@ -18,8 +18,8 @@ import numpy as np
 from .boundary.walls import make_walls
 from .constants import ACTIVE, FREE
 from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
-from .model import Model, make_model
-from .motion import make_motions
+from .model import Model, fresh_state, make_model
+from .motion import make_motions, tank_translation
 from .neighbours import sort_by_cell
 from .openbc.boundaries import OpenBoundaries
 from .openbc.buffers import zero_buffer_rows
@@ -228,7 +228,9 @@ def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None
     when continuing one), walls and motions. Moving walls in the state stand at their scene
     (t = 0) positions, or with walls_time [s] where their motion has them then; normals are
     computed at those reference positions and the walls are then moved to t. With check_dir,
-    mDBC normals that cannot run are refused (the report is written there)."""
+    mDBC normals that cannot run are refused (the report is written there): checked on the
+    state, or, when walls_time finds walls that moved against others, on the scene at t = 0.
+    Open boundaries start with the levels of t."""
     placed = state.status != FREE  # free slots of open boundaries hold no particle
     model = make_model(scene, state.pos[placed], state.kind[placed], hswl)
     motions = make_motions(scene, state, walls_time)
@@ -239,5 +241,11 @@ def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None
     if motions is not None and motions.new:
         stepper.move_walls(t)
     if walls is not None and check_dir is not None:
-        walls.check(scene, state, check_dir)
+        if walls_time and motions is not None and tank_translation(scene.motion, state.kind, state.mk, walls_time) is None:
+            # walls moved against others (a piston over its floor) are checked where their
+            # normals are computed and checked in a fresh run: the scene at t = 0
+            fresh = fresh_state(scene)
+            make_walls(scene, make_model(scene, fresh.pos, fresh.kind), fresh).check(scene, fresh, check_dir)
+        else:
+            walls.check(scene, state, check_dir)
     return stepper

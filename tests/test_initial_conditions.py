@@ -4,6 +4,7 @@ redrawn surface, volume, quiescence of the restart, a flowing channel, and bad i
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -370,3 +371,103 @@ def test_named_fields_are_carried_over(coarse_tank, tmp_path):
     )
     assert r.returncode == 2 and "no per-particle variable 'salinity'" in r.stderr
     assert not (tmp_path / "bad").exists()
+
+
+# moving walls remapped mid-motion to dp/2: (coarse dp, source time [s], the forcing period [s],
+# gauges, the least fluid-to-wall distance [dp_new] the fill gives). The sloshing tank at 2 s is
+# 4.7 mm off its drawn place and moves as one: its fluid is drawn in its frame, a fresh run's
+# 1 dp from the walls. The wavemaker's piston at 0.3 s and 2.8 s is 3 cm (1.5 dp_new) in: the
+# lattice stays, the fill keeps FILL_CLEARANCE (0.9 dp) from the moved piston (1 dp from the floor).
+MOVING = {
+    "sloshing_2d": (0.04, 2.0, 1 / 0.8462, ("eta_left", "eta_right"), 1.0),
+    "wavemaker_2d": (0.04, 0.3, 1.25, ("eta_1m",), 0.75),
+}
+# the restarts compared with the coarse run start later for the wavemaker: by 0.3 s its coarse
+# run still settles on the beach (1.5 of its 2.3 J/m of kinetic energy beyond x = 3 m), which the
+# remap's Shepard average does not carry
+FOLLOW_FROM = {"sloshing_2d": 2.0, "wavemaker_2d": 2.8}
+
+
+def moving_remap(shared_runs, tmp_path, name, target=(), t0=None):
+    """The coarse run to mid-motion (shared; to t0 [s], default the table's), remapped to dp/2
+    (its scene with `target` overrides)."""
+    dp, t_src, _, _, _ = MOVING[name]
+    t0 = t_src if t0 is None else t0
+    sets = ["time.output_interval=0.05", "initial.remap_surface=keep_mass"]
+    _, st, _ = shared_runs(name, [*sets, f"time.tmax={t0}"], dp)
+    source = st.encoding["source"]
+    sc = load_scene(SCENES / f"{name}.yaml", ["output.vtk=false", *sets, *target], dp=dp / 2)
+    ic = remap(read_source(source), sc)
+    write_initial_state(ic, sc, tmp_path / "ic" / "state.nc", picture=False)  # the normals are checked there
+    return source, sc, ic
+
+
+@pytest.mark.parametrize("name", MOVING)
+def test_moving_walls_are_remapped_where_they_stand(shared_runs, tmp_path, name):
+    from sphcore.motion import walls_at
+    from sphcore.neighbours import nearest_to
+
+    source, sc, ic = moving_remap(shared_runs, tmp_path, name)
+    dp, t0, _, _, least = MOVING[name]
+    dp_new = dp / 2
+    with xr.open_dataset(tmp_path / "ic" / "state.nc") as d, xr.open_dataset(source) as s:
+        pos = np.zeros((d.sizes["particle"], 3))
+        pos[:, :2] = d.pos.values[-1]
+        kind = d.kind.values
+        t = float(d.time.values[-1])
+        assert t == float(s.time.values[-1]) >= t0
+        # the walls stand where the motion has them at the source's time
+        from sphcore.geometry.build import build_particles
+
+        drawn = build_particles(sc)
+        want = walls_at(sc.motion, drawn.pos, drawn.kind, drawn.mk, t)[drawn.kind != 0]
+        np.testing.assert_allclose(np.sort(pos[kind != 0, 0]), np.sort(want[:, 0]), atol=1e-9)
+        # c0 and B are the source's (coefsound sqrt(g hswl) with the source's hswl)
+        for key in ("c0", "B", "hswl"):
+            assert d.attrs[key] == s.attrs[key], key
+    fluid = kind == 0
+    gap = nearest_to(pos[fluid], pos[~fluid], 2 * dp_new) / dp_new
+    r = ic.report
+    print(f"{name} remapped at t = {t:.4f} s: fluid to walls >= {gap.min():.4f} dp, volume {r['volume_new'] / r['volume_prev'] - 1:+.2e}")
+    assert gap.min() >= least * (1 - 1e-9)
+    assert abs(r["volume_new"] / r["volume_prev"] - 1) < 1e-3  # keep_mass: the source's mass to a particle
+    restart = Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart")
+    with xr.open_dataset(source) as s:
+        assert restart.model.c0 == s.attrs["c0"] and restart.model.eos.B == s.attrs["B"]
+
+
+@pytest.mark.slow  # two restarts over a forcing period at dp_new (about 2 minutes)
+@pytest.mark.parametrize("name", MOVING)
+def test_a_moving_walls_restart_follows_the_coarse_run(shared_runs, tmp_path, name):
+    # the restart at dp/2 against the coarse run resumed from its checkpoint over the next
+    # forcing period: kinetic energy within 12% of its largest value, gauges within 12% of
+    # their range (sloshing at dp 0.04 -> 0.02: 8.9%, 9.2%, 9.1%)
+    _, _, T, gauges, _ = MOVING[name]
+    source, sc, ic = moving_remap(shared_runs, tmp_path, name, [f"time.duration={T}"], FOLLOW_FROM[name])
+    Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "b").run()
+    import shutil
+
+    coarse = tmp_path / "a"
+    shutil.copytree(Path(source).parent, coarse)
+    t_src = float(xr.open_dataset(source).time.values[-1])
+    Run.resume(coarse, [f"time.tmax={t_src + T}"]).run()
+    u, r = (xr.open_dataset(tmp_path / k / "monitors.nc") for k in ("a", "b"))
+    after = u.time.values > t_src
+    for q in ("kinetic_energy", *gauges):
+        a = u[q].values[after]
+        b = np.interp(u.time.values[after], r.time.values, r[q].values)
+        scale = np.abs(a).max() if q == "kinetic_energy" else np.ptp(a)
+        err = np.abs(b - a).max() / scale
+        print(f"{name}: {q} within {err:.3f} of the coarse run over the next period")
+        assert err < 0.12, q
+
+
+def test_a_remap_keeps_the_sources_speed_of_sound(shared_runs, tmp_path):
+    # the dam break (c0 = coefsound sqrt(g hswl)) remapped mid-collapse, when its fluid is lower
+    # than the column it started as: the restart keeps the source's hswl, c0 and B
+    _, st, _ = shared_runs("dambreak_2d", ["time.tmax=0.2", "time.output_interval=0.1"], 0.04)
+    sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false"], dp=0.02)
+    write_initial_state(remap(read_source(st.encoding["source"]), sc), sc, tmp_path / "ic" / "state.nc", picture=False)
+    restart = Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "restart")
+    assert restart.model.hswl == st.attrs["hswl"]
+    assert restart.model.c0 == st.attrs["c0"] and restart.model.eos.B == st.attrs["B"]
