@@ -10,6 +10,7 @@ from .analysis import gauges as gauge_ops
 from .analysis.wall_force import force_by_fluid
 from .constants import ACTIVE, EXCLUDED, FLUID
 from .openbc.boundaries import monitor_names
+from .scene_checks import gauge_names
 
 # the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones
 BASE_UNITS = {
@@ -63,10 +64,12 @@ def gauge_values(g, state, cells, model, walls=None) -> dict:
         body = np.isin(st.mk, g["mk"]) & (st.kind != FLUID)
         f = np.empty((len(st), 3))
         tvel, off = (walls.tvel, walls.off) if walls is not None else (None, None)
-        p_ref = m.scene.initial.pressure  # the background pressure: a uniform one gives no force
-        force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, tvel, off, p_ref, f)
-        total = f[: int(cells.start[-2])].sum(0)
-        return {f"{name}_{'xyz'[d]}": float(total[d]) for d in range(dim)}
+        refs = [0.0] + ([float(g["reference_pressure"])] if g.get("reference_pressure") is not None else [])
+        out = []
+        for p_ref in refs:  # the run's force, then the one relative to the reference pressure
+            force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, m.tensile, tvel, off, p_ref, f)
+            out.extend(f[: int(cells.start[-2])].sum(0)[:dim].tolist())
+        return dict(zip(gauge_names(g, dim), out))
     if g["type"] in ("pressure", "velocity"):
         pt = np.zeros((1, 3))
         pt[0, :dim] = g["point"]
@@ -88,13 +91,10 @@ def monitor_series(model) -> dict:
     """{name: (dims, netCDF type, units)} of every monitor of the model's scene."""
     units = dict(BASE_UNITS, kinetic_energy="J" if model.dim == 3 else "J/m")
     series = {k: (("time",), "i8" if k in INTEGER else "f8", u) for k, u in units.items()}
+    unit = {"velocity": "m/s", "force": "N/m" if model.dim == 2 else "N", "pressure": "Pa", "elevation": "m", "front": "m"}
     for g in model.scene.gauges:
-        if g["type"] in ("velocity", "force"):
-            unit = "m/s" if g["type"] == "velocity" else ("N/m" if model.dim == 2 else "N")
-            for d in range(model.dim):
-                series[f"{g['name']}_{'xyz'[d]}"] = (("time",), "f8", unit)
-        else:
-            series[g["name"]] = (("time",), "f8", "Pa" if g["type"] == "pressure" else "m")
+        for name in gauge_names(g, model.dim):
+            series[name] = (("time",), "f8", unit[g["type"]])
     for name, (dtype, unit) in monitor_names(model.scene.raw["open_boundaries"]["zones"], model.dim).items() if model.scene.zones else ():
         series[name] = (("time",), dtype, unit)
     return series

@@ -11,6 +11,18 @@ from .openbc.boundaries import monitor_names
 AXES = "xyz"
 
 
+def gauge_names(gauge: dict, dim: int) -> list[str]:
+    """The monitors.nc variables of one gauge: NAME, or NAME_x, NAME_y(, NAME_z) for a velocity
+    or force, and for a force with a reference_pressure also NAME_relative_x, ..."""
+    name, axes = gauge["name"], AXES[:dim]
+    if gauge["type"] == "velocity":
+        return [f"{name}_{a}" for a in axes]
+    if gauge["type"] == "force":
+        relative = [f"{name}_relative_{a}" for a in axes] if gauge.get("reference_pressure") is not None else []
+        return [f"{name}_{a}" for a in axes] + relative
+    return [name]
+
+
 def check(d: dict, src):
     """Checks the schema cannot express; all before anything is built."""
     dim = d["dim"]
@@ -128,12 +140,14 @@ def check(d: dict, src):
                     raise SceneError(src, f"{key}.mk[{j}]", f"no boundary shape has mk {m} (boundary mk: {sorted(bound_mk) or 'none'})")
         elif "mk" in gsp:
             raise SceneError(src, f"{key}.mk", "mk is for force gauges")
+        if gsp["type"] != "force" and gsp.get("reference_pressure") is not None:
+            raise SceneError(src, f"{key}.reference_pressure", "reference_pressure is for force gauges")
         if AXES.index(gsp["axis"]) >= dim:
             raise SceneError(src, f"{key}.axis", f"axis {gsp['axis']!r} does not exist in {dim}D")
     if "steady" in d:
         known = {"kinetic_energy", "max_speed", "mean_density", "fluid_count"}
         for gsp in d["gauges"]:
-            known |= {f"{gsp['name']}_{a}" for a in AXES[:dim]} if gsp["type"] in ("velocity", "force") else {gsp["name"]}
+            known |= set(gauge_names(gsp, dim))
         if d.get("open_boundaries"):
             known |= set(monitor_names(d["open_boundaries"]["zones"], dim))
         for j, q in enumerate(d["steady"]["quantities"]):

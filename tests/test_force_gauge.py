@@ -19,35 +19,72 @@ def test_still_water_pushes_on_its_tank_with_its_weight(tmp_path, walls):
     # the pair forces are equal and opposite, so at rest the tank carries the fluid's weight
     # (measured: -0.9998 / -1.0007 of it, DBC / mDBC slip 1, dp 0.05); the side walls' pushes cancel
     print(f"{walls}: F_y / weight {fy / weight:.4f}, F_x / weight {fx / weight:.2e}")
-    assert abs(fy / -weight - 1) < 0.01
+    assert abs(fy / -weight - 1) < 0.002
     assert abs(fx) < 1e-3 * weight
 
 
-def test_a_background_pressure_is_left_out():
-    import numpy as np
-
-    from sphcore.analysis.wall_force import force_by_fluid
+def tank_after_steps(*sets):
+    """The hydrostatic tank at dp 0.05 (DBC) stepped 20 times, sorted: (stepper, state, model)."""
     from sphcore.model import fresh_state
     from sphcore.scene import load_scene
     from sphcore.stepper import make_stepper
 
     from .conftest import SCENES
 
-    # the mDBC tank after some steps (disordered a little), with 500 Pa more everywhere read
-    # against p_ref = 500 Pa: the same force as without it, to round-off; against 0, not
-    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", "boundary.default={method: mdbc, slip: 1}"], dp=0.05)
+    sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", *sets], dp=0.05)
     st = fresh_state(sc)
     s = make_stepper(sc, st)
     for _ in range(20):
         s.advance()
-    body = (st.mk == 0) & (st.kind != 0)
+    s.sync()
+    return s, st, s.model
 
-    def total(p, p_ref):
-        f = np.empty((len(st), 3))
-        m = s.model
-        force_by_fluid(st.pos, st.vel, st.rho, p, st.mass, st.kind, body, s.cells, m.kernel, m.visc, s.walls.tvel, s.walls.off, p_ref, f)
-        return f.sum(0)
 
-    plain = total(st.p, 0.0)
-    np.testing.assert_allclose(total(st.p + 500.0, 500.0), plain, rtol=1e-9, atol=1e-9 * abs(plain[1]))
-    assert abs(total(st.p + 500.0, 0.0)[1] - plain[1]) > 1e-3 * abs(plain[1])
+def gauge(s, st, m, reference_pressure=None, mk=(0,)):
+    from sphcore.monitors import gauge_values
+
+    g = {"name": "f", "type": "force", "mk": list(mk), "reference_pressure": reference_pressure}
+    return gauge_values(g, st, s.cells, m)
+
+
+def test_the_gauge_is_the_force_the_run_applies():
+    # the tank's walls are the only boundary: the pair loop's accelerations of the fluid sum to
+    # minus the force on them (fluid-fluid pairs cancel), pressure, tensile and viscous terms alike,
+    # with a 500 Pa background and the cubic kernel's tensile correction in the run
+    import numpy as np
+
+    from sphcore.physics.forces import interact
+
+    s, st, m = tank_after_steps("initial.pressure=500.0", "sph.kernel=cubic", "sph.tensile_correction=true")
+    assert m.tensile is not None
+    interact(st, s.cells, s.nfluid, m.pair_terms(), s.rates)
+    n = s.n_active()
+    fluid = st.kind[:n] == 0
+    on_fluid = (st.mass[:n, None][fluid] * s.rates.ace[:n][fluid]).sum(0)
+    f = gauge(s, st, m)
+    np.testing.assert_allclose([f["f_x"], f["f_y"]], -on_fluid[:2], rtol=1e-9, atol=1e-9 * abs(on_fluid[1]))
+
+
+def test_the_relative_force_takes_the_uniform_pressures_pair_sum_out():
+    # NAME_relative_x.. is the run's force less the pair sum of a uniform p_ref over the
+    # fluid-body pairs, -sum_a sum_b m_a m_b (-2 p_ref / (rho_a rho_b)) F_ab r_ab, summed here
+    # pair by pair over every fluid-wall pair within 2h
+    import numpy as np
+
+    from sphcore.kernels import evaluate
+
+    s, st, m = tank_after_steps("initial.pressure=500.0")
+    f = gauge(s, st, m, reference_pressure=500.0)
+    n = s.n_active()
+    pos, rho, mass, kind = st.pos[:n], st.rho[:n], st.mass[:n], st.kind[:n]
+    a, b = np.flatnonzero(kind == 0), np.flatnonzero(kind != 0)
+    r = pos[a][:, None, :] - pos[b][None, :, :]
+    d = np.linalg.norm(r, axis=2)
+    near = d < 2 * m.h
+    F = np.zeros_like(d)
+    F[near] = evaluate(m.kernel, d[near])[1]
+    part = -(mass[a][:, None] * mass[b][None, :] * 2 * 500.0 / (rho[a][:, None] * rho[b][None, :]) * F)[..., None] * r
+    part = -part.sum((0, 1))
+    for k, ax in enumerate("xy"):
+        assert f[f"f_{ax}"] - f[f"f_relative_{ax}"] == pytest.approx(part[k], rel=1e-9, abs=1e-9 * abs(part[1]))
+    assert abs(part[1]) > 0.01 * abs(f["f_y"])  # the floor carries the background: not a small part

@@ -13,19 +13,21 @@ from .conftest import run_scene
 U, D = 0.2, 0.1
 
 
-def coefficients(mon, t0, t1):
+def coefficients(mon, t0, t1, force="drag_relative"):
     """Mean C_D, its standard deviation, mean C_L with the standard error of that mean (batch
     means over 1 s batches, which hold whatever correlation the records have) and mean
     delta p / rho over t0..t1 [s], with rho the fluid's mean density over the window. The
     forces scale with the density the fluid has (pressure and viscous stress alike), and the
     scene's 200 Pa background holds it 0.87% above rho0 = 1000 kg/m^3 at every dp
-    (1008.65..1008.79 over the averaged windows at D/dp = 10, 20 and 40)."""
+    (1008.65..1008.79 over the averaged windows at D/dp = 10, 20 and 40). force: the gauge's
+    variables, drag_relative (the pressures relative to the 200 Pa background) or drag (the
+    force the run applies, the background's pair sum included)."""
     t = mon.time.values
     w = (t >= t0) & (t <= t1)
     rho = float(mon.mean_density.values[w].mean())
     q = 0.5 * rho * U**2 * D  # [N/m]
-    cd = mon.drag_x.values[w] / q
-    cl, cl_se, _ = window_mean(t, mon.drag_y.values / q, t0, t1, batch=1.0)
+    cd = mon[f"{force}_x"].values[w] / q
+    cl, cl_se, _ = window_mean(t, mon[f"{force}_y"].values / q, t0, t1, batch=1.0)
     dp = (mon.p_front.values[w] - mon.p_back.values[w]) / rho
     return float(cd.mean()), float(cd.std()), cl, cl_se, float(dp.mean())
 
@@ -38,6 +40,7 @@ def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path):
     summary, _, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d", ["time.tmax=14.0", "steady.min_time=14.0"])
     cd, sd, cl, cl_se, dp = coefficients(mon, 8.0, 14.0)
     print(f"Schafer-Turek D/dp = 20 over 8..14 s: C_D {cd:.3f} +- {sd:.3f}, C_L {cl:.4f} +- {cl_se:.4f}, delta p {dp:.4f}")
+    print(f"  the run's force (the background's pair sum in): C_D {coefficients(mon, 8.0, 14.0, 'drag')[0]:.3f}")
     # measured: C_D 5.752 +- 0.250 (+3.1%), delta p 0.1118 (-4.9%), C_L 0.065 +- 0.028 (by rho0 = 1000:
     # C_D 5.802, +4.0%)
     assert abs(cd / 5.5795 - 1) < 0.05

@@ -514,7 +514,7 @@ def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path):
     t, v = mon.time.values, mon.v_wake_y.values
     late = t > 20 * D / U
     St = D / (U * oscillation_period(t[late], v[late]))
-    cd = 2.0 * mon.drag_x.values[late] / (1000.0 * U**2 * D)  # rho0 = 1000
+    cd = 2.0 * mon.drag_relative_x.values[late] / (1000.0 * U**2 * D)  # rho0 = 1000
     print(
         f"Schafer-Turek 2D-2, Fickian shifting, D/dp = 10: after 20 D/U kernel sum down to {worst:.3f} of the median, "
         f"closest pair {closest:.2f} dp; wake v std {v[late].std():.3f} m/s, St {St:.3f}; C_D mean {cd.mean():.2f} "

@@ -44,5 +44,5 @@ open_boundaries:
 initial: {density: uniform, pressure: 1500.0}
 time: {tmax: 6.0, output_interval: 0.05}
 gauges:
-  - {name: drag, type: force, mk: [1]}
+  - {name: drag, type: force, mk: [1], reference_pressure: 1500.0}  # drag_x: the run's force; drag_relative_x: less the background's pair sum
   - {name: v_wake, type: velocity, point: [0.45, 0.2]}

@@ -1,15 +1,18 @@
-"""The force the fluid exerts on a body of boundary particles (a `force` gauge): pressure and
-viscous parts of the momentum equation, summed over the fluid-body pairs.
+"""The force the fluid exerts on a body of boundary particles (a `force` gauge): pressure,
+tensile and viscous parts of the momentum equation, summed over the fluid-body pairs.
 
 The momentum equation of docs/physics.md §3 is a sum of pair terms that are equal and opposite,
 so the force on the body's particles b is minus the force they exert on the fluid:
-    F = -sum_a sum_b m_a m_b [ -(p_a + p_b - 2 p_ref)/(rho_a rho_b) F_ab r_ab + viscous_ab ],
+    F = -sum_a sum_b m_a m_b [ -((p_a + p_b - 2 p_ref)/(rho_a rho_b) + tensile_ab) F_ab r_ab + viscous_ab ],
 over fluid particles a (buffer particles of open boundaries included: they are fluid to their
 neighbours) and body particles b within 2h; viscous_ab with the wall's slip velocity under mDBC
-(tvel), and nothing from a dry mDBC particle (mass 0), as in the pair loop. p_ref is the scene's
-background pressure (initial.pressure): on a closed body a uniform pressure gives no force, but
-the pair sum over a disordered fluid does not cancel it (Schafer-Turek at D/dp = 10: C_D 6.11,
-6.56, 7.00 at 100, 200, 400 Pa without p_ref), so the gauge leaves it out.
+(tvel), and nothing from a dry mDBC particle (mass 0), as in the pair loop. With p_ref = 0 it
+is the force the run applies to the fluid, and so the reaction the body gets. With p_ref [Pa]
+(a force gauge's `reference_pressure`), it is the force of the pressures relative to p_ref: in
+the continuum a uniform pressure gives no force on a closed body, but the run's pair sum over a
+disordered fluid does not cancel it, and the difference of the two readings is that part
+(Schafer-Turek at D/dp = 10 with its 200 Pa background: C_D 6.56 from the run's force, 5.76
+relative to 200 Pa). The tensile term is the run's, from the absolute pressures.
 Units: N, or N per metre of span in 2D.
 """
 
@@ -20,14 +23,16 @@ from .._jit import pjit
 from ..constants import FLUID
 from ..kernels import kernel_f
 from ..neighbours import BLOCK, within
+from ..physics.forces import tensile_pair, tensile_r
 from ..physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 
 @pjit
-def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tvel, off, p_ref, out):
+def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tensile, tvel, off, p_ref, out):
     """out[a] (N, 3): the force [N or N/m] body particles (body[b] True) receive from fluid
-    particle a, relative to the pressure p_ref [Pa]; zero for other particles. tvel, off: the
-    mDBC walls' slip velocity and dry flags (None for DBC walls)."""
+    particle a, with the pressures relative to p_ref [Pa] (0: the run's force); zero for other
+    particles. tensile: the pair loop's Tensile term or None; tvel, off: the mDBC walls' slip
+    velocity and dry flags (None for DBC walls)."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
@@ -50,8 +55,12 @@ def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tvel
                 if off is not None and off[j]:
                     continue
                 dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
-                F = kernel_f(kernel, np.sqrt(r2))
-                s = -(p[i] + p[j] - 2.0 * p_ref) / (rho[i] * rho[j]) * F
+                r = np.sqrt(r2)
+                F = kernel_f(kernel, r)
+                pij = (p[i] + p[j] - 2.0 * p_ref) / (rho[i] * rho[j])
+                if tensile is not None:
+                    pij += tensile_pair(tensile, kernel, r, tensile_r(p[i], 1.0 / rho[i]), tensile_r(p[j], 1.0 / rho[j]))
+                s = -pij * F
                 if visc is not None:
                     vj = tvel[j] if tvel is not None else vel[j]
                     dvx, dvy, dvz = vel[i, 0] - vj[0], vel[i, 1] - vj[1], vel[i, 2] - vj[2]

@@ -62,6 +62,22 @@ Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift
 Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
 
 
+@jit(inline="always")
+def tensile_r(p, irho):
+    """Monaghan's R of a particle at pressure p [Pa] and 1/rho [m^3/kg]: 0.01 p/rho^2 under
+    compression, -0.2 p/rho^2 under tension."""
+    return (0.01 if p > 0.0 else -0.2) * p * irho * irho
+
+
+@jit(inline="always")
+def tensile_pair(tensile, kernel, r, R_i, R_j):
+    """The tensile correction of a pair at distance r [m], (R_i + R_j) (W(r) / W(dp'))^4, added
+    to (p_i + p_j)/(rho_i rho_j)."""
+    fab = kernel_w(kernel, r) * tensile.inv_wdp
+    fab2 = fab * fab
+    return (R_i + R_j) * fab2 * fab2
+
+
 @jit
 def count_fluid(kind, nfluid):
     """nfluid[k] = number of fluid particles among the sorted particles 0 .. k-1 (nfluid: N + 1)."""
@@ -108,7 +124,7 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
             vmax = 0.0
             near_bound = False
             if tensile is not None:
-                R_i = (0.01 if p_i > 0.0 else -0.2) * p_i * irho_i * irho_i
+                R_i = tensile_r(p_i, irho_i)
             if npen is not None:
                 npx, npy, npz = 0.0, 0.0, 0.0
                 ncx, ncy, ncz = 0, 0, 0
@@ -140,10 +156,7 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
                     continue
                 pij = (p_i + p[j]) * irho_i * irho_j
                 if tensile is not None:
-                    R_j = (0.01 if p[j] > 0.0 else -0.2) * p[j] * irho_j * irho_j
-                    fab = kernel_w(kernel, r) * tensile.inv_wdp
-                    fab2 = fab * fab
-                    pij += (R_i + R_j) * fab2 * fab2
+                    pij += tensile_pair(tensile, kernel, r, R_i, tensile_r(p[j], irho_j))
                 s = -pij * F  # acceleration per unit m_j along r_ab
                 if visc is not None:
                     vr_visc = vr

@@ -414,10 +414,11 @@ properties:
       required: [name, type]
       properties:
         name: {description: "variable name in monitors.nc", type: string, pattern: "^[A-Za-z_][A-Za-z0-9_]*$"}
-        type: {description: "pressure | velocity (at a point) | elevation (free surface at x or (x, y)) | front (largest coordinate of the fluid along an axis) | force (the fluid's pressure, relative to initial.pressure, and viscous force on the boundary particles of mk, NAME_x, NAME_y(, NAME_z) [N, N/m in 2D])", enum: [pressure, velocity, elevation, front, force]}
+        type: {description: "pressure | velocity (at a point) | elevation (free surface at x or (x, y)) | front (largest coordinate of the fluid along an axis) | force (the force the run's fluid exerts on the boundary particles of mk, pressure, tensile and viscous, NAME_x, NAME_y(, NAME_z) [N, N/m in 2D])", enum: [pressure, velocity, elevation, front, force]}
         mk: {description: "force: the boundary mk of the body", type: array, minItems: 1, items: {type: integer, minimum: 0}}
         point: {type: array, items: {type: number}, minItems: 1, maxItems: 3, description: "pressure/velocity: the point [m]; elevation: the column's horizontal position [m] (1 number in 2D, 2 in 3D)"}
         axis: {description: "front: the axis", enum: [x, y, z], default: x}
+        reference_pressure: {description: "force: also write NAME_relative_x, ... , the force of the pressures relative to this one [Pa] (e.g. the scene's initial.pressure). In the continuum a uniform pressure gives no force on a closed body; the run's pair sum over a disordered fluid does not cancel it, and NAME_x - NAME_relative_x is that part", type: [number, "null"], default: null}
         kclimit: {description: "smallest kernel sum for a valid point value (else NaN)", type: number, minimum: 0, default: 0.5}
         of: {description: "pressure/velocity: interpolate the fluid, or the boundary particles (the wall's own pressure; meaningful with mDBC walls)", enum: [fluid, boundary], default: fluid}
   steady:
