@@ -136,6 +136,28 @@ def test_fourtakas_vanishes_on_an_exact_hydrostatic_state():
         assert abs(d) < 1e-8 * abs(mol), (model, d, mol)
 
 
+@pytest.mark.parametrize("p_a", [1000.0 * 9.81 * 0.9, 2000.0])  # a at 0.9 m depth; a background pressure of 2 kPa
+def test_fourtakas_leaves_a_residual_where_the_pressure_is_not_zero(p_a):
+    # rho^H_ab is the hydrostatic density difference about p = 0. With a at pressure p_a and b
+    # rho0 g z below it on the exact Tait state, rho_b - rho_a = rho0 [(1 + (p_a + rho0 g z)/B)^(1/7)
+    # - (1 + p_a/B)^(1/7)], about rho^H_ab (1 + p_a/B)^(1/7 - 1): the term is not zero but
+    # 1 - (1 + p_a/B)^(6/7), about -(6/7) p_a/B, of the whole hydrostatic part (here B = 5.7e4 Pa:
+    # -13% at 0.9 m, -3% at 2 kPa; at c0 = 20 sqrt(g H) and H's depth, -1.5%)
+    z = 0.5 * DP
+    rho = lambda p: 1000.0 * (1 + p / EOS.B) ** (1 / 7)  # noqa: E731
+    ra, rb = rho(p_a), rho(p_a + 1000.0 * 9.81 * z)
+    s = Pairs([(0.0, 0.0), (0.3 * DP, -z)], [(0, 0), (0, 0)], [ra, rb], [FLUID, FLUID])
+    ia, ib, r, d, v, w, f = s.pair(0, 1)
+    V, c = s.mass[ib] / rb, 0.1 * 2 * H * C0
+    cont = s.run()[1][ia]
+    fou = s.run(ddt=make_ddt({"model": "fourtakas", "delta": 0.1}, H, C0, EOS, G))[1][ia] - cont
+    rho_h = 1000.0 * ((1 + 1000.0 * 9.81 * z / EOS.B) ** (1 / 7) - 1)
+    assert math.isclose(fou, -c * ((rb - ra) - rho_h) * f * d * d / (d * d + ETA2) * V, rel_tol=1e-6)
+    hydro = -c * (rb - ra) * f * d * d / (d * d + ETA2) * V  # the whole hydrostatic part
+    assert fou / hydro == pytest.approx(1 - (1 + p_a / EOS.B) ** (6 / 7), rel=0.01)
+    assert fou / hydro == pytest.approx(-6 / 7 * p_a / EOS.B, rel=0.05)
+
+
 def test_tensile_correction_uses_w_at_h_over_1p5():
     s = Pairs([(0.0, 0.0), (0.8 * DP, 0.2 * DP)], [(0, 0), (0, 0)], [998.0, 997.0], [FLUID, FLUID], kernel="cubic")
     ia, ib, r, d, v, w, f = s.pair(0, 1)
