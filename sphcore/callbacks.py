@@ -1,5 +1,5 @@
 """What a run does between its steps, one callback each (the TrixiParticles pattern): outputs at
-every interval, the steady-state stop, the lock's heartbeat, checkpoints every N steps or
+every interval, the steady-state stop, checkpoints every N steps or
 seconds, the progress bar, and the stop on SIGTERM/SIGINT.
 
 A callback has `start(run)` (before the first step), `after_step(run)` (returns True to end the
@@ -95,17 +95,6 @@ class SteadyStop(Callback):
         if is_steady(run.history, self.spec):
             run.t_steady = run.stepper.t
             return True
-        return False
-
-
-class Heartbeat(Callback):
-    """Keeps the run's lock (io/lock.py) fresh."""
-
-    def __init__(self, lock):
-        self.lock = lock
-
-    def after_step(self, run):
-        self.lock.beat(wallclock.perf_counter())
         return False
 
 

@@ -179,11 +179,11 @@ class Run:
                     hswl=self.model.hswl, provenance=self.provenance)  # fmt: skip
         ckpt.save(self.out / "checkpoint.h5", self.state.fields(), meta)
 
-    def callbacks(self, t_end, lock) -> list:
+    def callbacks(self, t_end) -> list:
         """The callbacks of this run, in the order they act after each step."""
         sc = self.scene
         out = [cb.Output(t_end)] + ([cb.SteadyStop(sc.steady)] if sc.steady else [])
-        out += [cb.Heartbeat(lock), cb.CheckpointEvery(sc.checkpoint.every_steps, sc.checkpoint.every_seconds)]
+        out += [cb.CheckpointEvery(sc.checkpoint.every_steps, sc.checkpoint.every_seconds)]
         return out + ([cb.Progress(t_end)] if self.progress else []) + [cb.SignalStop()]
 
     def run(self) -> Summary:
@@ -191,8 +191,8 @@ class Run:
         checkpoint, raise Interrupted."""
         t_end = self.t_end()
         self.out.mkdir(parents=True, exist_ok=True)
-        with RunLock(self.out) as lock:
-            return self._loop(t_end, self.callbacks(t_end, lock))
+        with RunLock(self.out):
+            return self._loop(t_end, self.callbacks(t_end))
 
     def _loop(self, t_end, callbacks) -> Summary:
         s = self.stepper

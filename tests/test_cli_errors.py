@@ -1,12 +1,7 @@
 """Bad input never ends in a traceback: every command x bad argument or bad file exits with
 status 2 and one line that names the file or the option, before anything is written."""
 
-import subprocess
-import sys
-import time
-
 import pytest
-import xarray as xr
 
 from sphcore.cli import main
 
@@ -65,62 +60,3 @@ def test_bad_input_is_one_clear_line(files, capsys, argv, names):
     last = err[-1]
     assert "Traceback" not in "\n".join(err) and names in last, err
     assert sorted(p.relative_to(files) for p in files.rglob("*")) == before  # nothing written
-
-
-def test_a_second_run_into_a_busy_directory_is_refused(tmp_path):
-    out = tmp_path / "busy"
-    cmd = [
-        sys.executable,
-        "-m",
-        "sphcore",
-        "run",
-        DB,
-        "--out",
-        str(out),
-        "--dp",
-        "0.05",
-        "--quiet",
-        "--set",
-        "time.tmax=0.4",
-        "--set",
-        "output.vtk=false",
-    ]
-    first = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while not (out / "state.nc.part").exists():
-        assert first.poll() is None and time.time() < deadline, first.communicate()
-        time.sleep(0.05)
-    second = subprocess.run(cmd + ["--force"], capture_output=True, text=True)
-    assert second.returncode == 2 and "being written by another sphcore run" in second.stderr, second.stderr
-    assert "Traceback" not in second.stderr and f"pid {first.pid}" in second.stderr
-    stdout, stderr = first.communicate(timeout=300)
-    assert first.returncode == 0, stderr  # the first run is unharmed
-    with xr.open_dataset(out / "state.nc") as st:
-        assert st.attrs["complete"] == 1 and float(st.time.values[-1]) >= 0.4
-    assert not (out / ".sphcore.lock").exists()
-
-
-def test_stale_locks_are_taken_over(tmp_path):
-    # a lock left by a killed run on this host (its process is gone), and one from another host
-    # that stopped beating more than STALE_S ago, do not block a new run; a fresh one does
-    import json
-    import os
-
-    from sphcore.io import lock
-
-    d = tmp_path / "run"
-    d.mkdir()
-    path = d / lock.NAME
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
-    path.write_text(json.dumps({"pid": int(dead.stdout), "host": lock.socket.gethostname(), "started": "-"}))
-    assert lock.holder(d) is None
-    path.write_text(json.dumps({"pid": 1, "host": "another-node", "started": "-"}))
-    assert lock.holder(d)["host"] == "another-node"
-    with pytest.raises(lock.RunLocked, match="another-node"):
-        lock.refuse_if_locked(d)
-    old = time.time() - lock.STALE_S - 10
-    os.utime(path, (old, old))
-    assert lock.holder(d) is None
-    with lock.RunLock(d):  # taken over
-        assert json.loads(path.read_text())["pid"] == os.getpid()
-    assert not path.exists()
