@@ -1,6 +1,7 @@
 """Command line: `sphcore run | init-from | normals | info` (one command per workflow step)."""
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -24,13 +25,41 @@ def positive_int(text):
     return v
 
 
+def finite_float(text):
+    """argparse type: a finite number (not NaN or infinite)."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
+def fraction(text):
+    """argparse type: a number from 0 to 1."""
+    v = finite_float(text)
+    if not 0.0 <= v <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a number from 0 to 1, got {text!r}")
+    return v
+
+
+def _not_a_directory(path, option):
+    """A one-line refusal when `path` (a directory to write into) or one of its parents is an
+    existing file; None when it can be made."""
+    for p in (Path(path), *Path(path).parents):
+        if p.exists():
+            return None if p.is_dir() else f"{option} {path}: {p} is a file, not a directory"
+    return None
+
+
 def _fail(e) -> int:
     print(f"error: {e}", file=sys.stderr)
     return 2
 
 
 def _common_scene_args(p):
-    p.add_argument("--dp", type=float, help="particle spacing [m] (overrides the scene's dp)")
+    p.add_argument("--dp", type=finite_float, help="particle spacing [m] (overrides the scene's dp)")
     p.add_argument(
         "--set",
         dest="overrides",
@@ -56,6 +85,8 @@ def cmd_run(a):
                 print("sphcore run: give SCENE and --out DIR (or --resume DIR)", file=sys.stderr)
                 return 2
             out = Path(a.out)
+            if (why := _not_a_directory(out, "--out")) is not None:
+                return _fail(why)
             refuse_if_locked(out)
             scene = load_scene(a.scene, a.overrides, a.dp)
             if (out / "state.nc").exists() and not a.force:
@@ -93,6 +124,8 @@ def cmd_init_from(a):
     if out.suffix != ".nc":
         print(f"sphcore init-from: --out names the state file to write (…/state.nc), got {out}", file=sys.stderr)
         return 2
+    if (why := _not_a_directory(out.parent, "--out")) is not None:
+        return _fail(why)
     if out.exists() and not a.force:
         print(f"sphcore init-from: {out} exists; use --force to overwrite it", file=sys.stderr)
         return 2
@@ -145,9 +178,11 @@ def cmd_normals(a):
             zone = pool.zone[placed]
     except ERRORS as e:
         return _fail(e)
+    out = Path(a.out) if a.out else Path(a.scene).parent
+    if (why := _not_a_directory(out, "--out")) is not None:
+        return _fail(why)
     mode, normal, dist, chk = analyse(scene, parts, scene.h)
     needs = mode > 0
-    out = Path(a.out) if a.out else Path(a.scene).parent
     files = write_normals_files(out, scene, parts.pos, parts.kind, parts.mk, normal, dist, mode, chk, not a.no_picture, zone)
     print(report(scene, parts, normal, dist, chk, needs, zone))
     print("wrote " + ", ".join(map(str, files)))
@@ -248,7 +283,7 @@ def main(argv=None):
     )
     r.add_argument(
         "--time-origin",
-        type=float,
+        type=finite_float,
         metavar="T",
         help="with --initial: start the clock at T [s] instead of the state's time (prescribed motion restarts at that phase)",
     )
@@ -258,11 +293,11 @@ def main(argv=None):
     f.add_argument("source", help="the previous run's state.nc")
     f.add_argument("--scene", required=True, help="the target scene YAML")
     f.add_argument("--out", required=True, help="the state file to write, e.g. runs/fine_ic/state.nc")
-    f.add_argument("--time", type=float, help="time of the previous snapshot to use [s] (default: the last)")
+    f.add_argument("--time", type=finite_float, help="time of the previous snapshot to use [s] (default: the last)")
     f.add_argument("--mkfluid", type=int, action="append", help="mk of the fluid whose surface is redrawn (repeatable; default: all fluid)")
     f.add_argument(
         "--kc-limit",
-        type=float,
+        type=fraction,
         default=0.2,
         help="smallest kernel sum for Shepard values; below it hydrostatic pressure and zero velocity (default 0.2)",
     )

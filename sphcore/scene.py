@@ -37,6 +37,18 @@ def key_path(parts) -> str:
     return out
 
 
+def non_finite(node, path=()):
+    """The key path (a tuple) of the first number in a YAML mapping that is NaN or infinite
+    (YAML's .nan, .inf), or None."""
+    if isinstance(node, float):
+        return None if math.isfinite(node) else path
+    items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else ()
+    for k, v in items:
+        if (p := non_finite(v, (*path, k))) is not None:
+            return p
+    return None
+
+
 def _resolve(node, root):
     while isinstance(node, dict) and "$ref" in node:
         ref = node["$ref"]
@@ -229,7 +241,11 @@ def load_scene(path, overrides=(), dp=None) -> Scene:
     if not path.is_file():
         raise SceneError(path, "", "no such scene file")
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise SceneError(path, "", "not a text file (a scene is YAML text in UTF-8)") from None
+    except OSError as e:
+        raise SceneError(path, "", f"cannot be read ({e.strerror})") from None
     except yaml.YAMLError as e:
         raise SceneError(path, "", f"not valid YAML: {e}") from None
     if not isinstance(data, dict):
@@ -244,6 +260,9 @@ def load_scene(path, overrides=(), dp=None) -> Scene:
 def scene_from_dict(data: dict, source="<scene>") -> Scene:
     """Validate and resolve a raw scene mapping (as read from YAML)."""
     data = copy.deepcopy(data)
+    bad = non_finite(data)
+    if bad is not None:
+        raise SceneError(source, key_path(bad) or "(top level)", "not a finite number (NaN or infinity)")
     validator = jsonschema.Draft202012Validator(SCHEMA)
     errors = sorted(validator.iter_errors(data), key=lambda e: (len(e.absolute_path), str(e.absolute_path)))
     if errors:

@@ -17,7 +17,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from ..scene import fill_defaults, key_path
+from ..scene import fill_defaults, key_path, non_finite
 
 RUN = "results/{study}/{scene}/{dp}/{variant}/{stage}"
 BENCHMARK = "benchmarks/{stage}/{study}/{scene}/{dp}/{variant}.tsv"
@@ -91,7 +91,15 @@ def config_schema_path() -> str:
 def load_config(path) -> dict:
     """A study configuration file, validated and with the schema's defaults filled in."""
     schema = yaml.safe_load(Path(config_schema_path()).read_text())
-    config = yaml.safe_load(Path(path).read_text())
+    try:
+        config = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file (a study configuration is YAML text in UTF-8)") from None
+    except yaml.YAMLError as e:
+        raise ValueError(f"{path}: not valid YAML: {e}") from None
+    bad = non_finite(config)
+    if bad is not None:
+        raise ValueError(f"{path}: {key_path(bad) or '(top level)'}: not a finite number (NaN or infinity)")
     errors = list(jsonschema.Draft202012Validator(schema).iter_errors(config))
     if errors:
         e = errors[0]

@@ -121,7 +121,7 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          model: {description: "none | fickian | advanced", enum: [none, fickian, advanced], default: none}
+          model: {description: "none | fickian (Lind et al. 2012, DualSPHysics' Shifting) | advanced (Sun et al. 2017, 2019, after DualSPHysics 5.4's ShiftingAdv; unlike DualSPHysics, which leaves free-surface particles unshifted without ale, it shifts them along the surface)", enum: [none, fickian, advanced], default: none}
           coefficient: {description: "A of the shift, negative (null: -2 for fickian, -0.01 for advanced) [-]", type: [number, "null"], exclusiveMaximum: 0, default: null}
           free_surface_threshold: {description: "div r below which a particle counts as on the free surface: fickian scales its shift down to 0 there, advanced shifts tangentially (null: 1.5 / 2.75 fickian, 1.7 / 2.75 advanced in 2D / 3D; 0: no free-surface treatment) [-]", type: [number, "null"], minimum: 0, default: null}
           particles: {description: "which fluid particles are shifted: all | away_from_walls (none with a wall neighbour) | away_from_fixed_walls (none with a fixed-wall neighbour)", enum: [all, away_from_walls, away_from_fixed_walls], default: all}
@@ -279,6 +279,7 @@ properties:
       leaves at its back. README, section Open boundaries.
     type: object
     additionalProperties: false
+    required: [zones]
     properties:
       extrapolation: {description: "how extrapolated values are taken from the fluid at the buffer's ghost node (mirrored across the opening): shepard (zeroth order, DualSPHysics' default) | first_order (the corrected interpolation of mDBC where its matrix allows, else Shepard)", enum: [shepard, first_order], default: shepard}
       capacity: {description: "particle slots per zone (null: twice its buffer particles, plus 1.25 times the initial fluid count for a zone with an inflow, and for an extrapolated one where another zone's imposed velocity flows out); every particle a zone creates takes one of its slots, freed when that particle leaves the run", type: [integer, "null"], minimum: 1, default: null}
