@@ -154,7 +154,21 @@ def test_many_malformed_study_configurations_are_refused_naming_their_file(data)
 # line must name). {d} is the workspace, {scene} a shipped scene.
 DB = str(SCENES / "dambreak_2d.yaml")
 VALID = {
-    "run": ["run", DB, "--out", "{d}/new", "--dp", "0.05", "--threads", "1", "--quiet", "--set", "time.tmax=0.001", "--set", "time.output_interval=0.001"],
+    "run": [
+        "run",
+        DB,
+        "--out",
+        "{d}/new",
+        "--dp",
+        "0.05",
+        "--threads",
+        "1",
+        "--quiet",
+        "--set",
+        "time.tmax=0.001",
+        "--set",
+        "time.output_interval=0.001",
+    ],  # fmt: skip
     "init-from": ["init-from", "{d}/src.nc", "--scene", DB, "--out", "{d}/new/state.nc", "--dp", "0.05", "--kc-limit", "0.2"],
     "normals": ["normals", DB, "--out", "{d}/new", "--dp", "0.05", "--no-picture"],
     "info": ["info", "{d}/src.nc"],
@@ -213,7 +227,8 @@ def faulty_command(draw):
     """(argv, what the last line must name): a subcommand's valid line with one fault."""
     cmd = draw(st.sampled_from(sorted(VALID)))
     argv = list(VALID[cmd])
-    kinds = ["positional", "unknown"] + (["option"] if OPTIONS[cmd] else []) + (["set", "out_file"] if cmd in ("run", "init-from", "normals") else [])
+    kinds = ["positional", "unknown"] + (["option"] if OPTIONS[cmd] else [])
+    kinds += ["set", "out_file"] if cmd in ("run", "init-from", "normals") else []
     kind = draw(st.sampled_from(kinds))
     if kind == "positional":
         bad = draw(st.sampled_from(POSITIONAL[cmd]))
