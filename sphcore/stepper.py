@@ -53,6 +53,7 @@ class Stepper:
         # Fickian model's ALE terms, which need its shift; 0: none
         self.correction = 0 if sh is None else FULL_ALE if isinstance(sh, Fickian) and sh.ale else sh.correction
         sums = np.zeros((n, 4)) if isinstance(sh, Fickian) or self.ale else None
+        self._no_dry = np.zeros(n, np.bool_) if self.correction else None  # DBC walls are never dry (mDBC: walls.off)
         self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None, sums)
         self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
         self.cells = None
@@ -161,8 +162,8 @@ class Stepper:
             zero_buffer_rows(n, self.state.aux["zone"], self.shift_dr)
         if position and self.correction:
             st = self.state
-            tvel = self.walls.tvel if self.walls is not None else st.vel
-            args = (st.pos, st.vel, st.rho, st.mass, st.kind, tvel, self.cells, self.shift_dr, r.ace, r.drho, 1.0 / dt)
+            tvel, off = (self.walls.tvel, self.walls.off) if self.walls is not None else (st.vel, self._no_dry)
+            args = (st.pos, st.vel, st.rho, st.mass, st.kind, tvel, off, self.cells, self.shift_dr, r.ace, r.drho, 1.0 / dt)
             correct_shift(self.model.kernel, *args, self.correction)
         if sh.hold_volume:
             hold_volume(n, self.state.kind, self.state.rho, self.state.mass, r.drho)

@@ -125,7 +125,20 @@ def test_taylor_correction_is_the_sph_gradient_along_the_shift(tmp_path):
     ace, drho, inv_dt = np.zeros((len(st), 3)), np.zeros(len(st)), 1.0e3
     kern = r.model.kernel
     shift_corrections.correct_shift(
-        kern, st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, r.stepper.cells, dr, ace, drho, inv_dt, shift_corrections.TAYLOR
+        kern,
+        st.pos,
+        st.vel,
+        st.rho,
+        st.mass,
+        st.kind,
+        st.vel,
+        np.zeros(len(st), bool),
+        r.stepper.cells,
+        dr,
+        ace,
+        drho,
+        inv_dt,
+        shift_corrections.TAYLOR,
     )
     want_u, want_rho = np.zeros((len(st), 2)), np.zeros(len(st))
     for i in range(len(st)):
@@ -239,6 +252,41 @@ def test_ale_terms_vanish_without_a_shift(tmp_path):
     assert np.isfinite(st.rates.shift_sums).all() and np.abs(st.rates.shift_sums).max() > 0
 
 
+def test_the_ale_terms_count_the_walls_share_of_the_kernel(tmp_path):
+    # still water at uniform density on its lattice in the DBC tank, every fluid particle shifted
+    # by the same du towards the floor: nothing is convected, so the ALE density rate must vanish
+    # wherever the kernel is whole, next to the walls too. Summed over fluid neighbours alone it
+    # is 2 rho du . G_a there (G_a = sum_b V_b F_ab r_ab over the fluid, cut by the wall); the
+    # walls (du = 0) complete G_a, as DualSPHysics counts them. Both the pair loop's term
+    # (advanced) and the pass after the shift (fickian) are checked.
+    from sphcore.physics import shift_corrections
+
+    for model in ("advanced", "fickian"):
+        sets = ["output.vtk=false", f"physics.shifting.model={model}", "physics.shifting.ale=true"]
+        sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", sets, dp=0.05)
+        r = Run(sc, tmp_path / model)
+        s, st, m = r.stepper, r.state, r.model
+        s.sync()
+        n = len(st)
+        fluid = st.kind == FLUID
+        st.rho[:], st.vel[:] = 1000.0, 0.0
+        du = np.zeros((n, 3))
+        du[fluid, 1] = -1e-4  # [m] a shift of the step, per unit dt
+        if model == "advanced":
+            st.aux["shift"][:] = du
+            interact(st, s.cells, s.nfluid, m.pair_terms(shift=shifting.pair_term(m.shifting, st)), s.rates)
+            rate = s.rates.shift_sums[:, 3]
+        else:
+            ace, rate = np.zeros((n, 3)), np.zeros(n)
+            args = (st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, np.zeros(n, bool), s.cells, du, ace, rate, 1.0)
+            shift_corrections.correct_shift(m.kernel, *args, shift_corrections.FULL_ALE)
+        whole = fluid & (st.pos[:, 1] < 0.9 - 2 * m.h)  # the kernel cut by the surface only above this
+        at_walls = whole & ((st.pos[:, 1] < m.h) | (st.pos[:, 0] < m.h) | (st.pos[:, 0] > 2.0 - m.h))
+        scale = 1000.0 * 1e-4 / sc.dp  # rho |du| / dp [kg/m^3 per unit dt]
+        print(f"{model}: ALE density rate where the kernel is whole, at most {np.abs(rate[whole]).max() / scale:.1e} rho |du| / dp")
+        assert at_walls.sum() > 20 and np.abs(rate[whole]).max() < 1e-9 * scale
+
+
 def test_fickian_ale_pass_equals_the_pair_loop_ale_term(tmp_path):
     # the Fickian model's ALE terms come from one neighbour pass after its shift is known
     # (correct_shift, FULL_ALE); for the same shift they must be the advanced model's pair-loop
@@ -257,7 +305,7 @@ def test_fickian_ale_pass_equals_the_pair_loop_ale_term(tmp_path):
     interact(r.state, st.cells, st.nfluid, r.model.pair_terms(shift=shifting.pair_term(r.model.shifting, r.state)), st.rates)
     ace, drho = np.zeros((n, 3)), np.zeros(n)
     s_ = r.state
-    args = (s_.pos, s_.vel, s_.rho, s_.mass, s_.kind, s_.vel, st.cells, dr, ace, drho, 1.0)
+    args = (s_.pos, s_.vel, s_.rho, s_.mass, s_.kind, s_.vel, np.zeros(n, bool), st.cells, dr, ace, drho, 1.0)
     shift_corrections.correct_shift(r.model.kernel, *args, shift_corrections.FULL_ALE)
     sums = st.rates.shift_sums
     assert np.abs(sums[:, 3]).max() > 0.1  # not trivially zero (0.24 here)

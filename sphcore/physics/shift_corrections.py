@@ -27,7 +27,7 @@ def ale_pair(ar, br, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
 
 
 @pjit
-def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho, inv_dt, mode):
+def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, off, cells, dr, ace, drho, inv_dt, mode):
     """What the shift dr (N, 3) [m] of the sorted active fluid changes in the rates (ace, drho), as
     change x inv_dt [1/s], so that the corrector carries it with the step, in one neighbour pass
     after the shift is known; mode (CORRECTION, or FULL_ALE):
@@ -36,8 +36,8 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho,
       grad_a W_ab, for v and rho, over every neighbour (walls with the velocity the viscous terms
       see, tvel (N, 3) [m/s]);
     - FULL_ALE: the ALE terms of Sun et al. (2019) with du = dr/dt, as the pair loop's `Ale` term
-      sums them for the advanced model (fluid neighbours only);
-    - volume: their continuity term alone."""
+      sums them for the advanced model (wall neighbours with du = 0; a dry mDBC wall, off, not);
+    - volume: their continuity term alone, over the fluid neighbours."""
     n_active = cells.start[cells.start.size - 2]
     s2 = 4.0 * kernel.h * kernel.h
     taylor, momentum = mode == TAYLOR, mode == FULL_ALE
@@ -60,8 +60,9 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, cells, dr, ace, drho,
                     dv += ar * (vj[j, 1] - vel[i, 1])
                     dw += ar * (vj[j, 2] - vel[i, 2])
                     dr_ += ar * (rho[j] - rho[i])
-                elif kind[j] == FLUID:  # walls are not shifted and carry no shifting flux
-                    br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2])
+                elif kind[j] == FLUID or momentum and not off[j]:
+                    # a wall is not shifted (du_j = 0); its share of the kernel counts in the ALE terms
+                    br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2]) if kind[j] == FLUID else 0.0
                     a0, a1, a2, a3 = ale_pair(ar, br, vel[i, 0], vel[i, 1], vel[i, 2], rho[i], vel[j, 0], vel[j, 1], vel[j, 2], rho[j])
                     dr_ += a3
                     if momentum:

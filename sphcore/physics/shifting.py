@@ -125,7 +125,8 @@ def shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui,
     """One neighbour's part of the shifting sums as (s0, s1, s2, s3, stop), with vF = V_j F_ij
     (jitted code only). Fickian: grad C (s0..s2) and div r (s3), stop when the neighbour is a
     wall that keeps the particle from being shifted. Ale: the ALE terms of ace (s0..s2) and
-    drho (s3) per unit 1/dt, from the shifts (dui, dvi, dwi) of i and j's in shift.dr."""
+    drho (s3) per unit 1/dt, from the shifts (dui, dvi, dwi) of i and j's in shift.dr (zero for
+    a wall neighbour, whose part of the kernel still counts)."""
 
 
 @overload(shift_pair, inline="always")
@@ -142,10 +143,10 @@ def _shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui
     if term_class(shift) is Ale:
 
         def ale(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
-            if not fluid_j:  # walls are not shifted and carry no shifting flux
-                return 0.0, 0.0, 0.0, 0.0, False
             ar = vF * (dui * dx + dvi * dy + dwi * dz)  # V_j F (du_i . r_ij)
-            br = vF * (shift.dr[j, 0] * dx + shift.dr[j, 1] * dy + shift.dr[j, 2] * dz)
+            br = 0.0  # a wall is not shifted (du_j = 0), but its share of i's kernel counts (DualSPHysics)
+            if fluid_j:
+                br = vF * (shift.dr[j, 0] * dx + shift.dr[j, 1] * dy + shift.dr[j, 2] * dz)
             a0, a1, a2, a3 = ale_pair(ar, br, ui, vi, wi, rho_i, uj, vj, wj, rho_j)
             return a0, a1, a2, a3, False
 
