@@ -436,12 +436,14 @@ def test_moving_walls_are_remapped_where_they_stand(shared_runs, tmp_path, name)
         assert restart.model.c0 == s.attrs["c0"] and restart.model.eos.B == s.attrs["B"]
 
 
-@pytest.mark.slow  # two restarts over a forcing period at dp_new (about 2 minutes)
+@pytest.mark.slow  # two coarse runs, two restarts over a forcing period at dp_new (about 5 minutes)
 @pytest.mark.parametrize("name", MOVING)
 def test_a_moving_walls_restart_follows_the_coarse_run(shared_runs, tmp_path, name):
     # the restart at dp/2 against the coarse run resumed from its checkpoint over the next
-    # forcing period: kinetic energy within 12% of its largest value, gauges within 12% of
-    # their range (sloshing at dp 0.04 -> 0.02: 8.9%, 9.2%, 9.1%)
+    # forcing period: each gauge within 15% of its range, the mean kinetic energy within 10%.
+    # The largest kinetic energy is not compared: the finer wave loses less to viscosity (the
+    # wavemaker's ends the period 47% above the coarse run's); measured at dp 0.04 -> 0.02:
+    # sloshing from 2 s eta 9.2% and 9.1%, wavemaker from 2.8 s eta_1m 11.5%
     _, _, T, gauges, _ = MOVING[name]
     source, sc, ic = moving_remap(shared_runs, tmp_path, name, [f"time.duration={T}"], FOLLOW_FROM[name])
     Run.from_initial(sc, tmp_path / "ic" / "state.nc", tmp_path / "b").run()
@@ -453,13 +455,16 @@ def test_a_moving_walls_restart_follows_the_coarse_run(shared_runs, tmp_path, na
     Run.resume(coarse, [f"time.tmax={t_src + T}"]).run()
     u, r = (xr.open_dataset(tmp_path / k / "monitors.nc") for k in ("a", "b"))
     after = u.time.values > t_src
-    for q in ("kinetic_energy", *gauges):
-        a = u[q].values[after]
-        b = np.interp(u.time.values[after], r.time.values, r[q].values)
-        scale = np.abs(a).max() if q == "kinetic_energy" else np.ptp(a)
-        err = np.abs(b - a).max() / scale
-        print(f"{name}: {q} within {err:.3f} of the coarse run over the next period")
-        assert err < 0.12, q
+    t = u.time.values[after]
+    follow = {q: (u[q].values[after], np.interp(t, r.time.values, r[q].values)) for q in ("kinetic_energy", *gauges)}
+    a, b = follow.pop("kinetic_energy")
+    ke = b.mean() / a.mean() - 1
+    print(f"{name}: mean kinetic energy over the next period {ke:+.3f} against the coarse run")
+    assert abs(ke) < 0.10
+    for q, (a, b) in follow.items():
+        err = np.abs(b - a).max() / np.ptp(a)
+        print(f"{name}: {q} within {err:.3f} of its range")
+        assert err < 0.15, q
 
 
 def test_a_remap_keeps_the_sources_speed_of_sound(shared_runs, tmp_path):

@@ -898,8 +898,10 @@ def test_plug_flow_through_zones_in_3d():
     assert (st.aux["zone"] == 0).sum() == 3 * 10 * 10  # layers x the opening's 10 x 10 lattice
     for _ in range(200):
         s.advance()
-    expect = U * s.t * side * side / sc.dp**3  # measured: 300 created and 300 out against 300.0
-    assert abs(s.open.counts[0, 2] - expect) <= 100 and abs(s.open.counts[1, 1] - expect) <= 100  # one per column
+    # the buffer crosses row by row (100 particles, one per column of the opening): measured 300
+    # created and 300 out against 300.0, so within half a row means the right row to the step
+    expect = U * s.t * side * side / sc.dp**3
+    assert abs(s.open.counts[0, 2] - expect) < 50 and abs(s.open.counts[1, 1] - expect) < 50
     fl = (st.status == 0) & (st.aux["zone"] < 0)
     np.testing.assert_allclose(st.vel[fl, 0], U, atol=0.01 * U)
 

@@ -377,7 +377,7 @@ def test_held_volume_stays_while_the_shift_lets_it_drift(tmp_path):
         vol = (st.mass.values / st.rho.values).sum(1)
         drift[hold] = float(np.abs(vol / vol[0] - 1).max())
     print(f"Taylor-Green L/25, Fickian, 0.5 L/U: fluid volume drift {drift['false']:.2e} free, {drift['true']:.2e} held")
-    assert drift["false"] > 1e-3 and drift["true"] < 1e-7
+    assert drift["false"] > 1e-3 and drift["true"] < 1e-8
 
 
 def tg_errors(mon):
