@@ -262,8 +262,9 @@ def cmd_analyse(a):
         print(f"study {name}: wrote " + ", ".join(map(str, outputs.values())))
         for row in saving:
             print(
-                f"  dp {row['dp']:g} ({row['variant']}): chain {row['chain_s']:.1f} s vs direct "
-                f"{row['direct_s']:.1f} s ({row['chain_over_direct']:.0%})"
+                f"  dp {row['dp']:g} ({row['variant']}, {row['route']}): {row['chain_s']:.1f} s vs direct {row['direct_s']:.1f} s "
+                f"({row['chain_over_direct']:.0%}); time stepping {row['chain_over_direct_stepping']:.0%}, "
+                f"pair interactions {row['chain_over_direct_work']:.0%}"
             )
     return 0
 

@@ -51,6 +51,7 @@ class Summary:
     dt_min_hits: int
     complete: bool
     t_steady: float | None = None
+    work: dict | None = None  # particle_steps, pair_interactions (stepper.Stepper.work)
 
     def text(self) -> str:
         ex = ", ".join(f"{n} {why}" for why, n in self.excluded.items() if n) or "none"
@@ -75,6 +76,7 @@ class Summary:
             "particle_steps_per_s": self.particle_steps_per_s,
             "complete": int(self.complete),
             "dt_min_hits": self.dt_min_hits,
+            **{k: int(v) for k, v in (self.work or {}).items()},
             **{f"timer_{k}_s": v for k, v in self.timers.items()},
             **{f"excluded_{k.replace(' ', '_')}": v for k, v in self.excluded.items()},
         }
@@ -239,5 +241,6 @@ class Run:
         rate = n * (s.step - step0) / loop_s if loop_s > 0 else 0.0
         excluded = {STATUS_NAMES[k]: 0 for k in STATUS_NAMES if k != ACTIVE} | dict(self.excluded)
         wall_s = self.wall_before + wallclock.perf_counter() - self._t0
-        return Summary(n, nf, n - nf, s.step, s.t, wall_s, self.startup_s, rate, excluded, dict(s.timers), s.dt_min_hits, complete,
-                       self.t_steady)  # fmt: skip
+        return Summary(particles=n, fluid=nf, boundary=n - nf, steps=s.step, t_end=s.t, wall_s=wall_s, startup_s=self.startup_s,
+                       particle_steps_per_s=rate, excluded=excluded, timers=dict(s.timers), dt_min_hits=s.dt_min_hits,
+                       complete=complete, t_steady=self.t_steady, work={"particle_steps": 0, "pair_interactions": 0, **s.work})  # fmt: skip

@@ -20,7 +20,7 @@ from .constants import ACTIVE, FREE
 from .integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
 from .model import Model, fresh_state, make_model
 from .motion import make_motions, tank_translation
-from .neighbours import sort_by_cell
+from .neighbours import count_neighbours, sort_by_cell
 from .openbc.boundaries import OpenBoundaries
 from .openbc.buffers import zero_buffer_rows
 from .physics.eos import pressure
@@ -64,6 +64,11 @@ class Stepper:
         self.dt_min_hits = 0
         self.timers = Counter()
         self.timing = False
+        # what the run computed, independent of the machine: particle-steps (active particles
+        # summed over the steps) and pair interactions (their neighbour pairs within 2h, read at
+        # the first step and at every sync, times the steps until the next reading)
+        self.work = Counter()
+        self.pairs = None  # neighbour pairs per step at the last reading
 
     @property
     def shift_dr(self):
@@ -82,12 +87,15 @@ class Stepper:
             "dt_next": self.dt_next,
             "dt_min_hits": self.dt_min_hits,
             "timers": dict(self.timers),
+            "work": dict(self.work),
+            "pairs": self.pairs,
             **({"open_boundaries": self.open.clock()} if self.open is not None else {}),
         }
 
     def set_clock(self, c: dict):
         self.t, self.step, self.dt, self.dt_next = float(c["t"]), int(c["step"]), float(c["dt"]), c["dt_next"]
         self.dt_min_hits, self.timers = int(c["dt_min_hits"]), Counter(c["timers"])
+        self.work, self.pairs = Counter(c.get("work", {})), c.get("pairs")
         if self.open is not None:
             self.open.set_clock(c["open_boundaries"])
 
@@ -105,6 +113,10 @@ class Stepper:
         self._sort()
         if self.walls is not None:
             self.walls.update(self.state, self.cells)
+        self._read_pairs()
+
+    def _read_pairs(self):
+        self.pairs = int(count_neighbours(self.state.pos, self.cells, 2.0 * self.model.h)[: self.n_active()].sum())
 
     def _sort(self):
         st, m = self.state, self.model
@@ -196,6 +208,10 @@ class Stepper:
         st, m, r = self.state, self.model, self.rates
         a = st.aux
         t0 = self._forces(wallclock.perf_counter())
+        if self.pairs is None:
+            self._read_pairs()
+        self.work["particle_steps"] += self.n_active()
+        self.work["pair_interactions"] += self.pairs
         dt_n = self._time_step()
         t0 = self._tick("dt", t0)
         if self.integrator == "symplectic":

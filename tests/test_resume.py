@@ -64,6 +64,9 @@ def test_t_plus_t_resumed_equals_2t(tmp_path):
     r = sphcore("run", "--resume", str(one), "--threads", "2", "--quiet", "--set", "time.tmax=0.1")
     assert r.returncode == 0, r.stderr
     same(two / "state.nc", one / "state.nc")
+    with xr.open_dataset(two / "state.nc") as a, xr.open_dataset(one / "state.nc") as b:
+        for k in ("particle_steps", "pair_interactions", "steps"):  # the work counted, through the checkpoint
+            assert a.attrs[k] == b.attrs[k] > 0, k
 
 
 @pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes

@@ -35,11 +35,11 @@ TINY = {
 }
 
 
-def smk(workdir, *args, config=None):
+def smk(workdir, *args, config=None, env=None):
     cmd = [*SNAKEMAKE, "--directory", str(workdir)]
     if config is not None:
         cmd += ["--configfile", str(config)]
-    return subprocess.run(cmd + list(args), capture_output=True, text=True)
+    return subprocess.run(cmd + list(args), capture_output=True, text=True, env=env)
 
 
 def write(path, data):
@@ -121,6 +121,13 @@ def test_tiny_study_end_to_end(tiny_study):
     cost = {(r["stage"], r["dp"]): float(r["cost_s"]) for r in rows}
     levels = sum(v for (stage, _), v in cost.items() if stage.startswith("ladder"))
     assert float(ladder["chain_s"]) == pytest.approx(cost[("coarse", "5e-05")] + levels, rel=1e-9)
+    # the work the routes computed: the runs' pair interactions (the initial conditions compute none)
+    pairs = {(r["stage"], r["dp"]): float(r["pair_interactions"]) for r in rows if r["stage"] not in ("ic", "ladder_ic")}
+    assert all(v > 0 for v in pairs.values())
+    coarse_pairs, direct_pairs = pairs[("coarse", "5e-05")], pairs[("direct", "2.5e-05")]
+    assert float(saving["chain_over_direct_work"]) == pytest.approx((coarse_pairs + pairs[("restart", "2.5e-05")]) / direct_pairs, rel=1e-9)
+    ladder_pairs = sum(v for (stage, _), v in pairs.items() if stage == "ladder")
+    assert float(ladder["chain_over_direct_work"]) == pytest.approx((coarse_pairs + ladder_pairs) / direct_pairs, rel=1e-9)
     # the direct run is within its 1% tolerance by the time it is steady; a 0.2 s restart may end
     # outside it (then it has no cost to it: NaN), else it got there within its own cost
     assert 0 < float(saving["direct_s_to_tolerance"]) <= float(saving["direct_s"])
@@ -232,6 +239,37 @@ def test_tiny_convergence_study_end_to_end(tmp_path):
     # the start-up profile converges from L/10 to L/20 with either wall
     poiseuille = list(csv.DictReader((tmp_path / "results" / "walls_poiseuille" / "convergence.tsv").open(), delimiter="\t"))
     assert all(float(f["order"]) > 0 for f in poiseuille)
+
+
+@pytest.mark.slow  # the tiny study twice (about 6 minutes)
+def test_the_savings_from_work_and_stepping_do_not_depend_on_the_schedule(tmp_path):
+    # the tiny study from an empty numba cache with a busy process beside it, then again with the
+    # cache filled and the machine to itself: the pair interactions are the same to the last one,
+    # so the saving from the work is the same; the time stepping leaves the compilation out
+    cache = tmp_path / "numba-cache"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    savings = {}
+    for name in ("cold_and_busy", "warm_and_alone"):
+        work = tmp_path / name
+        work.mkdir()
+        cfg = write(work / "tiny.yaml", TINY)
+        hog = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if name == "cold_and_busy" else None
+        try:
+            r = smk(work, "--cores", "2", config=cfg, env=env)
+        finally:
+            if hog is not None:
+                hog.kill()
+        assert r.returncode == 0, r.stderr[-3000:]
+        savings[name] = list(csv.DictReader((work / "results" / "tiny" / "chain_saving.tsv").open(), delimiter="\t"))
+    for a, b in zip(savings["cold_and_busy"], savings["warm_and_alone"]):
+        print(
+            f"tiny study {a['route']}: whole jobs {float(a['chain_over_direct']):.3f} cold and busy against "
+            f"{float(b['chain_over_direct']):.3f} warm; time stepping {float(a['chain_over_direct_stepping']):.3f} against "
+            f"{float(b['chain_over_direct_stepping']):.3f}; work {float(a['chain_over_direct_work']):.4f} against "
+            f"{float(b['chain_over_direct_work']):.4f}"
+        )
+        assert float(a["chain_over_direct_work"]) == float(b["chain_over_direct_work"])
+        assert float(a["chain_over_direct_stepping"]) == pytest.approx(float(b["chain_over_direct_stepping"]), rel=0.25)
 
 
 def test_second_run_is_a_noop(tiny_study):

@@ -48,6 +48,9 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
             "steady": int(at.get("steady", 0)),
             "time_to_steady_s": float(at.get("time_to_steady_s", -1.0)),
             "particle_steps_per_s": float(at["particle_steps_per_s"]),
+            # the work the run computed, the same on any machine and at any load
+            "particle_steps": float(at.get("particle_steps", math.nan)),
+            "pair_interactions": float(at.get("pair_interactions", math.nan)),
             "machine": str(at.get("machine", "unknown")),
         }
         kind = reference.get("kind", "none")
@@ -109,6 +112,11 @@ def route_record(route, key, levels, coarse, direct, last_series, direct_series,
     r, d = levels[-1][1], direct
     ic_s, runs_s = sum(ic["cost_s"] for ic, _ in levels), sum(run["cost_s"] for _, run in levels)
     total = coarse["cost_s"] + ic_s + runs_s
+    # what does not depend on the schedule: the time stepping alone (each run's first step, which
+    # carries numba's compilation or cache load, left out; the initial conditions' whole jobs),
+    # and the runs' pair interactions (the initial conditions do none)
+    stepping = coarse["stepping_s"] + ic_s + sum(run["stepping_s"] for _, run in levels)
+    work = coarse["pair_interactions"] + sum(run["pair_interactions"] for _, run in levels)
     qr, qd = r.get("steady_quantity", math.nan), d.get("steady_quantity", math.nan)
     rec = {
         "route": route,
@@ -121,6 +129,8 @@ def route_record(route, key, levels, coarse, direct, last_series, direct_series,
         "chain_s": total,
         "direct_s": d["cost_s"],
         "chain_over_direct": total / d["cost_s"] if d["cost_s"] else math.nan,
+        "chain_over_direct_stepping": stepping / d["stepping_s"] if d["stepping_s"] else math.nan,
+        "chain_over_direct_work": work / d["pair_interactions"] if d["pair_interactions"] else math.nan,
         "coarse_steady": coarse["steady"],
         "direct_steady": d["steady"],
         "direct_time_to_steady_s": d["time_to_steady_s"],
