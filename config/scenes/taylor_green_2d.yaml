@@ -5,7 +5,7 @@
 # until, by t ~ 0.1 L/U at any dp, the kernel no longer spans the gaps and the vortex falls apart.
 # The advanced model keeps the particles spread (its shift does not scale with |v| as the Fickian
 # one does, which vanishes at a stagnation point); with no free surface its surface treatment is
-# off, and its coefficient is 20 x DualSPHysics' free-surface default (README, section Shifting,
+# off, and its coefficient is 40 x DualSPHysics' free-surface default (README, section Shifting,
 # gives the figures of each model).
 name: taylor_green_2d
 description: Taylor-Green vortex, Re = 100, periodic, with advanced shifting
@@ -17,7 +17,7 @@ sph: {kernel: wendland, coefh: 1.2}  # h = 1.7 dp
 physics:
   viscosity: {model: laminar, nu: 0.01}
   density_diffusion: {model: molteni, delta: 0.1}
-  shifting: {model: advanced, coefficient: -0.2, free_surface_threshold: 0}
+  shifting: {model: advanced, coefficient: -0.4, free_surface_threshold: 0}
 geometry:
   - {type: box, role: fluid, min: [0.0, 0.0], max: [1.0, 1.0]}
 initial: {density: uniform, flow: {type: taylor_green, speed: 1.0, length: 1.0}}
