@@ -85,17 +85,21 @@ def test_front_error_against_martin_moyce():
 
 
 def test_chain_saving():
-    def rec(cost, steady=1, q=1.0, err=0.01, t_steady=-1.0):
-        return {"cost_s": cost, "steady": steady, "steady_quantity": q, "error": err, "time_to_steady_s": t_steady}
+    def rec(cost, stepping, pairs, steady=1, q=1.0, err=0.01, t_steady=-1.0):
+        out = {"cost_s": cost, "stepping_s": stepping, "pair_interactions": pairs}
+        return out | {"steady": steady, "steady_quantity": q, "error": err, "time_to_steady_s": t_steady}
 
     rows = {
-        ("coarse", "c", "base"): rec(10.0),
-        ("ic", "f", "base"): rec(2.0),
-        ("restart", "f", "base"): rec(20.0, q=1.02, err=0.03),
-        ("direct", "f", "base"): rec(80.0, t_steady=1.2),
+        ("coarse", "c", "base"): rec(10.0, 6.0, 1e6),
+        ("ic", "f", "base"): {"cost_s": 2.0},  # the initial conditions: a job, no stepping, no pairs
+        ("restart", "f", "base"): rec(20.0, 15.0, 3e6, q=1.02, err=0.03),
+        ("direct", "f", "base"): rec(80.0, 70.0, 2e7, t_steady=1.2),
     }
     (s,) = chain_saving(rows, "c", "u")
     assert s["chain_s"] == 32.0 and s["chain_over_direct"] == 0.4
+    # the time stepping (the initial conditions' whole job with it) and the work (pairs alone)
+    assert s["chain_over_direct_stepping"] == pytest.approx((6.0 + 2.0 + 15.0) / 70.0, rel=1e-12)
+    assert s["chain_over_direct_work"] == pytest.approx((1e6 + 3e6) / 2e7, rel=1e-12)
     assert s["relative_difference"] == pytest.approx(0.02, rel=1e-12)
     assert s["restart_error"] == 0.03 and s["direct_time_to_steady_s"] == 1.2
     assert "chain_over_direct_at_tolerance" not in s  # no series: no saving at equal accuracy
@@ -106,7 +110,8 @@ def test_chain_saving_at_equal_accuracy():
     # t = 5 of 10 s; the restart (20 s, 16 s stepping; its clock continues the coarse run's, 20 s)
     # at 20.5 of 20..22 s: direct 80 - 70 / 2 = 45 s, chain 10 + 2 + (20 - 16 x 0.75) = 20 s
     def rec(cost, stepping=0.0, q=1.0):
-        return {"cost_s": cost, "stepping_s": stepping, "steady": 1, "steady_quantity": q, "error": 0.0, "time_to_steady_s": -1.0}
+        run = {"cost_s": cost, "stepping_s": stepping, "pair_interactions": 1.0}
+        return run | {"steady": 1, "steady_quantity": q, "error": 0.0, "time_to_steady_s": -1.0}
 
     rows = {
         ("coarse", "c", "base"): rec(10.0),
