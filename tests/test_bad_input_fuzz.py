@@ -96,17 +96,26 @@ def numbers(node):
     return [x for v in items for x in numbers(v)]
 
 
-def check_scene(data):
-    """Refused with a SceneError naming the file, or loaded with nothing but finite numbers."""
+def check_refused(data, name, load, error, raw=lambda loaded: loaded):
+    """Written as `name` and loaded: refused with an `error` whose message starts with the file
+    and is one line, or loaded with nothing but finite numbers (in raw(loaded))."""
     with tempfile.TemporaryDirectory() as d:
-        path = Path(d) / "scene.yaml"
+        path = Path(d) / name
         path.write_text(as_yaml(data))
         try:
-            scene = load_scene(path)
-        except SceneError as e:
+            loaded = load(path)
+        except error as e:
             assert str(e).startswith(str(path)) and "\n" not in str(e).strip(), str(e)
             return
-        assert all(math.isfinite(x) for x in numbers(scene.raw)), "a NaN or infinity got through"
+        assert all(math.isfinite(x) for x in numbers(raw(loaded))), "a NaN or infinity got through"
+
+
+def check_scene(data):
+    check_refused(data, "scene.yaml", load_scene, SceneError, lambda scene: scene.raw)
+
+
+def check_study(data):
+    check_refused(data, "config.yaml", load_config, ValueError)
 
 
 @pytest.mark.parametrize("base", BASES)
@@ -122,18 +131,6 @@ def test_a_malformed_scene_is_refused_naming_its_file(base, data):
 @given(data=st.data())
 def test_many_malformed_scenes_are_refused_naming_their_file(base, data):
     check_scene(data.draw(mutated(RAW[base])))
-
-
-def check_study(data):
-    with tempfile.TemporaryDirectory() as d:
-        path = Path(d) / "config.yaml"
-        path.write_text(as_yaml(data))
-        try:
-            config = load_config(path)
-        except ValueError as e:
-            assert str(e).startswith(str(path)) and "\n" not in str(e).strip(), str(e)
-            return
-        assert all(math.isfinite(x) for x in numbers(config)), "a NaN or infinity got through"
 
 
 @FEW
