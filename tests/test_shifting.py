@@ -455,7 +455,7 @@ def test_still_water_stays_still_with_shifting(shared_runs, model):
         f"still water, {model} shifting: late KE {ke:.3e} J/m against {ke0:.3e} unshifted ({ke / ke0:.2f} x); "
         f"top layer {(top - top0) / dp:+.4f} dp and surface gauge {(eta - eta0) / dp:+.4f} dp from the unshifted run"
     )
-    assert ke < 2.0 * ke0
+    assert ke < 1.3 * ke0  # measured 1.00 x (fickian), 0.96 x (advanced)
     assert abs(top - top0) < 0.1 * dp and abs(eta - eta0) < 0.1 * dp
 
 
