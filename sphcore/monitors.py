@@ -9,7 +9,7 @@ import numpy as np
 from .analysis import gauges as gauge_ops
 from .analysis.wall_force import force_by_fluid
 from .constants import ACTIVE, EXCLUDED, FLUID
-from .openbc.boundaries import monitor_names
+from .openbc.zones import monitor_names
 from .scene_checks import gauge_names
 
 # the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones

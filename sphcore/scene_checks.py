@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 from .errors import SceneError
-from .openbc.boundaries import monitor_names
+from .openbc.zones import monitor_names
 
 AXES = "xyz"
 

@@ -99,3 +99,14 @@ def test_shipped_scenes_build(scene):
     sc = load_scene(SCENES / f"{scene}.yaml")
     parts = build_particles(sc)
     assert (parts.kind == 0).sum() > 100
+
+
+def test_loading_a_scene_imports_no_numba():
+    # a scene with every kind of section loads (schema, checks, zones) without numba: errors in a
+    # scene come back at once, before any kernel is imported or compiled
+    code = (
+        "import sys; from sphcore.scene import load_scene; load_scene(sys.argv[1]); "
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in ('numba', 'llvmlite')))"
+    )
+    r = subprocess.run([sys.executable, "-c", code, str(SCENES / "channel_obstacle_2d.yaml")], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == "[]", r.stdout + r.stderr

@@ -269,20 +269,6 @@ class OpenBoundaries:
         return out
 
 
-def monitor_names(specs, dim) -> dict:
-    """{name: (netCDF type, units)} of the open-boundary monitors of the zones' (default-filled)
-    scene mappings, open_boundaries.zones."""
-    unit = "m^2/s" if dim == 2 else "m^3/s"
-    out = {}
-    for z in specs:
-        out[f"inflow_{z['name']}"] = ("f8", unit)
-        out[f"outflow_{z['name']}"] = ("f8", unit)
-        if z["surface"]["mode"] != "none":
-            out[f"level_{z['name']}"] = ("f8", "m")
-    out.update(created=("i8", "1"), removed=("i8", "1"), buffer_count=("i8", "1"), fluid_volume=("f8", "m^2" if dim == 2 else "m^3"))
-    return out
-
-
 def wetted(zone, dim, dp, level=math.nan) -> float:
     """The opening's wetted size [m in 2D, m^2 in 3D]: its lateral extent, and vertically the
     buffer's rows below the surface level [m] (NaN: up to the box's top), n dp for the n rows

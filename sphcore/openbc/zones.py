@@ -296,3 +296,17 @@ def buffer_points(zone: Zone, dp: float, dim: int, t: float = 0.0) -> np.ndarray
     if zone.surface["remove_above"] and level is not None:
         pts = pts[pts[:, dim - 1] <= level]
     return pts
+
+
+def monitor_names(specs, dim) -> dict:
+    """{name: (netCDF type, units)} of the open-boundary monitors of the zones' (default-filled)
+    scene mappings, open_boundaries.zones."""
+    unit = "m^2/s" if dim == 2 else "m^3/s"
+    out = {}
+    for z in specs:
+        out[f"inflow_{z['name']}"] = ("f8", unit)
+        out[f"outflow_{z['name']}"] = ("f8", unit)
+        if z["surface"]["mode"] != "none":
+            out[f"level_{z['name']}"] = ("f8", "m")
+    out.update(created=("i8", "1"), removed=("i8", "1"), buffer_count=("i8", "1"), fluid_volume=("f8", "m^2" if dim == 2 else "m^3"))
+    return out
