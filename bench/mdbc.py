@@ -36,10 +36,10 @@ CASES = {
 
 CHILD = r"""
 import json, sys
-from sphcore._jit import set_threads
+from sphcore.core.jit import set_threads
 set_threads(int(sys.argv[2]))
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
 sc = load_scene(sys.argv[1], json.loads(sys.argv[3]) + [f"time.tmax={sys.argv[4]}", f"time.output_interval={sys.argv[4]}"],
                 dp=0.02)
 s = Run(sc, sys.argv[5]).run()

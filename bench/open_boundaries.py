@@ -19,9 +19,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sphcore.model import fresh_state  # noqa: E402
-from sphcore.scene import load_scene  # noqa: E402
-from sphcore.stepper import make_stepper  # noqa: E402
+from sphcore.config.scene import load_scene  # noqa: E402
+from sphcore.prepare.model import fresh_state  # noqa: E402
+from sphcore.run.stepper import make_stepper  # noqa: E402
 
 SCENES = ("open_channel_2d", "poiseuille_open_2d", "cylinder_schafer_turek_2d")
 

@@ -44,12 +44,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     a = ap.parse_args()
-    from sphcore.geometry.build import build_particles
-    from sphcore.initial_conditions import remap
-    from sphcore.model import initial_density, make_model
+    from sphcore.config.scene import load_scene
     from sphcore.physics.eos import pressure
-    from sphcore.previous_run import make_source
-    from sphcore.scene import load_scene
+    from sphcore.prepare.model import initial_density, make_model
+    from sphcore.prepare.particles import build_particles
+    from sphcore.remap.init_from import remap
+    from sphcore.remap.source import make_source
 
     with tempfile.TemporaryDirectory() as tmp:
         dp_src = (2.0 * 1.0 * 0.5 / 2e5) ** (1 / 3)

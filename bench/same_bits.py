@@ -21,22 +21,16 @@ import numpy as np
 import xarray as xr
 
 ROOT = Path(__file__).resolve().parents[1]
-CHILD = r"""
-import sys
-from sphcore._jit import set_threads
-set_threads(int(sys.argv[4]))
-from sphcore.scene import load_scene
-from sphcore.solver import Run
-sc = load_scene(sys.argv[1], ["output.vtk=false", f"time.tmax={sys.argv[3]}",
-                              f"time.output_interval={float(sys.argv[3]) / 2}"], float(sys.argv[5]))
-Run(sc, sys.argv[2]).run()
-"""
 
 
 def run(code_dir, scene, out, args, dp):
+    """A short run of scene at dp with the code in code_dir, through the command line (which
+    stays the same when modules move)."""
     env = dict(os.environ, PYTHONPATH=str(code_dir))
+    sets = ["output.vtk=false", f"time.tmax={args.tmax}", f"time.output_interval={args.tmax / 2}"]
+    cmd = ["run", str(scene), "--out", str(out), "--quiet", "--threads", str(args.threads), "--dp", str(dp)]
     r = subprocess.run(
-        [sys.executable, "-c", CHILD, str(scene), str(out), str(args.tmax), str(args.threads), str(dp)],
+        [sys.executable, "-m", "sphcore", *cmd, *[a for s in sets for a in ("--set", s)]],
         env=env,
         capture_output=True,
         text=True,

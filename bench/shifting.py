@@ -26,9 +26,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sphcore.analysis.disorder import spread  # noqa: E402
-from sphcore.flows import decay_rate  # noqa: E402
-from sphcore.scene import load_scene  # noqa: E402
-from sphcore.solver import Run  # noqa: E402
+from sphcore.config.scene import load_scene  # noqa: E402
+from sphcore.physics.flows import decay_rate  # noqa: E402
+from sphcore.run.loop import Run  # noqa: E402
 
 DEFAULTS = ["physics.shifting.coefficient=null", "physics.shifting.free_surface_threshold=null"]  # each model's own
 FICKIAN, ADVANCED = ["physics.shifting.model=fickian", *DEFAULTS], ["physics.shifting.model=advanced", *DEFAULTS]

@@ -18,10 +18,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 CHILD = r"""
 import json, sys, tempfile
-from sphcore._jit import set_threads
+from sphcore.core.jit import set_threads
 set_threads(1)
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
 tmax = float(sys.argv[2])
 sc = load_scene(sys.argv[1], ["output.vtk=false", f"time.tmax={tmax}", f"time.output_interval={tmax / 2}",
                               "time.integrator=verlet", "geometry[0].layers=1", "physics.viscosity.alpha=0.02",

@@ -39,11 +39,11 @@ CHILD = r"""
 import json, resource, sys, time
 t0 = time.perf_counter()
 import numpy as np
-from sphcore._jit import set_threads
+from sphcore.core.jit import set_threads
 set_threads(int(sys.argv[2]))
-from sphcore.scene import load_scene
-from sphcore.solver import Run
-from sphcore.neighbours import count_neighbours
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
+from sphcore.core.neighbours import count_neighbours
 sets, tmax, out = json.loads(sys.argv[4]), sys.argv[5], sys.argv[6]
 
 

@@ -4,7 +4,7 @@
 # direct L/80 run from rest (which runs until it is steady). Beside it, a ladder of resolutions:
 # L/40 -> L/60 -> L/80, each level from the steady state of the one before. chain_saving.tsv
 # compares the routes also at equal accuracy: each one's cost until u_centre_x stays within 1%
-# of the direct run's steady value. Keys: sphcore/schemas/study.schema.yaml.
+# of the direct run's steady value. Keys: sphcore/config/schemas/study.schema.yaml.
 threads: 2          # numba threads per simulation job
 vtk: false          # VTK time series for every run (large)
 studies:

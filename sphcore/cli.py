@@ -5,11 +5,11 @@ import math
 import sys
 from pathlib import Path
 
-from ._jit import set_threads
-from .constants import FLUID
-from .io.lock import RunLocked, refuse_if_locked
-from .io.netcdf import StateFileError
-from .scene import SceneError
+from sphcore.config.scene import SceneError
+from sphcore.core.codes import FLUID
+from sphcore.core.jit import set_threads
+from sphcore.io.lock import RunLocked, refuse_if_locked
+from sphcore.io.netcdf import StateFileError
 
 ERRORS = (SceneError, StateFileError, RunLocked)  # bad input: one line, exit status 2
 
@@ -71,8 +71,8 @@ def _common_scene_args(p):
 
 
 def cmd_run(a):
-    from .scene import load_scene
-    from .solver import Interrupted, Run
+    from sphcore.config.scene import load_scene
+    from sphcore.run.loop import Interrupted, Run
 
     threads = set_threads(a.threads)
     try:
@@ -115,9 +115,9 @@ def cmd_run(a):
 
 
 def cmd_init_from(a):
-    from .initial_conditions import remap, write_initial_state
-    from .previous_run import read_source
-    from .scene import load_scene
+    from sphcore.config.scene import load_scene
+    from sphcore.remap.init_from import remap, write_initial_state
+    from sphcore.remap.source import read_source
 
     set_threads(a.threads)
     out = Path(a.out)
@@ -157,11 +157,11 @@ def cmd_init_from(a):
 def cmd_normals(a):
     import numpy as np
 
-    from .boundary.report import analyse, report, write_normals_files
-    from .constants import FREE
-    from .geometry.build import Particles, build_particles
-    from .openbc.pool import add_zones
-    from .scene import load_scene
+    from sphcore.config.scene import load_scene
+    from sphcore.core.codes import FREE
+    from sphcore.openbc.pool import add_zones
+    from sphcore.prepare.particles import Particles, build_particles
+    from sphcore.walls.report import analyse, report, write_normals_files
 
     try:
         scene = load_scene(a.scene, a.overrides, a.dp)
@@ -236,8 +236,8 @@ def cmd_info(a):
 
 
 def cmd_analyse(a):
-    from .analysis.layout import STEP_TIMING, STUDY_OUTPUTS, load_config, study_jobs
-    from .analysis.study import write_study
+    from sphcore.study.layout import STEP_TIMING, STUDY_OUTPUTS, load_config, study_jobs
+    from sphcore.study.tables import write_study
 
     root = Path(a.workdir)
     try:

@@ -27,8 +27,8 @@ def reference(name):
 
 def run_scene(tmp_path, scene, overrides=(), dp=None, name="run"):
     """Run a shipped scene (no VTK) into tmp_path/name; returns (summary, state, monitors)."""
-    from sphcore.scene import load_scene
-    from sphcore.solver import Run
+    from sphcore.config.scene import load_scene
+    from sphcore.run.loop import Run
 
     sc = load_scene(SCENES / f"{scene}.yaml", ["output.vtk=false", *overrides], dp)
     out = tmp_path / name

@@ -10,12 +10,12 @@ import pytest
 from numba import njit
 
 from sphcore.analysis.references import martin_moyce, martin_moyce_error
-from sphcore.analysis.study import chain_saving, option_costs
-from sphcore.analysis.timing import round_times, step_rows
-from sphcore.callbacks import is_steady
-from sphcore.estimate import Estimate, job_resources
+from sphcore.config.scene import Steady
 from sphcore.physics.density_diffusion import pow1m
-from sphcore.scene import Steady
+from sphcore.run.callbacks import is_steady
+from sphcore.study.estimate import Estimate, job_resources
+from sphcore.study.tables import chain_saving, option_costs
+from sphcore.study.timing import round_times, step_rows
 
 SPEC = Steady(quantities=["u"], window=0.5, rtol=0.01, atol=0.0, min_time=0.0, test="range")
 

@@ -17,9 +17,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from sphcore.analysis.layout import load_config
 from sphcore.cli import main
-from sphcore.scene import SceneError, load_scene
+from sphcore.config.scene import SceneError, load_scene
+from sphcore.study.layout import load_config
 
 from .conftest import ROOT, SCENES
 
@@ -188,14 +188,14 @@ def workspace(d: Path):
     """The files the command lines point at: a state.nc to start from, a study configuration, and
     the bad ones (a folder, a binary, an empty file, a YAML list, text named .nc, an existing file
     where a directory is written)."""
-    from sphcore.model import fresh_state
-    from sphcore.scene import load_scene as load
-    from sphcore.stepper import make_stepper
+    from sphcore.config.scene import load_scene as load
+    from sphcore.prepare.model import fresh_state
+    from sphcore.run.stepper import make_stepper
 
     global SOURCE
     if SOURCE is None:  # one small state file for every example
-        from sphcore.io.run_files import RunFiles, file_attrs
-        from sphcore.monitors import measure
+        from sphcore.run.files import RunFiles, file_attrs
+        from sphcore.run.monitors import measure
 
         sc = load(DB, ["output.vtk=false"], dp=0.05)
         state = fresh_state(sc)

@@ -4,10 +4,10 @@ unused integrators are not allocated, and a second process starts without recomp
 import subprocess
 import sys
 
+from sphcore.config.scene import load_scene
 from sphcore.physics.density_diffusion import Fourtakas, MolteniColagrossi
 from sphcore.physics.viscosity import Artificial, Laminar
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.run.loop import Run
 
 from .conftest import SCENES
 
@@ -40,8 +40,8 @@ def test_integrator_arrays_only_for_the_integrator():
 
 CHILD = """
 import sys
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
 from sphcore.physics import forces
 sc = load_scene(sys.argv[1], ["output.vtk=false", "time.tmax=0.002", "time.output_interval=0.001", "physics.viscosity.model=none"], dp=0.05)
 Run(sc, sys.argv[2]).run()
@@ -62,8 +62,8 @@ def test_second_process_does_not_recompile(tmp_path):
 
 
 def test_no_ghost_loop_and_no_motion_unless_asked(tmp_path, monkeypatch):
-    import sphcore.boundary.walls as walls
-    import sphcore.motion as motion
+    import sphcore.walls.model as walls
+    import sphcore.walls.motion as motion
 
     def forbidden(*a, **k):
         raise AssertionError("called although the scene does not ask for it")

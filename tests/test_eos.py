@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from sphcore.geometry.build import build_particles
-from sphcore.model import initial_density, make_model
+from sphcore.config.scene import load_scene
 from sphcore.physics.eos import density, make_tait, pressure
-from sphcore.scene import load_scene
+from sphcore.prepare.model import initial_density, make_model
+from sphcore.prepare.particles import build_particles
 
 from .conftest import SCENES
 

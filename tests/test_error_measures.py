@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sphcore.analysis import errors
-from sphcore.constants import FIXED, FLUID
+from sphcore.core.codes import FIXED, FLUID
 
 from .conftest import reference
 
@@ -120,7 +120,7 @@ def test_sloshing_reference_of_a_synthetic_swing():
     import xarray as xr
 
     from sphcore.analysis.references import MEASURES
-    from sphcore.constants import ACTIVE
+    from sphcore.core.codes import ACTIVE
 
     T1 = errors.sloshing_period(1.0, 0.5)
     t = np.linspace(0.0, 6.0, 601)

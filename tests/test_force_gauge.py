@@ -1,4 +1,4 @@
-"""The force gauge (analysis/wall_force.py): still water in a tank pushes on it with its weight."""
+"""The force gauge (run/force_gauge.py): still water in a tank pushes on it with its weight."""
 
 import pytest
 
@@ -25,9 +25,9 @@ def test_still_water_pushes_on_its_tank_with_its_weight(tmp_path, walls):
 
 def tank_after_steps(*sets):
     """The hydrostatic tank at dp 0.05 (DBC) stepped 20 times, sorted: (stepper, state, model)."""
-    from sphcore.model import fresh_state
-    from sphcore.scene import load_scene
-    from sphcore.stepper import make_stepper
+    from sphcore.config.scene import load_scene
+    from sphcore.prepare.model import fresh_state
+    from sphcore.run.stepper import make_stepper
 
     from .conftest import SCENES
 
@@ -41,7 +41,7 @@ def tank_after_steps(*sets):
 
 
 def gauge(s, st, m, reference_pressure=None, mk=(0,)):
-    from sphcore.monitors import gauge_values
+    from sphcore.run.monitors import gauge_values
 
     g = {"name": "f", "type": "force", "mk": list(mk), "reference_pressure": reference_pressure}
     return gauge_values(g, st, s.cells, m)
@@ -71,7 +71,7 @@ def test_the_relative_force_takes_the_uniform_pressures_pair_sum_out():
     # pair by pair over every fluid-wall pair within 2h
     import numpy as np
 
-    from sphcore.kernels import evaluate
+    from sphcore.core.kernels import evaluate
 
     s, st, m = tank_after_steps("initial.pressure=500.0")
     f = gauge(s, st, m, reference_pressure=500.0)

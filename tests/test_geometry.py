@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
+from sphcore.config.scene import SceneError, scene_from_dict
 from sphcore.geometry import shapes
-from sphcore.geometry.build import build_particles
-from sphcore.scene import SceneError, scene_from_dict
+from sphcore.prepare.particles import build_particles
 
 TANK = {"dim": 2, "dp": 0.1, "domain": {"min": [-0.5, -0.5], "max": [2.5, 2.5]}, "time": {"tmax": 0.1}, "sph": {"coefh": 1.0}}
 
@@ -151,7 +151,7 @@ def test_conformal_layers_leave_no_staircase_under_a_slope():
     assert set(layer) == {0.0, 1.0} and np.allclose(dist, layer + 0.5, atol=1 / 4000)
     fluid = parts.pos[parts.kind == 0]
     assert not shapes.inside_polygon(fluid[:, 0], fluid[:, 1], v[:, 0], v[:, 1]).any()
-    from sphcore.boundary.normals import compute_normals
+    from sphcore.walls.normals import compute_normals
 
     _, nd = compute_normals(scene, parts.pos, parts.kind, 2 * 0.1)
     outer = np.flatnonzero(parts.shape == 1)[layer == 0]

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphcore.initial_conditions import remap, write_initial_state
-from sphcore.kernels import evaluate, make_kernel
-from sphcore.previous_run import make_source, read_source, shepard
-from sphcore.scene import SceneError, load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import SceneError, load_scene
+from sphcore.core.kernels import evaluate, make_kernel
+from sphcore.remap.init_from import remap, write_initial_state
+from sphcore.remap.source import make_source, read_source, shepard
+from sphcore.run.loop import Run
 
 from .conftest import POISEUILLE, SCENES, run_scene
 
@@ -113,7 +113,7 @@ def test_still_tank_to_half_dp(coarse_tank):
 
 
 def test_rows_kept_under_the_surface():
-    from sphcore.initial_conditions import keep_rows
+    from sphcore.remap.init_from import keep_rows
 
     # ten free columns of rows at (k + 1/2) dp up to 1.05, under a surface rising from 0.910 to 0.946
     dp = 0.1
@@ -283,11 +283,11 @@ def test_equal_and_coarser_dp(coarse_tank, dp_new):
 def test_3d_remap():
     # a 3D still layer filling the tank floor (hydrostatic), remapped from dp 0.05 to 0.04. (A
     # free vertical face, as the dam-break column has, is over-filled by up to 2h_prev: the
-    # per-column surface threshold cannot tell it from a wall; see initial_conditions.py.)
+    # per-column surface threshold cannot tell it from a wall; see remap/init_from.py.)
     layer = ["output.vtk=false", "geometry[1].max=[1.6, 0.67, 0.3]"]
-    from sphcore.geometry.build import build_particles
-    from sphcore.model import initial_density, make_model
     from sphcore.physics.eos import pressure
+    from sphcore.prepare.model import initial_density, make_model
+    from sphcore.prepare.particles import build_particles
 
     sc = load_scene(SCENES / "dambreak_3d.yaml", layer, dp=0.05)
     parts = build_particles(sc)
@@ -404,8 +404,8 @@ def moving_remap(shared_runs, tmp_path, name, target=(), t0=None):
 
 @pytest.mark.parametrize("name", MOVING)
 def test_moving_walls_are_remapped_where_they_stand(shared_runs, tmp_path, name):
-    from sphcore.motion import walls_at
-    from sphcore.neighbours import nearest_to
+    from sphcore.core.neighbours import nearest_to
+    from sphcore.walls.motion import walls_at
 
     source, sc, ic = moving_remap(shared_runs, tmp_path, name)
     dp, t0, _, _, least = MOVING[name]
@@ -417,7 +417,7 @@ def test_moving_walls_are_remapped_where_they_stand(shared_runs, tmp_path, name)
         t = float(d.time.values[-1])
         assert t == float(s.time.values[-1]) >= t0
         # the walls stand where the motion has them at the source's time
-        from sphcore.geometry.build import build_particles
+        from sphcore.prepare.particles import build_particles
 
         drawn = build_particles(sc)
         want = walls_at(sc.motion, drawn.pos, drawn.kind, drawn.mk, t)[drawn.kind != 0]

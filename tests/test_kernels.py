@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.kernels import CubicSpline, Wendland, evaluate, make_kernel
+from sphcore.core.kernels import CubicSpline, Wendland, evaluate, make_kernel
 
 
 @pytest.mark.parametrize("name", ["wendland", "cubic"])

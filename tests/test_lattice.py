@@ -14,8 +14,8 @@ import pytest
 
 from sphcore.analysis.errors import startup_series
 from sphcore.analysis.lattice import convergence_table, lattice_poiseuille, row_sums
-from sphcore.constants import FLUID
-from sphcore.kernels import evaluate, make_kernel
+from sphcore.core.codes import FLUID
+from sphcore.core.kernels import evaluate, make_kernel
 
 from .conftest import POISEUILLE
 

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphcore.boundary.ghosts import solve_small
-from sphcore.constants import FLUID
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import load_scene
+from sphcore.core.codes import FLUID
+from sphcore.run.loop import Run
+from sphcore.walls.ghosts import solve_small
 
 from .conftest import POISEUILLE, SCENES, reference, run_scene, still_tank
 
@@ -355,10 +355,10 @@ def periodic_ghost_wall(shift):
     """Fluid on a lattice in a periodic-x channel, density varying along x and y, and one wall
     particle whose ghost (normal tilted towards -x) falls across the x = 0 edge; everything is
     moved by `shift` along x (wrapped). Returns the wall particle's density."""
-    from sphcore.boundary.ghosts import Mdbc, mdbc_update
-    from sphcore.kernels import make_kernel
-    from sphcore.neighbours import make_grid, sort_by_cell
+    from sphcore.core.kernels import make_kernel
+    from sphcore.core.neighbours import make_grid, sort_by_cell
     from sphcore.physics.eos import make_tait, pressure
+    from sphcore.walls.ghosts import Mdbc, mdbc_update
 
     dp, L = 0.05, 1.0
     h = 1.2 * dp

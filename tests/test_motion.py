@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.motion import kinematics
+from sphcore.walls.motion import kinematics
 
 X0 = np.array([[1.0, 0.5, 0.0], [0.2, -0.3, 0.4]])
 SPECS = [
@@ -41,9 +41,9 @@ def test_rotation_turns_normals_and_keeps_distances():
 
 
 def test_moving_walls_carry_their_normals(tmp_path):
-    from sphcore.constants import MOVING
-    from sphcore.scene import load_scene
-    from sphcore.solver import Run
+    from sphcore.config.scene import load_scene
+    from sphcore.core.codes import MOVING
+    from sphcore.run.loop import Run
 
     from .conftest import SCENES
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sphcore.neighbours import count_neighbours, make_grid, nearest, nearest_to, sort_by_cell, within
+from sphcore.core.neighbours import count_neighbours, make_grid, nearest, nearest_to, sort_by_cell, within
 
 
 def brute_force(pos, support, period):

@@ -6,12 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.boundary.normals import check_normals, compute_normals
 from sphcore.cli import main
-from sphcore.constants import FLUID
-from sphcore.geometry.build import build_particles
-from sphcore.scene import SceneError, load_scene, scene_from_dict
-from sphcore.solver import Run
+from sphcore.config.scene import SceneError, load_scene, scene_from_dict
+from sphcore.core.codes import FLUID
+from sphcore.prepare.particles import build_particles
+from sphcore.run.loop import Run
+from sphcore.walls.normals import check_normals, compute_normals
 
 from .conftest import SCENES
 
@@ -354,7 +354,7 @@ def test_3d_picture_shows_each_mdbc_obstacle(tmp_path):
     # fluid, and gives each mDBC mk a view of its own
     import matplotlib.image as mpimg
 
-    from sphcore.boundary.report import COLOURS
+    from sphcore.walls.report import COLOURS
 
     obstacles = (
         "geometry=[{type: box, role: boundary, mk: 0, min: [0.0, 0.0, 0.0], max: [1.6, 0.67, 0.6], "

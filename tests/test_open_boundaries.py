@@ -9,13 +9,13 @@ import pytest
 import yaml
 
 from sphcore.analysis.errors import window_mean
-from sphcore.errors import SceneError
-from sphcore.model import fresh_state
-from sphcore.openbc.zones import buffer_points
+from sphcore.config.errors import SceneError
+from sphcore.config.scene import load_scene, scene_from_dict
+from sphcore.config.zones import buffer_points
 from sphcore.physics.eos import density_of
-from sphcore.scene import load_scene, scene_from_dict
-from sphcore.solver import Run
-from sphcore.stepper import make_stepper
+from sphcore.prepare.model import fresh_state
+from sphcore.run.loop import Run
+from sphcore.run.stepper import make_stepper
 
 from .conftest import SCENES
 
@@ -679,7 +679,7 @@ def test_a_plug_inlet_develops_into_the_parabola(tmp_path):
 
 
 def test_a_scene_without_zones_does_no_zone_work(tmp_path, monkeypatch):
-    import sphcore.stepper as stepper
+    import sphcore.run.stepper as stepper
 
     from .conftest import run_scene
 
@@ -781,8 +781,8 @@ def chain(tmp_path, name, over, coarse_dp, t_coarse, t_fine):
     the initial state, its attributes)."""
     import xarray as xr
 
-    from sphcore.initial_conditions import remap, write_initial_state
-    from sphcore.previous_run import read_source
+    from sphcore.remap.init_from import remap, write_initial_state
+    from sphcore.remap.source import read_source
 
     path = SCENES / f"{name}.yaml"
     Run(load_scene(path, [*over, f"time.tmax={t_coarse}"], dp=coarse_dp), tmp_path / "coarse").run()

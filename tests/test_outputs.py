@@ -9,8 +9,8 @@ import pytest
 import pyvista as pv
 import xarray as xr
 
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
 
 from .conftest import SCENES
 

@@ -8,18 +8,18 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.boundary.walls import Walls
-from sphcore.constants import FIXED, FLUID
-from sphcore.geometry.build import build_particles
-from sphcore.integrators import variable_dt
-from sphcore.kernels import evaluate, make_kernel
-from sphcore.model import make_model
-from sphcore.neighbours import make_grid, sort_by_cell
+from sphcore.config.scene import load_scene
+from sphcore.core.codes import FIXED, FLUID
+from sphcore.core.integrators import variable_dt
+from sphcore.core.kernels import evaluate, make_kernel
+from sphcore.core.neighbours import make_grid, sort_by_cell
 from sphcore.physics.density_diffusion import make_ddt
 from sphcore.physics.eos import make_tait, pressure
 from sphcore.physics.forces import Rates, Tensile, Terms, count_fluid, interact
 from sphcore.physics.viscosity import make_viscosity
-from sphcore.scene import load_scene
+from sphcore.prepare.model import make_model
+from sphcore.prepare.particles import build_particles
+from sphcore.walls.model import Walls
 
 from .conftest import SCENES
 

@@ -117,8 +117,8 @@ def test_restart_from_a_snapshot_continues_the_clock_of_a_forced_tank(tmp_path):
     # restarted from its own state.nc at the same dp: its clock, and so the tank's phase, go on
     # from t0, and over the next period it follows the uninterrupted run (resumed from the
     # checkpoint, bit for bit the run that never stopped) within 2% in energy and elevation
-    from sphcore.scene import load_scene
-    from sphcore.solver import Run
+    from sphcore.config.scene import load_scene
+    from sphcore.run.loop import Run
 
     t0, T1 = 2.0, 1 / 0.8462
     sets = ["output.vtk=false", "time.output_interval=0.05", "fluid.coefsound=10"]

@@ -7,8 +7,8 @@ import sys
 import pytest
 import yaml
 
-from sphcore.geometry.build import build_particles
-from sphcore.scene import SceneError, apply_override, load_scene
+from sphcore.config.scene import SceneError, apply_override, load_scene
+from sphcore.prepare.particles import build_particles
 
 from .conftest import SCENES
 
@@ -105,7 +105,7 @@ def test_loading_a_scene_imports_no_numba():
     # a scene with every kind of section loads (schema, checks, zones) without numba: errors in a
     # scene come back at once, before any kernel is imported or compiled
     code = (
-        "import sys; from sphcore.scene import load_scene; load_scene(sys.argv[1]); "
+        "import sys; from sphcore.config.scene import load_scene; load_scene(sys.argv[1]); "
         "print(sorted(m for m in sys.modules if m.split('.')[0] in ('numba', 'llvmlite')))"
     )
     r = subprocess.run([sys.executable, "-c", code, str(SCENES / "channel_obstacle_2d.yaml")], capture_output=True, text=True)

@@ -11,12 +11,12 @@ import xarray as xr
 from sphcore.analysis.disorder import spread
 from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import martin_moyce_error
-from sphcore.constants import FLUID
-from sphcore.flows import decay_rate
+from sphcore.config.scene import SceneError, load_scene
+from sphcore.core.codes import FLUID
 from sphcore.physics import shift_corrections, shifting
+from sphcore.physics.flows import decay_rate
 from sphcore.physics.forces import interact
-from sphcore.scene import SceneError, load_scene
-from sphcore.solver import Run
+from sphcore.run.loop import Run
 
 from .conftest import SCENES, reference, run_scene, still_tank
 
@@ -36,7 +36,7 @@ def sums_of(run):
 
 
 def test_off_is_never_computed(tmp_path, monkeypatch):
-    import sphcore.stepper as stepper
+    import sphcore.run.stepper as stepper
 
     def forbidden(*a, **k):
         raise AssertionError("shifting computed although the scene switches it off")
@@ -62,7 +62,7 @@ def test_each_particle_is_moved_by_its_own_advanced_shift(tmp_path, monkeypatch,
     # step for Verlet); every sort in between, and every extra one an output makes, swaps the
     # state's arrays with spare buffers: the shift that reaches the position update must be, by
     # particle id, the one computed for that particle, with extra sorts after odd steps
-    import sphcore.stepper as stepper
+    import sphcore.run.stepper as stepper
 
     r = tg_run(tmp_path, [f"time.integrator={integrator}", "sph.coefh=0.9"])
     st = r.state

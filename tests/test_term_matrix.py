@@ -7,10 +7,10 @@ terms without shifting's ALE part, which is not antisymmetric)."""
 import numpy as np
 import pytest
 
-from sphcore.constants import ACTIVE, FLUID
-from sphcore.neighbours import sort_by_cell
+from sphcore.core.codes import ACTIVE, FLUID
+from sphcore.core.neighbours import sort_by_cell
+from sphcore.core.state import State
 from sphcore.physics.forces import Rates, count_fluid, interact
-from sphcore.state import State
 
 WALLS = {
     "dbc": [],
@@ -83,8 +83,8 @@ def internal_force(run):
 
 @pytest.mark.parametrize("integ, wall, visc, ddt, kernel, shift", PARAMS)
 def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, kernel, shift):
-    from sphcore.scene import load_scene
-    from sphcore.solver import Run
+    from sphcore.config.scene import load_scene
+    from sphcore.run.loop import Run
 
     from .conftest import SCENES
 

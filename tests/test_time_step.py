@@ -9,11 +9,11 @@ import sys
 import numpy as np
 import xarray as xr
 
-import sphcore.stepper as stepper
-from sphcore.constants import FLUID, OUT_RHO
-from sphcore.integrators import Limits, symplectic_predict
-from sphcore.scene import load_scene, scene_from_dict
-from sphcore.solver import Run
+import sphcore.run.stepper as stepper
+from sphcore.config.scene import load_scene, scene_from_dict
+from sphcore.core.codes import FLUID, OUT_RHO
+from sphcore.core.integrators import Limits, symplectic_predict
+from sphcore.run.loop import Run
 
 from .conftest import SCENES
 
@@ -115,10 +115,10 @@ def test_free_fall_keeps_the_centre_of_mass_on_its_parabola(tmp_path):
 
 CHILD = """
 import sys
-from sphcore._jit import set_threads
+from sphcore.core.jit import set_threads
 set_threads(int(sys.argv[3]))
-from sphcore.scene import load_scene
-from sphcore.solver import Run
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
 sc = load_scene(sys.argv[1], ["output.vtk=false", "time.tmax=0.05", "time.output_interval=0.025",
                               "boundary.default.method=mdbc", "boundary.default.slip=2",
                               "boundary.default.no_penetration=true"], dp=0.05)

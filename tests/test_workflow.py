@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from sphcore.analysis.layout import STUDY_OUTPUTS
+from sphcore.study.layout import STUDY_OUTPUTS
 
 from .conftest import ROOT
 

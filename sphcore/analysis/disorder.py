@@ -9,10 +9,10 @@ A void shows as a kernel sum well below the bulk value, clustering as a spread o
 import numpy as np
 from numba import prange
 
-from .._jit import pjit
-from ..constants import ACTIVE, FLUID
-from ..kernels import kernel_w
-from ..neighbours import BLOCK, sort_by_cell, within
+from sphcore.core.codes import ACTIVE, FLUID
+from sphcore.core.jit import pjit
+from sphcore.core.kernels import kernel_w
+from sphcore.core.neighbours import BLOCK, sort_by_cell, within
 
 
 @pjit

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from ..constants import FIXED, FLUID
+from sphcore.core.codes import FIXED, FLUID
 
 # the profile times of Morris et al. (1997), tau = nu t / L^2
 MORRIS_TAUS = (0.0225, 0.045, 0.1125)

@@ -8,7 +8,7 @@ rho = rho0) over each row gives a linear system of N = L/dp equations,
     fv(dy) = sum_x dp^2 F(r) r^2 / (r^2 + eta^2),  r = sqrt(x^2 + dy^2),  eta^2 = 0.01 h^2,
 
 with the wall rows' velocity u_b = 0 (DBC, mDBC slip 1 and 11: walls at rest) or, for mDBC slip 2,
-u_b = -u_g, the Shepard velocity at the ghost node mirrored across the plate (boundary/ghosts.py),
+u_b = -u_g, the Shepard velocity at the ghost node mirrored across the plate (walls/ghosts.py),
 which falls on fluid row m for wall row m.
 
 Its solution is what a run converges to at that dp and h/dp, so the run minus this solution is the
@@ -25,9 +25,9 @@ import math
 
 import numpy as np
 
-from ..kernels import evaluate, make_kernel
-from ..physics.viscosity import ETA2
-from .errors import MORRIS_TAUS, profile_error, startup_series
+from sphcore.analysis.errors import MORRIS_TAUS, profile_error, startup_series
+from sphcore.core.kernels import evaluate, make_kernel
+from sphcore.physics.viscosity import ETA2
 
 
 def row_sums(kernel, dp, reach, eta2=ETA2):

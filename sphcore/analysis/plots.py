@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..constants import FLUID
+from sphcore.core.codes import FLUID
 
 
 def _plt():

@@ -7,8 +7,8 @@ from importlib import resources
 
 import numpy as np
 
-from ..constants import ACTIVE, FLUID
-from . import errors
+from sphcore.analysis import errors
+from sphcore.core.codes import ACTIVE, FLUID
 
 G = 9.81
 

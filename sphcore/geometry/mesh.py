@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import shapes
+from sphcore.geometry import shapes
 
 TOL = 1e-3  # [dp]
 

@@ -12,9 +12,9 @@ import h5py
 import numpy as np
 import yaml
 
-from ..scene import apply_override, scene_from_dict
-from ..state import State
-from .netcdf import StateFileError
+from sphcore.config.scene import apply_override, scene_from_dict
+from sphcore.core.state import State
+from sphcore.io.netcdf import StateFileError
 
 FORMAT = 2  # the layout above; format 1 kept every scalar as its own attribute
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import netCDF4
 import numpy as np
 
-from . import finish, part_name
+from sphcore.io import finish, part_name
 
 
 class Appender:

@@ -28,14 +28,14 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..analysis.gauges import elevation_columns
-from ..constants import ACTIVE, FLUID
-from ..errors import SceneError
-from ..neighbours import sort_by_cell
-from ..physics.eos import density_of
-from ..state import AUX_START
-from .buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose, mean_normal_velocity
-from .zones import DENSITY, ENTERING, PROFILE, REFILL
+from sphcore.config.errors import SceneError
+from sphcore.config.zones import DENSITY, ENTERING, PROFILE, REFILL
+from sphcore.core.codes import ACTIVE, FLUID
+from sphcore.core.neighbours import sort_by_cell
+from sphcore.core.sampling import elevation_columns
+from sphcore.core.state import AUX_START
+from sphcore.openbc.buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose, mean_normal_velocity
+from sphcore.physics.eos import density_of
 
 SPEED_MARGIN = 10.0  # c0 must be at least this many times the largest imposed speed
 

@@ -13,7 +13,7 @@ particles at the zones, then set the buffer particles' velocity and density.
 the ghost node x_g = x_b + 2|s| n mirrors the buffer particle across the opening, and over the
 fluid (no buffers, no walls) within 2h of it, with V_j = m_j / rho_j and y_j = (x_j - x_g) / dp,
     A = sum_j V_j [ W, W y_j^T ; dp grad W, dp grad W y_j^T ],  b_f = sum_j V_j f_j [ W ; dp grad W ]
-(the matrix of mDBC, boundary/ghosts.py). Shepard gives f_b = b_f,0 / A_00; first order solves
+(the matrix of mDBC, walls/ghosts.py). Shepard gives f_b = b_f,0 / A_00; first order solves
 A [f_g ; dp grad f] = b_f where |det A| >= DET_MIN and takes f_b = f_g + grad f . (x_b - x_g).
 Where no fluid is in reach the particle keeps its values.
 """
@@ -23,12 +23,12 @@ from collections import namedtuple
 import numpy as np
 from numba import prange
 
-from .._jit import jit, pjit
-from ..boundary.ghosts import DET_MIN, add_moments, ghost_offset, solve_small
-from ..constants import ACTIVE, FLUID, FREE, LEFT
-from ..kernels import kernel_f, kernel_w
-from ..neighbours import point_cell, wrap_point
-from ..physics.eos import density_of, pressure_of
+from sphcore.core.codes import ACTIVE, FLUID, FREE, LEFT
+from sphcore.core.jit import jit, pjit
+from sphcore.core.kernels import kernel_f, kernel_w
+from sphcore.core.neighbours import point_cell, wrap_point
+from sphcore.physics.eos import density_of, pressure_of
+from sphcore.walls.ghosts import DET_MIN, add_moments, ghost_offset, solve_small
 
 # Per zone (arrays of Z): normal axis, sign of the inward normal, plane coordinate [m], depth W
 # [m], lateral extent lo/hi (Z, 3) [m], mk of its slots, entering-fluid code (zones.ENTERING),

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import FLUID, FREE
-from ..errors import SceneError
-from ..neighbours import nearest_to
-from .zones import AXES, Zone, buffer_points
+from sphcore.config.errors import SceneError
+from sphcore.config.zones import AXES, Zone, buffer_points
+from sphcore.core.codes import FLUID, FREE
+from sphcore.core.neighbours import nearest_to
 
 CLEAR_FLUID = 0.7  # fluid closer than this many dp to a buffer particle is removed at set-up
 CLEAR_WALL = 0.5  # a wall particle closer than this many dp to a buffer particle is an error

@@ -15,7 +15,7 @@ from collections import namedtuple
 
 from numba.extending import overload
 
-from .._jit import jit, term_class, type_flag
+from sphcore.core.jit import jit, term_class, type_flag
 
 # c = delta 2h c0 [m^2/s]
 MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])

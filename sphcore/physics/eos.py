@@ -5,7 +5,7 @@ from collections import namedtuple
 import numpy as np
 from numba import prange
 
-from .._jit import jit, pjit
+from sphcore.core.jit import jit, pjit
 
 # rho0 [kg/m^3], B [Pa], gamma [-]
 Tait = namedtuple("Tait", ["rho0", "B", "gamma"])

@@ -19,7 +19,7 @@ CFL time step (integrators.variable_dt multiplies it by h).
 The terms arrive as one `Terms` tuple (kernel, viscosity, DDT, tensile, walls, shift); `interact`
 passes its members to the jitted loop as arguments, where an absent one (None) is pruned.
 
-mDBC walls (boundary/walls.py) enter through `walls` (None without mDBC). A wall particle that is
+mDBC walls (walls/model.py) enter through `walls` (None without mDBC). A wall particle that is
 off (dry) has its mass set to zero, as DualSPHysics does: it exerts no force and no continuity or
 Molteni term, but it still counts as a boundary neighbour (the DDT cancellation) and still
 corrects penetration. The viscous terms see a wall's slip velocity tvel instead of its own
@@ -29,7 +29,7 @@ with mDBC walls (`ghost`) Molteni sums them with their ghost-interpolated densit
 still cancels); `fourtakas_full` skips boundary neighbours.
 Particle shifting (shifting.py) enters through `shift`: the Fickian model's grad C and div r,
 or the advanced model's ALE terms, written to `shift_sums` (None when neither is on).
-The no-penetration correction (boundary/no_penetration.py) is collected into `npen` (an output
+The no-penetration correction (physics/no_penetration.py) is collected into `npen` (an output
 array, None unless a wall asks for it; NaN where nothing applies): numba's parallel loops do
 not write back into arrays reached through a tuple argument (checked with numba 0.6x).
 """
@@ -39,19 +39,19 @@ from collections import namedtuple
 import numpy as np
 from numba import prange
 
-from .._jit import jit, pjit
-from ..boundary.no_penetration import no_penetration
-from ..constants import FLUID
-from ..kernels import kernel_f, kernel_w
-from ..neighbours import BLOCK, any_in_reach, within
-from .density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
-from .shifting import own_shift, shift_pair
-from .viscosity import ETA2, acts_along_velocity, viscous_scalars
+from sphcore.core.codes import FLUID
+from sphcore.core.jit import jit, pjit
+from sphcore.core.kernels import kernel_f, kernel_w
+from sphcore.core.neighbours import BLOCK, any_in_reach, within
+from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
+from sphcore.physics.no_penetration import no_penetration
+from sphcore.physics.shifting import own_shift, shift_pair
+from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
 Tensile = namedtuple("Tensile", ["inv_wdp"])
-# The pair terms of a run, each None when off: kernel (kernels.py), visc (viscosity.py), ddt
-# (density_diffusion.py), tensile (above), walls (boundary/walls.py), shift (shifting.py: the
+# The pair terms of a run, each None when off: kernel (core/kernels.py), visc (viscosity.py), ddt
+# (density_diffusion.py), tensile (above), walls (walls/model.py), shift (shifting.py: the
 # Fickian sums or the ALE terms). A new term adds a member
 # here and a parameter of pair_loop, in the same place.
 Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift"])

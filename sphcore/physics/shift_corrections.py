@@ -9,10 +9,10 @@ import math
 import numpy as np
 from numba import prange
 
-from .._jit import jit, pjit
-from ..constants import FLUID
-from ..kernels import kernel_f
-from ..neighbours import BLOCK, within
+from sphcore.core.codes import FLUID
+from sphcore.core.jit import jit, pjit
+from sphcore.core.kernels import kernel_f
+from sphcore.core.neighbours import BLOCK, within
 
 TAYLOR, VOLUME, FULL_ALE = 1, 2, 3  # correct_shift's modes (FULL_ALE: the Fickian model's ALE terms)
 CORRECTION = {"none": 0, "taylor": TAYLOR, "volume": VOLUME}  # physics.shifting.correction

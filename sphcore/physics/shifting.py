@@ -53,11 +53,11 @@ import numpy as np
 from numba import prange
 from numba.extending import overload
 
-from .._jit import jit, pjit, term_class
-from ..constants import FIXED, FLUID
-from ..kernels import kernel_f, kernel_w
-from ..neighbours import BLOCK, any_in_reach, within
-from .shift_corrections import CORRECTION, ale_pair
+from sphcore.core.codes import FIXED, FLUID
+from sphcore.core.jit import jit, pjit, term_class
+from sphcore.core.kernels import kernel_f, kernel_w
+from sphcore.core.neighbours import BLOCK, any_in_reach, within
+from sphcore.physics.shift_corrections import CORRECTION, ale_pair
 
 MODELS = ("none", "fickian", "advanced")
 COEFFICIENT = {"fickian": -2.0, "advanced": -0.01}  # DualSPHysics' ShiftCoef and ShiftAdvCoef

@@ -11,7 +11,7 @@ from collections import namedtuple
 
 from numba.extending import overload
 
-from .._jit import term_class, type_flag
+from sphcore.core.jit import term_class, type_flag
 
 Artificial = namedtuple("Artificial", ["alpha_c0_h"])  # alpha c0 h [m^2/s]
 Laminar = namedtuple("Laminar", ["nu4"])  # 4 nu [m^2/s]

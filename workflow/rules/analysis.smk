@@ -1,5 +1,5 @@
 # Per study: the cost table (one row per step), the coarse-to-fine saving and the plots, built
-# by sphcore.analysis.study from every step's outputs and benchmark (a missing one is an error).
+# by sphcore.study.tables from every step's outputs and benchmark (a missing one is an error).
 
 
 rule time_steps:

@@ -1,5 +1,5 @@
 # Config validation, the study's jobs and their paths, shared by the rules. The path templates
-# and the job record come from sphcore.analysis.layout (also used by `sphcore analyse`).
+# and the job record come from sphcore.study.layout (also used by `sphcore analyse`).
 import json
 import os
 from functools import lru_cache
@@ -8,7 +8,7 @@ from pathlib import Path
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from sphcore.analysis.layout import (
+from sphcore.study.layout import (
     BENCHMARK,
     LOG,
     REMAPS,
@@ -125,9 +125,9 @@ def dp_of(w):
 
 @lru_cache(maxsize=None)
 def _estimate(job):
-    """sphcore.estimate of one job (built once per job while the DAG is made)."""
-    from sphcore.estimate import estimate
-    from sphcore.scene import load_scene
+    """sphcore.study.estimate of one job (built once per job while the DAG is made)."""
+    from sphcore.study.estimate import estimate
+    from sphcore.config.scene import load_scene
 
     path = STUDIES[job.study]["scene_path"]
     if job.stage in REMAPS:  # the target particles; no time stepping
@@ -138,7 +138,7 @@ def _estimate(job):
 def job_resources():
     """Rule resources estimated from the scene at the job's dp and the job's own threads,
     doubled on each retry."""
-    from sphcore.estimate import job_resources as sized
+    from sphcore.study.estimate import job_resources as sized
 
     def pick(k):
         return lambda w, threads, attempt: sized(_estimate(job_of(w)), threads, config["resources"], attempt)[k]

@@ -1,10 +1,10 @@
-"""Snakemake adaptor: a study's cost table, coarse-to-fine saving and pictures (sphcore.analysis.study)."""
+"""Snakemake adaptor: a study's cost table, coarse-to-fine saving and pictures (sphcore.study.tables)."""
 
 import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
-from sphcore.analysis.study import write_study  # noqa: E402
+from sphcore.study.tables import write_study  # noqa: E402
 
 sm = snakemake  # noqa: F821
 outputs = dict(sm.output.items())

@@ -4,10 +4,10 @@ import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
-from sphcore._jit import set_threads  # noqa: E402
-from sphcore.initial_conditions import remap, write_initial_state  # noqa: E402
-from sphcore.previous_run import read_source  # noqa: E402
-from sphcore.scene import load_scene  # noqa: E402
+from sphcore.config.scene import load_scene  # noqa: E402
+from sphcore.core.jit import set_threads  # noqa: E402
+from sphcore.remap.init_from import remap, write_initial_state  # noqa: E402
+from sphcore.remap.source import read_source  # noqa: E402
 
 sm = snakemake  # noqa: F821
 set_threads(sm.threads)

@@ -5,10 +5,10 @@ from pathlib import Path
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
-from sphcore._jit import set_threads  # noqa: E402
-from sphcore.analysis.layout import STARTS_FROM  # noqa: E402
-from sphcore.scene import load_scene  # noqa: E402
-from sphcore.solver import Run  # noqa: E402
+from sphcore.config.scene import load_scene  # noqa: E402
+from sphcore.core.jit import set_threads  # noqa: E402
+from sphcore.run.loop import Run  # noqa: E402
+from sphcore.study.layout import STARTS_FROM  # noqa: E402
 
 sm = snakemake  # noqa: F821
 set_threads(sm.threads)

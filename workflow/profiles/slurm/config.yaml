@@ -17,7 +17,7 @@ default-resources:
   slurm_account: ""                      # your account ("" for none; or slurm-no-account: true)
   mem_mb: 2000                           # jobs that do not estimate their own (analysis, report)
   runtime: 15                            # minutes, likewise
-# simulate (coarse, direct, restart) and initial_conditions ask for what sphcore.estimate predicts from the
+# simulate (coarse, direct, restart) and initial_conditions ask for what sphcore.study.estimate predicts from the
 # scene at their dp (config `resources`); set-resources here would override them per rule, e.g.
 # set-resources:
 #   simulate:

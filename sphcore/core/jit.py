@@ -1,0 +1,74 @@
+"""Central numba settings: every jitted function in sphcore is cached on disk so that workflow
+steps (new processes) do not recompile; `pjit` adds thread parallelism over particles.
+
+numba checks a cached function only against the file it is defined in, not against the files of
+the helpers it inlines (the kernels, the viscosity and DDT formulas are overloads inlined into
+the pair loop): after an edit of such a helper, the pair loop would load stale machine code.
+So the cache lives in a directory named after a digest of all of sphcore's sources,
+NUMBA_CACHE_DIR/numba-DIGEST (default ~/.cache/sphcore/numba-DIGEST): any change of the code
+starts a fresh cache, and unchanged code shares it between processes and jobs."""
+
+import functools
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+from numba import types
+from numba.extending import overload
+
+
+def _source_digest() -> str:
+    root = Path(__file__).resolve().parents[1]  # the whole package, not only core/
+    h = hashlib.sha1()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _use_cache_for_these_sources():
+    name = f"numba-{_source_digest()}"
+    given = os.environ.get("NUMBA_CACHE_DIR")
+    base = Path(given) if given else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "sphcore"
+    path = base if base.name == name else base / name  # a child process inherits the resolved one
+    os.environ["NUMBA_CACHE_DIR"] = str(path)
+    numba.config.reload_config()
+
+
+_use_cache_for_these_sources()
+
+jit = functools.partial(numba.njit, cache=True, error_model="numpy")
+pjit = functools.partial(numba.njit, cache=True, parallel=True, error_model="numpy")
+
+
+def set_threads(n: int | None) -> int:
+    """Use `n` numba threads (None: all available); returns the number in use."""
+    if n is not None:
+        numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
+    return numba.get_num_threads()
+
+
+def term_class(t):
+    """The namedtuple class behind a term's numba type (None for an absent term): what the
+    overloads of a term's formulas dispatch on at compile time."""
+    return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
+
+
+def type_flag(predicate):
+    """Decorator for a jitted-only stub f(term): in jitted code f(term) is the constant
+    predicate(term's class), so `if f(term):` is decided at compile time."""
+
+    def register(stub):
+        @overload(stub, inline="always")
+        def _flag(term):
+            value = bool(predicate(term_class(term)))
+
+            def impl(term):
+                return value
+
+            return impl
+
+        return stub
+
+    return register

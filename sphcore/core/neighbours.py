@@ -1,0 +1,299 @@
+"""Cell-linked list: particles sorted by cell (counting sort), with the neighbour cells of each
+cell precomputed as contiguous particle ranges plus the shift of their periodic image.
+
+Cells have side >= 2h (the kernel support) on every axis, so all neighbours of a particle lie in
+its own cell and the adjacent ones. Cells are numbered x fastest, so the three cells of a row
+along x are one contiguous range of sorted particles (split in two only across a periodic x edge).
+Inactive particles are sorted into an extra bin after the last cell and are never visited.
+"""
+
+import math
+from collections import namedtuple
+
+import numpy as np
+from numba import prange
+
+from sphcore.core.jit import jit, pjit
+
+# lo: lower corner [m]; cs: cell side per axis [m]; n: cells per axis; period: image shift per
+# axis [m] (0 for non-periodic axes). Arrays of 3 (numba's parallel loops do not take nested
+# tuples); 2D uses n[2] = 1.
+Grid = namedtuple("Grid", ["lo", "cs", "n", "period"])
+# start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
+# cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c,
+# shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used;
+# most: the largest number of candidates (particles in all ranges) of any cell.
+Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most"])
+BLOCK = 64  # sorted particles per task of a parallel loop that gathers with `within` (one buffer each)
+
+
+def make_grid(lo, hi, support, periodic=(False, False, False)):
+    """Grid over the box [lo, hi] (3-vectors, m) for kernel support `support` = 2h [m].
+
+    A periodic axis needs at least 3 cells so that no cell is its own neighbour twice."""
+    lo = [float(v) for v in lo]
+    hi = [float(v) for v in hi]
+    n, cs, period = [], [], []
+    for d in range(3):
+        length = hi[d] - lo[d]
+        if length <= 0.0:
+            n.append(1)
+            cs.append(max(support, 1.0))
+            period.append(0.0)
+            continue
+        nd = max(1, int(math.floor(length / support)))
+        if periodic[d] and nd < 3:
+            raise ValueError(
+                f"periodic axis {'xyz'[d]} spans {length:g} m, under 3 kernel supports "
+                f"(3 x {support:g} m): make the domain longer or dp smaller"
+            )
+        n.append(nd)
+        cs.append(length / nd)
+        period.append(length if periodic[d] else 0.0)
+    return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period))
+
+
+@jit
+def cell_coords(grid, x, y, z):
+    """Integer cell coordinates of a point, clamped into the grid."""
+    cx = min(max(int((x - grid.lo[0]) / grid.cs[0]), 0), grid.n[0] - 1)
+    cy = min(max(int((y - grid.lo[1]) / grid.cs[1]), 0), grid.n[1] - 1)
+    cz = min(max(int((z - grid.lo[2]) / grid.cs[2]), 0), grid.n[2] - 1)
+    return cx, cy, cz
+
+
+@pjit
+def _cell_index(pos, active, grid):
+    nc = grid.n[0] * grid.n[1] * grid.n[2]
+    out = np.empty(pos.shape[0], np.int64)
+    for i in prange(pos.shape[0]):
+        if active[i]:
+            cx, cy, cz = cell_coords(grid, pos[i, 0], pos[i, 1], pos[i, 2])
+            out[i] = cx + grid.n[0] * (cy + grid.n[1] * cz)
+        else:
+            out[i] = nc
+    return out
+
+
+@jit
+def _counting_sort(cidx, nbins):
+    count = np.zeros(nbins + 1, np.int64)
+    for i in range(cidx.size):
+        count[cidx[i] + 1] += 1
+    for c in range(nbins):
+        count[c + 1] += count[c]
+    start = count.copy()
+    order = np.empty(cidx.size, np.int64)
+    for i in range(cidx.size):  # stable: keeps the previous order inside a cell
+        c = cidx[i]
+        order[count[c]] = i
+        count[c] += 1
+    return order, start
+
+
+@jit(inline="always")
+def _adjacent(c, o, n, period):
+    """Cell c + o along an axis of n cells: (index, image shift, exists). Off the grid it exists
+    only on a periodic axis, wrapped, with its shift; a one-cell axis has no neighbours."""
+    if n == 1 and o != 0:
+        return 0, 0.0, False
+    a = c + o
+    if 0 <= a < n:
+        return a, 0.0, True
+    if period == 0.0:
+        return 0, 0.0, False
+    return a % n, (period if a >= n else -period), True
+
+
+@jit(inline="always")
+def _put(rng, shift, c, k, first, end, sx, sy, sz):
+    """Store range k of cell c with its image shift; returns k + 1."""
+    rng[c, k, 0] = first
+    rng[c, k, 1] = end
+    shift[c, k, 0] = sx
+    shift[c, k, 1] = sy
+    shift[c, k, 2] = sz
+    return k + 1
+
+
+@pjit
+def _neighbour_ranges(start, grid):
+    nx, ny, nz = grid.n[0], grid.n[1], grid.n[2]
+    nc = nx * ny * nz
+    # at most one merged range per row of 3 x-cells, plus one periodic wrap
+    kmax = (3 if ny > 1 else 1) * (3 if nz > 1 else 1) * (2 if grid.period[0] != 0.0 else 1)
+    rng = np.empty((nc, kmax, 2), np.int64)
+    shift = np.empty((nc, kmax, 3))
+    nrng = np.empty(nc, np.int64)
+    for c in prange(nc):
+        cx = c % nx
+        cy = (c // nx) % ny
+        cz = c // (nx * ny)
+        k = 0
+        for oz in range(-1, 2):
+            z, sz, ok = _adjacent(cz, oz, nz, grid.period[2])
+            if not ok:
+                continue
+            for oy in range(-1, 2):
+                y, sy, ok = _adjacent(cy, oy, ny, grid.period[1])
+                if not ok:
+                    continue
+                row = nx * (y + ny * z)
+                # the row's x cells: merge the non-wrapped ones into one range
+                x0 = max(cx - 1, 0)
+                x1 = min(cx + 1, nx - 1)
+                k = _put(rng, shift, c, k, start[row + x0], start[row + x1 + 1], 0.0, sy, sz)
+                if grid.period[0] != 0.0:
+                    if cx - 1 < 0:  # the last cell of the row, seen one period to the left
+                        k = _put(rng, shift, c, k, start[row + nx - 1], start[row + nx], -grid.period[0], sy, sz)
+                    if cx + 1 > nx - 1:  # the first cell of the row, one period to the right
+                        k = _put(rng, shift, c, k, start[row], start[row + 1], grid.period[0], sy, sz)
+        nrng[c] = k
+    return rng, shift, nrng
+
+
+@jit
+def _most_candidates(rng, nrng):
+    most = 0
+    for c in range(nrng.size):
+        m = 0
+        for k in range(nrng[c]):
+            m += rng[c, k, 1] - rng[c, k, 0]
+        most = max(most, m)
+    return most
+
+
+def sort_by_cell(pos, active, grid):
+    """Permutation that sorts particles by cell (inactive last), and the cell ranges.
+
+    pos: (N, 3) positions [m]; active: (N,) bool. Returns (order, Cells) where Cells refer to
+    the particles *after* applying `order`."""
+    cidx = _cell_index(pos, active, grid)
+    nc = grid.n[0] * grid.n[1] * grid.n[2]
+    order, start = _counting_sort(cidx, nc + 1)
+    rng, shift, nrng = _neighbour_ranges(start, grid)
+    return order, Cells(start, cidx[order], rng, shift, nrng, _most_candidates(rng, nrng))
+
+
+def wrap_periodic(pos, grid):
+    """Bring positions back into the box along periodic axes (in place)."""
+    for d in range(3):
+        if grid.period[d] != 0.0:
+            pos[:, d] = grid.lo[d] + np.mod(pos[:, d] - grid.lo[d], grid.period[d])
+
+
+@jit(inline="always")
+def within(x, y, z, skip, pos, cells, c, s2, idx, rel):
+    """Collect the particles closer than sqrt(s2) [m] to the point (x, y, z) among the candidates
+    of cell c, except particle `skip` (-1: none): their indices into idx and, per row of rel,
+    (dx, dy, dz, r^2) with d = point - particle image. Returns how many; idx and rel need
+    cells.most entries.
+
+    Without a branch: every candidate is written and the count moves on only for the ones
+    inside, since about two in three candidates are outside and that test mispredicts."""
+    m = 0
+    for k in range(cells.nrng[c]):
+        sx, sy, sz = cells.shift[c, k, 0], cells.shift[c, k, 1], cells.shift[c, k, 2]
+        for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+            dx = x - pos[j, 0] - sx
+            dy = y - pos[j, 1] - sy
+            dz = z - pos[j, 2] - sz
+            r2 = dx * dx + dy * dy + dz * dz
+            idx[m] = j
+            rel[m, 0] = dx
+            rel[m, 1] = dy
+            rel[m, 2] = dz
+            rel[m, 3] = r2
+            m += (r2 < s2) & (j != skip)
+    return m
+
+
+@jit(inline="always")
+def any_in_reach(cells, c, prefix):
+    """True when some neighbour range of cell c holds a marked particle, from prefix counts
+    over the sorted particles (prefix[k]: marked among 0 .. k-1), without visiting them."""
+    for k in range(cells.nrng[c]):
+        if prefix[cells.rng[c, k, 1]] > prefix[cells.rng[c, k, 0]]:
+            return True
+    return False
+
+
+@pjit
+def count_neighbours(pos, cells, support):
+    """Number of neighbours within `support` of each sorted active particle (itself excluded)."""
+    n = cells.start[cells.start.size - 2]
+    out = np.zeros(pos.shape[0], np.int64)
+    s2 = support * support
+    for block in prange((n + BLOCK - 1) // BLOCK):
+        idx = np.empty(cells.most, np.int64)
+        rel = np.empty((cells.most, 4))
+        for i in range(block * BLOCK, min(n, (block + 1) * BLOCK)):
+            out[i] = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, idx, rel)
+    return out
+
+
+@jit(inline="always")
+def wrap_point(grid, x, y, z):
+    """The point (x, y, z) [m] brought into the box along periodic axes."""
+    if grid.period[0] != 0.0:
+        x = grid.lo[0] + (x - grid.lo[0]) % grid.period[0]
+    if grid.period[1] != 0.0:
+        y = grid.lo[1] + (y - grid.lo[1]) % grid.period[1]
+    if grid.period[2] != 0.0:
+        z = grid.lo[2] + (z - grid.lo[2]) % grid.period[2]
+    return x, y, z
+
+
+@jit
+def point_cell(grid, x, y, z):
+    """Cell number of an arbitrary point (clamped into the grid)."""
+    cx, cy, cz = cell_coords(grid, x, y, z)
+    return cx + grid.n[0] * (cy + grid.n[1] * cz)
+
+
+@pjit
+def nearest(points, pos, cells, grid, rmax):
+    """Distance [m] from each point (M, 3) to the nearest sorted active particle, capped at rmax
+    (which must not exceed the grid's cell side), and that particle's sorted index (-1: none)."""
+    out = np.empty(points.shape[0])
+    idx = np.full(points.shape[0], -1, np.int64)
+    for a in prange(points.shape[0]):
+        c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
+        best = rmax * rmax
+        for k in range(cells.nrng[c]):
+            for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+                dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
+                dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
+                dz = points[a, 2] - pos[j, 2] - cells.shift[c, k, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 < best:
+                    best = r2
+                    idx[a] = j
+        out[a] = np.sqrt(best)
+    return out, idx
+
+
+def nearest_to(points, others, reach, index=False):
+    """Distance [m] from each point (M, 3) to the nearest of `others` (n, 3), capped at `reach`
+    (and, with index=True, which of `others` it is, -1 for none in reach).
+
+    The grid spans the bounding box of `others` grown by `reach` on the axes where they spread
+    (a point outside it has none in reach); an axis on which they all sit at one coordinate,
+    such as z in 2D, keeps a single cell, so 2D queries cost a 2D grid."""
+    if len(others) == 0 or len(points) == 0:
+        d, k = np.full(len(points), np.inf), np.full(len(points), -1)
+        return (d, k) if index else d
+    lo, hi = others.min(0), others.max(0)
+    pad = np.where(hi > lo, reach, 0.0)
+    grid = make_grid(lo - pad, hi + pad, reach)
+    order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
+    d, k = nearest(np.ascontiguousarray(points), others[order], cells, grid, reach)
+    k = np.where(k >= 0, order[np.maximum(k, 0)], -1)
+    return (d, k) if index else d
+
+
+@pjit
+def gather_rows(order, src, dst):
+    """dst[k] = src[order[k]] for a 1D or 2D array (rows), in parallel."""
+    for k in prange(order.size):
+        dst[k] = src[order[k]]

@@ -1,0 +1,88 @@
+"""Gauges measured from a particle state (DualSPHysics MeasureTool conventions, docs/physics.md §12).
+
+Point values are kernel-corrected (Shepard) sums over fluid neighbours,
+    F(x) = sum_j F_j V_j W(x - x_j) / sum_j V_j W(x - x_j),   valid where sum_j V_j W >= kclimit;
+the free-surface elevation of a column is the highest height where the kernel sum of the fluid
+crosses the threshold (0.4 in 2D, 0.5 in 3D), sampled every dp/2 and interpolated linearly.
+"""
+
+import numpy as np
+from numba import prange
+
+from sphcore.core.codes import FLUID
+from sphcore.core.jit import pjit
+from sphcore.core.kernels import kernel_w
+from sphcore.core.neighbours import point_cell
+
+ELEVATION_THRESHOLD = {2: 0.4, 3: 0.5}
+
+
+@pjit
+def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_fluid=True):
+    """At each point (M, 3): kernel sum sum V_j W, and the unnormalised sums of p and v, over
+    the fluid particles (of_fluid) or the boundary particles.
+
+    Returns (ksum (M,), psum (M,), vsum (M, 3)); divide by ksum for Shepard values."""
+    m = points.shape[0]
+    ksum = np.zeros(m)
+    psum = np.zeros(m)
+    vsum = np.zeros((m, 3))
+    s2 = 4.0 * kernel.h * kernel.h
+    for a in prange(m):
+        c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
+        for k in range(cells.nrng[c]):
+            for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+                if (kind[j] == FLUID) != of_fluid:
+                    continue
+                dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
+                dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
+                dz = points[a, 2] - pos[j, 2] - cells.shift[c, k, 2]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= s2:
+                    continue
+                vw = mass[j] / rho[j] * kernel_w(kernel, np.sqrt(r2))
+                ksum[a] += vw
+                psum[a] += p[j] * vw
+                for d in range(3):
+                    vsum[a, d] += vel[j, d] * vw
+    return ksum, psum, vsum
+
+
+def point_values(points, state, cells, grid, kernel, kclimit, of_fluid=True):
+    """Shepard pressure [Pa] and velocity [m/s] at points, from the fluid (or, of_fluid=False,
+    the boundary particles: the wall's own pressure); NaN where the kernel sum < kclimit."""
+    ksum, psum, vsum = shepard_sums(points, state.pos, state.vel, state.p, state.rho, state.mass, state.kind, cells, grid, kernel, of_fluid)
+    ok = ksum >= kclimit
+    with np.errstate(invalid="ignore", divide="ignore"):
+        p = np.where(ok, psum / ksum, np.nan)
+        v = np.where(ok[:, None], vsum / ksum[:, None], np.nan)
+    return p, v
+
+
+def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, threshold=None, per_column=False):
+    """Free-surface height [m] above each horizontal position (M, dim-1); NaN for a dry column.
+
+    per_column: compare the kernel sum with threshold x the column's own largest kernel sum
+    rather than with the threshold itself; in open water the two agree (the largest is 1), but
+    beside a wall, whose side of the kernel holds no fluid, the absolute rule reads low."""
+    threshold = ELEVATION_THRESHOLD[dim] if threshold is None else threshold
+    zs = np.arange(z_lo, z_hi + 0.5 * dz, dz)
+    columns = np.atleast_2d(np.asarray(columns, float))
+    m, nz = len(columns), len(zs)
+    pts = np.zeros((m * nz, 3))
+    pts[:, : dim - 1] = np.repeat(columns, nz, axis=0)
+    pts[:, dim - 1] = np.tile(zs, m)
+    ksum = shepard_sums(pts, state.pos, state.vel, state.p, state.rho, state.mass, state.kind, cells, grid, kernel)[0].reshape(m, nz)
+    out = np.full(m, np.nan)
+    for a in range(m):
+        thr = threshold * min(ksum[a].max(), 1.0) if per_column else threshold
+        wet = np.nonzero((ksum[a] >= thr) & (ksum[a] > 0))[0]
+        if len(wet) == 0:
+            continue
+        k = wet[-1]
+        if k + 1 < nz:  # interpolate the crossing between the last wet and the next sample
+            k0, k1 = ksum[a, k], ksum[a, k + 1]
+            out[a] = zs[k] + dz * (k0 - thr) / (k0 - k1)
+        else:
+            out[a] = zs[k]
+    return out

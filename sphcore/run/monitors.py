@@ -1,0 +1,100 @@
+"""What a run measures at every output (monitors.nc): pure functions of a sorted state and its
+cell list, and the description of each variable (dims, type, units). Nothing here changes the
+state; the run sorts it (and updates mDBC walls) before measuring."""
+
+import math
+
+import numpy as np
+
+from sphcore.config.checks import gauge_names
+from sphcore.config.zones import monitor_names
+from sphcore.core import sampling as gauge_ops
+from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID
+from sphcore.run.force_gauge import force_by_fluid
+
+# the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones
+BASE_UNITS = {
+    "kinetic_energy": None,
+    "max_speed": "m/s",
+    "mean_density": "kg/m^3",
+    "fluid_count": "1",
+    "excluded_count": "1",
+    "dt": "s",
+    "step": "1",
+}
+INTEGER = ("fluid_count", "excluded_count", "step")
+
+
+def measure(state, cells, model, dt, step, walls=None) -> dict:
+    """Kinetic energy [J or J/m], max |v| [m/s], mean fluid density [kg/m^3], fluid and excluded
+    counts (of the fluid outside open-boundary zones), the last dt [s] and step, and every gauge of the scene, of a cell-sorted state."""
+    st = state
+    fl = fluid_mask(st)
+    v2 = (st.vel[fl] ** 2).sum(1)
+    out = {
+        "kinetic_energy": 0.5 * float(np.sum(st.mass[fl] * v2)),
+        "max_speed": float(np.sqrt(v2.max())) if v2.size else 0.0,
+        "mean_density": float(st.rho[fl].mean()) if fl.any() else math.nan,
+        "fluid_count": int(fl.sum()),
+        "excluded_count": int(np.isin(st.status, EXCLUDED).sum()),
+        "dt": dt,
+        "step": step,
+    }
+    for g in model.scene.gauges:
+        out.update(gauge_values(g, st, cells, model, walls))
+    return out
+
+
+def fluid_mask(state):
+    """The active fluid particles, without the buffer particles of open boundaries."""
+    fl = (state.kind == FLUID) & (state.status == ACTIVE)
+    if "zone" in state.aux:
+        fl &= state.aux["zone"] < 0
+    return fl
+
+
+def gauge_values(g, state, cells, model, walls=None) -> dict:
+    """The value(s) of one gauge: pressure [Pa], velocity components [m/s] (NAME_x, ...),
+    free-surface elevation [m], the front (largest coordinate of the fluid along an axis) [m], or
+    the force on a body's mk [N, N/m in 2D] (NAME_x, ...; walls: the mDBC wall term or None)."""
+    st, m = state, model
+    dim = m.dim
+    name = g["name"]
+    if g["type"] == "force":
+        body = np.isin(st.mk, g["mk"]) & (st.kind != FLUID)
+        f = np.empty((len(st), 3))
+        tvel, off = (walls.tvel, walls.off) if walls is not None else (None, None)
+        refs = [0.0] + ([float(g["reference_pressure"])] if g.get("reference_pressure") is not None else [])
+        out = []
+        for p_ref in refs:  # the run's force, then the one relative to the reference pressure
+            force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, m.tensile, tvel, off, p_ref, f)
+            out.extend(f[: int(cells.start[-2])].sum(0)[:dim].tolist())
+        return dict(zip(gauge_names(g, dim), out))
+    if g["type"] in ("pressure", "velocity"):
+        pt = np.zeros((1, 3))
+        pt[0, :dim] = g["point"]
+        p, v = gauge_ops.point_values(pt, st, cells, m.grid, m.kernel, g["kclimit"], g["of"] == "fluid")
+        if g["type"] == "pressure":
+            return {name: float(p[0])}
+        return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}
+    if g["type"] == "elevation":
+        z = gauge_ops.elevation_columns(
+            [g["point"]], st, cells, m.grid, m.kernel, dim, m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1], 0.5 * m.dp
+        )
+        return {name: float(z[0])}
+    ax = "xyz".index(g["axis"])
+    fl = fluid_mask(st)
+    return {name: float(st.pos[fl, ax].max()) if fl.any() else math.nan}
+
+
+def monitor_series(model) -> dict:
+    """{name: (dims, netCDF type, units)} of every monitor of the model's scene."""
+    units = dict(BASE_UNITS, kinetic_energy="J" if model.dim == 3 else "J/m")
+    series = {k: (("time",), "i8" if k in INTEGER else "f8", u) for k, u in units.items()}
+    unit = {"velocity": "m/s", "force": "N/m" if model.dim == 2 else "N", "pressure": "Pa", "elevation": "m", "front": "m"}
+    for g in model.scene.gauges:
+        for name in gauge_names(g, model.dim):
+            series[name] = (("time",), "f8", unit[g["type"]])
+    for name, (dtype, unit) in monitor_names(model.scene.raw["open_boundaries"]["zones"], model.dim).items() if model.scene.zones else ():
+        series[name] = (("time",), dtype, unit)
+    return series

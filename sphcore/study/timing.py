@@ -1,0 +1,78 @@
+"""The wall time of one time step per variant of a study, measured so that variants compare: all
+of them in one process, from the scene's particles at rest, over `rounds` rounds of `steps`
+steps each (after a first round that loads numba's cache or compiles, left out), the variants in
+a new order each round. A variant's ratio to the baseline is the median over the rounds of its
+round time over the baseline's in the same round, so a slow spell of a shared machine, which
+lasts longer than a round, cancels.
+
+Timing from rest keeps the runs short and alike. It leaves out how the flow changes a step's
+cost later (a splash thins the neighbour lists), for every variant alike; the runs' step counts,
+which options.tsv multiplies by, carry the rest."""
+
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
+
+
+def round_times(runs: dict, steps: int, rounds: int) -> dict:
+    """{name: [seconds of `steps` steps, one per round]} of runs {name: Run}, each advanced
+    (rounds + 1) x steps steps; the first round is left out, and round k takes the names in
+    the order rotated by k."""
+    names = list(runs)
+    out = {n: [] for n in names}
+    for k in range(rounds + 1):
+        shift = k % len(names)
+        for n in names[shift:] + names[:shift]:
+            stepper = runs[n].stepper
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                stepper.advance()
+            if k:
+                out[n].append(time.perf_counter() - t0)
+    return out
+
+
+def step_rows(times: dict, baseline: str, steps: int, dp: float, particles: dict) -> list:
+    """Rows {variant, dp, particles, steps, rounds, step_ms (median), step_ms_min,
+    step_over_baseline (median of the per-round ratios), its spread (the rounds' lowest and
+    highest ratio)} from round_times' {name: [seconds]}."""
+    base = times[baseline]
+    rows = []
+    for n, t in times.items():
+        ratios = [a / b for a, b in zip(t, base, strict=True)]
+        rows.append(
+            {
+                "variant": n,
+                "dp": dp,
+                "particles": particles[n],
+                "steps": steps,
+                "rounds": len(t),
+                "step_ms": 1e3 * statistics.median(t) / steps,
+                "step_ms_min": 1e3 * min(t) / steps,
+                "step_over_baseline": statistics.median(ratios),
+                "step_over_baseline_low": min(ratios),
+                "step_over_baseline_high": max(ratios),
+            }
+        )
+    return rows
+
+
+def time_variants(scene_path, common: list, variants: dict, dps: list, steps: int, rounds: int) -> list:
+    """step_rows of every variant {name: overrides} (the first one the baseline) at each dp of
+    `dps`, the scene's overrides `common` then the variant's; the runs write into a temporary
+    directory that is removed."""
+    baseline = next(iter(variants))
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="sphcore-timing-") as tmp:
+        for dp in dps:
+            runs = {}
+            for n, over in variants.items():
+                scene = load_scene(scene_path, [*common, *over, "output.vtk=false"], dp)
+                runs[n] = Run(scene, Path(tmp) / f"{dp:g}-{n}")
+            times = round_times(runs, steps, rounds)
+            rows += step_rows(times, baseline, steps, dp, {n: len(r.state) for n, r in runs.items()})
+    return rows

@@ -1,0 +1,223 @@
+"""Modified dynamic boundary condition, mDBC (English et al. 2022; docs/physics.md §10).
+
+For each wall particle b with a normal (unit n, distance d to the interface), the ghost node
+x_g = x_b + 2 d n lies mirrored in the fluid. Over the fluid particles j within 2h of x_g, with
+V_j = m_j / rho_j, W = W(x_g - x_j) and y_j = (x_j - x_g) / dp (dp-scaled, so that the
+thresholds below do not depend on units):
+    A = sum_j V_j [ W, W y_j^T ; dp grad W, dp grad W y_j^T ],  c = sum_j m_j [ W ; dp grad W ],
+    A [rho_g ; dp grad rho_g] = c   (3x3 in 2D, 4x4 in 3D; Shepard rho_g = c_0 / A_00 fallback).
+Slip modes (English et al. 2022; DualSPHysics 5.4's mDBC2):
+    1   rho_b = rho_g + grad rho_g . (x_b - x_g) when |det A| >= 1e-3, else Shepard (rho0 when
+        no fluid is near); the wall keeps its velocity; DBC continuity runs on top.
+    2, 3, 11  submersion S = -sum_j V_j (x_g - x_j) . grad W; S <= 0 switches the particle off
+        (no force on the fluid). Else rho_g from the corrected system when A_00 >= 0.1,
+        |det A| >= 1e-3 and the condition number ||A|| ||A^-1|| <= 50 (Shepard otherwise, at least
+        rho0 when A_00 < 0.1), then the pressure clone
+            P_b = P_g + rho0 [(g* - a_b) . n] [(x_b - x_g) . n],  P = c0^2 (rho - rho0) (linearised)
+        with g* the imposed body acceleration (gravity + body force) and a_b the wall's own,
+        and the velocity the fluid sees in its viscous terms, tangential part of
+            u_b = 2 U - u_g (2, no-slip),  u_g (3, free slip),  U (11),
+        with u_g the Shepard velocity at the ghost and U the wall's own velocity.
+A ghost node that falls across a periodic edge is wrapped into the box; its neighbours are then
+found with their periodic images, as for a particle there.
+
+The condition number is that of the dp-scaled matrix above, so the limit 50 means the same at any
+dp and in any unit. DualSPHysics builds A in metres and scales its condition number by dp^2
+(kappa = dp^2 ||A|| ||A^-1||). Its rows mix units (1, m, 1/m), so the row-sum norms are
+dominated by different entries at different dp and h/dp, and one fixed dp^2 factor does not
+cancel that: a case can pass the test at one resolution and fall back to Shepard at another.
+Scaling the system itself makes every entry dimensionless and the test scale-free.
+"""
+
+from collections import namedtuple
+
+import numpy as np
+from numba import prange
+
+from sphcore.core.codes import FLUID
+from sphcore.core.jit import jit, pjit
+from sphcore.core.kernels import kernel_f, kernel_w
+from sphcore.core.neighbours import point_cell, wrap_point
+from sphcore.physics.eos import pressure_of
+
+DET_MIN = 1e-3
+COND_MAX = 50.0
+KSUM_MIN = 0.1
+
+# dp [m], c0 [m/s], rho0 [kg/m^3], g (3,) imposed body acceleration, gravity + body force [m/s^2]
+Mdbc = namedtuple("Mdbc", ["dp", "c0", "rho0", "g"])
+
+
+@jit
+def solve_small(a, b, n):
+    """Solve the n x n system a x = b (n <= 4) by Gauss-Jordan with partial pivoting.
+
+    Returns (x (4,), det, cond) with cond = ||a||_inf ||a^-1||_inf; det = 0 when singular."""
+    m = np.zeros((4, 8))
+    norm_a = 0.0
+    for r in range(n):
+        s = 0.0
+        for c in range(n):
+            m[r, c] = a[r, c]
+            s += abs(a[r, c])
+        m[r, 4 + r] = 1.0
+        norm_a = max(norm_a, s)
+    det = 1.0
+    for c in range(n):
+        piv = c
+        for r in range(c + 1, n):
+            if abs(m[r, c]) > abs(m[piv, c]):
+                piv = r
+        if m[piv, c] == 0.0:
+            return np.zeros(4), 0.0, np.inf
+        if piv != c:
+            for k in range(8):
+                m[c, k], m[piv, k] = m[piv, k], m[c, k]
+            det = -det
+        pv = m[c, c]
+        det *= pv
+        for k in range(8):
+            m[c, k] /= pv
+        for r in range(n):
+            if r != c and m[r, c] != 0.0:
+                f = m[r, c]
+                for k in range(8):
+                    m[r, k] -= f * m[c, k]
+    x = np.zeros(4)
+    norm_inv = 0.0
+    for r in range(n):
+        s = 0.0
+        for c in range(n):
+            x[r] += m[r, 4 + c] * b[c]
+            s += abs(m[r, 4 + c])
+        norm_inv = max(norm_inv, s)
+    return x, det, norm_a * norm_inv
+
+
+@jit
+def ghost_offset(gx, gy, gz, pos, j, sx, sy, sz):
+    """(x_g - x_j image, |.|^2) [m, m^2] from neighbour j (its image shifted by s) to the ghost node."""
+    rx = gx - pos[j, 0] - sx
+    ry = gy - pos[j, 1] - sy
+    rz = gz - pos[j, 2] - sz
+    return rx, ry, rz, rx * rx + ry * ry + rz * rz
+
+
+@jit
+def add_moments(a, V, W, F, rx, ry, rz, dp, dim):
+    """Add neighbour j's terms to the matrix A of the module docstring: V = V_j, W = W(x_g - x_j),
+    F = dp (grad W)/(x_g - x_j), r = x_g - x_j [m]. Returns (dp grad W, y_j) as 3-tuples."""
+    gw = (F * rx, F * ry, F * rz)
+    y = (-rx / dp, -ry / dp, -rz / dp)
+    a[0, 0] += V * W
+    for u in range(dim):
+        a[0, 1 + u] += V * W * y[u]
+        a[1 + u, 0] += V * gw[u]
+        for w in range(dim):
+            a[1 + u, 1 + w] += V * gw[u] * y[w]
+    return gw, y
+
+
+@pjit
+def mdbc_update(
+    pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, grid, kernel, eos, md, dim, with_mode1, tvel, off, ghost
+):
+    """Set rho [kg/m^3] and p [Pa] (Tait) of every sorted active wall particle with an mDBC mode
+    and a normal, and
+    for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
+    takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
+    wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
+    symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics)."""
+    start, cellof, rng, shift, nrng, _ = cells
+    n_active = start[start.size - 2]
+    h = kernel.h
+    s2 = 4.0 * h * h
+    dp = md.dp
+    nsys = dim + 1
+    for b in prange(n_active):
+        mb = mode[b]
+        if kind[b] == FLUID:
+            continue
+        tvel[b, 0], tvel[b, 1], tvel[b, 2] = vel[b, 0], vel[b, 1], vel[b, 2]
+        off[b] = False
+        ghost[b] = mb != 0 and ndist[b] > 0.0
+        if not ghost[b] or (mb == 1 and not with_mode1):
+            continue
+        nx, ny, nz = normal[b, 0], normal[b, 1], normal[b, 2]
+        d2 = 2.0 * ndist[b]
+        gx, gy, gz = wrap_point(grid, pos[b, 0] + d2 * nx, pos[b, 1] + d2 * ny, pos[b, 2] + d2 * nz)
+        c = point_cell(grid, gx, gy, gz)
+        a = np.zeros((4, 4))
+        rhs = np.zeros(4)
+        ugx = 0.0
+        ugy = 0.0
+        ugz = 0.0
+        S = 0.0
+        for k in range(nrng[c]):
+            sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
+            for j in range(rng[c, k, 0], rng[c, k, 1]):
+                if kind[j] != FLUID:
+                    continue
+                rx, ry, rz, r2 = ghost_offset(gx, gy, gz, pos, j, sx, sy, sz)
+                if r2 >= s2:
+                    continue
+                r = np.sqrt(r2)
+                V = mass[j] / rho[j]
+                W = kernel_w(kernel, r)
+                Fk = kernel_f(kernel, r)  # grad W = Fk (x_g - x_j)
+                gw, y = add_moments(a, V, W, Fk * dp, rx, ry, rz, dp, dim)
+                rhs[0] += mass[j] * W
+                for u in range(dim):
+                    rhs[1 + u] += mass[j] * gw[u]
+                S -= V * Fk * r2
+                ugx += V * W * vel[j, 0]
+                ugy += V * W * vel[j, 1]
+                ugz += V * W * vel[j, 2]
+        ksum = a[0, 0]
+        shepard = rhs[0] / ksum if ksum > 0.0 else md.rho0
+        sol, det, cond = solve_small(a, rhs, nsys)
+        if mb == 1:
+            if abs(det) >= DET_MIN:
+                # x_b - x_g = -2 d n, and sol[1:] = dp grad rho_g
+                rho[b] = sol[0] - d2 / dp * (sol[1] * nx + sol[2] * ny + sol[3] * nz)
+            else:
+                rho[b] = shepard
+            p[b] = pressure_of(eos, rho[b])
+            continue
+        if S <= 0.0:  # dry: no fluid in the ghost's support
+            off[b] = True
+            rho[b] = md.rho0
+            p[b] = 0.0
+            _tangential(tvel, b, vel[b, 0], vel[b, 1], vel[b, 2], nx, ny, nz)
+            continue
+        if ksum < KSUM_MIN:
+            rho_g = max(md.rho0, shepard)
+        elif abs(det) >= DET_MIN and cond <= COND_MAX:
+            rho_g = sol[0]
+        else:
+            rho_g = shepard
+        c2 = md.c0 * md.c0
+        gn = md.g[0] * nx + md.g[1] * ny + md.g[2] * nz
+        if wall_acc is not None:
+            gn -= wall_acc[b, 0] * nx + wall_acc[b, 1] * ny + wall_acc[b, 2] * nz
+        p_b = c2 * (rho_g - md.rho0) - md.rho0 * gn * d2
+        rho[b] = md.rho0 + p_b / c2
+        p[b] = pressure_of(eos, rho[b])
+        if mb == 11:
+            ux, uy, uz = vel[b, 0], vel[b, 1], vel[b, 2]
+        else:
+            iks = 1.0 / ksum
+            ux, uy, uz = ugx * iks, ugy * iks, ugz * iks
+            if mb == 2:
+                ux = 2.0 * vel[b, 0] - ux
+                uy = 2.0 * vel[b, 1] - uy
+                uz = 2.0 * vel[b, 2] - uz
+        _tangential(tvel, b, ux, uy, uz, nx, ny, nz)
+
+
+@jit(inline="always")
+def _tangential(tvel, b, ux, uy, uz, nx, ny, nz):
+    un = ux * nx + uy * ny + uz * nz
+    tvel[b, 0] = ux - un * nx
+    tvel[b, 1] = uy - un * ny
+    tvel[b, 2] = uz - un * nz
