@@ -2,7 +2,7 @@
 # fine restart, beside the direct fine run from rest, then the accuracy-vs-cost analysis.
 from snakemake.utils import min_version
 
-min_version("9.0")
+min_version("9.17")  # the callable priority: of rule simulate
 
 
 # the default study, unless the command line gives studies of its own (--configfile)

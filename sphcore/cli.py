@@ -158,7 +158,7 @@ def cmd_normals(a):
     import numpy as np
 
     from sphcore.config.scene import load_scene
-    from sphcore.core.codes import FREE
+    from sphcore.core.codes import holds_particle
     from sphcore.openbc.pool import add_zones
     from sphcore.prepare.particles import Particles, build_particles
     from sphcore.walls.report import analyse, report, write_normals_files
@@ -172,8 +172,8 @@ def cmd_normals(a):
             )
         zone = None
         if scene.zones:  # the buffers too: walls beside them need normals as beside the fluid
-            pool = add_zones(scene.zones, scene, parts.pos, parts.vel, parts.kind, parts.mk, scene.raw["open_boundaries"]["capacity"])
-            placed = pool.status != FREE
+            pool = add_zones(scene, parts.pos, parts.vel, parts.kind, parts.mk)
+            placed = holds_particle(pool.status)
             parts = Particles(pool.pos[placed], pool.vel[placed], pool.kind[placed], pool.mk[placed], np.full(placed.sum(), -1))
             zone = pool.zone[placed]
     except ERRORS as e:
@@ -236,19 +236,20 @@ def cmd_info(a):
 
 
 def cmd_analyse(a):
-    from sphcore.study.layout import STEP_TIMING, STUDY_OUTPUTS, load_config, study_jobs
+    from sphcore.study.layout import STEP_TIMING, STUDY_OUTPUTS, load_config, resolve_studies, study_jobs
     from sphcore.study.tables import write_study
 
     root = Path(a.workdir)
     try:
         config = load_config(a.config)
+        studies = resolve_studies(config, Path.cwd(), a.config)  # scenes relative to where it runs, as snakemake's
     except (OSError, ValueError) as e:
         return _fail(e)
     names = a.study or list(config["studies"])
     for name in names:
         if name not in config["studies"]:
             return _fail(ValueError(f"{a.config}: studies: no study {name!r} (it has {', '.join(config['studies'])})"))
-        study = config["studies"][name]
+        study = studies[name]
         out = root / "results" / name
         outputs = {k: out / f for k, f in STUDY_OUTPUTS.items()}
         timing = root / STEP_TIMING.format(study=name)

@@ -3,26 +3,16 @@
 import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 import xarray as xr
 
+# the reference tables shipped with the package (sources in sphcore/data/README.md)
+from sphcore.analysis.references import columns as reference  # noqa: F401
+
+from .figures import _figures_changed, figures, pytest_addoption  # noqa: F401 (fixtures and the option)
+
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "config" / "scenes"
-# the reference tables shipped with the repository (sources in validation/data/README.md)
-VALIDATION = ROOT / "validation" / "data"
-
-
-def reference(name):
-    """A validation CSV as a dict of columns (comment lines start with #). A missing table is an
-    error: every validation runs on a clone of this repository alone."""
-    path = VALIDATION / name
-    if not path.is_file():
-        raise FileNotFoundError(f"reference table {path} is missing (see validation/data/README.md)")
-    lines = [ln for ln in path.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
-    names = lines[0].split(",")
-    data = np.genfromtxt(lines[1:], delimiter=",")
-    return {k: data[:, i] for i, k in enumerate(names)}
 
 
 def run_scene(tmp_path, scene, overrides=(), dp=None, name="run"):

@@ -1,4 +1,4 @@
-"""Tait EOS round trip and the hydrostatic initial density (docs/physics.md §2; validation/data/README.md §2)."""
+"""Tait EOS round trip and the hydrostatic initial density (docs/physics.md §2; sphcore/data/README.md §2)."""
 
 import numpy as np
 import pytest

@@ -1,6 +1,6 @@
 """The error measures of sphcore.analysis.errors on synthetic inputs: a known profile, pressure,
 front or signal gives a known error. References: the start-up series and the linear sloshing
-periods shipped in validation/data (sources in its README)."""
+periods shipped in sphcore/data (sources in its README)."""
 
 import math
 

@@ -93,13 +93,29 @@ def surface_height(parts, dp, dim=2):
     return np.array(list(tops.values())) + dp / 2
 
 
-def test_still_tank_to_half_dp(coarse_tank):
+def test_still_tank_to_half_dp(coarse_tank, figures):
     path, _ = coarse_tank
     src = read_source(path)
     ic = remap(src, fine_scene())
     r = ic.report
     top = surface_height(ic.parts, 0.03)
     print("still tank remap:", r)
+    fig = figures("coarse_to_fine")
+    fig.check(
+        "still_tank_surface_mm",
+        1e3 * abs(top - 0.9).max(),
+        tol=1.0,
+        unit="mm",
+        what="still tank dp 0.06 -> 0.03: largest surface departure from 0.9 m",
+        gate="<= 30 mm (dp_new)",
+    )
+    fig.check(
+        "still_tank_volume",
+        r["volume_new"] / r["volume_prev"] - 1,
+        tol=1e-3,
+        what="still tank dp 0.06 -> 0.03: fluid volume against the source's",
+        gate="1% plus a layer",
+    )
     # new surface within dp_new of the previous one (0.9 m); volume within 1% plus one dp layer
     assert abs(top - 0.9).max() <= 0.03
     assert abs(r["volume_new"] / r["volume_prev"] - 1) < 0.01 + 0.03 * 2.0 / r["volume_prev"]
@@ -156,7 +172,7 @@ def test_tilted_surface_is_reproduced():
     assert max(map(abs, err)) <= dp_prev / 2
 
 
-def test_restart_is_quiescent(coarse_tank, tmp_path):
+def test_restart_is_quiescent(coarse_tank, tmp_path, figures):
     path, _ = coarse_tank
     sc = fine_scene(0.03, "time.duration=0.5", "time.output_interval=0.01")
     ic = remap(read_source(path), sc)
@@ -168,6 +184,15 @@ def test_restart_is_quiescent(coarse_tank, tmp_path):
         k: float(xr.open_dataset(tmp_path / k / "monitors.nc").kinetic_energy.mean()) for k in ("restart", "fresh_hydro", "fresh_uniform")
     }
     print("mean kinetic energy over the first 0.5 s [J/m]:", ke)
+    fig = figures("coarse_to_fine")
+    for k in ke:
+        fig.check(
+            f"still_tank_ke_{k}",
+            ke[k],
+            tol=0.05 * ke[k],
+            unit="J/m",
+            what=f"still tank at dp 0.03, mean kinetic energy over 0.5 s: {k.replace('_', ' ')}",
+        )
     assert ke["restart"] < 0.01 * ke["fresh_uniform"]  # the gate
     assert ke["restart"] < ke["fresh_hydro"]  # and quieter than a fresh hydrostatic fill
     st = xr.open_dataset(tmp_path / "restart" / "state.nc")
@@ -175,7 +200,7 @@ def test_restart_is_quiescent(coarse_tank, tmp_path):
 
 
 @pytest.mark.parametrize("walls", ["dbc", pytest.param("mdbc", marks=pytest.mark.slow)])  # mdbc slow: the default suite under 15 minutes
-def test_channel_at_steady_state_keeps_its_flow(tmp_path, shared_runs, walls):
+def test_channel_at_steady_state_keeps_its_flow(tmp_path, shared_runs, walls, figures):
     # Poiseuille at L/20 run to steady state, remapped to L/40 and restarted until steady; the
     # restart must sit on the fine steady state (the direct L/40 run the validation tests use),
     # within 2% in mean velocity. With mDBC (slip 2) the normals are regenerated at the new dp.
@@ -194,6 +219,13 @@ def test_channel_at_steady_state_keeps_its_flow(tmp_path, shared_runs, walls):
     u_ic, u_restart = (mean_u(xr.open_dataset(tmp_path / n / "state.nc")) for n in ("ic", "restart"))
     u_direct = mean_u(direct)
     print(f"channel ({walls}): mean u at remap {u_ic:.4g}, after the restart {u_restart:.4g}, direct fine {u_direct:.4g}")
+    figures("coarse_to_fine").check(
+        f"poiseuille_{walls}_restart_vs_direct",
+        u_restart / u_direct - 1,
+        tol=1e-3,
+        what=f"Poiseuille L/20 -> L/40 ({walls}): steady mean u of the restart against the direct run",
+        gate="within 2%",
+    )
     assert abs(u_restart / u_direct - 1) < 0.02
     assert ic.report["hydrostatic_fallback"] == 0
 
@@ -438,7 +470,7 @@ def test_moving_walls_are_remapped_where_they_stand(shared_runs, tmp_path, name)
 
 @pytest.mark.slow  # two coarse runs, two restarts over a forcing period at dp_new (about 5 minutes)
 @pytest.mark.parametrize("name", MOVING)
-def test_a_moving_walls_restart_follows_the_coarse_run(shared_runs, tmp_path, name):
+def test_a_moving_walls_restart_follows_the_coarse_run(shared_runs, tmp_path, name, figures):
     # the restart at dp/2 against the coarse run resumed from its checkpoint over the next
     # forcing period: each gauge within 15% of its range, the mean kinetic energy within 10%.
     # The largest kinetic energy is not compared: the finer wave loses less to viscosity (the
@@ -460,10 +492,25 @@ def test_a_moving_walls_restart_follows_the_coarse_run(shared_runs, tmp_path, na
     a, b = follow.pop("kinetic_energy")
     ke = b.mean() / a.mean() - 1
     print(f"{name}: mean kinetic energy over the next period {ke:+.3f} against the coarse run")
+    fig = figures("coarse_to_fine")
+    fig.check(
+        f"{name}_restart_ke",
+        ke,
+        tol=0.01,
+        what=f"{name} dp 0.04 -> 0.02: mean kinetic energy over the next period against the coarse run",
+        gate="within 10%",
+    )
     assert abs(ke) < 0.10
     for q, (a, b) in follow.items():
         err = np.abs(b - a).max() / np.ptp(a)
         print(f"{name}: {q} within {err:.3f} of its range")
+        fig.check(
+            f"{name}_restart_{q}",
+            err,
+            tol=0.01,
+            what=f"{name} dp 0.04 -> 0.02: {q} against the coarse run, largest difference over its range",
+            gate="< 0.15",
+        )
         assert err < 0.15, q
 
 

@@ -56,7 +56,7 @@ def test_lattice_flow_starts_from_rest_and_balances_the_force():
 
 
 @pytest.mark.parametrize("walls", ["dbc", "mdbc"])
-def test_poiseuille_run_matches_its_lattice_solution(shared_runs, walls):
+def test_poiseuille_run_matches_its_lattice_solution(shared_runs, walls, figures):
     """The L/40 start-up runs of test_validation.py / test_mdbc.py, record by record."""
     s, st, mon = shared_runs("poiseuille_2d", POISEUILLE[walls])
     L, umax, nu, dp = 1e-3, 1.25e-5, 1e-6, 2.5e-5
@@ -75,6 +75,22 @@ def test_poiseuille_run_matches_its_lattice_solution(shared_runs, walls):
         worst_series = max(worst_series, float(np.abs(uk - startup_series(yk / L, t * nu / L**2)).max()))
     print(
         f"Poiseuille {walls} L/40, {layers} wall layers: max |run - lattice| {worst:.1e} u_max, max |run - series| {worst_series:.1e} u_max"
+    )
+    fig = figures("poiseuille_couette")
+    fig.check(
+        f"lattice_{walls}_L40_run_minus_lattice",
+        worst,
+        tol=1e-4,
+        unit="u_max",
+        what=f"Poiseuille L/40 {walls}: largest |run - lattice solution| over the records",
+        gate="< 1e-3 u_max",
+    )
+    fig.check(
+        f"lattice_{walls}_L40_run_minus_series",
+        worst_series,
+        tol=1e-3,
+        unit="u_max",
+        what=f"Poiseuille L/40 {walls}: largest |run - Morris series| over the records",
     )
     assert worst < 1e-3 and worst_series > 1e-2
 

@@ -1,7 +1,7 @@
 """mDBC walls (English et al. 2022; docs/physics.md §10): the corrected ghost interpolation, and validation
 against analytic solutions with the DBC figures printed beside.
 
-References: validation/data (its README gives the sources): hydrostatic p = rho0 g (H - y); Morris et
+References: sphcore/data (its README gives the sources): hydrostatic p = rho0 g (H - y); Morris et
 al. (1997) start-up Poiseuille and Couette series.
 """
 
@@ -90,14 +90,22 @@ def tank_figures(shared_runs, overrides, dp=0.045, H=0.9, floor_y=0.0, x_range=(
     return gap, p_err, ke / (G * H)
 
 
+def tank_record(fig, name, where, m):
+    """Record a still tank's (gap, wall pressure error, KE per mass) from tank_figures."""
+    fig.check(f"{name}_gap_dp", m[0], tol=5e-3, unit="dp", what=f"{where}: first fluid row to the outer wall layer", gate="<= 1.1 dp")
+    fig.check(f"{name}_p_wall_error", m[1], tol=2e-3, what=f"{where}: first wall layer's pressure error", gate="< 0.02")
+    fig.check(f"{name}_ke_per_mass_gH", m[2], tol=2e-5, unit="gH", what=f"{where}: kinetic energy per mass at the end", gate="< 1e-4 gH")
+
+
 @pytest.mark.parametrize("slip", [pytest.param(1, marks=pytest.mark.slow), 2])  # slip 1 slow: the default suite under 15 minutes
-def test_hydrostatic_tank_mdbc(shared_runs, slip):
+def test_hydrostatic_tank_mdbc(shared_runs, slip, figures):
     dbc = tank_figures(shared_runs, [])
     m = tank_figures(shared_runs, [*MDBC, f"boundary.default.slip={slip}"])
     print(
         f"hydrostatic tank: gap {m[0]:.3f} dp (DBC {dbc[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {dbc[1]:+.4f}), "
         f"KE/mass {m[2]:.1e} gH (DBC {dbc[2]:.1e}) with mDBC slip {slip}"
     )
+    tank_record(figures("hydrostatic_tank"), f"flat_mdbc{slip}", f"flat floor, mDBC slip {slip}", m)
     assert m[0] <= 1.1
     assert abs(m[1]) < 0.02
     assert m[2] < 1e-4
@@ -113,7 +121,7 @@ STEP = (
 
 @pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 @pytest.mark.parametrize("slip", [1, 2])
-def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip):
+def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip, figures):
     figs = {
         name: tank_figures(shared_runs, [STEP, *extra], floor_y=0.315, x_range=(1.2, 1.8))
         for name, extra in (("dbc", []), (f"mdbc{slip}", [*MDBC, f"boundary.default.slip={slip}"]))
@@ -123,6 +131,8 @@ def test_hydrostatic_stepped_bed_mdbc(shared_runs, slip):
         f"stepped bed, step top: gap {m[0]:.3f} dp (DBC {d[0]:.3f}), wall pressure {m[1]:+.4f} (DBC {d[1]:+.4f}), "
         f"KE/mass {m[2]:.1e} gH (DBC {d[2]:.1e}) with mDBC slip {slip}"
     )
+    tank_record(figures("hydrostatic_tank"), f"step_mdbc{slip}", f"step top, mDBC slip {slip}", m)
+    tank_record(figures("hydrostatic_tank"), "step_dbc", "step top, DBC", d)
     assert m[0] <= 1.1
     assert abs(m[1]) < 0.02
     assert m[2] < 1e-4
@@ -137,7 +147,7 @@ def channel_profile(st, k, L, dp, u_ref, at=(0.5,)):
 
 
 @pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
-def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
+def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs, figures):
     ref = reference("poiseuille_startup_series.csv")
     L, umax, dp, F = 1e-3, 1.25e-5, 2.5e-5, 1e-4
     for slip in (2, 11):
@@ -149,6 +159,14 @@ def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
             got = channel_profile(st, k, L, dp, umax)[0]
             want = float(np.interp(0.5, ref["eta"], ref[col]))
             print(f"Poiseuille mDBC slip {slip} tau = {tau:.4g}: centreline {got:.4f} vs {want:.4f} ({got / want - 1:+.3f})")
+            name = "steady" if col == "tau_inf" else "tau0.1125"
+            figures("poiseuille_couette").check(
+                f"poiseuille_mdbc{slip}_L40_centre_{name}",
+                got / want - 1,
+                tol=2e-3,
+                what=f"Poiseuille L/40 mDBC slip {slip}, centreline u at tau = {col[4:]}, relative error",
+                gate="< 0.05" if slip == 2 else "< 0.10",
+            )
             # slip 2 (no-slip by the mirrored velocity) to 5%; slip 11 (u_b = wall velocity) like DBC, 10%
             assert abs(got / want - 1) < (0.05 if slip == 2 else 0.10)
     # free slip: no wall friction, the whole channel accelerates as a plug, u = F t
@@ -163,7 +181,7 @@ def test_poiseuille_mdbc_slip_modes(tmp_path, shared_runs):
 
 
 @pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
-def test_couette_mdbc(tmp_path):
+def test_couette_mdbc(tmp_path, figures):
     ref = reference("couette_startup_series.csv")
     L, v0, dp = 1e-3, 1.25e-5, 2.5e-5
     s, st, mon = run_scene(tmp_path, "couette_2d", [], name="s2")
@@ -174,6 +192,15 @@ def test_couette_mdbc(tmp_path):
         want = [float(np.interp(e, ref["eta"], ref[col])) for e in eta]
         err = max(abs(g - w) for g, w in zip(got, want))  # relative to v0: the profile starts at 0
         print(f"Couette mDBC slip 2 tau = {tau:.4g}: u/v0 at eta {eta} = {np.round(got, 4)} vs {np.round(want, 4)}, max error {err:.4f} v0")
+        name = "steady" if col == "tau_inf" else "tau0.1125"
+        figures("poiseuille_couette").check(
+            f"couette_mdbc2_L40_{name}",
+            err,
+            tol=2e-3,
+            unit="v0",
+            what=f"Couette L/40 mDBC slip 2, max error at eta 1/4, 1/2, 3/4, tau = {col[4:]}",
+            gate="< 0.05 v0",
+        )
         assert err < 0.05
     s, st, mon = run_scene(tmp_path, "couette_2d", ["boundary.default.slip=3", "time.tmax=0.3"], name="s3")
     umax = float(np.abs(st.vel.values[:, st.kind.values == FLUID]).max()) / v0
@@ -232,7 +259,7 @@ def test_no_penetration_keeps_the_fluid_off_the_walls(tmp_path):
 
 
 @pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
-def test_free_sloshing_period(tmp_path):
+def test_free_sloshing_period(tmp_path, figures):
     # the tank at rest, the surface tilted by +-2 cm (mostly mode 1): linear theory
     # omega^2 = g k tanh(k h), k = pi / L, L = 1 m, h = 0.5 m gives T1 = 1.1818 s
     L, h, a = 1.0, 0.5, 0.02
@@ -258,12 +285,19 @@ def test_free_sloshing_period(tmp_path):
     T = out["period_s"]
     print(f"free sloshing: period {T:.4f} s vs linear theory {T1:.4f} s ({T / T1 - 1:+.4f})")
     assert out["period_error"] == pytest.approx(T / T1 - 1, abs=1e-4)  # the measure's T1 is this one
+    figures("sloshing").check(
+        "free_period_error_dp0.025",
+        T / T1 - 1,
+        tol=2e-3,
+        what="free sloshing at dp 0.025 (DBC), period against linear theory's T1 = 1.1818 s",
+        gate="< 0.03",
+    )
     assert abs(T / T1 - 1) < 0.03
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("shift", ["none", "fickian", "advanced"])
-def test_colagrossi_dambreak_wall_pressure(tmp_path, shift):
+def test_colagrossi_dambreak_wall_pressure(tmp_path, shift, figures):
     # with shifting on the gates are the same: shifting must not damage a free-surface flow
     # Buchner (2002) probe at (5.366H, 0.2H), H = 0.6 m, dp = H/40; T = t sqrt(g/H), p/(rho g H).
     # Free-slip walls (slip 3): with artificial viscosity (alpha 0.02 acts like nu ~ 2.5e-3 m^2/s
@@ -289,6 +323,16 @@ def test_colagrossi_dambreak_wall_pressure(tmp_path, shift):
         print(
             f"Colagrossi dam break, mDBC slip 3, shifting {shift}, {name}: rise at T = {rise:.3f} (Buchner {rise_ref:.3f}), "
             f"mean over 3.3 < T < 4.5 {mean:.3f} vs {mean_ref} ({mean / mean_ref - 1:+.3f})"
+        )
+        fig = figures("dam_break")
+        where = f"Colagrossi H/40, mDBC slip 3, shifting {shift}, {name}"
+        fig.check(f"colagrossi_{shift}_{name}_rise_T", rise, tol=0.01, what=f"{where}: pressure rise T (Buchner 2.49)", gate="within 0.1")
+        fig.check(
+            f"colagrossi_{shift}_{name}_mean_error",
+            mean / mean_ref - 1,
+            tol=0.01,
+            what=f"{where}: mean over 3.3 < T < 4.5 against 0.548",
+            gate="< 0.15",
         )
         assert abs(rise - 2.49) <= 0.1
         assert abs(mean / mean_ref - 1) < 0.15

@@ -611,7 +611,7 @@ def periodic_twin(coefh=None):
 
 
 @pytest.mark.slow
-def test_poiseuille_open_over_a_flow_through(tmp_path):
+def test_poiseuille_open_over_a_flow_through(tmp_path, figures):
     from .conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=10.0", "steady.min_time=10.0"])
@@ -622,14 +622,18 @@ def test_poiseuille_open_over_a_flow_through(tmp_path):
     vol = mon.fluid_volume.values
     drift = abs(vol[late][-1] / vol[late][0] - 1)
     print(f"open over 2..10 s: L2 {err:.4f}, dp/dx {grad:.2f} Pa/m, Q_out/Q_in {ratio:.4f}, volume drift {drift:.4f}")
-    # measured: 0.83 %, -81.2 Pa/m, 0.9991, 0.41 %
+    fig = figures("open_poiseuille")
+    fig.check("profile_l2", err, tol=1e-3, unit="U", what="L2 error of u(y) against the parabola over 2..10 s", gate="< 0.02 U")
+    fig.check("gradient_pa_per_m", grad, tol=0.5, unit="Pa/m", what="mean pressure gradient (exact -80 Pa/m)", gate="within 5%")
+    fig.check("outflow_over_inflow", ratio, tol=1e-3, what="outflow over inflow over 2..10 s", gate="within 1%")
+    fig.check("volume_drift", drift, tol=1e-3, what="fluid volume drift over 2..10 s", gate="< 0.005")
     assert err < 0.02 and abs(grad / -80.0 - 1) < 0.05
     assert abs(ratio - 1) < 0.01 and drift < 0.005
     assert not any(summary.excluded.values())
 
 
 @pytest.mark.slow
-def test_poiseuille_open_matches_the_periodic_body_force_run(tmp_path):
+def test_poiseuille_open_matches_the_periodic_body_force_run(tmp_path, figures):
     import xarray as xr
 
     from .conftest import run_scene
@@ -654,11 +658,20 @@ def test_poiseuille_open_matches_the_periodic_body_force_run(tmp_path):
     print(f"open over 4..10 s: dp/dx {grad:.2f} +- {se:.2f} Pa/m; against the periodic run at that G: {diff:.4f} U, flux ratio {flux:.4f}")
     # measured (snapshots 0.1 s apart): -82.24 +- 0.45 Pa/m; 0.0034 U, flux ratio 0.9966 (unscaled,
     # at 80 Pa/m: 0.017 U). The gradient's standard error, 0.5%, carries into diff as about 0.004 U
+    fig = figures("open_poiseuille")
+    fig.check(
+        "against_periodic_twin",
+        diff,
+        tol=1e-3,
+        unit="U",
+        what="coefh 1.2: RMS difference from the periodic body-force run at the open run's gradient",
+        gate="< 0.01 U",
+    )
     assert diff < 0.01, diff
 
 
 @pytest.mark.slow
-def test_a_plug_inlet_develops_into_the_parabola(tmp_path):
+def test_a_plug_inlet_develops_into_the_parabola(tmp_path, figures):
     from .conftest import run_scene
 
     plug_in = {"mode": "series", "series": {"time": [0.0, 1.0], "value": [0.0, 0.2 / 3.0]}}  # U_mean = 2/3 U
@@ -675,6 +688,9 @@ def test_a_plug_inlet_develops_into_the_parabola(tmp_path):
     y = (np.arange(nb) + 0.5) * H / nb
     err = float(np.sqrt(np.mean((ub - 4 * U * y * (H - y) / H**2) ** 2)) / U)
     print(f"plug inlet: L2 error of u(y) at x = 0.3..0.4 against the parabola {err:.4f} U")
+    figures("open_poiseuille").check(
+        "plug_inlet_l2", err, tol=1e-3, unit="U", what="plug inlet: L2 error of u(y) at x = 0.3..0.4 against the parabola", gate="< 0.02 U"
+    )
     assert err < 0.02
 
 
@@ -714,7 +730,7 @@ SEICHE = 6.6  # [s] the reach's seiche, 4 L / sqrt(g d) with L = 2 m, d = 0.15 m
 
 
 @pytest.mark.slow
-def test_subcritical_flow_over_a_bump(shared_runs):
+def test_subcritical_flow_over_a_bump(shared_runs, figures):
     # 10 minutes on 2 cores: the reach's seiche (period about 6.6 s) rings for some 15 s
     summary, st, mon = shared_runs(*BUMP_DIRECT)
     dp, t = 0.01, mon.time.values
@@ -732,6 +748,21 @@ def test_subcritical_flow_over_a_bump(shared_runs):
     )
     # measured: Q_out/Q_in 1.0021, crest 0.1452 (bias taken off) against 0.1447, up / down /
     # inlet 0.1511 / 0.1476 / 0.1514, volume drift 0.33 %
+    fig = figures("channel_obstacle")
+    fig.check("outflow_over_inflow", ratio, tol=2e-3, what="dp 0.01, 16..24 s: outflow over inflow", gate="within 2%")
+    fig.check(
+        "crest_level_error_mm",
+        1e3 * (mean["eta_bump"] - bias - crest),
+        tol=0.3,
+        unit="mm",
+        what="level over the crest (gauge bias off) against E conserved",
+        gate="< 5 mm",
+    )
+    for k in ("eta_up", "eta_down", "level_inlet"):
+        fig.check(
+            f"{k}_error_mm", 1e3 * (mean[k] - bias - 0.15), tol=0.3, unit="mm", what=f"{k} (gauge bias off) against 0.15 m", gate="< 10 mm"
+        )
+    fig.check("volume_drift", drift, tol=1e-3, what="fluid volume drift over 16..24 s", gate="< 0.005")
     assert abs(ratio - 1) < 0.02
     assert abs(mean["eta_bump"] - bias - crest) < 0.5 * dp  # the level over the crest
     for k in ("eta_up", "eta_down", "level_inlet"):  # E conserved: the same level at both ends
@@ -741,7 +772,7 @@ def test_subcritical_flow_over_a_bump(shared_runs):
 
 
 @pytest.mark.slow
-def test_open_channel_keeps_the_laminar_profile_and_its_depth(tmp_path):
+def test_open_channel_keeps_the_laminar_profile_and_its_depth(tmp_path, figures):
     from .conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "open_channel_2d", ["time.tmax=2.0", "steady.min_time=2.0"])
@@ -762,7 +793,12 @@ def test_open_channel_keeps_the_laminar_profile_and_its_depth(tmp_path):
     ratio = mon.outflow_outlet.values[late].sum() / mon.inflow_inlet.values[late].sum()
     depth = float(mon.depth_mid.values[late].mean())
     print(f"open channel: L2 {err:.4f} u_s, depth {depth:.4f} m, Q_out/Q_in {ratio:.4f}")
-    # measured: 1.5 % of u_s, 0.989 m, 0.995 (gates: 5 %, one dp, 2 %)
+    fig = figures("open_channel")
+    fig.check(
+        "profile_l2", err, tol=2e-3, unit="u_s", what="L2 error of u(y) at x = 3.5..4.5 m against the laminar profile", gate="< 0.05 u_s"
+    )
+    fig.check("depth_m", depth, tol=2e-3, unit="m", what="depth at mid-reach (1 m imposed)", gate="within one dp (0.08 m)")
+    fig.check("outflow_over_inflow", ratio, tol=2e-3, what="outflow over inflow after 1 s", gate="within 2%")
     assert err < 0.05 and abs(depth - H) < dp and abs(ratio - 1) < 0.02
     assert not any(summary.excluded.values())
 
@@ -851,7 +887,7 @@ def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
 
 
 @pytest.mark.slow
-def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_path, shared_runs):
+def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_path, shared_runs, figures):
     # the gate for the coarse-to-fine chain on channel_obstacle_2d: after one flow-through
     # (2 m at 0.4 m/s, 5 s) the restart's outflow within 2% and its level gauges within one dp of
     # the direct fine run. Both are compared over one whole seiche period, whose 2 s means of the
@@ -878,6 +914,19 @@ def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_
     print("chain on the reach, restart against direct: " + ", ".join(f"{k} {r[k]:.5f} / {d[k]:.5f}" for k in r))
     # measured: outflow 0.05909 against 0.05971 (-1.0%), levels -0.46, +0.15, +0.16 mm, volume
     # +0.17% (with the study's remap at 23.7 s, README: -0.5%, -0.3, +0.3, +0.3 mm)
+    fig = figures("coarse_to_fine")
+    where = "reach over a bump, dp 0.02 -> 0.01 at 20 s, after a flow-through"
+    fig.check(
+        "reach_outflow_vs_direct",
+        r["outflow_outlet"] / d["outflow_outlet"] - 1,
+        tol=2e-3,
+        what=f"{where}: outflow against the direct run",
+        gate="within 2%",
+    )
+    for k in ("eta_up", "eta_bump", "eta_down"):
+        fig.check(
+            f"reach_{k}_vs_direct_mm", 1e3 * (r[k] - d[k]), tol=0.3, unit="mm", what=f"{where}: {k} against the direct run", gate="< 10 mm"
+        )
     assert abs(r["outflow_outlet"] / d["outflow_outlet"] - 1) < 0.02
     for k in ("eta_up", "eta_bump", "eta_down"):
         assert abs(r[k] - d[k]) < 0.01, k

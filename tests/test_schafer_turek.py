@@ -56,7 +56,7 @@ def coefficients(mon, st, t0, t1, force="drag_relative"):
     reason="by the measured flow C_D is +5.2% at D/dp = 20 (gate 5%): 5.867 +- 0.255, bulk speed 0.1978 m/s, Re 19.78; "
     "the excess that does not shrink with dp is not yet traced (README, Known limits)",
 )
-def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path):
+def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path, figures):
     # 26 minutes on 2 cores: 3 s of ramp, then 11 s (one flow-through, L / U = 11 s) of which the
     # last 6 s are averaged: the channel's quarter-wave acoustic mode (4 L / c0 = 1.8 s) and a slow
     # drift of the lift leave 1 s means of C_D within +-0.06 and of C_L within -0.04..0.17
@@ -67,6 +67,23 @@ def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path):
         f"Re {Re:.3f}): C_D {cd:.3f} +- {sd:.3f} ({cd / 5.5795 - 1:+.1%}), C_L {cl:.4f} +- {cl_se:.4f}, delta p {dp:.4f}"
     )
     print(f"  the run's force (the background's pair sum in): C_D {coefficients(mon, st, 8.0, 14.0, 'drag')[0]:.3f}")
+    fig = figures("schafer_turek")
+    fig.check(
+        "2d1_cd_error_dp20",
+        cd / 5.5795 - 1,
+        tol=0.005,
+        what="2D-1 (Re 20), D/dp 20: C_D by the measured flow against 5.5795",
+        gate="< 0.05",
+    )
+    fig.check("2d1_cl_dp20", cl, tol=0.01, what="2D-1, D/dp 20: C_L (benchmark 0.0106)", gate="within 3 standard errors")
+    fig.check(
+        "2d1_dp_error_dp20",
+        dp / 0.11752 - 1,
+        tol=0.005,
+        what="2D-1, D/dp 20: pressure difference across the cylinder against 0.11752 Pa",
+        gate="< 0.10",
+    )
+    fig.check("2d1_re_dp20", Re, tol=0.05, what="2D-1, D/dp 20: Reynolds number of the measured flow")
     assert abs(cd / 5.5795 - 1) < 0.05
     assert abs(dp / 0.11752 - 1) < 0.10
     assert not any(summary.excluded.values())

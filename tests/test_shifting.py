@@ -1,6 +1,6 @@
 """Particle shifting (physics/shifting.py): the sums and the shift on a lattice, the advanced
 model's surface treatment, the effects rule, and the flows it is for: the Taylor-Green vortex
-(analytic, validation/data/taylor_green_2d_decay.csv), still water and the dam break."""
+(analytic, sphcore/data/taylor_green_2d_decay.csv), still water and the dam break."""
 
 import math
 
@@ -389,10 +389,10 @@ def tg_errors(mon):
     return eu, ek
 
 
-def taylor_green_figures(tmp_path, runs):
+def taylor_green_figures(tmp_path, runs, record=None):
     """Per named run of the Taylor-Green scene (its overrides): the max|u| and KE errors, the
     spread and minimum of the nearest-neighbour distance [dp] and the net momentum over sum m|v|
-    at the end."""
+    at the end. `record` (the case's figures) records the errors and the spread of each run."""
     ref = reference("taylor_green_2d_decay.csv")
     assert ref["umax_over_U_Re100"][8] == pytest.approx(math.exp(decay_rate(0.01, 1.0) * 2.0), rel=1e-5)
     figures = {}
@@ -410,15 +410,20 @@ def taylor_green_figures(tmp_path, runs):
             f"nearest-neighbour distance spread {near.std():.3f} dp (min {near.min():.3f}); "
             f"net momentum {figures[name][4]:.1e} of sum m|v|; {s.steps} steps"
         )
+        if record is not None:
+            what = f"Taylor-Green Re 100, L/dp 50, 2 L/U, shifting {name}"
+            record.check(f"{name}_umax_error", figures[name][0], tol=1e-3, what=f"{what}: largest max|u| error against exp(bt)")
+            record.check(f"{name}_ke_error", figures[name][1], tol=2e-3, what=f"{what}: largest kinetic energy error against exp(2bt)")
+            record.check(f"{name}_spread_dp", near.std(), tol=2e-3, unit="dp", what=f"{what}: spread of the nearest-neighbour distance")
         assert sum(s.excluded.values()) == 0
         assert (st.status[st.kind == FLUID] == 0).sum() == 2500  # every particle, so all the mass, stays in the run
     return figures
 
 
 @pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
-def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
+def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path, figures):
     # Re = 100, L/dp = 50, t U/L = 0..2 (max|u| falls to 0.21 U): the gates are on the shifted run
-    figures = taylor_green_figures(tmp_path, {"advanced": [], "none": ["physics.shifting.model=none"]})
+    figures = taylor_green_figures(tmp_path, {"advanced": [], "none": ["physics.shifting.model=none"]}, figures("taylor_green"))
     eu, ek, spread_dp, nearest, momentum = figures["advanced"]
     assert eu < 0.02 and ek < 0.04
     # shifting keeps the particles evenly spread (measured: spread 0.051 dp against 0.099 dp,
@@ -429,8 +434,8 @@ def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path):
 
 
 @pytest.mark.slow
-def test_taylor_green_with_the_ale_terms(tmp_path):
-    figures = taylor_green_figures(tmp_path, {"advanced+ale": ["physics.shifting.ale=true"]})
+def test_taylor_green_with_the_ale_terms(tmp_path, figures):
+    figures = taylor_green_figures(tmp_path, {"advanced+ale": ["physics.shifting.ale=true"]}, figures("taylor_green"))
     # the ALE terms are not antisymmetric in a and b: they change the momentum by their own order
     # (measured 8.0e-5 of sum m|v| after 2 L/U at A = -0.4, against 4.5e-17 without them), and
     # the vortex decays within 4% / 5% (measured 2.92% / 3.39%)
@@ -439,7 +444,7 @@ def test_taylor_green_with_the_ale_terms(tmp_path):
 
 @pytest.mark.slow  # both models: moved out of the default suite to keep it under 15 minutes
 @pytest.mark.parametrize("model", ["fickian", "advanced"])
-def test_still_water_stays_still_with_shifting(shared_runs, model):
+def test_still_water_stays_still_with_shifting(shared_runs, model, figures):
     # the DBC tank of test_validation (20 layers, 5 sqrt(H/g)) with and without shifting
     dp = 0.045
     runs = {m: still_tank(shared_runs, [f"physics.shifting.model={m}"] if m != "none" else []) for m in ("none", model)}
@@ -455,19 +460,42 @@ def test_still_water_stays_still_with_shifting(shared_runs, model):
         f"still water, {model} shifting: late KE {ke:.3e} J/m against {ke0:.3e} unshifted ({ke / ke0:.2f} x); "
         f"top layer {(top - top0) / dp:+.4f} dp and surface gauge {(eta - eta0) / dp:+.4f} dp from the unshifted run"
     )
+    fig = figures("hydrostatic_tank")
+    fig.check(
+        f"shifting_{model}_ke_over_unshifted",
+        ke / ke0,
+        tol=0.02,
+        what=f"DBC tank, {model} shifting: late kinetic energy over the unshifted run's",
+        gate="< 1.3",
+    )
+    fig.check(
+        f"shifting_{model}_top_dp",
+        (top - top0) / dp,
+        tol=2e-3,
+        unit="dp",
+        what=f"DBC tank, {model} shifting: top layer against the unshifted run",
+        gate="< 0.1 dp",
+    )
     assert ke < 1.3 * ke0  # measured 1.00 x (fickian), 0.96 x (advanced)
     assert abs(top - top0) < 0.1 * dp and abs(eta - eta0) < 0.1 * dp
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("model", ["fickian", "advanced"])
-def test_dambreak_front_with_shifting(tmp_path, model):
+def test_dambreak_front_with_shifting(tmp_path, model, figures):
     # the gate of test_validation.test_dambreak_front_coarse, with shifting on
     s, st, mon = run_scene(
         tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005", f"physics.shifting.model={model}"], dp=0.04
     )
     err = martin_moyce_error(mon.time.values, mon.front.values)
     print(f"dam break dp = 0.04, {model} shifting: front error {err:.3f} (best time shift up to T = 0.2)")
+    figures("dam_break").check(
+        f"martin_moyce_front_dp0.04_{model}",
+        err,
+        tol=5e-3,
+        what=f"Martin & Moyce front, RMS of x/a, dp 0.04, {model} shifting",
+        gate="< 0.10",
+    )
     assert err < 0.10
     assert sum(s.excluded.values()) == 0
 
@@ -495,7 +523,7 @@ def worst_disorder(run, st, t0, x_range=(-np.inf, np.inf)):
 
 
 @pytest.mark.slow
-def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
+def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path, figures):
     # cylinder_wake_2d (Re ~ 100 on D and the mean speed, D/dp = 10) with its Fickian shifting and
     # held fluid volume for its full 50 D/U, and for 25 D/U unshifted and with the volume free.
     # After 20 D/U: the smallest kernel sum of the fluid against its median (a void) and the
@@ -503,7 +531,7 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
     # wake's frequency from the mean transverse velocity behind the cylinder; and the mean
     # density, which the shift lets drift up in this closed channel when the volume is free
     D, nu = 0.1, 1.0e-3
-    figures = {}
+    figures, figures_of = {}, figures
     runs = (
         ("fickian", [], 5.0),
         ("none", ["physics.shifting.model=none", "physics.shifting.hold_volume=false"], 2.5),
@@ -536,6 +564,28 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
     # (peak 90 x), density +0.00%; none (the same background pressure) Re 115, 0.945, 0.50 dp,
     # 0.021 m/s, St 0.17 (8 x), -0.06%; free Re 96, 0.974, 0.72 dp, 0.013 m/s (4 x), +3.01%
     fick, none, free = figures["fickian"], figures["none"], figures["free"]
+    record = figures_of("cylinder_wake")
+    for model, f in figures.items():
+        what = f"cylinder wake D/dp 10, shifting {model}"
+        record.check(
+            f"{model}_kernel_sum_min",
+            f[0],
+            tol=0.01,
+            what=f"{what}: smallest kernel sum over the median after 20 D/U",
+            gate="> 0.8" if model == "fickian" else "",
+        )
+        record.check(
+            f"{model}_closest_pair_dp",
+            f[2],
+            tol=0.02,
+            unit="dp",
+            what=f"{what}: closest pair",
+            gate="> 0.3 dp" if model == "fickian" else "",
+        )
+        record.check(
+            f"{model}_strouhal", f[4], tol=0.01, what=f"{what}: Strouhal number of the wake", gate="0.2..0.35" if model == "fickian" else ""
+        )
+        record.check(f"{model}_density_drift", f[6], tol=2e-3, what=f"{what}: mean density drift over the run")
     assert 70 < fick[7] < 140 and 70 < none[7] < 140
     assert fick[0] > 0.8 and fick[2] > 0.3  # no void, no pairs over the whole run
     assert fick[3] > 0.05 and fick[5] > 8 and 0.2 < fick[4] < 0.35  # the wake sheds (Schafer-Turek 2D-2: St 0.30)
@@ -544,7 +594,7 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path):
 
 
 @pytest.mark.slow
-def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path):
+def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path, figures):
     # the open-boundary wake: cylinder_schafer_turek_2d2 (Re = 100, D/dp = 10, Fickian shifting) for
     # 60 D/U. After 20 D/U no interior fluid point (0.05 m off the openings) has a kernel sum below
     # 0.8 of the median, and the wake sheds near the benchmark's St = 0.295..0.305 (Schafer & Turek
@@ -567,6 +617,27 @@ def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path):
         f"Schafer-Turek 2D-2, Fickian shifting, D/dp = 10: after 20 D/U kernel sum down to {worst:.3f} of the median, "
         f"closest pair {closest:.2f} dp; wake v std {v[late].std():.3f} m/s, St {St:.3f}; C_D mean {cd.mean():.2f} "
         "(benchmark about 3.2)"
+    )
+    fig = figures("schafer_turek")
+    fig.check(
+        "2d2_strouhal_dp10_fickian",
+        St,
+        tol=0.005,
+        what="2D-2 (Re 100), D/dp 10, Fickian shifting: Strouhal number (benchmark 0.295..0.305)",
+        gate="within 15% of 0.30",
+    )
+    fig.check(
+        "2d2_kernel_sum_min_dp10_fickian",
+        worst,
+        tol=0.01,
+        what="2D-2, D/dp 10, Fickian: smallest interior kernel sum over the median after 20 D/U",
+        gate="> 0.8",
+    )
+    fig.check(
+        "2d2_cd_mean_dp10_fickian",
+        cd.mean(),
+        tol=0.02,
+        what="2D-2, D/dp 10, Fickian: mean C_D relative to the reference pressure (benchmark 3.22..3.24)",
     )
     assert worst > 0.8
     assert v[late].std() > 0.05 and abs(St / 0.30 - 1) < 0.15

@@ -1,6 +1,6 @@
 """Validation on small cases against analytic solutions and experiments (DBC walls).
 
-References: validation/data (its README gives the sources):
+References: sphcore/data (its README gives the sources):
 hydrostatic p = rho0 g (H - y); Morris et al. (1997) start-up Poiseuille series;
 Martin & Moyce (1952) dam-break front.
 """
@@ -17,7 +17,7 @@ from .conftest import POISEUILLE, reference, run_scene, still_tank
 G = 9.81
 
 
-def test_hydrostatic_tank_dbc(shared_runs):
+def test_hydrostatic_tank_dbc(shared_runs, figures):
     # dp = 0.045 puts exactly 20 layers in H = 0.9 m; 5 sqrt(H/g) = 1.51 s (the run test_mdbc.py
     # compares mDBC against)
     H, dp = 0.9, 0.045
@@ -36,6 +36,13 @@ def test_hydrostatic_tank_dbc(shared_runs):
         f"DBC hydrostatic: mid-depth p error {err_mid:+.4f}, bottom p error {err_bot:+.4f}, "
         f"gap {gap:.3f} dp above the initial layer, KE/mass {ke_per_mass / (G * H):.2e} gH"
     )
+    fig = figures("hydrostatic_tank")
+    fig.check("dbc_p_mid_error", err_mid, tol=2e-3, what="DBC, mid-depth pressure error (last 0.3 s)", gate="< 0.03")
+    fig.check("dbc_p_bottom_error", err_bot, tol=2e-3, what="DBC, bottom gauge pressure error", gate="< 0.03")
+    fig.check("dbc_gap_dp", gap, tol=5e-3, unit="dp", what="DBC, first fluid row above its drawn height", gate="< 0.05 dp")
+    fig.check(
+        "dbc_ke_per_mass_gH", ke_per_mass / (G * H), tol=2e-5, unit="gH", what="DBC, kinetic energy per mass at the end", gate="< 1e-4 gH"
+    )
     assert abs(err_mid) < 0.03
     # the gauge on the interface (y = 0, fluid within its kernel sum) reads 2% low (measured -2.0%)
     assert abs(err_bot) < 0.03
@@ -45,7 +52,7 @@ def test_hydrostatic_tank_dbc(shared_runs):
     assert sum(s.excluded.values()) == 0
 
 
-def test_poiseuille_dbc(shared_runs):
+def test_poiseuille_dbc(shared_runs, figures):
     ref = reference("poiseuille_startup_series.csv")
     s, st, mon = shared_runs("poiseuille_2d", POISEUILLE["dbc"])
     L, umax, dp = 1e-3, 1.25e-5, 2.5e-5
@@ -60,20 +67,42 @@ def test_poiseuille_dbc(shared_runs):
         want = float(np.interp(0.5, ref["eta"], ref[col]))
         got = float(u[centre].mean())
         print(f"Poiseuille DBC tau = {tau}: centreline u/umax {got:.4f} vs {want:.4f} ({got / want - 1:+.3f})")
+        name = "steady" if col == "tau_inf" else f"tau{tau:g}"
+        figures("poiseuille_couette").check(
+            f"poiseuille_dbc_L40_centre_{name}",
+            got / want - 1,
+            tol=2e-3,
+            what=f"Poiseuille L/40 DBC, centreline u at tau = {col[4:]}, relative error",
+            gate="< 0.10",
+        )
         assert abs(got / want - 1) < 0.10
 
 
 @pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
-def test_dambreak_front_coarse(tmp_path):
+def test_dambreak_front_coarse(tmp_path, figures):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.04)
     err = martin_moyce_error(mon.time.values, mon.front.values)
     print(f"dam break dp = 0.04: front error {err:.3f} (best time shift up to T = 0.2)")
+    figures("dam_break").check(
+        "martin_moyce_front_dp0.04",
+        err,
+        tol=5e-3,
+        what="Martin & Moyce front, RMS of x/a, dp 0.04 (best time shift up to T = 0.2)",
+        gate="< 0.10",
+    )
     assert err < 0.10
 
 
 @pytest.mark.slow
-def test_dambreak_front_fine(tmp_path):
+def test_dambreak_front_fine(tmp_path, figures):
     s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.02)
     err = martin_moyce_error(mon.time.values, mon.front.values)
     print(f"dam break dp = 0.02: front error {err:.3f} (best time shift up to T = 0.2)")
+    figures("dam_break").check(
+        "martin_moyce_front_dp0.02",
+        err,
+        tol=5e-3,
+        what="Martin & Moyce front, RMS of x/a, dp 0.02 (best time shift up to T = 0.2)",
+        gate="< 0.10",
+    )
     assert err < 0.10

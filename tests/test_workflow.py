@@ -314,6 +314,20 @@ def test_bad_config_fails_before_any_job(tmp_path, case):
     assert not (tmp_path / "results").exists()
 
 
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_analyse_makes_the_workflows_checks(tmp_path, case):
+    # `sphcore analyse` reads the same configuration: the same faults, refused the same way
+    fn, what = BAD[case]
+    data = yaml.safe_load(yaml.safe_dump(TINY))
+    fn(data["studies"]["tiny"])
+    bad = write(tmp_path / "bad.yaml", data)
+    r = subprocess.run(
+        [sys.executable, "-m", "sphcore", "analyse", str(tmp_path), "--config", str(bad)], cwd=ROOT, capture_output=True, text=True
+    )
+    assert r.returncode == 2 and what in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "results").exists()
+
+
 @pytest.mark.slow  # 66 s: moved out of the default suite to keep it under 15 minutes
 def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
     import os
@@ -352,7 +366,7 @@ def test_killed_run_resumes_with_rerun_incomplete(tmp_path):
 def test_slurm_profile_lints_and_sizes_jobs_by_dp(tmp_path):
     # the dam-break convergence study (four direct runs, dp 0.08 .. 0.025) dry-run with the
     # SLURM profile: each job prints what it will ask for; finer runs must ask for more
-    profile = ["--workflow-profile", str(ROOT / "workflow" / "profiles" / "slurm")]
+    profile = ["--workflow-profile", str(ROOT / "profiles" / "slurm")]
     study = ROOT / "config" / "studies" / "dambreak_convergence.yaml"
     r = subprocess.run(
         [*SNAKEMAKE, "--lint", "--directory", str(ROOT), *profile, "--configfile", str(study)], capture_output=True, text=True

@@ -1,6 +1,6 @@
 # Start-up plane Couette flow (Morris, Fox & Zhu 1997): plates at y = 0 (fixed) and y = L = 1 mm
 # (moving at v0 = 1.25e-5 m/s along x from t = 0), periodic in x, nu = 1e-6 m^2/s, fluid at rest.
-# Reference: validation/data/couette_startup_series.csv (eta = y/L, tau = nu t/L^2).
+# Reference: sphcore/data/couette_startup_series.csv (eta = y/L, tau = nu t/L^2).
 name: couette_2d
 description: Morris 1997 start-up Couette flow between mDBC no-slip plates, the upper one moving
 dim: 2

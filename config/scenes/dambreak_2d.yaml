@@ -1,5 +1,5 @@
 # 2D dam break as Martin & Moyce (1952), n^2 = 2: a 1 x 2 water column at the left of a 4 x 3
-# tank. Reference: validation/data/martin_moyce_front.csv (Z = x/a, T = t sqrt(2g/a)).
+# tank. Reference: sphcore/data/martin_moyce_front.csv (Z = x/a, T = t sqrt(2g/a)).
 name: dambreak_2d
 description: Martin & Moyce dam break, a = 1 m column of height 2 m in a 4 m x 3 m tank
 dim: 2

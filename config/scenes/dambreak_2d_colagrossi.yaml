@@ -2,7 +2,7 @@
 # tank 5.366H long; pressure probe on the right wall at (5.366H, 0.2H), and P1 of Lobovsky et al.
 # (2014) / De Courcy et al. (2024), 6 mm above the floor on the same wall (read from the wall
 # particles: at H/40 it lies below the first fluid row).
-# Reference: validation/data/buchner_p_wall_jaxsph.csv (T = t sqrt(g/H), p/(rho g H)).
+# Reference: sphcore/data/buchner_p_wall_jaxsph.csv (T = t sqrt(g/H), p/(rho g H)).
 name: dambreak_2d_colagrossi
 description: Colagrossi dam break, H = 0.6 m, with the Buchner wall pressure probe
 dim: 2

@@ -1,5 +1,5 @@
 # Still water in a 2 m x 1.2 m tank, depth H = 0.9 m (the Adami, Hu & Adams 2012 tank at g = 9.81).
-# Analytic: p(y) = rho0 g (H - y). See validation/data/README.md section 2.
+# Analytic: p(y) = rho0 g (H - y). See sphcore/data/README.md section 2.
 name: hydrostatic_tank_2d
 description: still water, depth 0.9 m, DBC walls
 dim: 2

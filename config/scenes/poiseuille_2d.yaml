@@ -1,6 +1,6 @@
 # Start-up plane Poiseuille flow (Morris, Fox & Zhu 1997): plates at y = 0 and y = L = 1 mm,
 # periodic in x, body force F = 1e-4 m/s^2, nu = 1e-6 m^2/s -> u_max = F L^2/(8 nu) = 1.25e-5 m/s.
-# Reference: validation/data/poiseuille_startup_series.csv (eta = y/L, tau = nu t/L^2).
+# Reference: sphcore/data/poiseuille_startup_series.csv (eta = y/L, tau = nu t/L^2).
 name: poiseuille_2d
 description: Morris 1997 start-up Poiseuille flow between DBC plates
 dim: 2

@@ -1,7 +1,7 @@
 # Sloshing in a closed 1 m x 1 m tank filled to h = 0.5 m, mDBC no-slip walls, forced by a
 # horizontal sinusoidal motion of the whole tank at its first natural frequency (linear theory,
 # omega^2 = g k tanh(k h), k = pi/L: T1 = 1.1817 s, f1 = 0.8462 Hz; see
-# validation/data/sloshing_linear_frequencies.csv for the formula).
+# sphcore/data/sloshing_linear_frequencies.csv for the formula).
 name: sloshing_2d
 description: resonant sloshing, tank translated sinusoidally at f1, mDBC slip 2 walls
 dim: 2

@@ -1,6 +1,6 @@
 # The 2D Taylor-Green vortex at Re = U L / nu = 100 on the periodic unit square (U = 1 m/s,
 # L = 1 m, nu = 0.01 m^2/s): no walls, no gravity; the vortex decays as exp(-8 pi^2 t / Re).
-# The reference is analytic (sphcore.physics.flows.taylor_green; validation/data/taylor_green_2d_decay.csv).
+# The reference is analytic (sphcore.physics.flows.taylor_green; sphcore/data/taylor_green_2d_decay.csv).
 # Without shifting the lattice is stretched at the four stagnation points (strain rate 2 pi U/L)
 # until, by t ~ 0.1 L/U at any dp, the kernel no longer spans the gaps and the vortex falls apart.
 # The advanced model keeps the particles spread (its shift does not scale with |v| as the Fickian

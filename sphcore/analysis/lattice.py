@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from sphcore.analysis.errors import MORRIS_TAUS, profile_error, startup_series
+from sphcore.config.resolution import smoothing_length
 from sphcore.core.kernels import evaluate, make_kernel
 from sphcore.physics.viscosity import ETA2
 
@@ -52,7 +53,7 @@ def poiseuille_operator(n, coefh=1.0, kernel="wendland", layers=None, walls="mir
     if walls not in ("mirror", "rest"):
         raise ValueError(f"poiseuille_operator: walls {walls!r} is neither 'mirror' nor 'rest'")
     dp = 1.0 / n
-    k = make_kernel(kernel, coefh * math.sqrt(2.0) * dp, 2)
+    k = make_kernel(kernel, smoothing_length(coefh, 2, dp), 2)
     reach = int(math.ceil(2.0 * k.h / dp))
     layers = reach if layers is None else layers
     w, fv = row_sums(k, dp, reach, eta2)

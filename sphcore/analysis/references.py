@@ -14,11 +14,21 @@ G = 9.81
 
 
 def _table(name):
-    """A reference table shipped in sphcore/data (comment lines start with #): its header list,
-    the rows as strings split on commas, and the rows as numbers (NaN where empty or text)."""
-    text = resources.files("sphcore").joinpath(f"data/{name}").read_text()
-    lines = [r for r in text.splitlines() if r.strip() and not r.startswith("#")]
+    """A reference table shipped in sphcore/data (comment lines start with #; sources in its
+    README): its header list, the rows as strings split on commas, and the rows as numbers (NaN
+    where empty or text). A missing table is an error, never a skip."""
+    path = resources.files("sphcore").joinpath(f"data/{name}")
+    if not path.is_file():
+        raise FileNotFoundError(f"reference table sphcore/data/{name} is missing (sources in sphcore/data/README.md)")
+    lines = [r for r in path.read_text().splitlines() if r.strip() and not r.startswith("#")]
     return lines[0].split(","), [r.split(",") for r in lines[1:]], np.genfromtxt(lines[1:], delimiter=",", ndmin=2)
+
+
+def columns(name) -> dict:
+    """A reference table shipped in sphcore/data as a dict of its columns (arrays; NaN where a
+    cell is text)."""
+    head, _, data = _table(name)
+    return {k: data[:, i] for i, k in enumerate(head)}
 
 
 def martin_moyce():

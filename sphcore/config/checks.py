@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 from sphcore.config.errors import SceneError
+from sphcore.config.resolution import smoothing_length
 from sphcore.config.zones import monitor_names
 
 AXES = "xyz"
@@ -21,6 +22,11 @@ def gauge_names(gauge: dict, dim: int) -> list[str]:
         relative = [f"{name}_relative_{a}" for a in axes] if gauge.get("reference_pressure") is not None else []
         return [f"{name}_{a}" for a in axes] + relative
     return [name]
+
+
+def gauge_units(kind: str, dim: int) -> str:
+    """The units of a gauge of type `kind` (the scene schema's gauges[].type) in dim dimensions."""
+    return {"velocity": "m/s", "force": "N/m" if dim == 2 else "N", "pressure": "Pa", "elevation": "m", "front": "m"}[kind]
 
 
 def check(d: dict, src):
@@ -41,7 +47,7 @@ def check(d: dict, src):
         if AXES.index(ax) >= dim:
             raise SceneError(src, "domain.periodic", f"axis {ax!r} does not exist in {dim}D")
     dp = d["dp"]
-    h = d["sph"]["coefh"] * math.sqrt(dim) * dp
+    h = smoothing_length(d["sph"]["coefh"], dim, dp)
     if dp > min(ext) / 4:
         raise SceneError(
             src, "dp", f"dp = {dp:g} m is too large for a domain of extent {min(ext):g} m (at least 4 particles across are needed)"
@@ -149,7 +155,7 @@ def check(d: dict, src):
         for gsp in d["gauges"]:
             known |= set(gauge_names(gsp, dim))
         if d.get("open_boundaries"):
-            known |= set(monitor_names(d["open_boundaries"]["zones"], dim))
+            known |= set(monitor_names([(z["name"], z["surface"]["mode"]) for z in d["open_boundaries"]["zones"]], dim))
         for j, q in enumerate(d["steady"]["quantities"]):
             if q not in known:
                 raise SceneError(

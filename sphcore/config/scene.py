@@ -18,7 +18,8 @@ import yaml
 
 from sphcore.config.checks import AXES, check
 from sphcore.config.errors import SceneError
-from sphcore.config.zones import zones_of
+from sphcore.config.resolution import smoothing_length
+from sphcore.config.zones import OpenBoundaries, open_boundaries_of
 
 
 def _schema():
@@ -215,12 +216,17 @@ class Scene:
     output: Output
     raw: dict = field(repr=False)
     steady: Steady | None = None
-    zones: list = field(default_factory=list)  # open-boundary zones (openbc.zones.Zone)
+    open_boundaries: OpenBoundaries | None = None
+
+    @property
+    def zones(self) -> list:
+        """The open-boundary zones (config.zones.Zone), none without open boundaries."""
+        return self.open_boundaries.zones if self.open_boundaries else []
 
     @property
     def h(self) -> float:
         """Smoothing length [m]: coefh sqrt(dim) dp."""
-        return self.coefh * math.sqrt(self.dim) * self.dp
+        return smoothing_length(self.coefh, self.dim, self.dp)
 
     @property
     def output_interval(self) -> float:
@@ -333,5 +339,5 @@ def _build(d: dict, src) -> Scene:
         output=Output(**d["output"]),
         raw=d,
         steady=Steady(**d["steady"]) if "steady" in d else None,
-        zones=zones_of(d, src),
+        open_boundaries=open_boundaries_of(d, src),
     )

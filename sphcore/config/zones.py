@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from sphcore.config.errors import SceneError
+from sphcore.config.resolution import smoothing_length
 
 AXES = "xyz"
 
@@ -28,7 +29,7 @@ PROFILE = {"uniform": 0, "parabolic": 1, "table": 2}
 DENSITY = {"fixed": 0, "hydrostatic": 1, "extrapolated": 2}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Zone:
     """One zone, resolved: where it is (axis, sign, plane [m], lateral lo/hi (3,) [m], depth W
     [m]), its buffer layers, and its velocity, density and surface settings (the scene's)."""
@@ -120,6 +121,18 @@ class Zone:
         return r is None or r[0] < 0.0
 
 
+@dataclass(frozen=True, kw_only=True)
+class OpenBoundaries:
+    """`open_boundaries`, resolved: the zones, how extrapolated values are taken (shepard |
+    first_order), the particle slots per zone (None: sized from the buffers, openbc/pool.py) and
+    the time added to the run's time in the zones' series [s]."""
+
+    zones: list[Zone]
+    extrapolation: str
+    capacity: int | None
+    time_origin: float
+
+
 def _series_of(s, key, src, what):
     """The series (time (K,), value (K,)) of a mapping {time, value} or {file}; `what` names the
     value column for errors."""
@@ -146,14 +159,14 @@ def _series_of(s, key, src, what):
     return t, v
 
 
-def zones_of(raw: dict, src) -> list[Zone]:
-    """The zones of a default-filled scene mapping (none without `open_boundaries`), with the
-    checks that need only the scene; each error names the key."""
+def open_boundaries_of(raw: dict, src) -> OpenBoundaries | None:
+    """The open boundaries of a default-filled scene mapping (None without `open_boundaries`),
+    with the checks that need only the scene; each error names the key."""
     ob = raw.get("open_boundaries")
     if not ob:
-        return []
+        return None
     dim, dp = raw["dim"], raw["dp"]
-    h = raw["sph"]["coefh"] * math.sqrt(dim) * dp
+    h = smoothing_length(raw["sph"]["coefh"], dim, dp)
     need = int(math.ceil(2.0 * h / dp - 1e-9))
     dom = raw["domain"]
     shape_mk = {s["mk"] for s in raw["geometry"]}
@@ -211,7 +224,24 @@ def zones_of(raw: dict, src) -> list[Zone]:
             raise SceneError(src, f"{key}.refill", "refill surface needs the zone's free surface (surface.mode)")
         entering = z["entering_fluid"]
         zone = Zone(
-            i, z["name"], z["mk"], key, axis, sign, plane, lo, hi, layers, depth, vel, den, surf, refill, entering, series, level_series
+            index=i,
+            name=z["name"],
+            mk=z["mk"],
+            key=key,
+            axis=axis,
+            sign=sign,
+            plane=plane,
+            lo=lo,
+            hi=hi,
+            layers=layers,
+            depth=depth,
+            velocity=vel,
+            density=den,
+            surface=surf,
+            refill=refill,
+            entering=entering,
+            series=series,
+            level_series=level_series,
         )
         r = zone.u_range()
         if zone.entering == "auto":
@@ -225,7 +255,9 @@ def zones_of(raw: dict, src) -> list[Zone]:
                 src, f"{key}.entering_fluid", f"{zone.entering!r} on a zone that fluid can leave through ({how}): use convert or auto"
             )
         out.append(zone)
-    return out
+    return OpenBoundaries(
+        zones=out, extrapolation=ob["extrapolation"], capacity=ob["capacity"], time_origin=float(ob["time_origin"] or 0.0)
+    )
 
 
 def _velocity_checks(vel, key, src, dim):
@@ -298,15 +330,15 @@ def buffer_points(zone: Zone, dp: float, dim: int, t: float = 0.0) -> np.ndarray
     return pts
 
 
-def monitor_names(specs, dim) -> dict:
-    """{name: (netCDF type, units)} of the open-boundary monitors of the zones' (default-filled)
-    scene mappings, open_boundaries.zones."""
+def monitor_names(zones, dim) -> dict:
+    """{name: (netCDF type, units)} of the open-boundary monitors of zones given as (name,
+    surface mode) pairs (a scene mapping's, before the zones are resolved, or the Zones')."""
     unit = "m^2/s" if dim == 2 else "m^3/s"
     out = {}
-    for z in specs:
-        out[f"inflow_{z['name']}"] = ("f8", unit)
-        out[f"outflow_{z['name']}"] = ("f8", unit)
-        if z["surface"]["mode"] != "none":
-            out[f"level_{z['name']}"] = ("f8", "m")
+    for name, surface in zones:
+        out[f"inflow_{name}"] = ("f8", unit)
+        out[f"outflow_{name}"] = ("f8", unit)
+        if surface != "none":
+            out[f"level_{name}"] = ("f8", "m")
     out.update(created=("i8", "1"), removed=("i8", "1"), buffer_count=("i8", "1"), fluid_volume=("f8", "m^2" if dim == 2 else "m^3"))
     return out

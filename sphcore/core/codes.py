@@ -1,5 +1,7 @@
 """Particle kinds and status codes shared by the core, the I/O and the analysis."""
 
+import numpy as np
+
 FLUID = 0
 FIXED = 1  # fixed boundary
 MOVING = 2  # moving boundary (prescribed motion)
@@ -16,3 +18,9 @@ STATUS_NAMES = {ACTIVE: "active", OUT_RHO: "density out of limits", OUT_POS: "le
 LEFT = 4  # left through an open boundary (the slot is free for the zone to reuse)
 FREE = 5  # a free slot, never used yet
 EXCLUDED = (OUT_RHO, OUT_POS, OUT_MOVE)
+
+
+def holds_particle(status):
+    """Per slot (an array of status codes), whether it holds a particle of the run: neither a free
+    slot of an open boundary (FREE) nor one whose particle left through it (LEFT)."""
+    return (np.asarray(status) != FREE) & (np.asarray(status) != LEFT)

@@ -49,29 +49,29 @@ class OpenBoundaries:
     def __init__(self, zones, model, state, t=0.0):
         sc, dim, dp = model.scene, model.dim, model.dp
         self.zones, self.model = zones, model
-        self.first_order = sc.raw["open_boundaries"]["extrapolation"] == "first_order"
-        self.t_origin = float(sc.raw["open_boundaries"]["time_origin"] or 0.0)
+        self.first_order = sc.open_boundaries.extrapolation == "first_order"
+        self.t_origin = sc.open_boundaries.time_origin
         self._check_speed(zones, model)
         nz = len(zones)
         f = lambda key, dtype=float: np.array([key(z) for z in zones], dtype)  # noqa: E731
         level = f(lambda z: math.nan if (v := z.initial_level(t + self.t_origin)) is None else v)
         self.za = ZoneArrays(
-            f(lambda z: z.axis, np.int64),
-            f(lambda z: z.sign),
-            f(lambda z: z.plane),
-            f(lambda z: z.depth),
-            np.array([z.lo for z in zones]),
-            np.array([z.hi for z in zones]),
-            f(lambda z: z.mk, np.int32),
-            f(lambda z: ENTERING[z.entering], np.int64),
-            f(lambda z: REFILL[z.refill], np.int64),
-            level,
-            f(lambda z: bool(z.surface["remove_above"]) and z.surface["mode"] != "none", np.bool_),
-            np.array([z.columns(dp, dim) for z in zones], np.int64).reshape(nz, 3),
-            dim - 1,
-            float(dp),
-            dim,
-            float(model.eos.rho0),
+            axis=f(lambda z: z.axis, np.int64),
+            sign=f(lambda z: z.sign),
+            plane=f(lambda z: z.plane),
+            depth=f(lambda z: z.depth),
+            lo=np.array([z.lo for z in zones]),
+            hi=np.array([z.hi for z in zones]),
+            mk=f(lambda z: z.mk, np.int32),
+            entering=f(lambda z: ENTERING[z.entering], np.int64),
+            refill=f(lambda z: REFILL[z.refill], np.int64),
+            level=level,
+            remove_above=f(lambda z: bool(z.surface["remove_above"]) and z.surface["mode"] != "none", np.bool_),
+            ncol=np.array([z.columns(dp, dim) for z in zones], np.int64).reshape(nz, 3),
+            up=dim - 1,
+            dp=float(dp),
+            dim=dim,
+            rho0=float(model.eos.rho0),
         )
         ntab = max([len(z.velocity.get("profile", {}).get("coords", [])) for z in zones] + [1])
         tab_x, tab_u = np.zeros((nz, ntab)), np.zeros((nz, ntab))

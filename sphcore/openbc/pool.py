@@ -66,10 +66,11 @@ class Pool:
     kept: np.ndarray  # (n,) bool: which of the given particles are kept (they come first, in order)
 
 
-def add_zones(zones, scene, pos, vel, kind, mk, capacity=None, t=0.0) -> Pool:
-    """Draw each zone's buffer particles for a start at scene time t [s], remove the fluid in a
-    zone or within 0.7 dp of a buffer particle, refuse walls within 0.5 dp of one, and append
-    every zone's slots."""
+def add_zones(scene, pos, vel, kind, mk, t=0.0) -> Pool:
+    """Draw each of the scene's zones' buffer particles for a start at scene time t [s], remove
+    the fluid in a zone or within 0.7 dp of a buffer particle, refuse walls within 0.5 dp of one,
+    and append every zone's slots (open_boundaries.capacity each, or sized from the buffers)."""
+    zones, capacity = scene.zones, scene.open_boundaries.capacity
     dp, dim = scene.dp, scene.dim
     bufs = [buffer_points(z, dp, dim, t) for z in zones]
     allb = np.concatenate(bufs) if bufs else np.zeros((0, 3))

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphcore.config.scene import Scene, SceneError
-from sphcore.core.codes import FLUID, FREE
+from sphcore.core.codes import FLUID, holds_particle
 from sphcore.core.integrators import Limits
 from sphcore.core.kernels import evaluate, make_kernel
 from sphcore.core.neighbours import Grid, make_grid
@@ -31,7 +31,7 @@ SURFACE_OFFSET = 0.5  # the free surface lies dp/2 above the top particle of a c
 TENSILE_Q_REF = 1.5  # the tensile correction's reference spacing is h / 1.5 (dp when h = 1.5 dp)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Model:
     scene: Scene
     dim: int
@@ -119,25 +119,25 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
     )
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
     return Model(
-        scene,
-        dim,
-        dp,
-        h,
-        c0,
-        hswl,
-        eos,
-        kernel,
-        visc,
-        ddt,
-        tensile,
-        grid,
-        limits,
-        scene.time.dt_min_coef * min(h / c0, dt_visc),
-        dt_visc,
-        scene.rho0 * dp**dim,
-        uses_mdbc(scene),
-        bool(scene.motion),
-        make_shifting(scene.shifting, h, dp, dim),
+        scene=scene,
+        dim=dim,
+        dp=dp,
+        h=h,
+        c0=c0,
+        hswl=hswl,
+        eos=eos,
+        kernel=kernel,
+        visc=visc,
+        ddt=ddt,
+        tensile=tensile,
+        grid=grid,
+        limits=limits,
+        dt_min=scene.time.dt_min_coef * min(h / c0, dt_visc),
+        dt_visc=dt_visc,
+        mass=scene.rho0 * dp**dim,
+        mdbc=uses_mdbc(scene),
+        moving=bool(scene.motion),
+        shifting=make_shifting(scene.shifting, h, dp, dim),
     )
 
 
@@ -187,9 +187,9 @@ def fresh_state(scene: Scene):
     parts = build_particles(scene)
     pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
     if scene.zones:
-        pool = add_zones(scene.zones, scene, pos, vel, kind, mk, scene.raw["open_boundaries"]["capacity"])
+        pool = add_zones(scene, pos, vel, kind, mk)
         pos, vel, kind, mk = pool.pos, pool.vel, pool.kind, pool.mk
-    placed = kind if pool is None else np.where(pool.status == FREE, -1, kind)  # free slots hold no fluid
+    placed = kind if pool is None else np.where(holds_particle(pool.status), kind, -1)  # free slots hold no fluid
     model = make_model(scene, pos[placed != -1], kind[placed != -1])
     rho = initial_density(model, pos, placed, scene.initial.density)
     flow = scene.initial.flow

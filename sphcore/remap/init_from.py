@@ -231,7 +231,7 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     parts, rho, extra = ic.parts, ic.rho, ic.fields or {}
     pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
     if scene.zones:  # redrawn at the new dp, up to their levels at the source's time; their values come with the first step
-        pool = add_zones(scene.zones, scene, pos, vel, kind, mk, scene.raw["open_boundaries"]["capacity"], ic.report["source_time"])
+        pool = add_zones(scene, pos, vel, kind, mk, ic.report["source_time"])
         pos, vel, kind, mk = pool.pos, pool.vel, pool.kind, pool.mk
         rho = np.concatenate([rho[pool.kept], np.full(len(pos) - pool.kept.sum(), scene.rho0)])
         pad = lambda v: np.concatenate([v[pool.kept], np.full((len(pos) - pool.kept.sum(),) + v.shape[1:], np.nan)])  # noqa: E731

@@ -17,7 +17,7 @@ from sphcore.core.sampling import ELEVATION_THRESHOLD, elevation_columns, shepar
 from sphcore.io.netcdf import StateFileError, read_snapshot
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Source:
     """The previous run's active fluid at one time, sorted by cell, with its cell list."""
 
@@ -95,25 +95,25 @@ def make_source(pos, vel, p, rho, mass, mk, dim, dp, h, kernel="wendland", time=
     order, cells = sort_by_cell(pos3, np.ones(n, bool), grid)
     rho, mass = np.asarray(rho, float)[order], np.asarray(mass, float)[order]
     src = Source(
-        path,
-        float(time),
-        dim,
-        float(dp),
-        float(h),
-        pos3[order],
-        vel3[order],
-        np.asarray(p, float)[order],
-        rho,
-        mass,
-        np.full(n, FLUID, np.int32),
-        np.asarray(mk, np.int32)[order],
-        make_kernel(kernel, h, dim),
-        grid,
-        cells,
-        float(np.sum(mass / rho)),
-        float(mass.sum()),
-        {},
-        order,
+        path=path,
+        time=float(time),
+        dim=dim,
+        dp=float(dp),
+        h=float(h),
+        pos=pos3[order],
+        vel=vel3[order],
+        p=np.asarray(p, float)[order],
+        rho=rho,
+        mass=mass,
+        kind=np.full(n, FLUID, np.int32),
+        mk=np.asarray(mk, np.int32)[order],
+        kernel=make_kernel(kernel, h, dim),
+        grid=grid,
+        cells=cells,
+        volume=float(np.sum(mass / rho)),
+        fluid_mass=float(mass.sum()),
+        fields={},
+        order=order,
     )
     return src
 

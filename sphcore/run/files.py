@@ -12,7 +12,7 @@ import numpy as np
 
 from sphcore import __version__
 from sphcore.config.scene import SceneError
-from sphcore.core.codes import FREE, LEFT
+from sphcore.core.codes import holds_particle
 from sphcore.core.state import State
 from sphcore.io.netcdf import Appender, read_snapshot
 from sphcore.io.vtk import Series
@@ -104,7 +104,7 @@ class RunFiles:
         more, shown = {}, slice(None)
         if self.zones:
             more = {"zone": st.by_id(st.aux["zone"]).astype(np.int8), "serial": st.by_id(st.aux["serial"])}
-            shown = (status != LEFT) & (status != FREE)  # ParaView shows the particles in the run
+            shown = holds_particle(status)  # ParaView shows the particles in the run
         self.state_nc.append(t, pos=pos, vel=vel, rho=rho, p=p, status=status.astype(np.int8), **more)
         self.monitors_nc.append(t, **monitors)
         if self.vtk is not None:

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from sphcore.config.checks import gauge_names
+from sphcore.config.checks import gauge_names, gauge_units
 from sphcore.config.zones import monitor_names
 from sphcore.core import sampling as gauge_ops
 from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID
@@ -76,7 +76,7 @@ def gauge_values(g, state, cells, model, walls=None) -> dict:
         p, v = gauge_ops.point_values(pt, st, cells, m.grid, m.kernel, g["kclimit"], g["of"] == "fluid")
         if g["type"] == "pressure":
             return {name: float(p[0])}
-        return {f"{name}_{'xyz'[d]}": float(v[0, d]) for d in range(dim)}
+        return dict(zip(gauge_names(g, dim), v[0, :dim].tolist()))
     if g["type"] == "elevation":
         z = gauge_ops.elevation_columns(
             [g["point"]], st, cells, m.grid, m.kernel, dim, m.scene.domain_min[dim - 1], m.scene.domain_max[dim - 1], 0.5 * m.dp
@@ -91,10 +91,11 @@ def monitor_series(model) -> dict:
     """{name: (dims, netCDF type, units)} of every monitor of the model's scene."""
     units = dict(BASE_UNITS, kinetic_energy="J" if model.dim == 3 else "J/m")
     series = {k: (("time",), "i8" if k in INTEGER else "f8", u) for k, u in units.items()}
-    unit = {"velocity": "m/s", "force": "N/m" if model.dim == 2 else "N", "pressure": "Pa", "elevation": "m", "front": "m"}
     for g in model.scene.gauges:
         for name in gauge_names(g, model.dim):
-            series[name] = (("time",), "f8", unit[g["type"]])
-    for name, (dtype, unit) in monitor_names(model.scene.raw["open_boundaries"]["zones"], model.dim).items() if model.scene.zones else ():
+            series[name] = (("time",), "f8", gauge_units(g["type"], model.dim))
+    for name, (dtype, unit) in (
+        monitor_names([(z.name, z.surface["mode"]) for z in model.scene.zones], model.dim).items() if model.scene.zones else ()
+    ):
         series[name] = (("time",), dtype, unit)
     return series

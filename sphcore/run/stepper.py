@@ -15,7 +15,7 @@ from collections import Counter
 
 import numpy as np
 
-from sphcore.core.codes import ACTIVE, FREE
+from sphcore.core.codes import ACTIVE, holds_particle
 from sphcore.core.integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
 from sphcore.core.neighbours import count_neighbours, sort_by_cell
 from sphcore.openbc.boundaries import OpenBoundaries
@@ -248,7 +248,7 @@ def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None
     mDBC normals that cannot run are refused (the report is written there): checked on the
     state, or, when walls_time finds walls that moved against others, on the scene at t = 0.
     Open boundaries start with the levels of t."""
-    placed = state.status != FREE  # free slots of open boundaries hold no particle
+    placed = holds_particle(state.status)
     model = make_model(scene, state.pos[placed], state.kind[placed], hswl)
     motions = make_motions(scene, state, walls_time)
     walls = make_walls(scene, model, state, reference=state.aux["pos_ref"] if motions else None)

@@ -105,3 +105,37 @@ def load_config(path) -> dict:
         e = errors[0]
         raise ValueError(f"{path}: {key_path(e.absolute_path) or '(top level)'}: {e.message}")
     return fill_defaults(config, schema)
+
+
+def resolve_studies(config: dict, root, source="config") -> dict:
+    """Each study of a validated configuration with the checks its schema cannot make (the scene
+    file exists, every fine dp and ladder level is finer than the one before, the spacings give
+    distinct path tags), and what the workflow derives from it: scene_path, scene_name, tags
+    (path tag -> dp) and variant_set (name -> overrides). Raises ValueError naming
+    `source: studies.NAME.KEY` and the fault; scene paths are relative to root."""
+    out = {}
+    for name, s in config["studies"].items():
+
+        def fail(key, what, name=name):
+            raise ValueError(f"{source}: studies.{name}.{key}: {what}")
+
+        scene = Path(s["scene"]) if Path(s["scene"]).is_absolute() else Path(root) / s["scene"]
+        if not scene.is_file():
+            fail("scene", f"no such scene file {scene}")
+        cdp = s["coarse"]["dp"]
+        for i, dp in enumerate(s["fine"]["dp"]):
+            if s["chain"] and s["refine"] and dp >= cdp:
+                fail(f"fine.dp[{i}]", f"{dp:g} is not finer than the coarse dp {cdp:g} (refine: true)")
+        prev = cdp
+        for i, dp in enumerate(s["ladder"]):
+            if dp >= prev:
+                fail(f"ladder[{i}]", f"{dp:g} is not finer than the level before it ({prev:g})")
+            prev = dp
+        every = [cdp, *s["fine"]["dp"], *s["ladder"]]
+        tags = {dp_tag(d): d for d in every}
+        if len(tags) != len(set(every)):
+            fail("fine.dp", "two spacings give the same path tag")
+        out[name] = dict(
+            s, scene_path=str(scene), scene_name=scene.stem, tags=tags, variant_set={v["name"]: v["set"] for v in s["variants"]}
+        )
+    return out

@@ -1,5 +1,5 @@
 """The workflow on a live SLURM cluster through snakemake-executor-plugin-slurm and our profile
-(workflow/profiles/slurm): every job goes through sbatch, the outputs equal a local run's, a
+(profiles/slurm): every job goes through sbatch, the outputs equal a local run's, a
 failing job is reported as failed and the study resumes after the fix.
 
 Needs a reachable cluster with an idle node (tests/cluster/start-slurm.sh makes one on a Debian
@@ -59,7 +59,7 @@ def snakemake(workdir, *args):
 
 
 def on_slurm(workdir, *args):
-    return snakemake(workdir, "--workflow-profile", str(ROOT / "workflow" / "profiles" / "slurm"), *SITE, *args)
+    return snakemake(workdir, "--workflow-profile", str(ROOT / "profiles" / "slurm"), *SITE, *args)
 
 
 def run_dir(workdir, stage):

@@ -27,6 +27,10 @@ rule time_steps:
         "../scripts/time_steps.py"
 
 
+localrules:
+    analyse,  # seconds of tables and pictures: never a cluster job
+
+
 rule analyse:
     input:
         unpack(timing_input),

@@ -21,6 +21,7 @@ from sphcore.study.layout import (
     config_schema_path,
     dp_tag,
     fill,
+    resolve_studies,
     source_of,
     study_jobs,
 )
@@ -30,31 +31,7 @@ validate(config, schema=config_schema_path())
 ROOT = Path(workflow.basedir)
 
 
-def _config_error(study, key, what):
-    raise ValueError(f"config: studies.{study}.{key}: {what}")
-
-
-STUDIES = {}
-for _name, _s in config["studies"].items():
-    _scene = Path(_s["scene"]) if Path(_s["scene"]).is_absolute() else ROOT / _s["scene"]
-    if not _scene.is_file():
-        _config_error(_name, "scene", f"no such scene file {_scene}")
-    _cdp = _s["coarse"]["dp"]
-    for _i, _dp in enumerate(_s["fine"]["dp"]):
-        if _s["chain"] and _s["refine"] and _dp >= _cdp:
-            _config_error(_name, f"fine.dp[{_i}]", f"{_dp:g} is not finer than the coarse dp {_cdp:g} (refine: true)")
-    _prev = _cdp
-    for _i, _dp in enumerate(_s["ladder"]):
-        if _dp >= _prev:
-            _config_error(_name, f"ladder[{_i}]", f"{_dp:g} is not finer than the level before it ({_prev:g})")
-        _prev = _dp
-    _all_dp = [_cdp, *_s["fine"]["dp"], *_s["ladder"]]
-    _tags = {dp_tag(d): d for d in _all_dp}
-    if len(_tags) != len(set(_all_dp)):
-        _config_error(_name, "fine.dp", "two spacings give the same path tag")
-    STUDIES[_name] = dict(
-        _s, scene_path=str(_scene), scene_name=_scene.stem, tags=_tags, variant_set={v["name"]: v["set"] for v in _s["variants"]}
-    )
+STUDIES = resolve_studies(config, ROOT)  # the checks a schema cannot make (sphcore analyse makes them too)
 
 
 def at_stage(template, stage):

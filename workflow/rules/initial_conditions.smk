@@ -26,6 +26,7 @@ rule initial_conditions:
     params:
         dp=dp_of,
         overrides=lambda w: ic_overrides(job_of(w)),
+        init_from=lambda w: STUDIES[w.study]["init_from"],
     message:
         "initial conditions ({wildcards.remap}) of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
     script:

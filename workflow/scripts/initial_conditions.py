@@ -1,17 +1,18 @@
-"""Snakemake adaptor: initial conditions at the fine dp from the last snapshot of the run before (coarse, or a ladder's level)."""
+"""Snakemake adaptor: initial conditions at the fine dp from the last snapshot of the run before
+(coarse, or a ladder's level), through the command line (`sphcore init-from`) with the study's
+init_from options."""
 
 import sys
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
-from sphcore.config.scene import load_scene  # noqa: E402
-from sphcore.core.jit import set_threads  # noqa: E402
-from sphcore.remap.init_from import remap, write_initial_state  # noqa: E402
-from sphcore.remap.source import read_source  # noqa: E402
+from sphcore.cli import main  # noqa: E402
 
 sm = snakemake  # noqa: F821
-set_threads(sm.threads)
-scene = load_scene(sm.input.scene, sm.params.overrides, sm.params.dp)
-ic = remap(read_source(sm.input.source), scene)
-write_initial_state(ic, scene, sm.output.state, picture=True)
-print(ic.report)
+opts = sm.params.init_from
+args = ["init-from", sm.input.source, "--scene", sm.input.scene, "--out", sm.output.state, "--dp", repr(sm.params.dp)]
+args += ["--threads", str(sm.threads), "--kc-limit", repr(opts["kc_limit"])]
+args += [a for o in sm.params.overrides for a in ("--set", o)]
+args += [a for mk in opts["mkfluid"] or () for a in ("--mkfluid", str(mk))]
+args += [a for name in opts["fields"] for a in ("--field", name)]
+sys.exit(main(args))

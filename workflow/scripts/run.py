@@ -1,21 +1,27 @@
-"""Snakemake adaptor: one sphcore run (coarse, direct, restart or a ladder's level) with the rule's threads."""
+"""Snakemake adaptor: one sphcore run (coarse, direct, restart or a ladder's level) with the rule's
+threads, through the command line (`sphcore run`), so that a study's run is a user's run."""
 
 import sys
 from pathlib import Path
 
 sys.stderr = sys.stdout = open(snakemake.log[0], "w")  # noqa: F821
 
-from sphcore.config.scene import load_scene  # noqa: E402
-from sphcore.core.jit import set_threads  # noqa: E402
-from sphcore.run.loop import Run  # noqa: E402
+from sphcore.cli import main  # noqa: E402
 from sphcore.study.layout import STARTS_FROM  # noqa: E402
 
 sm = snakemake  # noqa: F821
-set_threads(sm.threads)
-scene = load_scene(sm.input.scene, sm.params.overrides, sm.params.dp)
-out = Path(sm.output.state).parent
+args = [
+    "run",
+    sm.input.scene,
+    "--out",
+    str(Path(sm.output.state).parent),
+    "--dp",
+    repr(sm.params.dp),
+    "--threads",
+    str(sm.threads),
+    "--quiet",
+]
+args += [a for o in sm.params.overrides for a in ("--set", o)]
 if sm.wildcards.stage in STARTS_FROM:
-    run = Run.from_initial(scene, sm.input.initial, out)
-else:
-    run = Run(scene, out)
-print(run.run().text())
+    args += ["--initial", sm.input.initial]
+sys.exit(main(args))

@@ -107,6 +107,15 @@ properties:
               then: {required: [H]}
             - if: {properties: {kind: {const: sloshing}}}
               then: {required: [L, H]}
+        init_from:
+          description: "how each remap of the study (coarse to fine, ladder level to the next) is made: the options of sphcore init-from"
+          type: object
+          additionalProperties: false
+          default: {}
+          properties:
+            mkfluid: {description: "mk of the fluid whose surface is redrawn (null: all fluid)", type: [array, "null"], items: {type: integer, minimum: 0}, minItems: 1, default: null}
+            fields: {description: "more per-particle variables of the source to interpolate into the new state (p, vel and rho always are)", type: array, items: {type: string}, uniqueItems: true, default: []}
+            kc_limit: {description: "smallest kernel sum for Shepard values; below it hydrostatic pressure and zero velocity", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
         timing:
           description: "time one step of every variant at each fine dp in one process, alternated over rounds (results/STUDY/step_timing.tsv, sphcore.study.timing), so that options.tsv gets a stepping-time ratio that machine noise does not swamp: the per-step ratio times the runs' step-count ratio"
           type: object

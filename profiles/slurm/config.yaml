@@ -1,5 +1,5 @@
 # SLURM through snakemake-executor-plugin-slurm (pip install -e ".[cluster]"):
-#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/studies/<study>.yaml
+#   snakemake --workflow-profile profiles/slurm --configfile config/studies/<study>.yaml
 # Adapt the two site lines (slurm_partition, slurm_account) to your cluster; README "Running on
 # a SLURM cluster" explains every line.
 executor: slurm                          # every job becomes an sbatch job
