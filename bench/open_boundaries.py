@@ -4,7 +4,7 @@ Runs each scene with zones for `--steps` steps after a compiling step, `--repeat
 prints the median wall time per step, the open_boundaries timer's share of the step (its
 classify / create / remove pass and the buffer values), and the sort's share (the slot pool's
 inactive particles are sorted with the rest). A scene without zones pays nothing for them: the
-zone code is never called (tests/test_open_boundaries.py) and bench/same_bits.py shows the bits
+zone code is never called (tests/validation/test_open_boundaries.py) and bench/same_bits.py shows the bits
 unchanged.
 
     python bench/open_boundaries.py [--steps 1000] [--repeat 3]

@@ -27,9 +27,8 @@ def table(figures: dict) -> str:
     for name in sorted(figures):
         f = figures[name]
         unit = f" {f['unit']}" if f.get("unit") else ""
-        test = f["test"].split("::", 1)
-        where = f"`{Path(test[0]).name}::{test[1]}`" if len(test) == 2 else f"`{f['test']}`"
-        rows.append(f"| {f['what']} | {_number(f['value'])}{unit} | {_number(f['tol'])} | {f.get('gate') or '-'} | {where} |")
+        cells = [f["what"], f"{_number(f['value'])}{unit}", _number(f["tol"]), f.get("gate") or "-", f"`{f['test']}`"]
+        rows.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(rows)
 
 

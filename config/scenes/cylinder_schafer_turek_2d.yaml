@@ -3,7 +3,7 @@
 # nu = 1e-3 m^2/s: Re = 20, a steady flow. Reference: C_D = 2 F_x / (rho U^2 D) = 5.5795,
 # C_L = 0.010619, delta p = p(0.15, 0.2) - p(0.25, 0.2) = 0.11752 rho U^2 / (1 kg/m^3 x
 # (0.2 m/s)^2) (the benchmark has rho = 1; coefficients carry over with the fluid's density,
-# which the 200 Pa background holds 0.87% above rho0 = 1000: tests/test_schafer_turek.py).
+# which the 200 Pa background holds 0.87% above rho0 = 1000: tests/validation/test_schafer_turek.py).
 # D/dp = 20 at dp = 0.005. Walls and cylinder no-slip (mDBC slip 2); the plates run 0.1 m
 # beyond both openings, enough for the buffers and 2h at any dp up to 0.02.
 name: cylinder_schafer_turek_2d

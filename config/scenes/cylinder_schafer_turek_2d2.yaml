@@ -2,7 +2,7 @@
 # (cylinder_schafer_turek_2d.yaml) with Um = 1.5 m/s (mean U = 1 m/s): Re = U D / nu = 100, a wake
 # that sheds. Reference (their Table 4): St = D f / U = 0.295..0.305, C_D max 3.22..3.24, C_L max
 # 0.99..1.01. The open-boundary wake of issue 14: does shifting keep the flow free of voids and
-# let it shed? Measured at D/dp = 10 over 6 s (tests/test_shifting.py, slow; README, section
+# let it shed? Measured at D/dp = 10 over 6 s (tests/validation/test_shifting.py, slow; README, section
 # Particle shifting): with Fickian shifting the wake sheds at St 0.317 (2..6 s) and the kernel sum stays
 # above 0.86 of the median after 20 D/U (closest pair 0.35 dp); without, St 0.294, 0.84, 0.19 dp.
 # Both under-predict the mean C_D (2.2-2.4 against about 3.2): D/dp = 10 puts one particle across

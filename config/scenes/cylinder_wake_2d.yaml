@@ -5,7 +5,7 @@
 # the mean density drift (+4.8% by 5 s), the pressure level climbs with it, the flow slows
 # (Re 100 -> 62) and the wake does not shed. A background pressure of 3000 Pa (above the wake's
 # suction) keeps the fluid out of tension: without it particles pair behind the cylinder and
-# break through the plates. Measured at D/dp = 10 over the full 50 D/U (tests/test_shifting.py,
+# break through the plates. Measured at D/dp = 10 over the full 50 D/U (tests/validation/test_shifting.py,
 # README section Particle shifting).
 name: cylinder_wake_2d
 description: periodic channel past a no-slip cylinder at Re ~ 100 (mDBC slip 2), Fickian shifting with the fluid volume held

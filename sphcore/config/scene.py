@@ -143,9 +143,12 @@ class Checkpoint:
 
 @dataclass(frozen=True)
 class Output:
-    """`output`: what a run writes besides state.nc and monitors.nc."""
+    """`output`: the VTK series beside state.nc and monitors.nc, and how state.nc stores its
+    snapshots (float64 or float32, zlib-compressed or not)."""
 
     vtk: bool
+    precision: str = "float64"
+    compress: bool = False
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,16 @@ STATUS_NAMES = {ACTIVE: "active", OUT_RHO: "density out of limits", OUT_POS: "le
 LEFT = 4  # left through an open boundary (the slot is free for the zone to reuse)
 FREE = 5  # a free slot, never used yet
 EXCLUDED = (OUT_RHO, OUT_POS, OUT_MOVE)
+# CF flag meanings (one word each) of every status and kind code, for the outputs
+STATUS_FLAGS = {
+    ACTIVE: "active",
+    OUT_RHO: "density_out_of_limits",
+    OUT_POS: "left_the_domain",
+    OUT_MOVE: "moved_over_0p9_cell_in_one_step",
+    LEFT: "left_through_an_open_boundary",
+    FREE: "free_slot",
+}
+KIND_FLAGS = {FLUID: "fluid", FIXED: "fixed_boundary", MOVING: "moving_boundary"}
 
 
 def holds_particle(status):

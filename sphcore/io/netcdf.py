@@ -15,10 +15,12 @@ from sphcore.io import finish, part_name
 class Appender:
     """A netCDF file with static variables and variables over the unlimited `time` dim.
 
-    dims: {name: size} for the fixed dims; static: {name: (dims, array, units)};
-    series: {name: (dims, dtype, units)} with dims starting at 'time'."""
+    dims: {name: size} for the fixed dims; static: {name: (dims, array, attrs)};
+    series: {name: (dims, dtype, attrs)} with dims starting at 'time'. attrs are the variable's
+    attributes (long_name, units, flag_values, ...; a None value is left out). compress:
+    zlib-compress the series."""
 
-    def __init__(self, path, dims, static, series, attrs, resume_records=None):
+    def __init__(self, path, dims, static, series, attrs, resume_records=None, compress=False):
         self.path = Path(path)
         self.part = part_name(self.path)
         self.series = series
@@ -33,18 +35,16 @@ class Appender:
         for name, size in dims.items():
             ds.createDimension(name, size)
         t = ds.createVariable("time", "f8", ("time",))
-        t.units = "s"
-        t.long_name = "simulated time"
-        for name, (vdims, data, units) in static.items():
+        # simulated time, not calendar time: CF's "s since <epoch>" would make readers decode it as dates
+        t.setncatts({"long_name": "simulated time", "units": "s"})
+        for name, (vdims, data, vattrs) in static.items():
             v = ds.createVariable(name, np.asarray(data).dtype, vdims)
             v[:] = data
-            if units:
-                v.units = units
-        for name, (vdims, dtype, units) in series.items():
-            fill = np.nan if np.dtype(dtype).kind == "f" else None
-            v = ds.createVariable(name, dtype, vdims, zlib=False, fill_value=fill)
-            if units:
-                v.units = units
+            v.setncatts({k: x for k, x in vattrs.items() if x is not None})
+        for name, (vdims, dtype, vattrs) in series.items():
+            fill = np.dtype(dtype).type(np.nan) if np.dtype(dtype).kind == "f" else None
+            v = ds.createVariable(name, dtype, vdims, zlib=compress, fill_value=fill)
+            v.setncatts({k: x for k, x in vattrs.items() if x is not None})
         self.set_attrs(attrs)
         self.n = 0
 
@@ -80,6 +80,11 @@ class Appender:
         self.ds.close()
         if complete:
             finish(self.path)
+
+
+def flags(meanings: dict, dtype) -> dict:
+    """CF flag attributes of a code variable: flag_values and flag_meanings from {code: word}."""
+    return {"flag_values": np.array(list(meanings), dtype), "flag_meanings": " ".join(meanings.values())}
 
 
 class StateFileError(ValueError):

@@ -246,7 +246,14 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     stepper = make_stepper(scene, state, ic.hswl, t=t, walls_time=t if scene.motion else None, check_dir=out_path.parent / "normals")
     stepper.sync()
     model = stepper.model
-    fields = {name: (("particle",) + (("dim",) if v.ndim == 2 else ()), v, units) for name, (v, units) in extra.items()}
+    fields = {
+        name: (
+            ("particle",) + (("component",) if v.ndim == 2 else ()),
+            v,
+            {"units": units or None, "long_name": f"{name}, interpolated from the source"},
+        )
+        for name, (v, units) in extra.items()
+    }
     files = RunFiles(out_path.parent, model, state, file_attrs(model, state, prov), state_name=out_path.name, extra_static=fields)
     mon = measure(state, stepper.cells, model, stepper.dt, stepper.step)
     if stepper.open is not None:

@@ -6,31 +6,39 @@ run and, for a one-snapshot initial condition, by `sphcore init-from` directly.
 """
 
 import math
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 
 from sphcore import __version__
 from sphcore.config.scene import SceneError
-from sphcore.core.codes import holds_particle
+from sphcore.core.codes import KIND_FLAGS, STATUS_FLAGS, holds_particle
 from sphcore.core.state import State
-from sphcore.io.netcdf import Appender, read_snapshot
+from sphcore.io.netcdf import Appender, flags, read_snapshot
 from sphcore.io.vtk import Series
 from sphcore.run.monitors import monitor_series
 from sphcore.walls.conditions import describe
 
+VECTOR = ("time", "particle", "component")
 SERIES = {
-    "pos": (("time", "particle", "dim"), "f8", "m"),
-    "vel": (("time", "particle", "dim"), "f8", "m/s"),
-    "rho": (("time", "particle"), "f8", "kg/m^3"),
-    "p": (("time", "particle"), "f8", "Pa"),
-    "status": (("time", "particle"), "i1", ""),
+    "pos": (VECTOR, "f8", {"long_name": "particle position", "units": "m"}),
+    "vel": (VECTOR, "f8", {"long_name": "particle velocity", "units": "m/s"}),
+    "rho": (("time", "particle"), "f8", {"long_name": "particle density", "units": "kg/m^3"}),
+    "p": (("time", "particle"), "f8", {"long_name": "particle pressure", "units": "Pa"}),
+    "status": (("time", "particle"), "i1", {"long_name": "particle status", **flags(STATUS_FLAGS, np.int8)}),
 }
 # with open boundaries: each particle's zone (-1: none) and the serial of the slot's occupant
 ZONE_SERIES = {
-    "zone": (("time", "particle"), "i1", ""),
-    "serial": (("time", "particle"), "i8", ""),
+    "zone": (("time", "particle"), "i1", {"long_name": "open-boundary zone of the particle (-1: none)", "units": "1"}),
+    "serial": (("time", "particle"), "i8", {"long_name": "serial number of the slot's occupant", "units": "1"}),
 }
+FLOATS = ("pos", "vel", "rho", "p")  # stored in output.precision
+
+
+def component_coordinate(dim: int) -> tuple:
+    """The labelled vector axis of state.nc: component = 0, 1(, 2) meaning x, y(, z)."""
+    return ("component",), np.arange(dim, dtype=np.int8), {"long_name": "vector component", **flags(dict(enumerate("xyz"[:dim])), np.int8)}
 
 
 def file_attrs(model, state, provenance: dict) -> dict:
@@ -40,6 +48,8 @@ def file_attrs(model, state, provenance: dict) -> dict:
     return {
         "title": f"sphcore run of scene {m.scene.name}",
         "Conventions": "CF-1.10",
+        "history": f"{datetime.now(UTC).isoformat(timespec='seconds')}: sphcore {__version__}, scene {m.scene.source}",
+        "source": f"sphcore {__version__} (weakly-compressible SPH)",
         "scene_name": m.scene.name,
         "scene": m.scene.yaml(),
         "dim": m.dim,
@@ -67,20 +77,38 @@ class RunFiles:
     def __init__(self, out, model, state, attrs, state_name="state.nc", records=None, extra_static=None):
         st, dim, n = state, model.dim, len(state)
         out = Path(out)
+        mass_units = "kg" if dim == 3 else "kg/m"
         static = {
-            "kind": (("particle",), st.by_id(st.kind), ""),
-            "mk": (("particle",), st.by_id(st.mk), ""),
-            "idp": (("particle",), np.arange(n, dtype=np.int64), ""),
-            "mass": (("particle",), st.by_id(st.mass), "kg"),
-            "normal": (("particle", "dim"), st.by_id(st.aux["normal"])[:, :dim] if model.mdbc else np.zeros((n, dim)), "1"),
-            "normal_dist": (("particle",), st.by_id(st.aux["normal_dist"]) if model.mdbc else np.zeros(n), "m"),
+            "component": component_coordinate(dim),
+            "kind": (("particle",), st.by_id(st.kind), {"long_name": "particle kind", **flags(KIND_FLAGS, np.int32)}),
+            "mk": (("particle",), st.by_id(st.mk), {"long_name": "mk of the particle's shape", "units": "1"}),
+            "idp": (("particle",), np.arange(n, dtype=np.int64), {"long_name": "particle identity", "units": "1"}),
+            "mass": (("particle",), st.by_id(st.mass), {"long_name": "particle mass", "units": mass_units}),
+            "normal": (
+                ("particle", "component"),
+                st.by_id(st.aux["normal"])[:, :dim] if model.mdbc else np.zeros((n, dim)),
+                {"long_name": "mDBC wall normal (zero away from mDBC walls)", "units": "1"},
+            ),
+            "normal_dist": (
+                ("particle",),
+                st.by_id(st.aux["normal_dist"]) if model.mdbc else np.zeros(n),
+                {"long_name": "mDBC wall particle's distance to the interface", "units": "m"},
+            ),
             **(extra_static or {}),
         }
         self.dim = dim
         self.zones = bool(model.scene.zones)
-        series = {**SERIES, **ZONE_SERIES} if self.zones else SERIES
+        series = {**SERIES, **ZONE_SERIES} if self.zones else dict(SERIES)
+        out_type = model.scene.output.precision
+        series.update({k: (series[k][0], "f4" if out_type == "float32" else "f8", series[k][2]) for k in FLOATS})
         self.state_nc = Appender(
-            out / state_name, {"particle": n, "dim": dim}, static, series, attrs, resume_records=records and records[0]
+            out / state_name,
+            {"particle": n, "component": dim},
+            static,
+            series,
+            attrs,
+            resume_records=records and records[0],
+            compress=model.scene.output.compress,
         )
         self.monitors_nc = Appender(out / "monitors.nc", {}, {}, monitor_series(model), attrs, resume_records=records and records[1])
         self.vtk = None

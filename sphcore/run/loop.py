@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import platform
+import re
 import time as wallclock
 from collections import Counter
 from dataclasses import dataclass
@@ -78,7 +79,7 @@ class Summary:
             "dt_min_hits": self.dt_min_hits,
             **{k: int(v) for k, v in (self.work or {}).items()},
             **{f"timer_{k}_s": v for k, v in self.timers.items()},
-            **{f"excluded_{k.replace(' ', '_')}": v for k, v in self.excluded.items()},
+            **{f"excluded_{re.sub('[^a-z0-9]+', '_', k)}": v for k, v in self.excluded.items()},
         }
 
 

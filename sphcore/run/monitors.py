@@ -12,15 +12,15 @@ from sphcore.core import sampling as gauge_ops
 from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID
 from sphcore.run.force_gauge import force_by_fluid
 
-# the monitors every run has, with their units (kinetic energy per metre in 2D) and integer ones
-BASE_UNITS = {
-    "kinetic_energy": None,
-    "max_speed": "m/s",
-    "mean_density": "kg/m^3",
-    "fluid_count": "1",
-    "excluded_count": "1",
-    "dt": "s",
-    "step": "1",
+# the monitors every run has: (units, long name) (kinetic energy per metre in 2D), and the integer ones
+BASE = {
+    "kinetic_energy": (None, "kinetic energy of the fluid outside open-boundary zones"),
+    "max_speed": ("m/s", "largest fluid speed"),
+    "mean_density": ("kg/m^3", "mean fluid density"),
+    "fluid_count": ("1", "active fluid particles outside open-boundary zones"),
+    "excluded_count": ("1", "excluded particles"),
+    "dt": ("s", "time step"),
+    "step": ("1", "steps since the start"),
 }
 INTEGER = ("fluid_count", "excluded_count", "step")
 
@@ -88,14 +88,19 @@ def gauge_values(g, state, cells, model, walls=None) -> dict:
 
 
 def monitor_series(model) -> dict:
-    """{name: (dims, netCDF type, units)} of every monitor of the model's scene."""
-    units = dict(BASE_UNITS, kinetic_energy="J" if model.dim == 3 else "J/m")
-    series = {k: (("time",), "i8" if k in INTEGER else "f8", u) for k, u in units.items()}
+    """{name: (dims, netCDF type, attributes)} of every monitor of the model's scene."""
+    dim = model.dim
+    series = {}
+    for k, (unit, long_name) in BASE.items():
+        unit = unit or ("J" if dim == 3 else "J/m")
+        series[k] = (("time",), "i8" if k in INTEGER else "f8", {"units": unit, "long_name": long_name})
     for g in model.scene.gauges:
-        for name in gauge_names(g, model.dim):
-            series[name] = (("time",), "f8", gauge_units(g["type"], model.dim))
-    for name, (dtype, unit) in (
-        monitor_names([(z.name, z.surface["mode"]) for z in model.scene.zones], model.dim).items() if model.scene.zones else ()
-    ):
-        series[name] = (("time",), dtype, unit)
+        for name in gauge_names(g, dim):
+            relative, _, axis = name[len(g["name"]) + 1 :].rpartition("_")  # "", "x" or "relative_x"
+            what = f"{g['type']} gauge {g['name']}" + (", relative to the reference pressure" if relative else "")
+            what += f", {axis} component" if axis else ""
+            series[name] = (("time",), "f8", {"units": gauge_units(g["type"], dim), "long_name": what})
+    zones = [(z.name, z.surface["mode"]) for z in model.scene.zones]
+    for name, (dtype, unit) in monitor_names(zones, dim).items() if zones else ():
+        series[name] = (("time",), dtype, {"units": unit, "long_name": f"open boundaries: {name.replace('_', ' ')}"})
     return series

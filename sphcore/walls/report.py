@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from sphcore.core.codes import FLUID
+from sphcore.core.neighbours import nearest_to
 from sphcore.io.vtk import write_particles
 from sphcore.walls import conditions
 from sphcore.walls.normals import NormalCheck, check_normals, compute_normals
@@ -57,14 +58,18 @@ def write_normals_files(directory, scene, pos, kind, mk, normal, dist, mode, chk
 
 
 COLOURS = {0: "#636363", 1: "#31a354", 2: "#3182bd", 3: "#e6550d", 11: "#756bb1"}  # per condition (mode)
+BUFFER_COLOUR = "#e7298a"  # open-boundary buffers: apart from every condition's colour
+ZOOM_DP = 30  # the 2D zoom spans this many dp across
 
 
 def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem, zone=None):
-    """Off-screen pyvista picture of the set-up. 2D: seen along z. 3D: only the first wall layer
-    (the particles whose normal ends within dp on the interface: the ones a user must check, not
-    the outer layers that hide everything else), each
-    condition in its colour, the fluid translucent so obstacles in it show, the camera on the
-    tank's open side; with several mDBC mk, one more view per mk, zoomed on it."""
+    """Off-screen pyvista picture of the set-up. 2D: seen along z, framed to the particles, and
+    below it a zoom ZOOM_DP dp wide where the normals show at their true length (on the first
+    problem, else on the mDBC wall nearest the middle). 3D: only the first wall layer (the
+    particles whose normal ends within dp on the interface: the ones a user must check, not the
+    outer layers that hide everything else), each condition in its colour, the fluid
+    translucent so obstacles in it show, the camera on the tank's open side; with several mDBC
+    mk, one more view per mk, zoomed on it."""
     import pyvista as pv
     import vtk
 
@@ -72,12 +77,13 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem, zon
     zone = np.full(len(pos), -1) if zone is None else zone
     fl = (kind == FLUID) & (zone < 0)
     show = kind != FLUID
+    if scene.dim == 2:
+        return _picture_2d(path, pv, scene, pos, fl, show, normal, dist, mode, problem, zone)
+    show &= (dist > 0) & (dist < scene.dp)
     views = [None]
-    if scene.dim == 3:
-        show &= (dist > 0) & (dist < scene.dp)
-        mdbc_mk = sorted(set(mk[show & (mode > 0)].tolist()))
-        if len(mdbc_mk) > 1:
-            views += mdbc_mk
+    mdbc_mk = sorted(set(mk[show & (mode > 0)].tolist()))
+    if len(mdbc_mk) > 1:
+        views += mdbc_mk
     pl = pv.Plotter(off_screen=True, window_size=(1400 * len(views) if len(views) < 3 else 2400, 1000), shape=(1, len(views)))
     for k, focus in enumerate(views):
         pl.subplot(0, k)
@@ -97,15 +103,62 @@ def normals_picture(path, scene, pos, kind, mk, normal, dist, mode, problem, zon
             else f"mk {focus}: {conditions.MODE_NAMES[int(mode[mk == focus].max())]}"
         )
         pl.add_text(title, font_size=10, color="black")
-        if scene.dim == 2:
-            pl.view_xy()
-        else:
-            _camera_from_open_side(pl, pos, fl, show)
+        _camera_from_open_side(pl, pos, fl, show)
     pl.screenshot(str(path))
     pl.close()
 
 
-def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem):
+def _picture_2d(path, pv, scene, pos, fl, show, normal, dist, mode, problem, zone):
+    """The 2D picture: the whole set-up framed to its particles, and a zoom where the normals
+    can be read."""
+    lo, hi = pos[:, :2].min(0), pos[:, :2].max(0)
+    ext = np.maximum(hi - lo, scene.dp)
+    width = 2400
+    top = int(np.clip(width * ext[1] / ext[0], 350, 1400))  # the whole view keeps the set-up's aspect
+    pl = pv.Plotter(off_screen=True, window_size=(width, top + 900), shape=(2, 1), row_weights=[top, 900])
+    mdbc = show & (mode > 0)
+    bad = show & (problem > 0)
+    # the zoom: on the first problem, else where the normals are most oblique (a corner, a slope:
+    # where a wrong normal would hide), the nearest such place to the middle
+    wet = show & (nearest_to(pos, pos[fl], 2.0 * scene.h) < 2.0 * scene.h)  # walls the fluid sees
+    candidates = np.flatnonzero(bad if bad.any() else (mdbc & wet if (mdbc & wet).any() else show))
+    oblique = np.round(np.abs(normal[candidates, :2]).min(1), 1)
+    middle = np.linalg.norm(pos[candidates, :2] - 0.5 * (lo + hi), axis=1)
+    centre = pos[candidates[np.lexsort((middle, -oblique))[0]], :2]
+    half = 0.5 * ZOOM_DP * scene.dp
+    box_lo, box_hi = centre - np.array([half, 0.45 * half]), centre + np.array([half, 0.45 * half])
+    near = np.all((pos[:, :2] >= box_lo - 2 * scene.dp) & (pos[:, :2] <= box_hi + 2 * scene.dp), axis=1)
+    arrows_visible = ext.max() / scene.dp < 150  # at the whole view's scale a normal (dp/2 long) is a speck beyond that
+    for row, (sel, title) in enumerate(
+        (
+            (np.ones(len(pos), bool), f"{scene.name}: boundary conditions and normals (dp = {scene.dp:g} m)"),
+            (near, f"zoom, {ZOOM_DP} dp across at ({centre[0]:.4g}, {centre[1]:.4g}) m: normals at their length, to the interface"),
+        )
+    ):
+        pl.subplot(row, 0)
+        pl.set_background("white")
+        _draw(pl, pv, scene, pos, fl & sel, show & sel, normal, dist, mode, problem, arrows=row == 1 or arrows_visible)
+        if (zone[sel] >= 0).any():
+            _draw_zones(pl, pv, scene, pos, np.where(sel, zone, -1))
+        if row == 1:  # the zoom has room for it
+            pl.add_legend(bcolor="white", size=(0.16, 0.2), loc="upper right")
+        else:
+            outline = pv.Box(bounds=(box_lo[0], box_hi[0], box_lo[1], box_hi[1], 0.0, 0.0)).extract_feature_edges()
+            pl.add_mesh(outline, color="black", line_width=2)
+        pl.add_text(title, font_size=10, color="black")
+        pl.view_xy()
+        if row == 1:
+            pl.camera.focal_point = (*centre, 0.0)
+            pl.camera.position = (*centre, 10.0 * half)
+            pl.camera.parallel_projection = True
+            pl.camera.parallel_scale = 0.45 * half
+        else:
+            pl.camera.tight(padding=0.03, adjust_render_window=False)
+    pl.screenshot(str(path))
+    pl.close()
+
+
+def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem, arrows=True):
     """Fluid (translucent in 3D), wall particles by condition, problems in red, normals as arrows."""
     if fl.any():
         pl.add_mesh(
@@ -126,17 +179,17 @@ def _draw(pl, pv, scene, pos, fl, show, normal, dist, mode, problem):
     if bad.any():
         pl.add_mesh(pv.PolyData(pos[bad]), color="red", point_size=14, render_points_as_spheres=True, label="problem")
     has = show & (dist > 0)
-    if has.any():
-        arrows = pv.PolyData(pos[has])
-        arrows["vec"] = normal[has] * dist[has, None]
-        glyphs = arrows.glyph(orient="vec", scale="vec", factor=1.0, geom=pv.Arrow(shaft_radius=0.04, tip_radius=0.1))
+    if arrows and has.any():
+        vec = pv.PolyData(pos[has])
+        vec["vec"] = normal[has] * dist[has, None]
+        glyphs = vec.glyph(orient="vec", scale="vec", factor=1.0, geom=pv.Arrow(shaft_radius=0.04, tip_radius=0.1))
         pl.add_mesh(glyphs, color="black")
 
 
 def _draw_zones(pl, pv, scene, pos, zone):
     """Buffer particles of open boundaries, and per zone an arrow from the middle of its opening
     along its inward normal, W long."""
-    pl.add_mesh(pv.PolyData(pos[zone >= 0]), color="#fd8d3c", point_size=6, render_points_as_spheres=True, label="open-boundary buffer")
+    pl.add_mesh(pv.PolyData(pos[zone >= 0]), color=BUFFER_COLOUR, point_size=6, render_points_as_spheres=True, label="open-boundary buffer")
     for z in scene.zones:
         centre = 0.5 * (z.lo + z.hi)
         centre[z.axis] = z.plane

@@ -449,3 +449,5 @@ properties:
     default: {}
     properties:
       vtk: {description: "write a VTK time series (.pvd + one .vtp per snapshot)", type: boolean, default: true}
+      precision: {description: "floating-point type of the snapshots' pos, vel, rho and p in state.nc: float64 (exact) or float32 (half the size, for large 3D runs; the checkpoint keeps the exact state for --resume)", enum: [float64, float32], default: float64}
+      compress: {description: "zlib-compress the snapshots in state.nc (smaller, slower to write)", type: boolean, default: false}

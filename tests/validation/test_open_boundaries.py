@@ -17,7 +17,7 @@ from sphcore.prepare.model import fresh_state
 from sphcore.run.loop import Run
 from sphcore.run.stepper import make_stepper
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 U = 0.5  # plug speed of the bookkeeping channel [m/s]
 
@@ -338,7 +338,7 @@ for _z in ABSORBING_POOL["open_boundaries"]["zones"]:
 
 @pytest.mark.parametrize("base", [PLUG, POOL, ABSORBING_POOL], ids=["plug", "calculated-level", "absorbing-level-advanced-refill"])
 def test_resume_is_bit_identical_with_zones(tmp_path, base):
-    from .test_resume import same, sphcore
+    from ..integration.test_resume import same, sphcore
 
     path = tmp_path / "plug.yaml"
     path.write_text(yaml.safe_dump(base))
@@ -572,7 +572,7 @@ def poiseuille_figures(state, t_from, H=0.1, U=0.1):
 
 @pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
 def test_poiseuille_through_open_ends(tmp_path):
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=3.0"])
     err, grad, _, _ = poiseuille_figures(st, 2.0)
@@ -612,7 +612,7 @@ def periodic_twin(coefh=None):
 
 @pytest.mark.slow
 def test_poiseuille_open_over_a_flow_through(tmp_path, figures):
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=10.0", "steady.min_time=10.0"])
     err, grad, _, _ = poiseuille_figures(st, 2.0)
@@ -636,7 +636,7 @@ def test_poiseuille_open_over_a_flow_through(tmp_path, figures):
 def test_poiseuille_open_matches_the_periodic_body_force_run(tmp_path, figures):
     import xarray as xr
 
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     # both at coefh = 1.2 (h = 1.7 dp): at the scene's 0.866 (h = 1.22 dp) the periodic run's rows
     # pair up (spacings 1.12 and 0.89 dp, the first row 0.40 dp from the wall) and it runs 4%
@@ -672,7 +672,7 @@ def test_poiseuille_open_matches_the_periodic_body_force_run(tmp_path, figures):
 
 @pytest.mark.slow
 def test_a_plug_inlet_develops_into_the_parabola(tmp_path, figures):
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     plug_in = {"mode": "series", "series": {"time": [0.0, 1.0], "value": [0.0, 0.2 / 3.0]}}  # U_mean = 2/3 U
     _, st, _ = run_scene(tmp_path, "poiseuille_open_2d", ["time.tmax=4.0", f"open_boundaries.zones[0].velocity={plug_in}"])
@@ -697,7 +697,7 @@ def test_a_plug_inlet_develops_into_the_parabola(tmp_path, figures):
 def test_a_scene_without_zones_does_no_zone_work(tmp_path, monkeypatch):
     import sphcore.run.stepper as stepper
 
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     def forbidden(*a, **k):
         raise AssertionError("open-boundary work in a scene without zones")
@@ -773,7 +773,7 @@ def test_subcritical_flow_over_a_bump(shared_runs, figures):
 
 @pytest.mark.slow
 def test_open_channel_keeps_the_laminar_profile_and_its_depth(tmp_path, figures):
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     summary, st, mon = run_scene(tmp_path, "open_channel_2d", ["time.tmax=2.0", "steady.min_time=2.0"])
     dp, H = 0.08, 1.0
@@ -957,7 +957,7 @@ def test_plug_flow_through_zones_in_3d():
 
 @pytest.mark.slow  # 66 s
 def test_the_3d_reach_around_a_pier(tmp_path):
-    from .conftest import run_scene
+    from ..conftest import run_scene
 
     summary, _, mon = run_scene(tmp_path, "channel_obstacle_3d", ["time.tmax=0.3", "time.output_interval=0.05"])
     dp = 0.02
@@ -975,7 +975,7 @@ def test_the_3d_reach_around_a_pier(tmp_path):
 def test_normals_shows_the_zones(tmp_path):
     import pyvista as pv
 
-    from .test_resume import sphcore
+    from ..integration.test_resume import sphcore
 
     r = sphcore("normals", str(SCENES / "poiseuille_open_2d.yaml"), "--out", str(tmp_path), "--no-picture")
     assert r.returncode == 0, r.stderr

@@ -12,7 +12,7 @@ import xarray as xr
 from sphcore.config.scene import load_scene
 from sphcore.run.loop import Run
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 SHORT = ["time.tmax=0.02", "time.output_interval=0.005"]
 
@@ -46,9 +46,9 @@ def test_state_file(db_run):
     assert "particle-steps/s" in stdout and "excluded: none" in stdout
     ds = xr.open_dataset(out / "state.nc")
     n = ds.sizes["particle"]
-    assert ds.sizes["dim"] == 2 and ds.sizes["time"] == 5
-    assert ds.pos.dims == ("time", "particle", "dim") and ds.rho.dims == ("time", "particle")
-    assert ds.kind.dims == ("particle",) and ds.normal.dims == ("particle", "dim")
+    assert ds.sizes["component"] == 2 and ds.sizes["time"] == 5
+    assert ds.pos.dims == ("time", "particle", "component") and ds.rho.dims == ("time", "particle")
+    assert ds.kind.dims == ("particle",) and ds.normal.dims == ("particle", "component")
     assert ds.pos.attrs["units"] == "m" and ds.p.attrs["units"] == "Pa" and ds.time.attrs["units"] == "s"
     np.testing.assert_allclose(ds.time.values, [0, 0.005, 0.01, 0.015, 0.02], atol=2e-4)
     for k in (

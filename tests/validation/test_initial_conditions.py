@@ -16,7 +16,7 @@ from sphcore.remap.init_from import remap, write_initial_state
 from sphcore.remap.source import make_source, read_source, shepard
 from sphcore.run.loop import Run
 
-from .conftest import POISEUILLE, SCENES, run_scene
+from ..conftest import POISEUILLE, SCENES, run_scene
 
 G = 9.81
 

@@ -6,7 +6,7 @@ where it went."""
 import numpy as np
 import pytest
 
-from .conftest import run_scene
+from ..conftest import run_scene
 
 
 def check_contained(st, lo, hi, dim, dp, shift=None, open_top=False):
@@ -129,7 +129,7 @@ def test_pitching_tank_rotates_walls_and_normals(tmp_path):
     c, sn = np.cos(-theta)[:, None], np.sin(-theta)[:, None]
     x, y = st.pos.values[..., 0] - 0.5, st.pos.values[..., 1]
     body = st.copy()
-    body["pos"] = (("time", "particle", "dim"), np.stack([0.5 + c * x - sn * y, sn * x + c * y], axis=-1))
+    body["pos"] = (("time", "particle", "component"), np.stack([0.5 + c * x - sn * y, sn * x + c * y], axis=-1))
     check_contained(body, (0.0, 0.0), (1.0, 1.0), 2, dp)
     # the walls moved rigidly: in the body frame every wall particle is back at its start
     wall = st.kind.values != 0

@@ -2,7 +2,7 @@
 
 import pytest
 
-from .conftest import run_scene
+from ..conftest import run_scene
 
 
 @pytest.mark.parametrize("walls", [pytest.param("dbc", marks=pytest.mark.slow), "mdbc"])
@@ -29,7 +29,7 @@ def tank_after_steps(*sets):
     from sphcore.prepare.model import fresh_state
     from sphcore.run.stepper import make_stepper
 
-    from .conftest import SCENES
+    from ..conftest import SCENES
 
     sc = load_scene(SCENES / "hydrostatic_tank_2d.yaml", ["output.vtk=false", *sets], dp=0.05)
     st = fresh_state(sc)

@@ -10,7 +10,7 @@ import yaml
 from sphcore.config.scene import SceneError, apply_override, load_scene
 from sphcore.prepare.particles import build_particles
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 BASE = yaml.safe_load((SCENES / "dambreak_2d.yaml").read_text())
 

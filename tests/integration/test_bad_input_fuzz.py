@@ -4,7 +4,7 @@ malformed command lines for every subcommand. A scene either loads or is refused
 SceneError that names its file; a command line with a fault exits with status 2 and a last line
 that names the fault, prints no traceback and writes nothing.
 
-The default suite draws a few hundred examples; `pytest -m slow tests/test_bad_input_fuzz.py`
+The default suite draws a few hundred examples; `pytest -m slow tests/integration/test_bad_input_fuzz.py`
 draws ten times as many."""
 
 import copy
@@ -21,7 +21,7 @@ from sphcore.cli import main
 from sphcore.config.scene import SceneError, load_scene
 from sphcore.study.layout import load_config
 
-from .conftest import ROOT, SCENES
+from ..conftest import ROOT, SCENES
 
 # scenes that between them hold every section: open boundaries (series, calculated, absorbing
 # surfaces), gauges of each type, motion, mixed boundary conditions, shifting, an initial flow

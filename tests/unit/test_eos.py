@@ -8,7 +8,7 @@ from sphcore.physics.eos import density, make_tait, pressure
 from sphcore.prepare.model import initial_density, make_model
 from sphcore.prepare.particles import build_particles
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 
 def test_round_trip():

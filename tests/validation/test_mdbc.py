@@ -16,7 +16,7 @@ from sphcore.core.codes import FLUID
 from sphcore.run.loop import Run
 from sphcore.walls.ghosts import solve_small
 
-from .conftest import POISEUILLE, SCENES, reference, run_scene, still_tank
+from ..conftest import POISEUILLE, SCENES, reference, run_scene, still_tank
 
 G = 9.81
 MDBC = ["boundary.default.method=mdbc"]

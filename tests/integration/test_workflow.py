@@ -15,7 +15,7 @@ import yaml
 
 from sphcore.study.layout import STUDY_OUTPUTS
 
-from .conftest import ROOT
+from ..conftest import ROOT
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
 

@@ -86,7 +86,7 @@ def test_term_row_is_stable_and_antisymmetric(tmp_path, integ, wall, visc, ddt, 
     from sphcore.config.scene import load_scene
     from sphcore.run.loop import Run
 
-    from .conftest import SCENES
+    from ..conftest import SCENES
 
     # at dp 0.1 the walls' ceil(2h/dp) layers need a wider domain than the scene's
     sc = load_scene(

@@ -10,7 +10,7 @@ import pytest
 from sphcore.analysis import errors
 from sphcore.core.codes import FIXED, FLUID
 
-from .conftest import reference
+from ..conftest import reference
 
 
 @pytest.mark.parametrize("flow, table", [("poiseuille", "poiseuille_startup_series.csv"), ("couette", "couette_startup_series.csv")])
@@ -131,7 +131,11 @@ def test_sloshing_reference_of_a_synthetic_swing():
     status[t >= 4.0, 1] = ACTIVE + 1
     pos[t >= 4.0, 1, 0] = 7.0  # where an excluded particle is parked
     st = xr.Dataset(
-        {"pos": (("time", "particle", "dim"), pos), "status": (("time", "particle"), status), "kind": ("particle", [FLUID, FLUID, FIXED])},
+        {
+            "pos": (("time", "particle", "component"), pos),
+            "status": (("time", "particle"), status),
+            "kind": ("particle", [FLUID, FLUID, FIXED]),
+        },
         coords={"time": t},
     )
     out = MEASURES["sloshing"]({"L": 1.0, "H": 0.5}, st, None)

@@ -13,7 +13,7 @@ from sphcore.prepare.particles import build_particles
 from sphcore.run.loop import Run
 from sphcore.walls.normals import check_normals, compute_normals
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 DP = 0.05
 

@@ -9,7 +9,7 @@ from sphcore.physics.density_diffusion import Fourtakas, MolteniColagrossi
 from sphcore.physics.viscosity import Artificial, Laminar
 from sphcore.run.loop import Run
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 
 def model_of(*overrides):

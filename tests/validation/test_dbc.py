@@ -12,7 +12,7 @@ import pytest
 
 from sphcore.analysis.references import martin_moyce_error
 
-from .conftest import POISEUILLE, reference, run_scene, still_tank
+from ..conftest import POISEUILLE, reference, run_scene, still_tank
 
 G = 9.81
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 ARGS = ["--dp", "0.04", "--threads", "2", "--quiet", "--set", "time.output_interval=0.01"]
 

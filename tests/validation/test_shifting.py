@@ -18,7 +18,7 @@ from sphcore.physics.flows import decay_rate
 from sphcore.physics.forces import interact
 from sphcore.run.loop import Run
 
-from .conftest import SCENES, reference, run_scene, still_tank
+from ..conftest import SCENES, reference, run_scene, still_tank
 
 TG = ["output.vtk=false"]
 

@@ -5,7 +5,7 @@ import pytest
 
 from sphcore.cli import main
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 DB = str(SCENES / "dambreak_2d.yaml")
 

@@ -21,7 +21,7 @@ from sphcore.prepare.model import make_model
 from sphcore.prepare.particles import build_particles
 from sphcore.walls.model import Walls
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 DP = 0.1
 H = 1.2 * DP

@@ -17,7 +17,7 @@ from sphcore.analysis.lattice import convergence_table, lattice_poiseuille, row_
 from sphcore.core.codes import FLUID
 from sphcore.core.kernels import evaluate, make_kernel
 
-from .conftest import POISEUILLE
+from ..conftest import POISEUILLE
 
 
 def lattice_moments(coefh, eta2):
@@ -80,7 +80,7 @@ def test_poiseuille_run_matches_its_lattice_solution(shared_runs, walls, figures
     fig.check(
         f"lattice_{walls}_L40_run_minus_lattice",
         worst,
-        tol=1e-4,
+        tol=2e-5,
         unit="u_max",
         what=f"Poiseuille L/40 {walls}: largest |run - lattice solution| over the records",
         gate="< 1e-3 u_max",

@@ -12,7 +12,7 @@ import xarray as xr
 
 from sphcore.io import lock
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 DB = str(SCENES / "dambreak_2d.yaml")
 

@@ -9,7 +9,7 @@ import pytest
 
 from sphcore.analysis.errors import window_mean
 
-from .conftest import run_scene
+from ..conftest import run_scene
 
 U, D = 0.2, 0.1
 

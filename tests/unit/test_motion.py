@@ -45,7 +45,7 @@ def test_moving_walls_carry_their_normals(tmp_path):
     from sphcore.core.codes import MOVING
     from sphcore.run.loop import Run
 
-    from .conftest import SCENES
+    from ..conftest import SCENES
 
     sc = load_scene(
         SCENES / "sloshing_2d.yaml",

@@ -15,7 +15,7 @@ from sphcore.core.codes import FLUID, OUT_RHO
 from sphcore.core.integrators import Limits, symplectic_predict
 from sphcore.run.loop import Run
 
-from .conftest import SCENES
+from ..conftest import SCENES
 
 SHORT = ["output.vtk=false", "time.tmax=0.01", "time.output_interval=0.005"]
 
