@@ -107,7 +107,7 @@ def main():
                 print(f"not in {args.rev} (skipped): {', '.join(new_scenes)}")
             scenes = [s for s in scenes if s.stem not in new_scenes]
             for scene in scenes:
-                dp0 = float(yaml.safe_load(scene.read_text())["dp"])
+                dp0 = float(yaml.safe_load(scene.read_text(encoding="utf-8"))["dp"])
                 for dp in (args.dp_scale * dp0, dp0):  # the scene's own dp where the coarser one is refused
                     try:
                         for name, code in (("new", ROOT), ("old", old)):

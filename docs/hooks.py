@@ -31,12 +31,12 @@ def on_files(files, config):
     pages = {
         "reference/scene.md": keys.page("scene"),
         "reference/study.md": keys.page("study"),
-        "validation.md": _validation_index((ROOT / "validation" / "README.md").read_text()),
-        "performance.md": (ROOT / "bench" / "README.md").read_text(),
-        "config.md": (ROOT / "config" / "README.md").read_text(),
+        "validation.md": _validation_index((ROOT / "validation" / "README.md").read_text(encoding="utf-8")),
+        "performance.md": (ROOT / "bench" / "README.md").read_text(encoding="utf-8"),
+        "config.md": (ROOT / "config" / "README.md").read_text(encoding="utf-8"),
     }
     for case in sorted((ROOT / "validation").glob("*/README.md")):
-        pages[f"validation/{case.parent.name}.md"] = _case(case.read_text())
+        pages[f"validation/{case.parent.name}.md"] = _case(case.read_text(encoding="utf-8"))
     for uri, text in pages.items():
         files.append(File.generated(config, uri, content=text))
     return files

@@ -24,7 +24,7 @@ BEGIN, END = "<!-- keys -->", "<!-- /keys -->"
 
 def schema(name: str) -> dict:
     """The shipped schema `name` (scene or study)."""
-    return yaml.safe_load(resources.files("sphcore.config").joinpath(f"schemas/{name}.schema.yaml").read_text())
+    return yaml.safe_load(resources.files("sphcore.config").joinpath(f"schemas/{name}.schema.yaml").read_text(encoding="utf-8"))
 
 
 def _resolve(node: dict, root: dict) -> dict:
@@ -131,7 +131,7 @@ def page(name: str) -> str:
 
 def config_readme() -> str:
     """config/README.md with its key block rendered from the study schema."""
-    text = CONFIG_README.read_text()
+    text = CONFIG_README.read_text(encoding="utf-8")
     head, rest = text.split(BEGIN, 1)
     return f"{head}{BEGIN}\n{table('study')}\n{END}{rest.split(END, 1)[1]}"
 
@@ -141,10 +141,10 @@ def main(argv):
         print(table(argv[0]))
         return 0
     if argv == ["--write"]:
-        CONFIG_README.write_text(config_readme())
+        CONFIG_README.write_text(config_readme(), encoding="utf-8")
         return 0
     if argv == ["--check"]:
-        stale = config_readme() != CONFIG_README.read_text()
+        stale = config_readme() != CONFIG_README.read_text(encoding="utf-8")
         if stale:
             print("config/README.md: its key table differs from the study schema (run python docs/keys.py --write)")
         return int(stale)

@@ -28,7 +28,7 @@ class CaseFigures:
         if not self.path.parent.is_dir():
             raise FileNotFoundError(f"{self.path.parent} is missing: every validation case has its page there")
         self.update, self.changed = update, changed
-        self.data = changed.get(self.path) or (json.loads(self.path.read_text()) if self.path.is_file() else {})
+        self.data = changed.get(self.path) or (json.loads(self.path.read_text(encoding="utf-8")) if self.path.is_file() else {})
 
     def check(self, name: str, value: float, tol: float, what: str, unit: str = "", gate: str = "", test: str = ""):
         """Compare `value` with the recorded figure `name` (|value - recorded| <= tol, absolute,
@@ -66,7 +66,7 @@ def _figures_changed(request):
     changed = {}
     yield changed
     for path, data in changed.items():
-        path.write_text(json.dumps(dict(sorted(data.items())), indent=1) + "\n")
+        path.write_text(json.dumps(dict(sorted(data.items())), indent=1) + "\n", encoding="utf-8")
 
 
 @pytest.fixture

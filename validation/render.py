@@ -34,11 +34,11 @@ def table(figures: dict) -> str:
 
 def rendered(page: Path) -> str:
     """The page's text with its table made from its figures.json."""
-    text = page.read_text()
+    text = page.read_text(encoding="utf-8")
     if BEGIN not in text or END not in text:
         raise SystemExit(f"{page}: no {BEGIN} ... {END} block for the table")
     data = page.with_name("figures.json")
-    figures = json.loads(data.read_text()) if data.is_file() else {}
+    figures = json.loads(data.read_text(encoding="utf-8")) if data.is_file() else {}
     body = table(figures) if figures else "(no figures recorded yet: run the tests named above with --update-figures)"
     head, rest = text.split(BEGIN, 1)
     return f"{head}{BEGIN}\n{body}\n{END}{rest.split(END, 1)[1]}"
@@ -52,13 +52,13 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="only report stale pages")
     args = ap.parse_args(argv)
-    stale = [p for p in pages() if rendered(p) != p.read_text()]
+    stale = [p for p in pages() if rendered(p) != p.read_text(encoding="utf-8")]
     if args.check:
         for p in stale:
             print(f"{p.relative_to(HERE.parent)}: its table differs from figures.json (run python validation/render.py)")
         return 1 if stale else 0
     for p in stale:
-        p.write_text(rendered(p))
+        p.write_text(rendered(p), encoding="utf-8")
         print(f"rendered {p.relative_to(HERE.parent)}")
     return 0
 

@@ -20,7 +20,7 @@ def _table(name):
     path = resources.files("sphcore").joinpath(f"data/{name}")
     if not path.is_file():
         raise FileNotFoundError(f"reference table sphcore/data/{name} is missing (sources in sphcore/data/README.md)")
-    lines = [r for r in path.read_text().splitlines() if r.strip() and not r.startswith("#")]
+    lines = [r for r in path.read_text(encoding="utf-8").splitlines() if r.strip() and not r.startswith("#")]
     return lines[0].split(","), [r.split(",") for r in lines[1:]], np.genfromtxt(lines[1:], delimiter=",", ndmin=2)
 
 

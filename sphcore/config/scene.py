@@ -23,7 +23,7 @@ from sphcore.config.zones import OpenBoundaries, open_boundaries_of
 
 
 def _schema():
-    text = resources.files("sphcore.config").joinpath("schemas/scene.schema.yaml").read_text()
+    text = resources.files("sphcore.config").joinpath("schemas/scene.schema.yaml").read_text(encoding="utf-8")
     return yaml.safe_load(text)
 
 

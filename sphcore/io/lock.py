@@ -26,7 +26,7 @@ class RunLocked(RuntimeError):
 
 def _read_info(path) -> dict:
     try:
-        return json.loads(Path(path).read_text())
+        return json.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return {"pid": "?", "host": "?", "started": "?"}  # its holder has not written it yet
 

@@ -90,7 +90,7 @@ def config_schema_path() -> str:
 
 def load_config(path) -> dict:
     """A study configuration file, validated and with the schema's defaults filled in."""
-    schema = yaml.safe_load(Path(config_schema_path()).read_text())
+    schema = yaml.safe_load(Path(config_schema_path()).read_text(encoding="utf-8"))
     try:
         config = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
     except UnicodeDecodeError:

@@ -26,8 +26,8 @@ from ..conftest import ROOT, SCENES
 # scenes that between them hold every section: open boundaries (series, calculated, absorbing
 # surfaces), gauges of each type, motion, mixed boundary conditions, shifting, an initial flow
 BASES = ["channel_obstacle_2d", "wavemaker_2d", "taylor_green_2d", "cylinder_schafer_turek_2d", "dambreak_3d", "poiseuille_open_2d"]
-RAW = {name: yaml.safe_load((SCENES / f"{name}.yaml").read_text()) for name in BASES}
-STUDY = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+RAW = {name: yaml.safe_load((SCENES / f"{name}.yaml").read_text(encoding="utf-8")) for name in BASES}
+STUDY = yaml.safe_load((ROOT / "config" / "config.yaml").read_text(encoding="utf-8"))
 
 BAD_VALUES = st.one_of(
     st.sampled_from([math.nan, math.inf, -math.inf, -1.0, 0.0, -1, 0, 1e300, -1e300, 10**20, "", "x", True, False, None, [], {}]),
@@ -207,7 +207,7 @@ def workspace(d: Path):
         files.close(True, {})
         SOURCE = (out / "state.nc").read_bytes()
     (d / "src.nc").write_bytes(SOURCE)
-    (d / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
+    (d / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text(encoding="utf-8"))
     (d / "folder").mkdir()
     (d / "binary").write_bytes(bytes(range(256)) * 4)
     (d / "empty").write_text("")

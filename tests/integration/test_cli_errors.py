@@ -14,8 +14,8 @@ DB = str(SCENES / "dambreak_2d.yaml")
 def files(tmp_path):
     """A directory with the bad files the cases point at."""
     (tmp_path / "not.nc").write_text("this is not netCDF\n")
-    (tmp_path / "bad_key.yaml").write_text((SCENES / "dambreak_2d.yaml").read_text() + "\nbogus_key: 1\n")
-    walls_free = (SCENES / "hydrostatic_tank_2d.yaml").read_text().split("geometry:")[0] + (
+    (tmp_path / "bad_key.yaml").write_text((SCENES / "dambreak_2d.yaml").read_text(encoding="utf-8") + "\nbogus_key: 1\n")
+    walls_free = (SCENES / "hydrostatic_tank_2d.yaml").read_text(encoding="utf-8").split("geometry:")[0] + (
         "geometry:\n  - {type: box, role: fluid, mk: 0, min: [0.0, 0.0], max: [2.0, 0.9]}\ntime: {tmax: 0.1}\n"
     )
     (tmp_path / "no_walls.yaml").write_text(walls_free)

@@ -29,7 +29,7 @@ def cf_failures(path, tmp_path):
     runner.CheckSuite.load_all_available_checkers()
     out = tmp_path / f"{path.stem}_cf.json"
     runner.ComplianceChecker.run_checker(str(path), ["cf:1.10"], 0, "normal", output_filename=str(out), output_format="json")
-    report = json.loads(out.read_text())["cf:1.10"]
+    report = json.loads(out.read_text(encoding="utf-8"))["cf:1.10"]
     return {
         r["name"]: r["msgs"]
         for level in ("high_priorities", "medium_priorities", "low_priorities")

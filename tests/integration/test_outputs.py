@@ -109,7 +109,7 @@ def test_monitors_file(db_run):
 
 def test_vtk_series(db_run):
     out, _ = db_run
-    pvd = (out / "vtk" / "particles.pvd").read_text()
+    pvd = (out / "vtk" / "particles.pvd").read_text(encoding="utf-8")
     assert pvd.count("<DataSet") == 5
     cloud = pv.read(out / "vtk" / "particles_0004.vtp")
     for k in ("vel", "rho", "p", "kind", "mk", "idp", "status"):

@@ -59,10 +59,10 @@ def test_dry_run_of_shipped_configs(tmp_path, config):
     cfg = None if config is None else ROOT / "config" / "studies" / config
     if cfg is None:  # the default config is read relative to the working directory
         (tmp_path / "config").mkdir()
-        (tmp_path / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
+        (tmp_path / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text(encoding="utf-8"))
     r = smk(tmp_path, "-n", config=cfg)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert job_counts(r.stdout) == expected_jobs(yaml.safe_load((cfg or ROOT / "config" / "config.yaml").read_text()))
+    assert job_counts(r.stdout) == expected_jobs(yaml.safe_load((cfg or ROOT / "config" / "config.yaml").read_text(encoding="utf-8")))
 
 
 def job_counts(stdout):
@@ -163,7 +163,7 @@ def tiny_convergence(work):
     (still water) 1 s and (sloshing) 2.5 s, beside options_cost.yaml at dp 0.06 and 0.04 with the baseline and Verlet:
     seconds per run."""
     studies = ROOT / "config" / "studies"
-    cfg = yaml.safe_load((studies / "convergence_walls.yaml").read_text())
+    cfg = yaml.safe_load((studies / "convergence_walls.yaml").read_text(encoding="utf-8"))
     for s in cfg["studies"].values():
         s["fine"]["dp"] = s["fine"]["dp"][:2]
         s["variants"] = [v for v in s["variants"] if v["name"] in ("dbc", "mdbc_slip2")]
@@ -171,7 +171,7 @@ def tiny_convergence(work):
     still["fine"]["direct_tmax"] = 1.0
     still["reference"]["times"] = [0.5, 1.0]
     cfg["studies"]["walls_sloshing"]["fine"]["direct_tmax"] = 2.5  # two upward crossings
-    options = yaml.safe_load((studies / "options_cost.yaml").read_text())["studies"]["options_cost"]
+    options = yaml.safe_load((studies / "options_cost.yaml").read_text(encoding="utf-8"))["studies"]["options_cost"]
     options["fine"]["dp"] = [0.06, 0.04]
     options["variants"] = options["variants"][:2]
     options["timing"] = {"steps": 20, "rounds": 3}
@@ -373,7 +373,7 @@ def test_slurm_profile_lints_and_sizes_jobs_by_dp(tmp_path):
     )
     lints = [ln.strip() for ln in (r.stdout + r.stderr).splitlines() if ln.strip().startswith("* ")]
     assert lints and all("conda environment or container" in ln for ln in lints), lints
-    cfg = write(tmp_path / "study.yaml", {**yaml.safe_load(study.read_text()), "resources": {"min_runtime": 1}})
+    cfg = write(tmp_path / "study.yaml", {**yaml.safe_load(study.read_text(encoding="utf-8")), "resources": {"min_runtime": 1}})
 
     def asks(*extra):
         r = smk(tmp_path, "-n", *profile, *extra, config=cfg)

@@ -50,13 +50,13 @@ def test_the_key_reference_has_every_key_of_the_schemas():
 
 def test_config_readme_lists_the_study_keys_of_the_schema():
     keys = _module(ROOT / "docs" / "keys.py")
-    assert keys.config_readme() == keys.CONFIG_README.read_text(), "run python docs/keys.py --write"
+    assert keys.config_readme() == keys.CONFIG_README.read_text(encoding="utf-8"), "run python docs/keys.py --write"
 
 
 def test_every_validation_page_shows_the_figures_its_tests_recorded():
     render = _module(ROOT / "validation" / "render.py")
-    stale = [str(p) for p in render.pages() if render.rendered(p) != p.read_text()]
+    stale = [str(p) for p in render.pages() if render.rendered(p) != p.read_text(encoding="utf-8")]
     assert stale == [], "run python validation/render.py"
     cases = {p.parent.name for p in render.pages()}
-    index = (ROOT / "validation" / "README.md").read_text()
+    index = (ROOT / "validation" / "README.md").read_text(encoding="utf-8")
     assert all(f"({c}/README.md)" in index for c in cases)

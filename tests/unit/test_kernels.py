@@ -16,7 +16,8 @@ def test_normalised(name, dim):
     r = np.linspace(0.0, 2 * h, 200001)
     w, _ = evaluate(k, r)
     shell = 2 * math.pi * r if dim == 2 else 4 * math.pi * r**2
-    integral = np.trapezoid(w * shell, r)
+    f = w * shell
+    integral = float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(r)))  # the trapezoidal rule (numpy 1.26 has no trapezoid)
     assert abs(integral - 1.0) < 1e-8, integral
 
 

@@ -61,7 +61,7 @@ def test_a_killed_holder_leaves_the_lock_free(tmp_path):
         proc.wait()
     assert (d / lock.NAME).exists() and lock.holder(d) is None
     with lock.RunLock(d):
-        assert json.loads((d / lock.NAME).read_text())["pid"] == os.getpid()
+        assert json.loads((d / lock.NAME).read_text(encoding="utf-8"))["pid"] == os.getpid()
         assert lock.holder(d)["pid"] == os.getpid()
     assert not (d / lock.NAME).exists()
 
@@ -76,8 +76,8 @@ def test_racing_processes_never_hold_the_lock_together(tmp_path):
     procs = [subprocess.Popen([sys.executable, "-c", RACE, str(d), str(o), "3.0", "0.005"]) for o in outs]
     for p in procs:
         assert p.wait(timeout=120) == 0
-    held = sorted(tuple(iv) for o in outs for iv in json.loads(o.read_text()))
-    assert len(held) > 50 and sum(1 for o in outs if json.loads(o.read_text())) >= 2  # they did contend
+    held = sorted(tuple(iv) for o in outs for iv in json.loads(o.read_text(encoding="utf-8")))
+    assert len(held) > 50 and sum(1 for o in outs if json.loads(o.read_text(encoding="utf-8"))) >= 2  # they did contend
     overlaps = [(a, b) for a, b in zip(held, held[1:]) if b[0] < a[1]]
     assert not overlaps, overlaps[:3]
     assert not (d / lock.NAME).exists()

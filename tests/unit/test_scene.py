@@ -12,7 +12,7 @@ from sphcore.prepare.particles import build_particles
 
 from ..conftest import SCENES
 
-BASE = yaml.safe_load((SCENES / "dambreak_2d.yaml").read_text())
+BASE = yaml.safe_load((SCENES / "dambreak_2d.yaml").read_text(encoding="utf-8"))
 
 
 def edit(fn):

@@ -598,7 +598,7 @@ def test_the_shipped_scene_loads():
 def periodic_twin(coefh=None):
     """The same channel, periodic along x and driven by the body force G / rho0 = 0.08 m/s^2
     (coefh: the scene's unless given)."""
-    d = yaml.safe_load((SCENES / "poiseuille_open_2d.yaml").read_text())
+    d = yaml.safe_load((SCENES / "poiseuille_open_2d.yaml").read_text(encoding="utf-8"))
     del d["open_boundaries"], d["steady"]
     if coefh is not None:
         d["sph"] = dict(d.get("sph") or {}, coefh=coefh)
