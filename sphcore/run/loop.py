@@ -87,11 +87,7 @@ def machine() -> str:
     """'HOST: CPU model, N CPUs, T numba threads': where a run's wall times were measured."""
     cpu = platform.processor() or platform.machine()
     try:
-        names = [
-            ln.split(":", 1)[1].strip()
-            for ln in Path("/proc/cpuinfo").read_text().splitlines()
-            if ln.startswith("model name")
-        ]
+        names = [ln.split(":", 1)[1].strip() for ln in Path("/proc/cpuinfo").read_text().splitlines() if ln.startswith("model name")]
         cpu = names[0] if names else cpu
     except OSError:
         pass
