@@ -64,15 +64,18 @@ def accuracy_vs_particles(rows, fits, path, title):
     _error_against("particles", rows, fits, path, title, "particles", str)
 
 
-def monitors_over_time(series, quantity, path, title):
+def monitors_over_time(series, quantity, path, title, reference=None):
     """A monitor over time for the coarse run, the restart (its clock continues the coarse run's)
-    and the direct fine run: series is [(label, monitors.nc)]."""
+    and the direct fine run: series is [(label, monitors.nc)]; reference (value, label), when the
+    study judges the monitor against a value, is drawn as a line. Returns the labels drawn."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
     for label, mon_path in series:
         with xr.open_dataset(mon_path) as m:
             if quantity in m:
                 ax.plot(m.time.values, m[quantity].values, label=label, lw=1.2)
+    if reference is not None:
+        ax.axhline(reference[0], color="black", ls="--", lw=1.0, label=reference[1])
     ax.set_xlabel("simulated time [s] (the restart continues the coarse run's clock)")
     ax.set_ylabel(quantity)
     ax.set_title(title, fontsize=9)
@@ -80,7 +83,9 @@ def monitors_over_time(series, quantity, path, title):
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path)
+    labels = [ln.get_label() for ln in ax.get_lines()]
     plt.close(fig)
+    return labels
 
 
 def initial_surfaces(ic, scene, ymid, x, eta, path):

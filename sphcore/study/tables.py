@@ -299,5 +299,11 @@ def write_study(jobs, study: dict, outputs: dict, root="."):
     plots.accuracy_vs_cost(list(rows.values()), saving, fits, outputs["accuracy"], title)
     plots.accuracy_vs_particles(list(rows.values()), fits, outputs["particles"], title)
     series = [(f"{j.stage} dp {j.dp:g} ({j.variant})", Path(fill(RUN, j, root)) / "monitors.nc") for j in jobs if j.stage not in REMAPS]
-    plots.monitors_over_time(series, quantity, outputs["monitors"], title)
+    ref = study["reference"]
+    judged = (
+        (ref["value"], f"reference: {quantity} = {ref['value']:g}")
+        if ref.get("kind") == "steady_value" and ref.get("quantity") == quantity
+        else None
+    )
+    plots.monitors_over_time(series, quantity, outputs["monitors"], title, judged)
     return saving

@@ -221,3 +221,16 @@ def test_window_mean_gives_the_standard_error_of_a_correlated_signal():
     naive = x.std() / math.sqrt(n)
     assert se > 2.0 * naive  # sd / sqrt(N) understates it by sqrt((1 + phi) / (1 - phi)) = 2.6
     assert math.isnan(window_mean(t, x, 0.0, 5.0, batch=8.0)[1])  # no whole batch
+
+
+def test_the_monitors_picture_draws_the_value_the_study_judges_against(tmp_path):
+    import xarray as xr
+
+    from sphcore.analysis.plots import monitors_over_time
+
+    t = np.linspace(0.0, 1.0, 11)
+    xr.Dataset({"u_centre_x": ("time", 1.25e-5 * (1 - np.exp(-5 * t)))}, coords={"time": t}).to_netcdf(tmp_path / "m.nc")
+    series = [("direct dp 1.25e-05 (base)", tmp_path / "m.nc")]
+    drawn = monitors_over_time(series, "u_centre_x", tmp_path / "a.png", "t", (1.25e-5, "reference: u_centre_x = 1.25e-05"))
+    assert drawn == ["direct dp 1.25e-05 (base)", "reference: u_centre_x = 1.25e-05"] and (tmp_path / "a.png").is_file()
+    assert monitors_over_time(series, "u_centre_x", tmp_path / "b.png", "t") == ["direct dp 1.25e-05 (base)"]
