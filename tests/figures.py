@@ -42,6 +42,7 @@ class CaseFigures:
                 warnings.warn(f"{self.path}: recorded a new figure {name!r} = {value:.6g}; render the page", stacklevel=2)
             self.data[name] = entry
             self.changed[self.path] = self.data
+            _write(self.path, self.data)  # at once: a long slow run that is stopped keeps what it measured
             return
         recorded = self.data[name]["value"]
         assert math.isfinite(value) and abs(value - recorded) <= tol, (
@@ -61,12 +62,14 @@ def pytest_addoption(parser):
     parser.addoption("--update-figures", action="store_true", help="record the validation figures the tests measure")
 
 
+def _write(path, data):
+    path.write_text(json.dumps(dict(sorted(data.items())), indent=1) + "\n", encoding="utf-8")
+
+
 @pytest.fixture(scope="session")
-def _figures_changed(request):
-    changed = {}
-    yield changed
-    for path, data in changed.items():
-        path.write_text(json.dumps(dict(sorted(data.items())), indent=1) + "\n", encoding="utf-8")
+def _figures_changed():
+    """The recorded figures this session changed, by file (each file is rewritten as it changes)."""
+    return {}
 
 
 @pytest.fixture
