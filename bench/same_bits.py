@@ -2,7 +2,7 @@
 tree and with a git revision (checked out into a temporary worktree and imported from there),
 at the same threads, and compares every variable of state.nc and monitors.nc bit for bit.
 
-    python bench/same_bits.py REV [--tmax 0.02] [--dp-scale 2.5] [--threads 2]
+    python bench/same_bits.py REV [--tmax 0.02] [--dp-scale 2.5] [--threads 2] [--scenes NAME ...]
 
 For a restructuring that must not change results (compare against the commit before it).
 Prints one line per scene: identical, or the variables that differ and by how much. For the
@@ -92,6 +92,7 @@ def main():
         "--dp-scale", type=float, default=2.5, help="run each scene at this times its dp (or at its own dp where that is refused)"
     )
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--scenes", nargs="+", metavar="NAME", help="only these shipped scenes (default: all)")
     args = ap.parse_args()
     import yaml
 
@@ -102,6 +103,11 @@ def main():
         try:
             same = 0
             scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+            if args.scenes:
+                unknown = set(args.scenes) - {s.stem for s in scenes}
+                if unknown:
+                    ap.error(f"no shipped scene {', '.join(sorted(unknown))}")
+                scenes = [s for s in scenes if s.stem in args.scenes]
             new_scenes = [s.stem for s in scenes if not (old / "config" / "scenes" / s.name).exists()]
             if new_scenes:
                 print(f"not in {args.rev} (skipped): {', '.join(new_scenes)}")
