@@ -448,14 +448,14 @@ def test_still_water_stays_still_with_shifting(shared_runs, model, figures):
     # the DBC tank of test_validation (20 layers, 5 sqrt(H/g)) with and without shifting
     dp = 0.045
     runs = {m: still_tank(shared_runs, [f"physics.shifting.model={m}"] if m != "none" else []) for m in ("none", model)}
-    figures = {}
+    late_figures = {}
     for m, (s, st, mon) in runs.items():
         late = mon.time.values > mon.time.values[-1] - 0.3
         fluid = st.kind.values == FLUID
         top = float(np.sort(st.pos.values[-1, fluid, 1])[-40:].mean())  # the top layer of the 2 m wide tank
-        figures[m] = (float(mon.kinetic_energy.values[late].mean()), top, float(mon.eta_mid.values[late].mean()))
+        late_figures[m] = (float(mon.kinetic_energy.values[late].mean()), top, float(mon.eta_mid.values[late].mean()))
         assert sum(s.excluded.values()) == 0
-    (ke0, top0, eta0), (ke, top, eta) = figures["none"], figures[model]
+    (ke0, top0, eta0), (ke, top, eta) = late_figures["none"], late_figures[model]
     print(
         f"still water, {model} shifting: late KE {ke:.3e} J/m against {ke0:.3e} unshifted ({ke / ke0:.2f} x); "
         f"top layer {(top - top0) / dp:+.4f} dp and surface gauge {(eta - eta0) / dp:+.4f} dp from the unshifted run"
