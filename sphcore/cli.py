@@ -257,7 +257,7 @@ def cmd_analyse(a):
             return _fail(StateFileError(f"study {name}: {timing}: no step timing (the workflow's time_steps job writes it)"))
         outputs["timing"] = timing
         try:
-            saving = write_study(study_jobs(name, study, Path(study["scene"]).stem), study, outputs, root)
+            saving = write_study(study_jobs(name, study, study["scene_name"]), study, outputs, root)
         except (OSError, KeyError) as e:
             return _fail(StateFileError(f"study {name}: {e}"))
         print(f"study {name}: wrote " + ", ".join(map(str, outputs.values())))

@@ -1,5 +1,7 @@
 """Particle kinds and status codes shared by the core, the I/O and the analysis."""
 
+import re
+
 import numpy as np
 
 FLUID = 0
@@ -18,16 +20,17 @@ STATUS_NAMES = {ACTIVE: "active", OUT_RHO: "density out of limits", OUT_POS: "le
 LEFT = 4  # left through an open boundary (the slot is free for the zone to reuse)
 FREE = 5  # a free slot, never used yet
 EXCLUDED = (OUT_RHO, OUT_POS, OUT_MOVE)
-# CF flag meanings (one word each) of every status and kind code, for the outputs
-STATUS_FLAGS = {
-    ACTIVE: "active",
-    OUT_RHO: "density_out_of_limits",
-    OUT_POS: "left_the_domain",
-    OUT_MOVE: "moved_over_0p9_cell_in_one_step",
-    LEFT: "left_through_an_open_boundary",
-    FREE: "free_slot",
-}
-KIND_FLAGS = {FLUID: "fluid", FIXED: "fixed_boundary", MOVING: "moving_boundary"}
+
+
+def word(name: str) -> str:
+    """A code's name as one word, for CF flag meanings and attribute names ("moved over 0.9 cell
+    in one step" -> "moved_over_0p9_cell_in_one_step")."""
+    return re.sub("[^a-z0-9]+", "_", name.replace(".", "p"))
+
+
+# CF flag meanings of every status (the open boundaries' slots too) and kind code, for the outputs
+STATUS_FLAGS = {c: word(n) for c, n in {**STATUS_NAMES, LEFT: "left through an open boundary", FREE: "free slot"}.items()}
+KIND_FLAGS = {k: word(n) for k, n in KIND_NAMES.items()}
 
 
 def holds_particle(status):

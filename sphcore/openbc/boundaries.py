@@ -46,8 +46,9 @@ class OpenBoundaries:
     (a series' value at t, a calculated level measured on the state when the run starts later
     than 0 or has no given start)."""
 
-    def __init__(self, zones, model, state, t=0.0):
+    def __init__(self, model, state, t=0.0):
         sc, dim, dp = model.scene, model.dim, model.dp
+        zones = sc.zones
         self.zones, self.model = zones, model
         self.first_order = sc.open_boundaries.extrapolation == "first_order"
         self.t_origin = sc.open_boundaries.time_origin

@@ -21,19 +21,25 @@ from sphcore.run.monitors import monitor_series
 from sphcore.walls.conditions import describe
 
 VECTOR = ("time", "particle", "component")
-SERIES = {
-    "pos": (VECTOR, "f8", {"long_name": "particle position", "units": "m"}),
-    "vel": (VECTOR, "f8", {"long_name": "particle velocity", "units": "m/s"}),
-    "rho": (("time", "particle"), "f8", {"long_name": "particle density", "units": "kg/m^3"}),
-    "p": (("time", "particle"), "f8", {"long_name": "particle pressure", "units": "Pa"}),
-    "status": (("time", "particle"), "i1", {"long_name": "particle status", **flags(STATUS_FLAGS, np.int8)}),
-}
-# with open boundaries: each particle's zone (-1: none) and the serial of the slot's occupant
-ZONE_SERIES = {
-    "zone": (("time", "particle"), "i1", {"long_name": "open-boundary zone of the particle (-1: none)", "units": "1"}),
-    "serial": (("time", "particle"), "i8", {"long_name": "serial number of the slot's occupant", "units": "1"}),
-}
-FLOATS = ("pos", "vel", "rho", "p")  # stored in output.precision
+FLOAT_TYPE = {"float64": "f8", "float32": "f4"}  # output.precision of pos, vel, rho and p
+
+
+def state_series(precision: str, zones: bool) -> dict:
+    """{name: (dims, netCDF type, attributes)} of state.nc's snapshots, the floats in
+    `precision`; with open boundaries also each particle's zone (-1: none) and the serial of
+    the slot's occupant."""
+    f = FLOAT_TYPE[precision]
+    series = {
+        "pos": (VECTOR, f, {"long_name": "particle position", "units": "m"}),
+        "vel": (VECTOR, f, {"long_name": "particle velocity", "units": "m/s"}),
+        "rho": (("time", "particle"), f, {"long_name": "particle density", "units": "kg/m^3"}),
+        "p": (("time", "particle"), f, {"long_name": "particle pressure", "units": "Pa"}),
+        "status": (("time", "particle"), "i1", {"long_name": "particle status", **flags(STATUS_FLAGS, np.int8)}),
+    }
+    if zones:
+        series["zone"] = (("time", "particle"), "i1", {"long_name": "open-boundary zone of the particle (-1: none)", "units": "1"})
+        series["serial"] = (("time", "particle"), "i8", {"long_name": "serial number of the slot's occupant", "units": "1"})
+    return series
 
 
 def component_coordinate(dim: int) -> tuple:
@@ -98,14 +104,11 @@ class RunFiles:
         }
         self.dim = dim
         self.zones = bool(model.scene.zones)
-        series = {**SERIES, **ZONE_SERIES} if self.zones else dict(SERIES)
-        out_type = model.scene.output.precision
-        series.update({k: (series[k][0], "f4" if out_type == "float32" else "f8", series[k][2]) for k in FLOATS})
         self.state_nc = Appender(
             out / state_name,
             {"particle": n, "component": dim},
             static,
-            series,
+            state_series(model.scene.output.precision, self.zones),
             attrs,
             resume_records=records and records[0],
             compress=model.scene.output.compress,

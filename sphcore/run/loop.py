@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import os
 import platform
-import re
 import time as wallclock
 from collections import Counter
 from dataclasses import dataclass
@@ -24,7 +23,7 @@ import numba
 import numpy as np
 
 from sphcore.config.scene import Scene, SceneError
-from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID, STATUS_NAMES
+from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID, STATUS_NAMES, word
 from sphcore.core.state import State
 from sphcore.io import checkpoint as ckpt
 from sphcore.io.lock import RunLock
@@ -79,7 +78,7 @@ class Summary:
             "dt_min_hits": self.dt_min_hits,
             **{k: int(v) for k, v in (self.work or {}).items()},
             **{f"timer_{k}_s": v for k, v in self.timers.items()},
-            **{f"excluded_{re.sub('[^a-z0-9]+', '_', k)}": v for k, v in self.excluded.items()},
+            **{f"excluded_{word(k)}": v for k, v in self.excluded.items()},
         }
 
 

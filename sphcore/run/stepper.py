@@ -254,7 +254,7 @@ def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None
     walls = make_walls(scene, model, state, reference=state.aux["pos_ref"] if motions else None)
     if walls is not None and motions is not None:
         motions.carry_normals(state)
-    stepper = Stepper(model, state, walls, motions, t, OpenBoundaries(scene.zones, model, state, t) if scene.zones else None)
+    stepper = Stepper(model, state, walls, motions, t, OpenBoundaries(model, state, t) if scene.zones else None)
     if motions is not None and motions.new:
         stepper.move_walls(t)
     if walls is not None and check_dir is not None:

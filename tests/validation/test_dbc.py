@@ -79,30 +79,16 @@ def test_poiseuille_dbc(shared_runs, figures):
 
 
 @pytest.mark.slow  # the default suite under 15 minutes (README: pytest -m slow)
-def test_dambreak_front_coarse(tmp_path, figures):
-    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.04)
+@pytest.mark.parametrize("dp", [0.04, 0.02])
+def test_dambreak_front(tmp_path, figures, dp):
+    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=dp)
     err = martin_moyce_error(mon.time.values, mon.front.values)
-    print(f"dam break dp = 0.04: front error {err:.3f} (best time shift up to T = 0.2)")
+    print(f"dam break dp = {dp}: front error {err:.3f} (best time shift up to T = 0.2)")
     figures("dam_break").check(
-        "martin_moyce_front_dp0.04",
+        f"martin_moyce_front_dp{dp}",
         err,
         tol=5e-3,
-        what="Martin & Moyce front, RMS of x/a, dp 0.04 (best time shift up to T = 0.2)",
-        gate="< 0.10",
-    )
-    assert err < 0.10
-
-
-@pytest.mark.slow
-def test_dambreak_front_fine(tmp_path, figures):
-    s, st, mon = run_scene(tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005"], dp=0.02)
-    err = martin_moyce_error(mon.time.values, mon.front.values)
-    print(f"dam break dp = 0.02: front error {err:.3f} (best time shift up to T = 0.2)")
-    figures("dam_break").check(
-        "martin_moyce_front_dp0.02",
-        err,
-        tol=5e-3,
-        what="Martin & Moyce front, RMS of x/a, dp 0.02 (best time shift up to T = 0.2)",
+        what=f"Martin & Moyce front, RMS of x/a, dp {dp} (best time shift up to T = 0.2)",
         gate="< 0.10",
     )
     assert err < 0.10

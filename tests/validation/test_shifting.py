@@ -483,7 +483,7 @@ def test_still_water_stays_still_with_shifting(shared_runs, model, figures):
 @pytest.mark.slow
 @pytest.mark.parametrize("model", ["fickian", "advanced"])
 def test_dambreak_front_with_shifting(tmp_path, model, figures):
-    # the gate of test_validation.test_dambreak_front_coarse, with shifting on
+    # the gate of test_dbc.test_dambreak_front at dp 0.04, with shifting on
     s, st, mon = run_scene(
         tmp_path, "dambreak_2d", ["time.tmax=0.75", "time.output_interval=0.005", f"physics.shifting.model={model}"], dp=0.04
     )
