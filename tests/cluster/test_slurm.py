@@ -73,10 +73,11 @@ def test_study_through_slurm_equals_local(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     r = on_slurm(cluster)
     assert r.returncode == 0, r.stderr[-3000:]
-    # every job was submitted with sbatch: one SLURM job id per job, each with its log
+    # every run was submitted with sbatch: one SLURM job id per run, each with its log; the
+    # analysis is a local rule (seconds of work on the submitting host)
     ids = re.findall(r"submitted with SLURM jobid (\d+)", r.stderr)
-    jobs = len(RUNS) + 1  # the four runs and the analysis
-    assert len(set(ids)) == jobs, r.stderr[-3000:]
+    assert len(set(ids)) == len(RUNS), r.stderr[-3000:]
+    assert re.search(r"Finished jobid: \d+ \(Rule: analyse\)", r.stderr), r.stderr[-3000:]
     logs = list((cluster / ".snakemake" / "slurm_logs").rglob("*.log"))
     assert {p.stem for p in logs} >= set(ids)
     for stage in RUNS:
@@ -100,5 +101,6 @@ def test_failed_job_is_reported_and_the_study_resumes(tmp_path):
     r = on_slurm(work)
     assert r.returncode == 0, r.stderr[-3000:]
     assert (run_dir(work, "direct") / "state.nc").is_file() and (work / "results" / "tiny" / "cost.tsv").is_file()
-    # only the missing work ran again: the direct run and the analysis
-    assert len(re.findall(r"submitted with SLURM jobid", r.stderr)) == 2, r.stderr[-3000:]
+    # only the missing work ran again: the direct run through sbatch, then the (local) analysis
+    assert len(re.findall(r"submitted with SLURM jobid", r.stderr)) == 1, r.stderr[-3000:]
+    assert re.search(r"Finished jobid: \d+ \(Rule: analyse\)", r.stderr), r.stderr[-3000:]
