@@ -6,7 +6,8 @@ particles at the zones, then set the buffer particles' velocity and density.
     buffer, s < -W (left at the back), or above the zone's surface -> removed (status LEFT)
     fluid in a zone -> buffer (convert), removed (remove) or left alone (keep)
     refill surface, and the level a row dp above the buffer's top row or more -> that row is
-    added (copies of the top row's particles, dp higher), so the buffer follows a rising level
+    added (copies of the top row's particles, dp higher) if it lies on the opening's dp
+    lattice, so the buffer follows a rising level up to the zone's top
     refill advanced (a crossing leaves nothing behind) -> each column of the opening's dp
     lattice is topped up from behind (`_top_up`), below the zone's surface
 `impose` sets the imposed values of every buffer particle, `extrapolate` the extrapolated ones:
@@ -143,7 +144,9 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
                     break
     dp = za.dp
     for z in range(nz):
-        if za.refill[z] != 2 or not top[z] + dp <= za.level[z]:
+        # a new row only below the level and on the opening's lattice (its top row at most)
+        lattice_top = _column_at(za, z, za.up, za.ncol[z, za.up] - 1) + 0.25 * dp
+        if za.refill[z] != 2 or not (top[z] + dp <= za.level[z] and top[z] + dp <= lattice_top):
             continue
         for i in range(pos.shape[0]):  # the new row: the top row's particles, dp higher
             if status[i] != ACTIVE or zone[i] != z or pos[i, za.up] < top[z] - 0.25 * dp or pos[i, za.up] > top[z] + 0.25 * dp:

@@ -406,6 +406,21 @@ def test_a_calculated_level_follows_the_fluid_and_the_buffer_follows_it():
     assert s.open.monitors(st, s.t)["level_inlet"] == level
 
 
+def test_a_rising_level_adds_rows_only_on_the_openings_lattice():
+    """The open channel's inlet box spans y = 0..1 m: 12 rows of its dp = 0.08 lattice, the top
+    one at 0.92 m, below the level of 1 m. A row at 1.00 m would be the box's edge and beyond its
+    lattice; it was added at the first step (13 rows: 8% more inflow, the reach 1.067 m deep and
+    its outflow 0.976 of the inflow) and must not be."""
+    sc = load_scene(SCENES / "open_channel_2d.yaml", ["output.vtk=false"])
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    assert buffer_rows(st, 0).max() == pytest.approx(0.92)
+    for _ in range(5):
+        s.advance()
+    rows = buffer_rows(st, 0)
+    assert rows.max() == pytest.approx(0.92) and len(rows) == 12
+
+
 def test_a_hydrostatic_buffer_carries_the_background_pressure():
     # with initial.pressure = 2 kPa the fluid starts at 2 kPa + rho0 g depth; the outlet's
     # hydrostatic buffer (fixed level 0.1 m) must carry the same, or the opening is a 2 kPa step
