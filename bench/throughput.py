@@ -52,6 +52,9 @@ CASES = {  # scene, overrides, (dp, threads) of the table
 # DualSPHysics 5.4's CPU build on the same 2-core AMD EPYC machine, particle-steps/s: the median of
 # its runs before and after ours (bench/README.md; 2D at dp 0.01 not measured there)
 DUALSPHYSICS = {("2d", 0.02, 1): 0.99e6, ("2d", 0.02, 2): 1.905e6, ("3d", 0.02, 1): 2.815e5, ("3d", 0.02, 2): 5.295e5}
+# sphcore's own rate in that table (the mean of its runs there), so that a ratio between commits
+# measured on another machine (bench/speed_vs.py) carries over: after/before x this / DUALSPHYSICS
+BASELINE = {("2d", 0.02, 1): 1.285e6, ("2d", 0.02, 2): 2.275e6, ("3d", 0.02, 1): 3.30e5, ("3d", 0.02, 2): 5.75e5}
 SCALING_DP = (0.02, 0.0126, 0.0079, 0.0058)  # about 2e4, 8e4, 3.2e5 and 1e6 particles of the 3D box
 
 CHILD = r"""

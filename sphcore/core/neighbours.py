@@ -1,9 +1,12 @@
 """Cell-linked list: particles sorted by cell (counting sort), with the neighbour cells of each
 cell precomputed as contiguous particle ranges plus the shift of their periodic image.
 
-Cells have side >= 2h (the kernel support) on every axis, so all neighbours of a particle lie in
-its own cell and the adjacent ones. Cells are numbered x fastest, so the three cells of a row
-along x are one contiguous range of sorted particles (split in two only across a periodic x edge).
+Cells have side >= 2h / div[d] along axis d (the kernel support over the grid's `div`), so all
+neighbours of a particle lie in its own cell and the div[d] cells beside it along each axis.
+Cells are numbered x fastest, so the 2 div[0] + 1 cells of a row along x are one contiguous
+range of sorted particles (split in two only across a periodic x edge). Cells thinner along x
+cost nothing in ranges and visit fewer candidates outside the support: a row spans
+(2 + 1/div[0]) supports instead of 3.
 Inactive particles are sorted into an extra bin after the last cell and are never visited.
 """
 
@@ -17,8 +20,8 @@ from sphcore.core.jit import jit, pjit
 
 # lo: lower corner [m]; cs: cell side per axis [m]; n: cells per axis; period: image shift per
 # axis [m] (0 for non-periodic axes). Arrays of 3 (numba's parallel loops do not take nested
-# tuples); 2D uses n[2] = 1.
-Grid = namedtuple("Grid", ["lo", "cs", "n", "period"])
+# tuples); 2D uses n[2] = 1. div: cells per kernel support along each axis (int64, 3).
+Grid = namedtuple("Grid", ["lo", "cs", "n", "period", "div"])
 # start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
 # cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c,
 # shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used;
@@ -27,10 +30,11 @@ Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most"])
 BLOCK = 64  # sorted particles per task of a parallel loop that gathers with `within` (one buffer each)
 
 
-def make_grid(lo, hi, support, periodic=(False, False, False)):
-    """Grid over the box [lo, hi] (3-vectors, m) for kernel support `support` = 2h [m].
+def make_grid(lo, hi, support, periodic=(False, False, False), div=(1, 1, 1)):
+    """Grid over the box [lo, hi] (3-vectors, m) for kernel support `support` = 2h [m], with
+    cells of side support / div[d] or a little more along axis d.
 
-    A periodic axis needs at least 3 cells so that no cell is its own neighbour twice."""
+    A periodic axis needs at least 3 supports so that no cell is its own neighbour twice."""
     lo = [float(v) for v in lo]
     hi = [float(v) for v in hi]
     n, cs, period = [], [], []
@@ -41,8 +45,8 @@ def make_grid(lo, hi, support, periodic=(False, False, False)):
             cs.append(max(support, 1.0))
             period.append(0.0)
             continue
-        nd = max(1, int(math.floor(length / support)))
-        if periodic[d] and nd < 3:
+        nd = max(1, int(math.floor(length / support if div[d] == 1 else length * div[d] / support)))
+        if periodic[d] and int(math.floor(length / support)) < 3:
             raise ValueError(
                 f"periodic axis {'xyz'[d]} spans {length:g} m, under 3 kernel supports "
                 f"(3 x {support:g} m): make the domain longer or dp smaller"
@@ -50,7 +54,7 @@ def make_grid(lo, hi, support, periodic=(False, False, False)):
         n.append(nd)
         cs.append(length / nd)
         period.append(length if periodic[d] else 0.0)
-    return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period))
+    return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period), np.array(div, dtype=np.int64))
 
 
 @jit
@@ -120,8 +124,9 @@ def _put(rng, shift, c, k, first, end, sx, sy, sz):
 def _neighbour_ranges(start, grid):
     nx, ny, nz = grid.n[0], grid.n[1], grid.n[2]
     nc = nx * ny * nz
-    # at most one merged range per row of 3 x-cells, plus one periodic wrap
-    kmax = (3 if ny > 1 else 1) * (3 if nz > 1 else 1) * (2 if grid.period[0] != 0.0 else 1)
+    dv, dy, dz = grid.div[0], grid.div[1], grid.div[2]
+    # at most one merged range per row of x-cells, plus one periodic wrap
+    kmax = (2 * dy + 1 if ny > 1 else 1) * (2 * dz + 1 if nz > 1 else 1) * (2 if grid.period[0] != 0.0 else 1)
     rng = np.empty((nc, kmax, 2), np.int64)
     shift = np.empty((nc, kmax, 3))
     nrng = np.empty(nc, np.int64)
@@ -130,24 +135,24 @@ def _neighbour_ranges(start, grid):
         cy = (c // nx) % ny
         cz = c // (nx * ny)
         k = 0
-        for oz in range(-1, 2):
+        for oz in range(-dz, dz + 1):
             z, sz, ok = _adjacent(cz, oz, nz, grid.period[2])
             if not ok:
                 continue
-            for oy in range(-1, 2):
+            for oy in range(-dy, dy + 1):
                 y, sy, ok = _adjacent(cy, oy, ny, grid.period[1])
                 if not ok:
                     continue
                 row = nx * (y + ny * z)
                 # the row's x cells: merge the non-wrapped ones into one range
-                x0 = max(cx - 1, 0)
-                x1 = min(cx + 1, nx - 1)
+                x0 = max(cx - dv, 0)
+                x1 = min(cx + dv, nx - 1)
                 k = _put(rng, shift, c, k, start[row + x0], start[row + x1 + 1], 0.0, sy, sz)
                 if grid.period[0] != 0.0:
-                    if cx - 1 < 0:  # the last cell of the row, seen one period to the left
-                        k = _put(rng, shift, c, k, start[row + nx - 1], start[row + nx], -grid.period[0], sy, sz)
-                    if cx + 1 > nx - 1:  # the first cell of the row, one period to the right
-                        k = _put(rng, shift, c, k, start[row], start[row + 1], grid.period[0], sy, sz)
+                    if cx - dv < 0:  # the last cells of the row, seen one period to the left
+                        k = _put(rng, shift, c, k, start[row + nx + cx - dv], start[row + nx], -grid.period[0], sy, sz)
+                    if cx + dv > nx - 1:  # the first cells of the row, one period to the right
+                        k = _put(rng, shift, c, k, start[row], start[row + cx + dv - nx + 1], grid.period[0], sy, sz)
         nrng[c] = k
     return rng, shift, nrng
 

@@ -26,7 +26,11 @@ from sphcore.physics.viscosity import Laminar, make_viscosity
 from sphcore.prepare.particles import build_particles
 from sphcore.walls.conditions import uses_mdbc
 
-MAX_MOVE = 0.9  # a fluid particle moving further than this many cells in one step is excluded
+MAX_MOVE = 0.9  # a fluid particle moving further than this many kernel supports (2h cells) in one step is excluded
+# cells per kernel support along x, y, z (core/neighbours.py): in 3D cells a third of 2h along x
+# visit 23% fewer candidates (the pair loop's scan is 60% of it there) for 3x the cells' ranges;
+# in 2D the ranges of the larger empty domain cost what the scan saves (bench/README.md)
+CELL_DIV = {2: (1, 1, 1), 3: (3, 1, 1)}
 SURFACE_OFFSET = 0.5  # the free surface lies dp/2 above the top particle of a column
 TENSILE_Q_REF = 1.5  # the tensile correction's reference spacing is h / 1.5 (dp when h = 1.5 dp)
 
@@ -109,13 +113,13 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
     lo, hi = np.array(scene.domain_min), np.array(scene.domain_max)
     # 2D: the grid is one cell thick in z
     try:
-        grid = make_grid(lo, hi, 2.0 * h, scene.periodic)
+        grid = make_grid(lo, hi, 2.0 * h, scene.periodic, CELL_DIV[dim])
     except ValueError as e:
         raise SceneError(scene.source, "domain.periodic", str(e)) from None
     period = np.array(grid.period)
     g_body = g + np.array(scene.body_force)  # the imposed acceleration g*
     limits = Limits(
-        g_body, lo, hi, period, scene.rho0, scene.exclusion.rho_min, scene.exclusion.rho_max, MAX_MOVE * float(np.min(grid.cs[:dim]))
+        g_body, lo, hi, period, scene.rho0, scene.exclusion.rho_min, scene.exclusion.rho_max, MAX_MOVE * float(np.min((grid.cs * grid.div)[:dim]))
     )
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
     return Model(

@@ -16,17 +16,28 @@ def brute_force(pos, support, period):
 
 
 @pytest.mark.parametrize(
-    "dim,periodic",
-    [(2, (False, False, False)), (2, (True, False, False)), (2, (True, True, False)), (3, (False, False, False)), (3, (True, False, True))],
+    "dim,periodic,div",
+    [
+        (2, (False, False, False), (1, 1, 1)),
+        (2, (True, False, False), (1, 1, 1)),
+        (2, (True, True, False), (1, 1, 1)),
+        (3, (False, False, False), (1, 1, 1)),
+        (3, (True, False, True), (1, 1, 1)),
+        # cells thinner than the support: the 3D model's (3, 1, 1), and wraps over several cells
+        (3, (False, False, False), (3, 1, 1)),
+        (3, (True, False, True), (3, 1, 1)),
+        (2, (True, True, False), (3, 2, 1)),
+    ],
 )
-def test_counts_match_brute_force(dim, periodic):
+def test_counts_match_brute_force(dim, periodic, div):
     rng = np.random.default_rng(1)
     n = 700 if dim == 2 else 1500
     hi = np.array([1.0, 0.7, 0.5 if dim == 3 else 0.0])
     pos = np.zeros((n, 3))
     pos[:, :dim] = rng.random((n, dim)) * hi[:dim]
     support = 0.12
-    grid = make_grid((0, 0, 0), hi, support, periodic)
+    grid = make_grid((0, 0, 0), hi, support, periodic, div)
+    assert (grid.cs[:dim] * np.array(div[:dim]) >= support).all() and (grid.cs[:dim] * np.array(div[:dim]) < 1.2 * support).all()
     order, cells = sort_by_cell(pos, np.ones(n, bool), grid)
     p = pos[order]
     got = count_neighbours(p, cells, support)
