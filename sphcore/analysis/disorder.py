@@ -23,14 +23,14 @@ def _measure(kernel, pos, vol, cells, near, phi):
     w0 = kernel_w(kernel, 0.0)
     for block in prange((n + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n, (block + 1) * BLOCK)):
-            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             best = s2
             total = vol[i] * w0
             for q in range(m):
-                best = min(best, rel[q, 3])
-                total += vol[nb[q]] * kernel_w(kernel, np.sqrt(rel[q, 3]))
+                best = min(best, r2s[q])
+                total += vol[nb[q]] * kernel_w(kernel, np.sqrt(r2s[q]))
             near[i] = np.sqrt(best)
             phi[i] = total
 

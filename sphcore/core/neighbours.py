@@ -25,8 +25,9 @@ Grid = namedtuple("Grid", ["lo", "cs", "n", "period", "div"])
 # start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
 # cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c,
 # shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used;
-# most: the largest number of candidates (particles in all ranges) of any cell.
-Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most"])
+# most: the largest number of candidates (particles in all ranges) of any cell; period: the
+# grid's image shift per axis [m] (0: not periodic), for `offset`.
+Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most", "period"])
 BLOCK = 64  # sorted particles per task of a parallel loop that gathers with `within` (one buffer each)
 
 
@@ -177,7 +178,7 @@ def sort_by_cell(pos, active, grid):
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     order, start = _counting_sort(cidx, nc + 1)
     rng, shift, nrng = _neighbour_ranges(start, grid)
-    return order, Cells(start, cidx[order], rng, shift, nrng, _most_candidates(rng, nrng))
+    return order, Cells(start, cidx[order], rng, shift, nrng, _most_candidates(rng, nrng), grid.period)
 
 
 def wrap_periodic(pos, grid):
@@ -188,14 +189,16 @@ def wrap_periodic(pos, grid):
 
 
 @jit(inline="always")
-def within(x, y, z, skip, pos, cells, c, s2, idx, rel):
+def within(x, y, z, skip, pos, cells, c, s2, idx, r2s):
     """Collect the particles closer than sqrt(s2) [m] to the point (x, y, z) among the candidates
-    of cell c, except particle `skip` (-1: none): their indices into idx and, per row of rel,
-    (dx, dy, dz, r^2) with d = point - particle image. Returns how many; idx and rel need
-    cells.most entries.
+    of cell c, except particle `skip` (-1: none): their indices into idx and their r^2 [m^2]
+    (to their image within reach) into r2s. Returns how many; idx and r2s need cells.most
+    entries; `offset` gives each one's d = point - particle image.
 
     Without a branch: every candidate is written and the count moves on only for the ones
-    inside, since about two in three candidates are outside and that test mispredicts."""
+    inside, since about two in three candidates are outside and that test mispredicts. Two
+    stores a candidate, not five: the scan is half of the pair loop in 3D, and recomputing d
+    for the neighbours found costs less than storing it for every candidate."""
     m = 0
     for k in range(cells.nrng[c]):
         sx, sy, sz = cells.shift[c, k, 0], cells.shift[c, k, 1], cells.shift[c, k, 2]
@@ -205,12 +208,34 @@ def within(x, y, z, skip, pos, cells, c, s2, idx, rel):
             dz = z - pos[j, 2] - sz
             r2 = dx * dx + dy * dy + dz * dz
             idx[m] = j
-            rel[m, 0] = dx
-            rel[m, 1] = dy
-            rel[m, 2] = dz
-            rel[m, 3] = r2
+            r2s[m] = r2
             m += (r2 < s2) & (j != skip)
     return m
+
+
+@jit(inline="always")
+def is_periodic(cells):
+    """True when some axis of the cells' grid is periodic: what `offset` takes, decided once
+    before a loop (tested in the loop, it costs the pair loop a tenth)."""
+    return cells.period[0] != 0.0 or cells.period[1] != 0.0 or cells.period[2] != 0.0
+
+
+@jit(inline="always")
+def offset(periodic, cells, x, y, z, pos, j):
+    """d = (x, y, z) - the image of particle j within the kernel support [m], as dx, dy, dz:
+    the nearest image along periodic axes (images lie at least 3 supports apart, so it is the
+    one `within` found, to the same bits). periodic: is_periodic(cells)."""
+    dx = x - pos[j, 0]
+    dy = y - pos[j, 1]
+    dz = z - pos[j, 2]
+    if periodic:
+        if cells.period[0] != 0.0:
+            dx -= cells.period[0] * np.round(dx / cells.period[0])
+        if cells.period[1] != 0.0:
+            dy -= cells.period[1] * np.round(dy / cells.period[1])
+        if cells.period[2] != 0.0:
+            dz -= cells.period[2] * np.round(dz / cells.period[2])
+    return dx, dy, dz
 
 
 @jit(inline="always")
@@ -231,9 +256,9 @@ def count_neighbours(pos, cells, support):
     s2 = support * support
     for block in prange((n + BLOCK - 1) // BLOCK):
         idx = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n, (block + 1) * BLOCK)):
-            out[i] = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, idx, rel)
+            out[i] = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, idx, r2s)
     return out
 
 

@@ -42,7 +42,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit
 from sphcore.core.kernels import kernel_f, kernel_w
-from sphcore.core.neighbours import BLOCK, any_in_reach, within
+from sphcore.core.neighbours import BLOCK, any_in_reach, is_periodic, offset, within
 from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
 from sphcore.physics.no_penetration import no_penetration
 from sphcore.physics.shifting import own_shift, shift_pair
@@ -91,30 +91,36 @@ def interact(state, cells, nfluid, terms: Terms, rates: Rates):
     ace [m/s^2] (gravity excluded), drho [kg/m^3/s], vdt [1/s] and, with npen, the
     no-penetration corrections [m/s] (NaN: none). nfluid: (N + 1,) from count_fluid."""
     st = state
-    pair_loop(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, cells, nfluid, *terms, *rates)
+    # 1/rho once per particle, not once per pair (the same bits: numpy rounds it as a division)
+    irho = np.reciprocal(st.rho)
+    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, *terms, *rates)
 
 
 @pjit
-def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums):
-    """The loop of `interact` over plain arrays and the members of Terms and Rates."""
+def pair_loop(
+    pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
+):
+    """The loop of `interact` over plain arrays (irho = 1/rho [m^3/kg]) and the members of Terms
+    and Rates."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
     eta2 = ETA2 * h * h
+    periodic = is_periodic(cells)
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             fluid_i = kind[i] == FLUID
             xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
             c = cells.cell[i]
             if fluid_i or any_in_reach(cells, c, nfluid):
-                m = within(xi, yi, zi, i, pos, cells, c, s2, nb, rel)
+                m = within(xi, yi, zi, i, pos, cells, c, s2, nb, r2s)
             else:
                 m = 0  # a boundary particle sees fluid only: none in reach
             ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
             rho_i = rho[i]
-            irho_i = 1.0 / rho_i
+            irho_i = irho[i]
             p_i = p[i]
             ax = 0.0
             ay = 0.0
@@ -137,7 +143,8 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
                 fluid_j = kind[j] == FLUID
                 if not (fluid_i or fluid_j):
                     continue  # no boundary-boundary interaction
-                dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
+                dx, dy, dz = offset(periodic, cells, xi, yi, zi, pos, j)
+                r2 = r2s[q]
                 r = np.sqrt(r2)
                 F = kernel_f(kernel, r)
                 dvx = ui - vel[j, 0]
@@ -148,7 +155,7 @@ def pair_loop(pos, vel, rho, p, mass, kind, cells, nfluid, kernel, visc, ddt, te
                 if walls is not None and not fluid_j and walls.off[j]:
                     m_j = 0.0  # a dry mDBC wall particle exerts nothing
                 rho_j = rho[j]
-                irho_j = 1.0 / rho_j
+                irho_j = irho[j]
                 ir = 1.0 / (r2 + eta2)
                 dr += m_j * irho_j * vr * F
                 vmax = max(vmax, abs(vr) * ir)

@@ -12,7 +12,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit
 from sphcore.core.kernels import kernel_f
-from sphcore.core.neighbours import BLOCK, within
+from sphcore.core.neighbours import BLOCK, is_periodic, offset, within
 
 TAYLOR, VOLUME, FULL_ALE = 1, 2, 3  # correct_shift's modes (FULL_ALE: the Fickian model's ALE terms)
 CORRECTION = {"none": 0, "taylor": TAYLOR, "volume": VOLUME}  # physics.shifting.correction
@@ -41,19 +41,21 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, off, cells, dr, ace, 
     n_active = cells.start[cells.start.size - 2]
     s2 = 4.0 * kernel.h * kernel.h
     taylor, momentum = mode == TAYLOR, mode == FULL_ALE
+    periodic = is_periodic(cells)
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             sx, sy, sz = dr[i, 0], dr[i, 1], dr[i, 2]
             if kind[i] != FLUID or taylor and sx == 0.0 and sy == 0.0 and sz == 0.0:
                 continue
-            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             du, dv, dw, dr_ = 0.0, 0.0, 0.0, 0.0
             for q in range(m):
                 j = nb[q]
-                vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(rel[q, 3]))
-                ar = vF * (sx * rel[q, 0] + sy * rel[q, 1] + sz * rel[q, 2])  # V_j F (dr_i . r_ij)
+                dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
+                vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(r2s[q]))
+                ar = vF * (sx * dx + sy * dy + sz * dz)  # V_j F (dr_i . r_ij)
                 if taylor:
                     vj = vel if kind[j] == FLUID else tvel
                     du += ar * (vj[j, 0] - vel[i, 0])
@@ -62,7 +64,7 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, off, cells, dr, ace, 
                     dr_ += ar * (rho[j] - rho[i])
                 elif kind[j] == FLUID or momentum and not off[j]:
                     # a wall is not shifted (du_j = 0); its share of the kernel counts in the ALE terms
-                    br = vF * (dr[j, 0] * rel[q, 0] + dr[j, 1] * rel[q, 1] + dr[j, 2] * rel[q, 2]) if kind[j] == FLUID else 0.0
+                    br = vF * (dr[j, 0] * dx + dr[j, 1] * dy + dr[j, 2] * dz) if kind[j] == FLUID else 0.0
                     a0, a1, a2, a3 = ale_pair(ar, br, vel[i, 0], vel[i, 1], vel[i, 2], rho[i], vel[j, 0], vel[j, 1], vel[j, 2], rho[j])
                     dr_ += a3
                     if momentum:

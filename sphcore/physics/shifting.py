@@ -56,7 +56,7 @@ from numba.extending import overload
 from sphcore.core.codes import FIXED, FLUID
 from sphcore.core.jit import jit, pjit, term_class
 from sphcore.core.kernels import kernel_f, kernel_w
-from sphcore.core.neighbours import BLOCK, any_in_reach, within
+from sphcore.core.neighbours import BLOCK, any_in_reach, is_periodic, offset, within
 from sphcore.physics.shift_corrections import CORRECTION, ale_pair
 
 MODELS = ("none", "fickian", "advanced")
@@ -227,14 +227,15 @@ def _classify(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, tou
     n_active = cells.start[cells.start.size - 2]
     h = term.h
     s2 = 4.0 * h * h
+    periodic = is_periodic(cells)
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             cls[i] = NONE
             if kind[i] != FLUID:
                 continue
-            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             gx, gy, gz, divr = 0.0, 0.0, 0.0, 0.0
             l11, l12, l13, l22, l23, l33 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
             t = 0
@@ -244,7 +245,8 @@ def _classify(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, tou
                     t = max(t, 2 if stops(term, kind[j]) else 1)
                     if not term.walls:
                         continue
-                dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
+                dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
+                r2 = r2s[q]
                 vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(r2))
                 gx += vF * dx
                 gy += vF * dy
@@ -270,8 +272,9 @@ def _classify(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, tou
                 # the umbrella region around T = x_i + h n: a neighbour there means fluid beyond
                 tx, ty, tz = h * nx, h * ny, h * nz
                 for q in range(m):
-                    ex, ey, ez = -rel[q, 0] - tx, -rel[q, 1] - ty, -rel[q, 2] - tz  # x_j - T
-                    if rel[q, 3] >= 2.0 * h * h:
+                    dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, nb[q])
+                    ex, ey, ez = -dx - tx, -dy - ty, -dz - tz  # x_j - T
+                    if r2s[q] >= 2.0 * h * h:
                         inside = ex * ex + ey * ey + ez * ez < h * h
                     else:
                         en = ex * nx + ey * ny + ez * nz
@@ -302,7 +305,7 @@ def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch,
     s2 = 4.0 * h * h
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             dr[i, 0] = 0.0
             dr[i, 1] = 0.0
@@ -312,7 +315,7 @@ def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch,
                 continue
             m = 0
             if c == SURFACE or any_in_reach(cells, cells.cell[i], nsurf):
-                m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+                m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             d = 2.0 * h
             sx, sy, sz, pou = 0.0, 0.0, 0.0, 0.0
             corner = False
@@ -320,7 +323,7 @@ def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch,
                 j = nb[q]
                 if kind[j] != FLUID or cls[j] != SURFACE:
                     continue
-                r = math.sqrt(rel[q, 3])
+                r = math.sqrt(r2s[q])
                 d = min(d, r)
                 vw = mass[j] / rho[j] * kernel_w(kernel, r)
                 sx += vw * normal[j, 0]

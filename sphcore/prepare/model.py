@@ -118,9 +118,8 @@ def make_model(scene: Scene, pos, kind, hswl=None) -> Model:
         raise SceneError(scene.source, "domain.periodic", str(e)) from None
     period = np.array(grid.period)
     g_body = g + np.array(scene.body_force)  # the imposed acceleration g*
-    limits = Limits(
-        g_body, lo, hi, period, scene.rho0, scene.exclusion.rho_min, scene.exclusion.rho_max, MAX_MOVE * float(np.min((grid.cs * grid.div)[:dim]))
-    )
+    max_move = MAX_MOVE * float(np.min((grid.cs * grid.div)[:dim]))
+    limits = Limits(g_body, lo, hi, period, scene.rho0, scene.exclusion.rho_min, scene.exclusion.rho_max, max_move)
     dt_visc = 0.125 * h * h / (visc.nu4 / 4.0) if isinstance(visc, Laminar) and visc.nu4 > 0 else math.inf
     return Model(
         scene=scene,

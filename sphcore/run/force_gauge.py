@@ -22,7 +22,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import pjit
 from sphcore.core.kernels import kernel_f
-from sphcore.core.neighbours import BLOCK, within
+from sphcore.core.neighbours import BLOCK, is_periodic, offset, within
 from sphcore.physics.forces import tensile_pair, tensile_r
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
@@ -37,16 +37,17 @@ def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tens
     h = kernel.h
     s2 = 4.0 * h * h
     eta2 = ETA2 * h * h
+    periodic = is_periodic(cells)
     for block in prange((n_active + BLOCK - 1) // BLOCK):
         nb = np.empty(cells.most, np.int64)
-        rel = np.empty((cells.most, 4))
+        r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
             out[i, 0] = 0.0
             out[i, 1] = 0.0
             out[i, 2] = 0.0
             if kind[i] != FLUID:
                 continue
-            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, rel)
+            m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             ax, ay, az = 0.0, 0.0, 0.0
             for q in range(m):
                 j = nb[q]
@@ -54,7 +55,8 @@ def force_by_fluid(pos, vel, rho, p, mass, kind, body, cells, kernel, visc, tens
                     continue
                 if off is not None and off[j]:
                     continue
-                dx, dy, dz, r2 = rel[q, 0], rel[q, 1], rel[q, 2], rel[q, 3]
+                dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
+                r2 = r2s[q]
                 r = np.sqrt(r2)
                 F = kernel_f(kernel, r)
                 pij = (p[i] + p[j] - 2.0 * p_ref) / (rho[i] * rho[j])

@@ -128,7 +128,7 @@ def mdbc_update(
     takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
     symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics)."""
-    start, cellof, rng, shift, nrng, _ = cells
+    start, rng, shift, nrng = cells.start, cells.rng, cells.shift, cells.nrng
     n_active = start[start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h

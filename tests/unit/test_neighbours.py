@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sphcore.core.neighbours import count_neighbours, make_grid, nearest, nearest_to, sort_by_cell, within
+from sphcore.core.neighbours import count_neighbours, make_grid, nearest, nearest_to, offset, sort_by_cell, within
 
 
 def brute_force(pos, support, period):
@@ -47,8 +47,9 @@ def test_counts_match_brute_force(dim, periodic, div):
 
 
 def test_within_gives_each_neighbour_with_its_image_offset():
-    """within() returns exactly the brute-force neighbours of a particle (periodic on x) and, per
-    neighbour, d = x_a - (image of x_b) and r^2 to 1e-15 m, the rows the pair loop sums over."""
+    """within() returns exactly the brute-force neighbours of a particle (periodic on x) with
+    their r^2, and offset() per neighbour d = x_a - (image of x_b), to 1e-15 m: the rows the pair
+    loop sums over."""
     rng = np.random.default_rng(4)
     n = 600
     pos = np.zeros((n, 3))
@@ -57,9 +58,10 @@ def test_within_gives_each_neighbour_with_its_image_offset():
     grid = make_grid((0, 0, 0), (1.0, 0.7, 0), support, (True, False, False))
     order, cells = sort_by_cell(pos, np.ones(n, bool), grid)
     p = pos[order]
-    idx, rel = np.empty(cells.most, np.int64), np.empty((cells.most, 4))
+    idx, r2s = np.empty(cells.most, np.int64), np.empty(cells.most)
     for i in range(0, n, 7):
-        m = within(p[i, 0], p[i, 1], p[i, 2], i, p, cells, cells.cell[i], support**2, idx, rel)
+        m = within(p[i, 0], p[i, 1], p[i, 2], i, p, cells, cells.cell[i], support**2, idx, r2s)
+        rel = np.array([[*offset(True, cells, p[i, 0], p[i, 1], p[i, 2], p, j), r2s[q]] for q, j in enumerate(idx[:m])]).reshape(m, 4)
         d = p[i] - p
         d[:, 0] -= np.round(d[:, 0])  # period 1 m on x
         r2 = (d**2).sum(1)
