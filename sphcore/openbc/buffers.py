@@ -312,7 +312,7 @@ def impose(n, pos, vel, rho, p, zone, za, vz, eos):
 def extrapolate(n, pos, vel, rho, p, mass, kind, zone, za, vz, cells, grid, kernel, eos, first_order):
     """Set the extrapolated velocity and / or density (and p) of the first n (sorted, active)
     particles that are buffer particles of a zone that extrapolates them (module docstring)."""
-    start, rng, shift, nrng = cells.start, cells.rng, cells.shift, cells.nrng
+    rng, shift, nrng = cells.rng, cells.shift, cells.nrng
     h = kernel.h
     s2 = 4.0 * h * h
     dp = za.dp
