@@ -46,7 +46,7 @@ def make_grid(lo, hi, support, periodic=(False, False, False), div=(1, 1, 1)):
             cs.append(max(support, 1.0))
             period.append(0.0)
             continue
-        nd = max(1, int(math.floor(length / support if div[d] == 1 else length * div[d] / support)))
+        nd = max(1, int(math.floor(length * div[d] / support)))
         if periodic[d] and int(math.floor(length / support)) < 3:
             raise ValueError(
                 f"periodic axis {'xyz'[d]} spans {length:g} m, under 3 kernel supports "
@@ -216,7 +216,7 @@ def within(x, y, z, skip, pos, cells, c, s2, idx, r2s):
 @jit(inline="always")
 def is_periodic(cells):
     """True when some axis of the cells' grid is periodic: what `offset` takes, decided once
-    before a loop (tested in the loop, it costs the pair loop a tenth)."""
+    before a loop (tested in the loop, it made the pair loop 15% slower)."""
     return cells.period[0] != 0.0 or cells.period[1] != 0.0 or cells.period[2] != 0.0
 
 

@@ -144,9 +144,11 @@ def classify(pos, vel, rho, kind, status, mk, zone, serial, za, next_serial, cou
                     break
     dp = za.dp
     for z in range(nz):
+        if za.refill[z] != 2:
+            continue
         # a new row only below the level and on the opening's lattice (its top row at most)
         lattice_top = _column_at(za, z, za.up, za.ncol[z, za.up] - 1) + 0.25 * dp
-        if za.refill[z] != 2 or not (top[z] + dp <= za.level[z] and top[z] + dp <= lattice_top):
+        if not (top[z] + dp <= za.level[z] and top[z] + dp <= lattice_top):
             continue
         for i in range(pos.shape[0]):  # the new row: the top row's particles, dp higher
             if status[i] != ACTIVE or zone[i] != z or pos[i, za.up] < top[z] - 0.25 * dp or pos[i, za.up] > top[z] + 0.25 * dp:
