@@ -46,6 +46,47 @@ def test_counts_match_brute_force(dim, periodic, div):
     assert got.mean() > 5  # the test has neighbours to find
 
 
+@pytest.mark.parametrize(
+    "periodic,div",
+    [
+        ((False, False, False), (1, 1, 1)),
+        ((True, False, True), (3, 1, 1)),
+        ((True, True, True), (2, 2, 2)),
+        ((False, True, False), (2, 3, 1)),
+    ],
+)
+def test_a_cells_ranges_hold_the_cells_within_div_along_each_axis_once(periodic, div):
+    """The ranges of each cell hold exactly the particles of the cells within div[d] along each
+    axis d (across periodic edges with the shift of their image, none twice), at most cells.most
+    of them: checked cell by cell against the cell coordinates of every particle."""
+    rng = np.random.default_rng(5)
+    n = 900
+    hi = np.array([1.0, 0.7, 0.5])
+    pos = rng.random((n, 3)) * hi
+    grid = make_grid((0, 0, 0), hi, 0.12, periodic, div)
+    order, cells = sort_by_cell(pos, np.ones(n, bool), grid)
+    nx, ny, nz = grid.n
+    coords = np.stack([cells.cell % nx, (cells.cell // nx) % ny, cells.cell // (nx * ny)], 1)
+    for c in range(0, nx * ny * nz, 5):
+        own = np.array([c % nx, (c // nx) % ny, c // (nx * ny)])
+        got, shifts = [], {}
+        for k in range(cells.nrng[c]):
+            first, end = cells.rng[c, k]
+            got.extend(range(first, end))
+            shifts.update({j: cells.shift[c, k] for j in range(first, end)})
+        want = []
+        for j in range(n):
+            o = coords[j] - own
+            for d in range(3):
+                if grid.period[d] and abs(o[d]) > div[d]:
+                    o[d] -= np.sign(o[d]) * grid.n[d]  # the image beside the cell
+            if (np.abs(o) <= div).all():
+                want.append(j)
+                image = coords[j] - o - own  # whole periods of cells the image lies away
+                assert np.allclose(shifts.get(j, [np.nan] * 3), -image * grid.cs * (grid.period > 0), atol=1e-12)
+        assert sorted(got) == want and len(got) == len(set(got)) and len(got) <= cells.most
+
+
 def test_within_gives_each_neighbour_with_its_image_offset():
     """within() returns exactly the brute-force neighbours of a particle (periodic on x) with
     their r^2, and offset() per neighbour d = x_a - (image of x_b), to 1e-15 m: the rows the pair
