@@ -4,7 +4,7 @@ Settings: one boundary layer, Verlet, Wendland, coefh 1.0, artificial viscosity 
 Fourtakas DDT delta 0.1, coefsound 20, CFL 0.2. 2D: a 1 x 2 column in a 4 x 3 tank (1 and 2
 threads at dp 0.02, 1 thread at dp 0.01). 3D (--case 3d): a 0.4 x 0.68 x 0.3 column in a
 1.6 x 0.68 x 0.6 tank with walls on five faces, dp 0.02 (2.0e4 particles), 1 and 2 threads;
---scaling runs it from 2e4 to about 1e6 particles (dp 0.02 down to 0.0058, a few steps each).
+--scaling runs it from 2e4 to about 1e6 particles (dp 0.02 down to 0.0047, a few steps each).
 Prints particles, steps, steps/s, particle-steps/s, mean neighbours, pair interactions/s, peak
 memory per particle, first-run compile time and cached start-up time, each case in a fresh
 process, and the ratios to DualSPHysics 5.4's CPU build measured on the same 2-core machine
@@ -55,7 +55,7 @@ DUALSPHYSICS = {("2d", 0.02, 1): 0.99e6, ("2d", 0.02, 2): 1.905e6, ("3d", 0.02, 
 # sphcore's own rate in that table (the mean of its runs there), so that a ratio between commits
 # measured on another machine (bench/speed_vs.py) carries over: after/before x this / DUALSPHYSICS
 BASELINE = {("2d", 0.02, 1): 1.285e6, ("2d", 0.02, 2): 2.275e6, ("3d", 0.02, 1): 3.30e5, ("3d", 0.02, 2): 5.75e5}
-SCALING_DP = (0.02, 0.0126, 0.0079, 0.0058)  # about 2e4, 8e4, 3.2e5 and 1e6 particles of the 3D box
+SCALING_DP = (0.02, 0.0126, 0.0079, 0.0058, 0.0047)  # 2.0e4, 6.6e4, 2.3e5, 5.3e5 and about 1e6 particles of the 3D box
 
 CHILD = r"""
 import json, resource, sys, time
@@ -90,7 +90,9 @@ try:
     base_kb, peak = status_kb("VmRSS"), lambda: status_kb("VmHWM")
 except OSError:  # no reset available: the process's lifetime peak, compiled code included
     base_kb, peak = 0, lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+t_build = time.perf_counter()
 run = make(float(sys.argv[3]), tmax, "run")
+build_s = time.perf_counter() - t_build  # the scene's particles, its model and stepper
 s = run.run()
 mem_kb = peak() - base_kb
 st = run.state
@@ -99,7 +101,8 @@ arrays = st.nbytes() + sum(a.nbytes for a in [*stp.rates, *stp.cells] if isinsta
 stp.sync()
 nb = count_neighbours(run.state.pos, stp.cells, 2 * run.model.h)[: stp.n_active()].mean()
 print(json.dumps({"particles": s.particles, "steps": s.steps, "rate": s.particle_steps_per_s,
-                  "startup_s": first.startup_s, "ready_s": ready_s, "wall_s": s.wall_s, "neighbours": float(nb),
+                  "startup_s": first.startup_s, "ready_s": ready_s, "start_s": build_s + s.startup_s,
+                  "wall_s": s.wall_s, "neighbours": float(nb),
                   "timers": s.timers, "mem_kb": mem_kb, "array_bytes": arrays}))
 """
 
@@ -129,7 +132,7 @@ def row(case, dp, threads, runs):
     print(
         f"{dp:>7} {threads:>3} {r['particles']:>9} {r['steps']:>6} {r['steps'] / loop_s:>8.0f} "
         f"{rate:>10.3g} {r['neighbours']:>6.1f} {rate * r['neighbours']:>9.3g} {peak:>7.0f} "
-        f"{r['array_bytes'] / r['particles']:>7.0f} {ratio}"
+        f"{r['array_bytes'] / r['particles']:>7.0f} {r['start_s']:>7.1f} {ratio}"
     )
     print("        per-term seconds:", {k: round(v, 2) for k, v in r["timers"].items()})
 
@@ -150,7 +153,7 @@ def main():
             print(f"{name}: first step {r['startup_s']:.2f} s; imports to first steps done {r['ready_s']:.2f} s")
         print(
             f"{'dp':>7} {'thr':>3} {'particles':>9} {'steps':>6} {'steps/s':>8} {'p-steps/s':>10} "
-            f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'arrays':>7} {'vs DualSPHysics':>15}"
+            f"{'neigh':>6} {'pairs/s':>9} {'B/part':>7} {'arrays':>7} {'start s':>7} {'vs DualSPHysics':>15}"
         )
         if a.scaling:  # a few steps each: the rate per particle, not the flow
             for dp in SCALING_DP:
@@ -160,7 +163,8 @@ def main():
                 row(case, dp, threads, [child(case, dp, threads, tmax, cache) for _ in range(a.repeat)])
     print(
         "B/part: peak resident memory of building and running the case, above the process after a "
-        "warm-up run (compiled code and libraries loaded), per particle; arrays: the solver's own arrays."
+        "warm-up run (compiled code and libraries loaded), per particle; arrays: the solver's own arrays; "
+        "start s: building the case's particles, model and stepper, and its first step (code compiled)."
     )
 
 

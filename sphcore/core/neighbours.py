@@ -23,11 +23,12 @@ from sphcore.core.jit import jit, pjit
 # tuples); 2D uses n[2] = 1. div: cells per kernel support along each axis (int64, 3).
 Grid = namedtuple("Grid", ["lo", "cs", "n", "period", "div"])
 # start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
-# cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c,
-# shift[c, k]: added to those particles' positions gives their image next to cell c; nrng[c]: ranges used;
+# cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c
+# (int32), image[c, k]: the periods (-1, 0, 1 per axis, int8) that bring those particles to their
+# image next to cell c (image_shift); nrng[c]: ranges used;
 # most: the largest number of candidates (particles in all ranges) of any cell; period: the
 # grid's image shift per axis [m] (0: not periodic), for `offset`.
-Cells = namedtuple("Cells", ["start", "cell", "rng", "shift", "nrng", "most", "period"])
+Cells = namedtuple("Cells", ["start", "cell", "rng", "image", "nrng", "most", "period"])
 BLOCK = 64  # sorted particles per task of a parallel loop that gathers with `within` (one buffer each)
 
 
@@ -98,27 +99,39 @@ def _counting_sort(cidx, nbins):
 
 @jit(inline="always")
 def _adjacent(c, o, n, period):
-    """Cell c + o along an axis of n cells: (index, image shift, exists). Off the grid it exists
-    only on a periodic axis, wrapped, with its shift; a one-cell axis has no neighbours."""
+    """Cell c + o along an axis of n cells: (index, image in periods, exists). Off the grid it
+    exists only on a periodic axis, wrapped, with its image (-1 or 1); a one-cell axis has no
+    neighbours."""
     if n == 1 and o != 0:
-        return 0, 0.0, False
+        return 0, 0, False
     a = c + o
     if 0 <= a < n:
-        return a, 0.0, True
+        return a, 0, True
     if period == 0.0:
-        return 0, 0.0, False
-    return a % n, (period if a >= n else -period), True
+        return 0, 0, False
+    return a % n, (1 if a >= n else -1), True
 
 
 @jit(inline="always")
-def _put(rng, shift, c, k, first, end, sx, sy, sz):
-    """Store range k of cell c with its image shift; returns k + 1."""
+def _put(rng, image, c, k, first, end, ix, iy, iz):
+    """Store range k of cell c with its image (in periods per axis); returns k + 1."""
     rng[c, k, 0] = first
     rng[c, k, 1] = end
-    shift[c, k, 0] = sx
-    shift[c, k, 1] = sy
-    shift[c, k, 2] = sz
+    image[c, k, 0] = ix
+    image[c, k, 1] = iy
+    image[c, k, 2] = iz
     return k + 1
+
+
+@jit(inline="always")
+def image_shift(cells, c, k):
+    """The shift [m] per axis, (sx, sy, sz), that added to the positions of range k of cell c
+    gives their image next to cell c (0 off periodic axes)."""
+    return (
+        cells.image[c, k, 0] * cells.period[0],
+        cells.image[c, k, 1] * cells.period[1],
+        cells.image[c, k, 2] * cells.period[2],
+    )
 
 
 @pjit
@@ -128,8 +141,10 @@ def _neighbour_ranges(start, grid):
     dv, dy, dz = grid.div[0], grid.div[1], grid.div[2]
     # at most one merged range per row of x-cells, plus one periodic wrap
     kmax = (2 * dy + 1 if ny > 1 else 1) * (2 * dz + 1 if nz > 1 else 1) * (2 if grid.period[0] != 0.0 else 1)
-    rng = np.empty((nc, kmax, 2), np.int64)
-    shift = np.empty((nc, kmax, 3))
+    # int32 and int8: the table is about one cell per particle in 3D, and at 40 B a range it
+    # was half the solver's memory (bench/README.md)
+    rng = np.empty((nc, kmax, 2), np.int32)
+    image = np.empty((nc, kmax, 3), np.int8)
     nrng = np.empty(nc, np.int64)
     for c in prange(nc):
         cx = c % nx
@@ -148,14 +163,14 @@ def _neighbour_ranges(start, grid):
                 # the row's x cells: merge the non-wrapped ones into one range
                 x0 = max(cx - dv, 0)
                 x1 = min(cx + dv, nx - 1)
-                k = _put(rng, shift, c, k, start[row + x0], start[row + x1 + 1], 0.0, sy, sz)
+                k = _put(rng, image, c, k, start[row + x0], start[row + x1 + 1], 0, sy, sz)
                 if grid.period[0] != 0.0:
                     if cx - dv < 0:  # the last cells of the row, seen one period to the left
-                        k = _put(rng, shift, c, k, start[row + nx + cx - dv], start[row + nx], -grid.period[0], sy, sz)
+                        k = _put(rng, image, c, k, start[row + nx + cx - dv], start[row + nx], -1, sy, sz)
                     if cx + dv > nx - 1:  # the first cells of the row, one period to the right
-                        k = _put(rng, shift, c, k, start[row], start[row + cx + dv - nx + 1], grid.period[0], sy, sz)
+                        k = _put(rng, image, c, k, start[row], start[row + cx + dv - nx + 1], 1, sy, sz)
         nrng[c] = k
-    return rng, shift, nrng
+    return rng, image, nrng
 
 
 @jit
@@ -177,8 +192,19 @@ def sort_by_cell(pos, active, grid):
     cidx = _cell_index(pos, active, grid)
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     order, start = _counting_sort(cidx, nc + 1)
-    rng, shift, nrng = _neighbour_ranges(start, grid)
-    return order, Cells(start, cidx[order], rng, shift, nrng, _most_candidates(rng, nrng), grid.period)
+    if pos.shape[0] >= 2**31:
+        raise ValueError(f"{pos.shape[0]} particles: the cell ranges hold indices under 2**31")
+    rng, image, nrng = _neighbour_ranges(start, grid)
+    cells = Cells(
+        start=start,
+        cell=cidx[order],
+        rng=rng,
+        image=image,
+        nrng=nrng,
+        most=_most_candidates(rng, nrng),
+        period=grid.period,
+    )
+    return order, cells
 
 
 def wrap_periodic(pos, grid):
@@ -201,8 +227,8 @@ def within(x, y, z, skip, pos, cells, c, s2, idx, r2s):
     for the neighbours found costs less than storing it for every candidate."""
     m = 0
     for k in range(cells.nrng[c]):
-        sx, sy, sz = cells.shift[c, k, 0], cells.shift[c, k, 1], cells.shift[c, k, 2]
-        for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
+        sx, sy, sz = image_shift(cells, c, k)
+        for j in range(np.int64(cells.rng[c, k, 0]), np.int64(cells.rng[c, k, 1])):
             dx = x - pos[j, 0] - sx
             dy = y - pos[j, 1] - sy
             dz = z - pos[j, 2] - sz
@@ -291,10 +317,11 @@ def nearest(points, pos, cells, grid, rmax):
         c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
         best = rmax * rmax
         for k in range(cells.nrng[c]):
+            sx, sy, sz = image_shift(cells, c, k)
             for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
-                dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
-                dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
-                dz = points[a, 2] - pos[j, 2] - cells.shift[c, k, 2]
+                dx = points[a, 0] - pos[j, 0] - sx
+                dy = points[a, 1] - pos[j, 1] - sy
+                dz = points[a, 2] - pos[j, 2] - sz
                 r2 = dx * dx + dy * dy + dz * dz
                 if r2 < best:
                     best = r2

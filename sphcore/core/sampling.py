@@ -12,7 +12,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import pjit
 from sphcore.core.kernels import kernel_w
-from sphcore.core.neighbours import point_cell
+from sphcore.core.neighbours import image_shift, point_cell
 
 ELEVATION_THRESHOLD = {2: 0.4, 3: 0.5}
 
@@ -31,12 +31,13 @@ def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_f
     for a in prange(m):
         c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
         for k in range(cells.nrng[c]):
+            sx, sy, sz = image_shift(cells, c, k)
             for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
                 if (kind[j] == FLUID) != of_fluid:
                     continue
-                dx = points[a, 0] - pos[j, 0] - cells.shift[c, k, 0]
-                dy = points[a, 1] - pos[j, 1] - cells.shift[c, k, 1]
-                dz = points[a, 2] - pos[j, 2] - cells.shift[c, k, 2]
+                dx = points[a, 0] - pos[j, 0] - sx
+                dy = points[a, 1] - pos[j, 1] - sy
+                dz = points[a, 2] - pos[j, 2] - sz
                 r2 = dx * dx + dy * dy + dz * dz
                 if r2 >= s2:
                     continue

@@ -27,7 +27,7 @@ from numba import prange
 from sphcore.core.codes import ACTIVE, FLUID, FREE, LEFT
 from sphcore.core.jit import jit, pjit
 from sphcore.core.kernels import kernel_f, kernel_w
-from sphcore.core.neighbours import point_cell, wrap_point
+from sphcore.core.neighbours import image_shift, point_cell, wrap_point
 from sphcore.physics.eos import density_of, pressure_of
 from sphcore.walls.ghosts import DET_MIN, add_moments, ghost_offset, solve_small
 
@@ -314,7 +314,7 @@ def impose(n, pos, vel, rho, p, zone, za, vz, eos):
 def extrapolate(n, pos, vel, rho, p, mass, kind, zone, za, vz, cells, grid, kernel, eos, first_order):
     """Set the extrapolated velocity and / or density (and p) of the first n (sorted, active)
     particles that are buffer particles of a zone that extrapolates them (module docstring)."""
-    rng, shift, nrng = cells.rng, cells.shift, cells.nrng
+    rng, nrng = cells.rng, cells.nrng
     h = kernel.h
     s2 = 4.0 * h * h
     dp = za.dp
@@ -334,7 +334,7 @@ def extrapolate(n, pos, vel, rho, p, mass, kind, zone, za, vz, cells, grid, kern
         a = np.zeros((4, 4))
         f = np.zeros((4, 4))  # columns: rho, u, v, w
         for k in range(nrng[c]):
-            sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
+            sx, sy, sz = image_shift(cells, c, k)
             for j in range(rng[c, k, 0], rng[c, k, 1]):
                 if kind[j] != FLUID or zone[j] >= 0:
                     continue

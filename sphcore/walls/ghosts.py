@@ -37,7 +37,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit
 from sphcore.core.kernels import kernel_f, kernel_w
-from sphcore.core.neighbours import point_cell, wrap_point
+from sphcore.core.neighbours import image_shift, point_cell, wrap_point
 from sphcore.physics.eos import pressure_of
 
 DET_MIN = 1e-3
@@ -128,7 +128,7 @@ def mdbc_update(
     takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
     symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics)."""
-    start, rng, shift, nrng = cells.start, cells.rng, cells.shift, cells.nrng
+    start, rng, nrng = cells.start, cells.rng, cells.nrng
     n_active = start[start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
@@ -154,7 +154,7 @@ def mdbc_update(
         ugz = 0.0
         S = 0.0
         for k in range(nrng[c]):
-            sx, sy, sz = shift[c, k, 0], shift[c, k, 1], shift[c, k, 2]
+            sx, sy, sz = image_shift(cells, c, k)
             for j in range(rng[c, k, 0], rng[c, k, 1]):
                 if kind[j] != FLUID:
                     continue

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sphcore.core.neighbours import count_neighbours, make_grid, nearest, nearest_to, offset, sort_by_cell, within
+from sphcore.core.neighbours import count_neighbours, image_shift, make_grid, nearest, nearest_to, offset, sort_by_cell, within
 
 
 def brute_force(pos, support, period):
@@ -73,7 +73,7 @@ def test_a_cells_ranges_hold_the_cells_within_div_along_each_axis_once(periodic,
         for k in range(cells.nrng[c]):
             first, end = cells.rng[c, k]
             got.extend(range(first, end))
-            shifts.update({j: cells.shift[c, k] for j in range(first, end)})
+            shifts.update({j: image_shift(cells, c, k) for j in range(first, end)})
         want = []
         for j in range(n):
             o = coords[j] - own
