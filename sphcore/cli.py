@@ -7,7 +7,7 @@ from pathlib import Path
 
 from sphcore.config.scene import SceneError
 from sphcore.core.codes import FLUID
-from sphcore.core.jit import set_threads
+from sphcore.core.jit import CompileClock, set_threads
 from sphcore.io.lock import RunLocked, refuse_if_locked
 from sphcore.io.netcdf import StateFileError
 
@@ -131,9 +131,10 @@ def cmd_init_from(a):
         return 2
     try:
         scene = load_scene(a.scene, a.overrides, a.dp)
-        src = read_source(a.source, a.time, a.field or ())
-        ic = remap(src, scene, a.mkfluid, a.kc_limit)
-        write_initial_state(ic, scene, out, picture=not a.no_picture)
+        with CompileClock() as clock:
+            src = read_source(a.source, a.time, a.field or ())
+            ic = remap(src, scene, a.mkfluid, a.kc_limit)
+            write_initial_state(ic, scene, out, picture=not a.no_picture, clock=clock)
     except ERRORS as e:
         return _fail(e)
     r = ic.report

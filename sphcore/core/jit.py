@@ -11,10 +11,12 @@ starts a fresh cache, and unchanged code shares it between processes and jobs.""
 import functools
 import hashlib
 import os
+import time
 from pathlib import Path
 
 import numba
 from numba import types
+from numba.core import event
 from numba.extending import overload
 
 
@@ -47,6 +49,33 @@ def set_threads(n: int | None) -> int:
     if n is not None:
         numba.set_num_threads(max(1, min(int(n), numba.config.NUMBA_NUM_THREADS)))
     return numba.get_num_threads()
+
+
+class CompileClock:
+    """`with CompileClock() as clock:` ... `clock.seconds()` gives (wall, compiling): the wall
+    seconds since the block began and, of them, the seconds numba spent compiling (its
+    outermost numba:compile events; loading from the cache is not compiling). What a job
+    costs without the compilation that an empty cache adds to it."""
+
+    def __enter__(self):
+        self._recording = event.install_recorder("numba:compile")
+        self._recorder = self._recording.__enter__()
+        self._t0 = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        return self._recording.__exit__(*exc)
+
+    def seconds(self):
+        depth, began, compiling = 0, 0.0, 0.0
+        for stamp, ev in self._recorder.buffer:
+            if ev.is_start:
+                began = stamp if depth == 0 else began
+                depth += 1
+            elif ev.is_end:
+                depth -= 1
+                compiling += stamp - began if depth == 0 else 0.0
+        return time.perf_counter() - self._t0, compiling
 
 
 def term_class(t):

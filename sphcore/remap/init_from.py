@@ -223,10 +223,12 @@ def remap(src: Source, scene: Scene, mkfluid=None, kc_limit=KC_LIMIT) -> Initial
     return InitialState(parts, rho, model.hswl, report, src, fields)
 
 
-def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
+def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True, clock=None):
     """Write the initial state as `out_path` (a state.nc of one snapshot, with monitors.nc and
     VTK beside it) and, with `picture`, a PNG comparing the previous and the new free surface.
-    The state carries the source's time; moving walls stand where their motion has them then."""
+    The state carries the source's time; moving walls stand where their motion has them then.
+    clock: a core.jit.CompileClock started before the remap; its seconds up to the file's
+    writing, less numba's compiling, become the file's ic_work_s (and ic_compile_s)."""
     out_path = Path(out_path)
     parts, rho, extra = ic.parts, ic.rho, ic.fields or {}
     pos, vel, kind, mk, pool = parts.pos, parts.vel, parts.kind, parts.mk, None
@@ -259,6 +261,9 @@ def write_initial_state(ic: InitialState, scene: Scene, out_path, picture=True):
     if stepper.open is not None:
         mon.update(stepper.open.monitors(state, stepper.t))
     files.write(stepper.t, state, mon)
+    if clock is not None:
+        wall, compiling = clock.seconds()
+        counts |= {"ic_work_s": wall - compiling, "ic_compile_s": compiling}
     files.close(True, counts)
     if picture:
         surface_picture(ic, scene, out_path.with_suffix(".png"))

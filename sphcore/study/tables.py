@@ -30,6 +30,13 @@ def benchmark_seconds(path):
     return float(read_tsv(path)[0]["s"])
 
 
+def remap_seconds(state_nc):
+    """The seconds an initial state's remap took without numba's compiling (its ic_work_s: the
+    source read, the remap and the file written; NaN for a file written without it)."""
+    with xr.open_dataset(state_nc) as st:
+        return float(st.attrs.get("ic_work_s", math.nan))
+
+
 def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quantity=None):
     """One row of the cost table for a simulation, and the series (t, quantity, step) of its
     compared monitor (None when the run has no such monitor)."""
@@ -113,9 +120,9 @@ def route_record(route, key, levels, coarse, direct, last_series, direct_series,
     ic_s, runs_s = sum(ic["cost_s"] for ic, _ in levels), sum(run["cost_s"] for _, run in levels)
     total = coarse["cost_s"] + ic_s + runs_s
     # what does not depend on the schedule: the time stepping alone (each run's first step, which
-    # carries numba's compilation or cache load, left out; the initial conditions' whole jobs),
-    # and the runs' pair interactions (the initial conditions do none)
-    stepping = coarse["stepping_s"] + ic_s + sum(run["stepping_s"] for _, run in levels)
+    # carries numba's compilation or cache load, left out; the initial conditions' remaps less
+    # their compiling), and the runs' pair interactions (the initial conditions do none)
+    stepping = sum(s["stepping_s"] for s in [coarse, *(ic for ic, _ in levels), *(run for _, run in levels)])
     work = coarse["pair_interactions"] + sum(run["pair_interactions"] for _, run in levels)
     qr, qd = r.get("steady_quantity", math.nan), d.get("steady_quantity", math.nan)
     rec = {
@@ -267,7 +274,7 @@ def study_rows(jobs, study: dict, root="."):
         run, bench = Path(fill(RUN, j, root)), fill(BENCHMARK, j, root)
         rec = {"study": j.study, "variant": j.variant, "stage": j.stage, "dp": j.dp}
         if j.stage in REMAPS:
-            rec.update(benchmark_s=benchmark_seconds(bench), error=math.nan)
+            rec.update(benchmark_s=benchmark_seconds(bench), error=math.nan, stepping_s=remap_seconds(run / "state.nc"))
         else:
             record, compared = run_record(run / "state.nc", run / "monitors.nc", bench, ref, window, quantity)
             rec.update(record)

@@ -91,14 +91,15 @@ def test_chain_saving():
 
     rows = {
         ("coarse", "c", "base"): rec(10.0, 6.0, 1e6),
-        ("ic", "f", "base"): {"cost_s": 2.0},  # the initial conditions: a job, no stepping, no pairs
+        # the initial conditions: a 2 s job of which its remap, less compiling, took 0.5 s; no pairs
+        ("ic", "f", "base"): {"cost_s": 2.0, "stepping_s": 0.5},
         ("restart", "f", "base"): rec(20.0, 15.0, 3e6, q=1.02, err=0.03),
         ("direct", "f", "base"): rec(80.0, 70.0, 2e7, t_steady=1.2),
     }
     (s,) = chain_saving(rows, "c", "u")
     assert s["chain_s"] == 32.0 and s["chain_over_direct"] == 0.4
-    # the time stepping (the initial conditions' whole job with it) and the work (pairs alone)
-    assert s["chain_over_direct_stepping"] == pytest.approx((6.0 + 2.0 + 15.0) / 70.0, rel=1e-12)
+    # the time stepping (the initial conditions' remap without compiling) and the work (pairs alone)
+    assert s["chain_over_direct_stepping"] == pytest.approx((6.0 + 0.5 + 15.0) / 70.0, rel=1e-12)
     assert s["chain_over_direct_work"] == pytest.approx((1e6 + 3e6) / 2e7, rel=1e-12)
     assert s["relative_difference"] == pytest.approx(0.02, rel=1e-12)
     assert s["restart_error"] == 0.03 and s["direct_time_to_steady_s"] == 1.2
@@ -234,3 +235,34 @@ def test_the_monitors_picture_draws_the_value_the_study_judges_against(tmp_path)
     drawn = monitors_over_time(series, "u_centre_x", tmp_path / "a.png", "t", (1.25e-5, "reference: u_centre_x = 1.25e-05"))
     assert drawn == ["direct dp 1.25e-05 (base)", "reference: u_centre_x = 1.25e-05"] and (tmp_path / "a.png").is_file()
     assert monitors_over_time(series, "u_centre_x", tmp_path / "b.png", "t") == ["direct dp 1.25e-05 (base)"]
+
+
+def test_the_compile_clock_counts_numba_compiling_and_not_the_rest():
+    # a function new to numba compiles inside the block (one outermost compile, its nested
+    # callee counted once with it); then 0.2 s of sleep that is not compiling
+    import time
+
+    import numba
+
+    from sphcore.core.jit import CompileClock
+
+    seed = time.time_ns()  # a constant numba has not seen: no cache can hold this function
+
+    @numba.njit
+    def inner(x):
+        return x * 2 + seed
+
+    @numba.njit
+    def outer(x):
+        return inner(x) + 1
+
+    with CompileClock() as clock:
+        outer(1)
+        compiled = clock.seconds()[1]
+        time.sleep(0.2)
+        wall, compiling = clock.seconds()
+    assert compiled > 0.01 and compiling == compiled and compiling < wall - 0.19  # inside the wall time, once
+    assert wall - compiling == pytest.approx(0.2, abs=0.1)
+    with CompileClock() as clock:
+        outer(2)  # compiled already
+    assert clock.seconds()[1] == 0.0

@@ -260,6 +260,8 @@ def test_cli_round_trip(coarse_tank, tmp_path):
     assert r.returncode == 0, r.stderr
     assert "removed above the previous surface" in r.stdout and out.with_suffix(".png").is_file()
     assert (out.parent / "vtk" / "particles.pvd").is_file()
+    with xr.open_dataset(out) as ic:  # what the study counts as the remap's cost: without compiling
+        assert 0.0 < ic.attrs["ic_work_s"] < 120.0 and ic.attrs["ic_compile_s"] >= 0.0
     r = sphcore(
         "run",
         str(SCENES / "hydrostatic_tank_2d.yaml"),
