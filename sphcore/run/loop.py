@@ -24,6 +24,7 @@ import numpy as np
 
 from sphcore.config.scene import Scene, SceneError
 from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID, STATUS_NAMES, word
+from sphcore.core.jit import CompileClock
 from sphcore.core.state import State
 from sphcore.io import checkpoint as ckpt
 from sphcore.io.lock import RunLock
@@ -52,6 +53,7 @@ class Summary:
     complete: bool
     t_steady: float | None = None
     work: dict | None = None  # particle_steps, pair_interactions (stepper.Stepper.work)
+    compile_after_start_s: float = 0.0  # numba compiling after the first step (a term first used later)
 
     def text(self) -> str:
         ex = ", ".join(f"{n} {why}" for why, n in self.excluded.items() if n) or "none"
@@ -71,6 +73,7 @@ class Summary:
             "wall_time_s": self.wall_s,
             "steps": self.steps,
             "startup_s": self.startup_s,
+            "compile_after_start_s": self.compile_after_start_s,
             "steady": int(self.t_steady is not None),
             "time_to_steady_s": self.t_steady if self.t_steady is not None else -1.0,
             "particle_steps_per_s": self.particle_steps_per_s,
@@ -118,6 +121,7 @@ class Run:
         self.stepper = make_stepper(scene, state, hswl, time, walls_time, check_dir=check)
         self.t_start = self.next_out = float(time)  # a restart's clock starts at the source's time
         self.excluded, self.startup_s, self.wall_before = Counter(), 0.0, 0.0
+        self.compile_before = 0.0  # compile_after_start_s of the run's earlier processes (--resume)
         self.history, self.t_steady, self.files = [], None, None  # history: (t, monitors) per output
 
     state = property(lambda self: self.stepper.state)
@@ -142,6 +146,7 @@ class Run:
         run.stepper.set_clock(meta["clock"])
         run.t_start, run.next_out = meta["t_start"], meta["next_out"]
         run.excluded, run.startup_s, run.wall_before = Counter(meta["excluded"]), meta["startup_s"], meta["wall_s"]
+        run.compile_before = meta.get("compile_after_start_s", 0.0)
         for name in ("state.nc", "monitors.nc"):  # a completed run being extended
             if (out / name).is_file():
                 (out / name).replace(out / (name + ".part"))
@@ -178,7 +183,7 @@ class Run:
         meta = dict(clock=self.stepper.clock(), t_start=self.t_start, next_out=self.next_out, records=self.files.records,
                     scene=self.scene.yaml(), scene_source=self.scene.source, excluded=dict(self.excluded),
                     wall_s=self.wall_before + wallclock.perf_counter() - self._t0, startup_s=self.startup_s,
-                    hswl=self.model.hswl, provenance=self.provenance)  # fmt: skip
+                    compile_after_start_s=self.compile_after_start(), hswl=self.model.hswl, provenance=self.provenance)  # fmt: skip
         ckpt.save(self.out / "checkpoint.h5", self.state.fields(), meta)
 
     def callbacks(self, t_end) -> list:
@@ -200,6 +205,7 @@ class Run:
         s = self.stepper
         self._t0 = wallclock.perf_counter()
         s.timing, complete, self._loop_from = False, False, None
+        self._clock, self._compile_at_start = CompileClock().__enter__(), None
         self.files = RunFiles(self.out, self.model, self.state, file_attrs(self.model, self.state, self.provenance), records=self.records)
         started = []
         try:
@@ -212,6 +218,7 @@ class Run:
                 if not s.timing:  # the first step compiles: time it apart from the steady loop
                     self.startup_s += wallclock.perf_counter() - t_step
                     s.timing, self._loop_from = True, (s.step, wallclock.perf_counter())
+                    self._compile_at_start = self._clock.seconds()[1]
                 self._count_exclusions()
                 if any(c.after_step(self) for c in callbacks):
                     break
@@ -222,7 +229,16 @@ class Run:
                 c.finish(self)
             summary = self.summary(complete)
             self.files.close(complete, summary.attrs())
+            self._clock.__exit__(None, None, None)
         return summary
+
+    def compile_after_start(self) -> float:
+        """Seconds numba compiled after the run's first step, over all its processes: code
+        first needed later (the Verlet corrector's step, the first output), which a cold cache
+        adds to the stepping time."""
+        if self._compile_at_start is None:
+            return self.compile_before
+        return self.compile_before + self._clock.seconds()[1] - self._compile_at_start
 
     def _count_exclusions(self):
         st = self.state
@@ -243,4 +259,5 @@ class Run:
         wall_s = self.wall_before + wallclock.perf_counter() - self._t0
         return Summary(particles=n, fluid=nf, boundary=n - nf, steps=s.step, t_end=s.t, wall_s=wall_s, startup_s=self.startup_s,
                        particle_steps_per_s=rate, excluded=excluded, timers=dict(s.timers), dt_min_hits=s.dt_min_hits,
-                       complete=complete, t_steady=self.t_steady, work={"particle_steps": 0, "pair_interactions": 0, **s.work})  # fmt: skip
+                       complete=complete, t_steady=self.t_steady, work={"particle_steps": 0, "pair_interactions": 0, **s.work},
+                       compile_after_start_s=self.compile_after_start())  # fmt: skip

@@ -49,8 +49,9 @@ def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quan
             "steps": int(at["steps"]),
             "t_end": float(st.time.values[-1]),
             "wall_s": float(at["wall_time_s"]),
-            # the time stepping alone: the first step (numba's compilation or cache load) left out
-            "stepping_s": float(at["wall_time_s"]) - float(at["startup_s"]),
+            # the time stepping alone: the first step (numba's compilation or cache load) and any
+            # compiling after it left out
+            "stepping_s": float(at["wall_time_s"]) - float(at["startup_s"]) - float(at.get("compile_after_start_s", 0.0)),
             "benchmark_s": benchmark_seconds(benchmark_tsv),
             "steady": int(at.get("steady", 0)),
             "time_to_steady_s": float(at.get("time_to_steady_s", -1.0)),

@@ -67,6 +67,10 @@ def test_t_plus_t_resumed_equals_2t(tmp_path):
     with xr.open_dataset(two / "state.nc") as a, xr.open_dataset(one / "state.nc") as b:
         for k in ("particle_steps", "pair_interactions", "steps"):  # the work counted, through the checkpoint
             assert a.attrs[k] == b.attrs[k] > 0, k
+        # numba's compiling after the first step, left out of a study's stepping time, is carried
+        # through the checkpoint (zero when everything was cached, never negative or beyond the wall)
+        for d in (a, b):
+            assert 0.0 <= d.attrs["compile_after_start_s"] < d.attrs["wall_time_s"] - d.attrs["startup_s"]
 
 
 @pytest.mark.slow  # moved out of the default suite to keep it under 15 minutes
