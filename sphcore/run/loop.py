@@ -205,8 +205,8 @@ class Run:
         s = self.stepper
         self._t0 = wallclock.perf_counter()
         s.timing, complete, self._loop_from = False, False, None
-        self._clock, self._compile_at_start = CompileClock().__enter__(), None
         self.files = RunFiles(self.out, self.model, self.state, file_attrs(self.model, self.state, self.provenance), records=self.records)
+        self._clock, self._compile_at_start = CompileClock().__enter__(), None  # left in the finally below
         started = []
         try:
             for c in callbacks:
