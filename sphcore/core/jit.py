@@ -68,13 +68,15 @@ class CompileClock:
 
     def seconds(self):
         depth, began, compiling = 0, 0.0, 0.0
-        for stamp, ev in self._recorder.buffer:
+        for stamp, ev in self._recorder.buffer:  # nested events (a callee compiled with its caller) count once
             if ev.is_start:
-                began = stamp if depth == 0 else began
+                if depth == 0:
+                    began = stamp
                 depth += 1
             elif ev.is_end:
                 depth -= 1
-                compiling += stamp - began if depth == 0 else 0.0
+                if depth == 0:
+                    compiling += stamp - began
         return time.perf_counter() - self._t0, compiling
 
 

@@ -152,23 +152,23 @@ def _neighbour_ranges(start, grid):
         cz = c // (nx * ny)
         k = 0
         for oz in range(-dz, dz + 1):
-            z, sz, ok = _adjacent(cz, oz, nz, grid.period[2])
+            z, iz, ok = _adjacent(cz, oz, nz, grid.period[2])
             if not ok:
                 continue
             for oy in range(-dy, dy + 1):
-                y, sy, ok = _adjacent(cy, oy, ny, grid.period[1])
+                y, iy, ok = _adjacent(cy, oy, ny, grid.period[1])
                 if not ok:
                     continue
                 row = nx * (y + ny * z)
                 # the row's x cells: merge the non-wrapped ones into one range
                 x0 = max(cx - dv, 0)
                 x1 = min(cx + dv, nx - 1)
-                k = _put(rng, image, c, k, start[row + x0], start[row + x1 + 1], 0, sy, sz)
+                k = _put(rng, image, c, k, start[row + x0], start[row + x1 + 1], 0, iy, iz)
                 if grid.period[0] != 0.0:
                     if cx - dv < 0:  # the last cells of the row, seen one period to the left
-                        k = _put(rng, image, c, k, start[row + nx + cx - dv], start[row + nx], -1, sy, sz)
+                        k = _put(rng, image, c, k, start[row + nx + cx - dv], start[row + nx], -1, iy, iz)
                     if cx + dv > nx - 1:  # the first cells of the row, one period to the right
-                        k = _put(rng, image, c, k, start[row], start[row + cx + dv - nx + 1], 1, sy, sz)
+                        k = _put(rng, image, c, k, start[row], start[row + cx + dv - nx + 1], 1, iy, iz)
         nrng[c] = k
     return rng, image, nrng
 
@@ -189,11 +189,11 @@ def sort_by_cell(pos, active, grid):
 
     pos: (N, 3) positions [m]; active: (N,) bool. Returns (order, Cells) where Cells refer to
     the particles *after* applying `order`."""
+    if pos.shape[0] >= 2**31:
+        raise ValueError(f"{pos.shape[0]} particles: the cell ranges hold indices under 2**31")
     cidx = _cell_index(pos, active, grid)
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     order, start = _counting_sort(cidx, nc + 1)
-    if pos.shape[0] >= 2**31:
-        raise ValueError(f"{pos.shape[0]} particles: the cell ranges hold indices under 2**31")
     rng, image, nrng = _neighbour_ranges(start, grid)
     cells = Cells(
         start=start,

@@ -206,30 +206,30 @@ class Run:
         self._t0 = wallclock.perf_counter()
         s.timing, complete, self._loop_from = False, False, None
         self.files = RunFiles(self.out, self.model, self.state, file_attrs(self.model, self.state, self.provenance), records=self.records)
-        self._clock, self._compile_at_start = CompileClock().__enter__(), None  # left in the finally below
-        started = []
-        try:
-            for c in callbacks:
-                c.start(self)
-                started.append(c)
-            while s.t < t_end * (1 - 1e-12):
-                t_step = wallclock.perf_counter()
-                s.advance()
-                if not s.timing:  # the first step compiles: time it apart from the steady loop
-                    self.startup_s += wallclock.perf_counter() - t_step
-                    s.timing, self._loop_from = True, (s.step, wallclock.perf_counter())
-                    self._compile_at_start = self._clock.seconds()[1]
-                self._count_exclusions()
-                if any(c.after_step(self) for c in callbacks):
-                    break
-            complete = True
-            self.write_checkpoint()
-        finally:
-            for c in started:
-                c.finish(self)
-            summary = self.summary(complete)
-            self.files.close(complete, summary.attrs())
-            self._clock.__exit__(None, None, None)
+        self._compile_at_start = None
+        with CompileClock() as self._clock:  # numba's compiling, to leave out of the stepping
+            started = []
+            try:
+                for c in callbacks:
+                    c.start(self)
+                    started.append(c)
+                while s.t < t_end * (1 - 1e-12):
+                    t_step = wallclock.perf_counter()
+                    s.advance()
+                    if not s.timing:  # the first step compiles: time it apart from the steady loop
+                        self.startup_s += wallclock.perf_counter() - t_step
+                        s.timing, self._loop_from = True, (s.step, wallclock.perf_counter())
+                        self._compile_at_start = self._clock.seconds()[1]
+                    self._count_exclusions()
+                    if any(c.after_step(self) for c in callbacks):
+                        break
+                complete = True
+                self.write_checkpoint()
+            finally:
+                for c in started:
+                    c.finish(self)
+                summary = self.summary(complete)
+                self.files.close(complete, summary.attrs())
         return summary
 
     def compile_after_start(self) -> float:
