@@ -26,6 +26,7 @@ nav:
       - Gauges and monitors: gauges.md
       - Initial conditions from a previous run: init-from.md
       - Outputs: outputs.md
+      - Runs on a GPU: gpu.md
   - Workflow:
       - The workflow and its studies: workflow.md
       - Study configuration: config.md

@@ -8,10 +8,11 @@ from pathlib import Path
 from sphcore.config.scene import SceneError
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import CompileClock, set_threads
+from sphcore.gpu.device import DEVICES, GpuUnavailable
 from sphcore.io.lock import RunLocked, refuse_if_locked
 from sphcore.io.netcdf import StateFileError
 
-ERRORS = (SceneError, StateFileError, RunLocked)  # bad input: one line, exit status 2
+ERRORS = (SceneError, StateFileError, RunLocked, GpuUnavailable)  # bad input or no GPU: one line, exit status 2
 
 
 def positive_int(text):
@@ -78,7 +79,7 @@ def cmd_run(a):
     try:
         if a.resume:
             refuse_if_locked(a.resume)
-            run = Run.resume(a.resume, a.overrides, progress=not a.quiet)
+            run = Run.resume(a.resume, a.overrides, progress=not a.quiet, device=a.device)
             out = Path(a.resume)
         else:
             if not a.scene or not a.out:
@@ -95,13 +96,14 @@ def cmd_run(a):
                 )
                 return 2
             if a.initial:
-                run = Run.from_initial(scene, a.initial, out, progress=not a.quiet, time_origin=a.time_origin)
+                run = Run.from_initial(scene, a.initial, out, progress=not a.quiet, time_origin=a.time_origin, device=a.device)
             else:
-                run = Run(scene, out, progress=not a.quiet)
+                run = Run(scene, out, progress=not a.quiet, device=a.device)
         m = run.model
         print(
             f"scene {m.scene.name}: {len(run.state)} particles, dp = {m.dp:g} m, h = {m.h:.4g} m, "
-            f"c0 = {m.c0:.4g} m/s, terms: {m.term_names()}, {threads} thread(s)"
+            f"c0 = {m.c0:.4g} m/s, terms: {m.term_names()}, "
+            + (f"{threads} thread(s)" if a.device == "cpu" else f"on {run.stepper.device}")
         )
         summary = run.run()
     except ERRORS as e:
@@ -279,6 +281,12 @@ def main(argv=None):
     r.add_argument("--out", help="output directory (state.nc, monitors.nc, vtk/)")
     r.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoint")
     r.add_argument("--threads", type=positive_int, help="numba threads (default: all cores)")
+    r.add_argument(
+        "--device",
+        choices=DEVICES,
+        default="cpu",
+        help="where the particles are stepped: cpu (default) or gpu (one NVIDIA GPU, needs the gpu extra: numba-cuda)",
+    )
     r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
     r.add_argument(

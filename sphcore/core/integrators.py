@@ -22,20 +22,21 @@ Symplectic time step (as DualSPHysics' ComputeStep_Sym): dt is computed from the
 predictor and from those of the corrector, and the next step uses the smaller of the two.
 """
 
+import math
 from collections import namedtuple
 
 import numpy as np
 from numba import prange
 
 from sphcore.core.codes import ACTIVE, FLUID, OUT_MOVE, OUT_POS, OUT_RHO
-from sphcore.core.jit import jit, pjit
+from sphcore.core.jit import jit, pjit, shared
 
 # body acceleration (gravity + body force) g*, domain box lo/hi, periods (0: not periodic),
 # density limits and the largest move allowed in one step: arrays of 3 and scalars.
 Limits = namedtuple("Limits", ["g", "lo", "hi", "period", "rho0", "rho_min", "rho_max", "max_move"])
 
 
-@jit(inline="always")
+@shared
 def _exclude(i, vel, status, code):
     status[i] = code
     vel[i, 0] = 0.0
@@ -43,14 +44,14 @@ def _exclude(i, vel, status, code):
     vel[i, 2] = 0.0
 
 
-@jit(inline="always")
+@shared
 def _wrap(i, pos, lim):
     for d in range(3):
         if lim.period[d] != 0.0:
             pos[i, d] = lim.lo[d] + (pos[i, d] - lim.lo[d]) % lim.period[d]
 
 
-@jit
+@shared
 def _finish(i, pos, vel, rho, status, lim, move2):
     """Wrap a fluid particle along periodic axes, then exclude it if it broke a limit."""
     _wrap(i, pos, lim)
@@ -67,9 +68,101 @@ def _finish(i, pos, vel, rho, status, lim, move2):
         _exclude(i, vel, status, code)
 
 
-@jit(inline="always")
+@shared
 def _is_buffer(zone, i):
     return zone is not None and zone[i] >= 0
+
+
+@shared
+def predict_particle(i, hdt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, zone):
+    """The symplectic predictor of particle i over hdt = dt/2 [s] (symplectic_predict)."""
+    rho0[i] = rho[i]
+    r = rho[i] + hdt * drho[i]
+    if _is_buffer(zone, i):
+        for d in range(3):
+            pos0[i, d] = pos[i, d]
+            vel0[i, d] = vel[i, d]
+            pos[i, d] += hdt * vel[i, d]
+    elif kind[i] == FLUID:
+        rho[i] = r
+        for d in range(3):
+            pos0[i, d] = pos[i, d]
+            vel0[i, d] = vel[i, d]
+        if r < lim.rho_min or r > lim.rho_max:
+            _exclude(i, vel, status, OUT_RHO)
+            return
+        for d in range(3):
+            pos[i, d] += hdt * vel[i, d]
+            vel[i, d] += hdt * (ace[i, d] + lim.g[d])
+    else:
+        rho[i] = max(r, lim.rho0)
+
+
+@shared
+def correct_particle(i, dt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen, shift, zone):
+    """The symplectic corrector of particle i over dt [s] (symplectic_correct)."""
+    eps = -drho[i] / rho[i] * dt
+    r = rho0[i] * (2.0 - eps) / (2.0 + eps)
+    if _is_buffer(zone, i):
+        for d in range(3):
+            pos[i, d] = pos0[i, d] + dt * vel[i, d]
+        _wrap(i, pos, lim)
+    elif kind[i] == FLUID:
+        rho[i] = r
+        move2 = 0.0
+        for d in range(3):
+            v = vel0[i, d] + dt * (ace[i, d] + lim.g[d])
+            dx = 0.5 * dt * (vel0[i, d] + v)
+            if npen is not None and not math.isnan(npen[i, d]):
+                v = vel0[i, d] + npen[i, d]
+                dx = dt * v
+            if shift is not None:
+                dx += shift[i, d]
+            pos[i, d] = pos0[i, d] + dx
+            vel[i, d] = v
+            move2 += dx * dx
+        _finish(i, pos, vel, rho, status, lim, move2)
+    else:
+        rho[i] = max(r, lim.rho0)
+
+
+@shared
+def verlet_particle(i, dt, euler, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen, shift, zone):
+    """One Verlet step of particle i over dt [s] (verlet_step)."""
+    if euler:
+        r = rho[i] + dt * drho[i]
+    else:
+        r = rho_m1[i] + 2.0 * dt * drho[i]
+    rho_m1[i] = rho[i]
+    if _is_buffer(zone, i):
+        for d in range(3):
+            vel_m1[i, d] = vel[i, d]
+            pos[i, d] += dt * vel[i, d]
+        _wrap(i, pos, lim)
+    elif kind[i] == FLUID:
+        rho[i] = r
+        move2 = 0.0
+        for d in range(3):
+            a = ace[i, d] + lim.g[d]
+            dx = dt * vel[i, d] + 0.5 * dt * dt * a
+            v = vel[i, d] + dt * a if euler else vel_m1[i, d] + 2.0 * dt * a
+            if npen is not None and not math.isnan(npen[i, d]):
+                v = vel[i, d] + npen[i, d]
+                dx = dt * v
+            if shift is not None:
+                dx += shift[i, d]
+            vel_m1[i, d] = vel[i, d]
+            vel[i, d] = v
+            pos[i, d] += dx
+            move2 += dx * dx
+        _finish(i, pos, vel, rho, status, lim, move2)
+    else:
+        rho[i] = max(r, lim.rho0)
+
+
+# the CPU loops' handles on the same functions: inlined into the loop by numba (a call per
+# particle costs the Verlet step half its speed); the GPU kernels call the functions above
+_predict, _correct, _verlet = (jit(inline="always")(f) for f in (predict_particle, correct_particle, verlet_particle))
 
 
 @pjit
@@ -79,26 +172,7 @@ def symplectic_predict(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
     open-boundary zone of each particle (-1: none) or None."""
     hdt = 0.5 * dt
     for i in prange(n):
-        rho0[i] = rho[i]
-        r = rho[i] + hdt * drho[i]
-        if _is_buffer(zone, i):
-            for d in range(3):
-                pos0[i, d] = pos[i, d]
-                vel0[i, d] = vel[i, d]
-                pos[i, d] += hdt * vel[i, d]
-        elif kind[i] == FLUID:
-            rho[i] = r
-            for d in range(3):
-                pos0[i, d] = pos[i, d]
-                vel0[i, d] = vel[i, d]
-            if r < lim.rho_min or r > lim.rho_max:
-                _exclude(i, vel, status, OUT_RHO)
-                continue
-            for d in range(3):
-                pos[i, d] += hdt * vel[i, d]
-                vel[i, d] += hdt * (ace[i, d] + lim.g[d])
-        else:
-            rho[i] = max(r, lim.rho0)
+        _predict(i, hdt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, zone)
 
 
 @pjit
@@ -107,29 +181,7 @@ def symplectic_correct(dt, n, pos, vel, rho, kind, status, ace, drho, lim, pos0,
     npen: no-penetration corrections (N, 3) or None; shift: the shifting displacement (N, 3)
     [m] or None; zone: as in symplectic_predict."""
     for i in prange(n):
-        eps = -drho[i] / rho[i] * dt
-        r = rho0[i] * (2.0 - eps) / (2.0 + eps)
-        if _is_buffer(zone, i):
-            for d in range(3):
-                pos[i, d] = pos0[i, d] + dt * vel[i, d]
-            _wrap(i, pos, lim)
-        elif kind[i] == FLUID:
-            rho[i] = r
-            move2 = 0.0
-            for d in range(3):
-                v = vel0[i, d] + dt * (ace[i, d] + lim.g[d])
-                dx = 0.5 * dt * (vel0[i, d] + v)
-                if npen is not None and not np.isnan(npen[i, d]):
-                    v = vel0[i, d] + npen[i, d]
-                    dx = dt * v
-                if shift is not None:
-                    dx += shift[i, d]
-                pos[i, d] = pos0[i, d] + dx
-                vel[i, d] = v
-                move2 += dx * dx
-            _finish(i, pos, vel, rho, status, lim, move2)
-        else:
-            rho[i] = max(r, lim.rho0)
+        _correct(i, dt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho0, npen, shift, zone)
 
 
 @pjit
@@ -138,35 +190,7 @@ def verlet_step(dt, euler, n, pos, vel, rho, kind, status, ace, drho, lim, vel_m
     npen: no-penetration corrections (N, 3) or None; shift: the shifting displacement (N, 3)
     [m] or None; zone: as in symplectic_predict."""
     for i in prange(n):
-        if euler:
-            r = rho[i] + dt * drho[i]
-        else:
-            r = rho_m1[i] + 2.0 * dt * drho[i]
-        rho_m1[i] = rho[i]
-        if _is_buffer(zone, i):
-            for d in range(3):
-                vel_m1[i, d] = vel[i, d]
-                pos[i, d] += dt * vel[i, d]
-            _wrap(i, pos, lim)
-        elif kind[i] == FLUID:
-            rho[i] = r
-            move2 = 0.0
-            for d in range(3):
-                a = ace[i, d] + lim.g[d]
-                dx = dt * vel[i, d] + 0.5 * dt * dt * a
-                v = vel[i, d] + dt * a if euler else vel_m1[i, d] + 2.0 * dt * a
-                if npen is not None and not np.isnan(npen[i, d]):
-                    v = vel[i, d] + npen[i, d]
-                    dx = dt * v
-                if shift is not None:
-                    dx += shift[i, d]
-                vel_m1[i, d] = vel[i, d]
-                vel[i, d] = v
-                pos[i, d] += dx
-                move2 += dx * dx
-            _finish(i, pos, vel, rho, status, lim, move2)
-        else:
-            rho[i] = max(r, lim.rho0)
+        _verlet(i, dt, euler, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, npen, shift, zone)
 
 
 @pjit
@@ -187,7 +211,12 @@ def variable_dt(n, kind, ace, vel, vdt, h, c0, cfl, dt_visc):
     """CFL time step [s]: cfl min(sqrt(h/max|a|), h/(max(c0, 10 vmax) + h max vdt)), capped by
     the viscous limit dt_visc (inf when there is none). vdt [1/s] is the pair loop's
     max_b |v_ab . r_ab| / (r^2 + eta^2) per particle, a excludes gravity, vmax is over fluid."""
-    amax, vmax, cmax = step_maxima(n, kind, ace, vel, vdt)
+    return cfl_dt(*step_maxima(n, kind, ace, vel, vdt), h, c0, cfl, dt_visc)
+
+
+def cfl_dt(amax, vmax, cmax, h, c0, cfl, dt_visc):
+    """CFL time step [s] from the step's maxima (step_maxima: max |a| [m/s^2], max |v| [m/s],
+    max vdt [1/s]), h [m], c0 [m/s], the CFL number and the viscous limit dt_visc [s]."""
     dt_f = np.sqrt(h / amax) if amax > 0.0 else np.inf
     dt_cv = h / (max(c0, 10.0 * vmax) + h * cmax)
     return min(cfl * min(dt_f, dt_cv), dt_visc)

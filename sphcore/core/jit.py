@@ -80,18 +80,64 @@ class CompileClock:
         return time.perf_counter() - self._t0, compiling
 
 
+def shared(f):
+    """Decorator: physics written once for the CPU loops and the GPU kernels. f stays a plain
+    Python function (so numba's CUDA simulator runs it as it is) and is what jitted code calls
+    under its name, on the CPU and in CUDA kernels (a generic overload, compiled on its own so
+    that its `if term is not None:` branches are pruned for the term types it is called with;
+    LLVM inlines it)."""
+
+    @overload(f)
+    @functools.wraps(f)
+    def _as_itself(*args):
+        return f
+
+    return f
+
+
 def term_class(t):
     """The namedtuple class behind a term's numba type (None for an absent term): what the
     overloads of a term's formulas dispatch on at compile time."""
     return t.instance_class if isinstance(t, types.BaseNamedTuple) else None
 
 
-def type_flag(predicate):
-    """Decorator for a jitted-only stub f(term): in jitted code f(term) is the constant
-    predicate(term's class), so `if f(term):` is decided at compile time."""
+def class_of(term):
+    """The class of a term value in plain Python (None for an absent term): term_class's twin
+    where the formulas run uncompiled (the CUDA simulator)."""
+    return None if term is None else type(term)
+
+
+def by_term(formulas: dict):
+    """Decorator for a stub f(term, ...) that runs formulas[class of term](term, ...): chosen at
+    compile time in jitted code (an inlined overload, so the pair loop holds no test of which
+    formula is in use), by the value's class in plain Python."""
 
     def register(stub):
-        @overload(stub, inline="always")
+        @functools.wraps(stub)
+        def pick(term, *args):
+            return formulas[class_of(term)](term, *args)
+
+        @overload(pick, inline="always")
+        @functools.wraps(stub)
+        def _pick(term, *args):
+            return formulas.get(term_class(term))
+
+        return pick
+
+    return register
+
+
+def type_flag(predicate):
+    """Decorator for a stub f(term): in jitted code f(term) is the constant predicate(term's
+    class), so `if f(term):` is decided at compile time; in plain Python it is
+    predicate(class_of(term))."""
+
+    def register(stub):
+        @functools.wraps(stub)
+        def flag(term):
+            return bool(predicate(class_of(term)))
+
+        @overload(flag, inline="always")
         def _flag(term):
             value = bool(predicate(term_class(term)))
 
@@ -100,6 +146,6 @@ def type_flag(predicate):
 
             return impl
 
-        return stub
+        return flag
 
     return register

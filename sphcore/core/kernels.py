@@ -11,9 +11,8 @@ import math
 from collections import namedtuple
 
 import numpy as np
-from numba.extending import overload
 
-from sphcore.core.jit import jit, term_class
+from sphcore.core.jit import by_term, jit
 
 # W = ad (1 - q/2)^4 (2q + 1),  F = fc (1 - q/2)^3 with fc = -5 ad / h^2
 Wendland = namedtuple("Wendland", ["h", "ih", "ad", "fc"])
@@ -39,64 +38,50 @@ def name_of(kernel) -> str:
     return "wendland" if isinstance(kernel, Wendland) else "cubic"
 
 
+def w_wendland(k, r):
+    q = r * k.ih
+    if q >= 2.0:
+        return 0.0
+    t = 1.0 - 0.5 * q
+    return k.ad * t * t * t * t * (2.0 * q + 1.0)
+
+
+def f_wendland(k, r):
+    q = r * k.ih
+    if q >= 2.0:
+        return 0.0
+    t = 1.0 - 0.5 * q
+    return k.fc * t * t * t
+
+
+def w_cubic(k, r):
+    q = r * k.ih
+    if q >= 2.0:
+        return 0.0
+    if q <= 1.0:
+        return k.ad * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+    t = 2.0 - q
+    return 0.25 * k.ad * t * t * t
+
+
+def f_cubic(k, r):
+    q = r * k.ih
+    if q >= 2.0:
+        return 0.0
+    if q <= 1.0:
+        return k.ad * k.ih * k.ih * (-3.0 + 2.25 * q)
+    t = 2.0 - q
+    return -0.75 * k.ad * k.ih * t * t / r
+
+
+@by_term({Wendland: w_wendland, CubicSpline: w_cubic})
 def kernel_w(k, r):
-    """Kernel value W(r) (jitted code only)."""
+    """Kernel value W(r) [1/m^dim] of kernel k at distance r [m]."""
 
 
+@by_term({Wendland: f_wendland, CubicSpline: f_cubic})
 def kernel_f(k, r):
-    """Gradient factor F(r) = (dW/dr)/r (jitted code only)."""
-
-
-@overload(kernel_w, inline="always")
-def _kernel_w(k, r):
-    if term_class(k) is Wendland:
-
-        def w_wendland(k, r):
-            q = r * k.ih
-            if q >= 2.0:
-                return 0.0
-            t = 1.0 - 0.5 * q
-            return k.ad * t * t * t * t * (2.0 * q + 1.0)
-
-        return w_wendland
-    if term_class(k) is CubicSpline:
-
-        def w_cubic(k, r):
-            q = r * k.ih
-            if q >= 2.0:
-                return 0.0
-            if q <= 1.0:
-                return k.ad * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
-            t = 2.0 - q
-            return 0.25 * k.ad * t * t * t
-
-        return w_cubic
-
-
-@overload(kernel_f, inline="always")
-def _kernel_f(k, r):
-    if term_class(k) is Wendland:
-
-        def f_wendland(k, r):
-            q = r * k.ih
-            if q >= 2.0:
-                return 0.0
-            t = 1.0 - 0.5 * q
-            return k.fc * t * t * t
-
-        return f_wendland
-    if term_class(k) is CubicSpline:
-
-        def f_cubic(k, r):
-            q = r * k.ih
-            if q >= 2.0:
-                return 0.0
-            if q <= 1.0:
-                return k.ad * k.ih * k.ih * (-3.0 + 2.25 * q)
-            t = 2.0 - q
-            return -0.75 * k.ad * k.ih * t * t / r
-
-        return f_cubic
+    """Gradient factor F(r) = (dW/dr)/r [1/m^(dim+2)] of kernel k at distance r [m]."""
 
 
 @jit

@@ -16,7 +16,7 @@ from collections import namedtuple
 import numpy as np
 from numba import prange
 
-from sphcore.core.jit import jit, pjit
+from sphcore.core.jit import jit, pjit, shared
 
 # lo: lower corner [m]; cs: cell side per axis [m]; n: cells per axis; period: image shift per
 # axis [m] (0 for non-periodic axes). Arrays of 3 (numba's parallel loops do not take nested
@@ -59,7 +59,7 @@ def make_grid(lo, hi, support, periodic=(False, False, False), div=(1, 1, 1)):
     return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period), np.array(div, dtype=np.int64))
 
 
-@jit
+@shared
 def cell_coords(grid, x, y, z):
     """Integer cell coordinates of a point, clamped into the grid."""
     cx = min(max(int((x - grid.lo[0]) / grid.cs[0]), 0), grid.n[0] - 1)
@@ -97,8 +97,8 @@ def _counting_sort(cidx, nbins):
     return order, start
 
 
-@jit(inline="always")
-def _adjacent(c, o, n, period):
+@shared
+def adjacent(c, o, n, period):
     """Cell c + o along an axis of n cells: (index, image in periods, exists). Off the grid it
     exists only on a periodic axis, wrapped, with its image (-1 or 1); a one-cell axis has no
     neighbours."""
@@ -110,6 +110,23 @@ def _adjacent(c, o, n, period):
     if period == 0.0:
         return 0, 0, False
     return a % n, (1 if a >= n else -1), True
+
+
+@shared
+def row_range(seg, start, row, cx, dv, nx, period_x):
+    """Segment seg of the x cells cx - dv .. cx + dv of the row of cells that starts at cell
+    `row`, as sorted particles (first, end), their image along x in periods, and whether it
+    exists: seg 0 holds the row's own cells (merged), seg 1 its last cells seen one period to
+    the left and seg 2 its first cells seen one period to the right (only across a periodic x
+    edge). The ranges of a cell, in the order that the CPU's table and the GPU's gather share."""
+    if seg == 0:
+        return start[row + max(cx - dv, 0)], start[row + min(cx + dv, nx - 1) + 1], 0, True
+    if period_x != 0.0:
+        if seg == 1 and cx - dv < 0:
+            return start[row + nx + cx - dv], start[row + nx], -1, True
+        if seg == 2 and cx + dv > nx - 1:
+            return start[row], start[row + cx + dv - nx + 1], 1, True
+    return 0, 0, 0, False
 
 
 @jit(inline="always")
@@ -152,23 +169,18 @@ def _neighbour_ranges(start, grid):
         cz = c // (nx * ny)
         k = 0
         for oz in range(-dz, dz + 1):
-            z, iz, ok = _adjacent(cz, oz, nz, grid.period[2])
+            z, iz, ok = adjacent(cz, oz, nz, grid.period[2])
             if not ok:
                 continue
             for oy in range(-dy, dy + 1):
-                y, iy, ok = _adjacent(cy, oy, ny, grid.period[1])
+                y, iy, ok = adjacent(cy, oy, ny, grid.period[1])
                 if not ok:
                     continue
                 row = nx * (y + ny * z)
-                # the row's x cells: merge the non-wrapped ones into one range
-                x0 = max(cx - dv, 0)
-                x1 = min(cx + dv, nx - 1)
-                k = _put(rng, image, c, k, start[row + x0], start[row + x1 + 1], 0, iy, iz)
-                if grid.period[0] != 0.0:
-                    if cx - dv < 0:  # the last cells of the row, seen one period to the left
-                        k = _put(rng, image, c, k, start[row + nx + cx - dv], start[row + nx], -1, iy, iz)
-                    if cx + dv > nx - 1:  # the first cells of the row, one period to the right
-                        k = _put(rng, image, c, k, start[row], start[row + cx + dv - nx + 1], 1, iy, iz)
+                for seg in range(3):
+                    first, end, ix, ok = row_range(seg, start, row, cx, dv, nx, grid.period[0])
+                    if ok:
+                        k = _put(rng, image, c, k, first, end, ix, iy, iz)
         nrng[c] = k
     return rng, image, nrng
 

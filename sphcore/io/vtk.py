@@ -3,7 +3,6 @@
 from pathlib import Path
 
 import numpy as np
-import pyvista as pv
 
 
 def particles_polydata(pos, **fields):
@@ -11,6 +10,8 @@ def particles_polydata(pos, **fields):
     pos = np.asarray(pos, float)
     pts = np.zeros((len(pos), 3))
     pts[:, : pos.shape[1]] = pos
+    import pyvista as pv  # here, not at import: a run without VTK output needs no VTK
+
     cloud = pv.PolyData(pts)
     for name, arr in fields.items():
         arr = np.asarray(arr)

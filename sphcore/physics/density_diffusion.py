@@ -13,9 +13,7 @@ DBC wall but sums mDBC walls like fluid, with their ghost-interpolated density.
 
 from collections import namedtuple
 
-from numba.extending import overload
-
-from sphcore.core.jit import jit, term_class, type_flag
+from sphcore.core.jit import by_term, shared, type_flag
 
 # c = delta 2h c0 [m^2/s]
 MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])
@@ -44,7 +42,7 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
     raise ValueError(f"unknown density diffusion model {model!r}")
 
 
-@jit(inline="always")
+@shared
 def pow1m(x, a):
     """(1 + x)^a - 1. Here |x| = rho0 |g| |z_ab| / B is ~1e-3 (B ~ 100 rho0 g hswl), where five
     terms of the binomial series give it to < 2e-11 relative (|x| <= 1e-2; four terms would
@@ -58,33 +56,26 @@ def pow1m(x, a):
     )
 
 
+def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
+
+
+def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
+    rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
+    return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
+
+
+@by_term({MolteniColagrossi: molteni, Fourtakas: fourtakas, FourtakasFull: fourtakas})
 def ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """Contribution of fluid neighbour b to D_a [kg/m^3/s], ir = 1/(r^2 + eta^2) (jitted only)."""
-
-
-@overload(ddt_pair, inline="always")
-def _ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    if term_class(ddt) is MolteniColagrossi:
-
-        def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-            return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
-
-        return molteni
-    if term_class(ddt) in (Fourtakas, FourtakasFull):
-
-        def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-            x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
-            rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
-            return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
-
-        return fourtakas
+    """Contribution of fluid neighbour b to D_a [kg/m^3/s], ir = 1/(r^2 + eta^2)."""
 
 
 @type_flag(lambda cls: cls is not FourtakasFull)
 def cancels_near_boundary(ddt):
-    """True when a boundary neighbour switches the particle's whole DDT off (jitted only)."""
+    """True when a boundary neighbour switches the particle's whole DDT off ."""
 
 
 @type_flag(lambda cls: cls is MolteniColagrossi)
 def sums_mdbc_walls(ddt):
-    """True when mDBC wall neighbours enter the sum like fluid ones (jitted only)."""
+    """True when mDBC wall neighbours enter the sum like fluid ones ."""

@@ -5,7 +5,7 @@ from collections import namedtuple
 import numpy as np
 from numba import prange
 
-from sphcore.core.jit import jit, pjit
+from sphcore.core.jit import pjit, shared
 
 # rho0 [kg/m^3], B [Pa], gamma [-]
 Tait = namedtuple("Tait", ["rho0", "B", "gamma"])
@@ -16,13 +16,13 @@ def make_tait(rho0: float, c0: float, gamma: float) -> Tait:
     return Tait(float(rho0), float(c0) ** 2 * rho0 / gamma, float(gamma))
 
 
-@jit
+@shared
 def pressure_of(eos, rho):
     """p [Pa] of one density rho [kg/m^3]."""
     return eos.B * ((rho / eos.rho0) ** eos.gamma - 1.0)
 
 
-@jit
+@shared
 def density_of(eos, p):
     """rho [kg/m^3] of one pressure p [Pa] (inverse Tait)."""
     return eos.rho0 * (1.0 + p / eos.B) ** (1.0 / eos.gamma)

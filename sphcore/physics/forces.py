@@ -40,7 +40,7 @@ import numpy as np
 from numba import prange
 
 from sphcore.core.codes import FLUID
-from sphcore.core.jit import jit, pjit
+from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f, kernel_w
 from sphcore.core.neighbours import BLOCK, any_in_reach, is_periodic, offset, within
 from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
@@ -62,20 +62,38 @@ Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift
 Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
 
 
-@jit(inline="always")
+@shared
 def tensile_r(p, irho):
     """Monaghan's R of a particle at pressure p [Pa] and 1/rho [m^3/kg]: 0.01 p/rho^2 under
     compression, -0.2 p/rho^2 under tension."""
     return (0.01 if p > 0.0 else -0.2) * p * irho * irho
 
 
-@jit(inline="always")
+@shared
 def tensile_pair(tensile, kernel, r, R_i, R_j):
     """The tensile correction of a pair at distance r [m], (R_i + R_j) (W(r) / W(dp'))^4, added
     to (p_i + p_j)/(rho_i rho_j)."""
     fab = kernel_w(kernel, r) * tensile.inv_wdp
     fab2 = fab * fab
     return (R_i + R_j) * fab2 * fab2
+
+
+@shared
+def momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr, p_i, p_j, irho_i, irho_j, rho_i, rho_j, R_i):
+    """The acceleration of fluid particle i due to particle j per unit m_j, as (s, s_v): s along
+    r_ij [1/(kg s^2)] (pressure, tensile correction, the viscous part along r) and s_v along
+    v_ij (laminar viscosity; 0 otherwise). F = F(r) of the kernel, ir = 1/(r^2 + eta^2), vr =
+    v_ij . r_ij with the velocity the viscous term sees, R_i = tensile_r of i (unused without
+    the tensile correction)."""
+    pij = (p_i + p_j) * irho_i * irho_j
+    if tensile is not None:
+        pij += tensile_pair(tensile, kernel, r, R_i, tensile_r(p_j, irho_j))
+    s = -pij * F
+    s_v = 0.0
+    if visc is not None:
+        s_r, s_v = viscous_scalars(visc, vr, r2, ir, F, rho_i, rho_j)
+        s += s_r
+    return s, s_v
 
 
 @jit
@@ -129,8 +147,7 @@ def pair_loop(
             dd = 0.0
             vmax = 0.0
             near_bound = False
-            if tensile is not None:
-                R_i = tensile_r(p_i, irho_i)
+            R_i = tensile_r(p_i, irho_i) if tensile is not None else 0.0
             if npen is not None:
                 npx, npy, npz = 0.0, 0.0, 0.0
                 ncx, ncy, ncz = 0, 0, 0
@@ -161,24 +178,18 @@ def pair_loop(
                 vmax = max(vmax, abs(vr) * ir)
                 if not fluid_i:
                     continue
-                pij = (p_i + p[j]) * irho_i * irho_j
-                if tensile is not None:
-                    pij += tensile_pair(tensile, kernel, r, R_i, tensile_r(p[j], irho_j))
-                s = -pij * F  # acceleration per unit m_j along r_ab
-                if visc is not None:
-                    vr_visc = vr
-                    if walls is not None and not fluid_j:  # the wall's slip velocity
-                        dvx = ui - walls.tvel[j, 0]
-                        dvy = vi - walls.tvel[j, 1]
-                        dvz = wi - walls.tvel[j, 2]
-                        vr_visc = dvx * dx + dvy * dy + dvz * dz
-                    s_r, s_v = viscous_scalars(visc, vr_visc, r2, ir, F, rho_i, rho_j)
-                    s += s_r
-                    if acts_along_velocity(visc):
-                        ax += m_j * s_v * dvx
-                        ay += m_j * s_v * dvy
-                        az += m_j * s_v * dvz
-                s *= m_j
+                vr_visc = vr
+                if visc is not None and walls is not None and not fluid_j:  # the wall's slip velocity
+                    dvx = ui - walls.tvel[j, 0]
+                    dvy = vi - walls.tvel[j, 1]
+                    dvz = wi - walls.tvel[j, 2]
+                    vr_visc = dvx * dx + dvy * dy + dvz * dz
+                s, s_v = momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr_visc, p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i)
+                if visc is not None and acts_along_velocity(visc):
+                    ax += m_j * s_v * dvx
+                    ay += m_j * s_v * dvy
+                    az += m_j * s_v * dvz
+                s *= m_j  # s: the acceleration along r_ab
                 ax += s * dx
                 ay += s * dy
                 az += s * dz

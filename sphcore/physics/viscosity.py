@@ -9,9 +9,7 @@ Laminar (Lo & Shao 2002):
 
 from collections import namedtuple
 
-from numba.extending import overload
-
-from sphcore.core.jit import term_class, type_flag
+from sphcore.core.jit import by_term, type_flag
 
 Artificial = namedtuple("Artificial", ["alpha_c0_h"])  # alpha c0 h [m^2/s]
 Laminar = namedtuple("Laminar", ["nu4"])  # 4 nu [m^2/s]
@@ -34,30 +32,23 @@ def make_viscosity(spec: dict, c0: float, h: float):
     raise ValueError(f"unknown viscosity model {model!r}")
 
 
+def artificial(visc, vr, r2, ir, F, rho_a, rho_b):
+    # -Pi_ab F with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab), approaching pairs
+    # only: min() rather than a test that the pair loop would mispredict half the time
+    return 2.0 * visc.alpha_c0_h * min(vr, 0.0) * F * ir / (rho_a + rho_b), 0.0
+
+
+def laminar(visc, vr, r2, ir, F, rho_a, rho_b):
+    return 0.0, visc.nu4 * F * r2 * ir / (rho_a + rho_b)
+
+
+@by_term({Artificial: artificial, Laminar: laminar})
 def viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
     """Viscous acceleration of a due to b per unit m_b as (s_r, s_v): s_r r_ab + s_v v_ab, with
-    vr = v_ab . r_ab and ir = 1/(r^2 + eta^2) (jitted code only). s_r joins the pressure term's
-    scalar, so the pair loop accumulates one vector along r_ab."""
-
-
-@overload(viscous_scalars, inline="always")
-def _viscous_scalars(visc, vr, r2, ir, F, rho_a, rho_b):
-    if term_class(visc) is Artificial:
-
-        def artificial(visc, vr, r2, ir, F, rho_a, rho_b):
-            # -Pi_ab F with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab), approaching pairs
-            # only: min() rather than a test that the pair loop would mispredict half the time
-            return 2.0 * visc.alpha_c0_h * min(vr, 0.0) * F * ir / (rho_a + rho_b), 0.0
-
-        return artificial
-    if term_class(visc) is Laminar:
-
-        def laminar(visc, vr, r2, ir, F, rho_a, rho_b):
-            return 0.0, visc.nu4 * F * r2 * ir / (rho_a + rho_b)
-
-        return laminar
+    vr = v_ab . r_ab and ir = 1/(r^2 + eta^2). s_r joins the pressure term's scalar, so the
+    pair loop accumulates one vector along r_ab."""
 
 
 @type_flag(lambda cls: cls is Laminar)
 def acts_along_velocity(visc):
-    """True when the model has an s_v part (jitted code only; a compile-time constant)."""
+    """True when the model has an s_v part (in jitted code a compile-time constant)."""

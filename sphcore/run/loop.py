@@ -54,6 +54,7 @@ class Summary:
     t_steady: float | None = None
     work: dict | None = None  # particle_steps, pair_interactions (stepper.Stepper.work)
     compile_after_start_s: float = 0.0  # numba compiling after the first step (a term first used later)
+    device: str = "cpu"  # what stepped the run: "cpu", or the GPU by name (run/gpu_stepper.py)
 
     def text(self) -> str:
         ex = ", ".join(f"{n} {why}" for why, n in self.excluded.items() if n) or "none"
@@ -70,6 +71,7 @@ class Summary:
         wall times were measured on)."""
         return {
             "machine": machine(),
+            "device": self.device,
             "wall_time_s": self.wall_s,
             "steps": self.steps,
             "startup_s": self.startup_s,
@@ -112,13 +114,14 @@ class Run:
         time=0.0,
         walls_time=None,
         records=None,
+        device="cpu",
     ):
         self.scene, self.out, self.progress = scene, Path(out_dir), progress
         self.provenance = provenance or {}
         self.records = records  # (state, monitor) records of the files a resumed run continues
         state = fresh_state(scene) if state is None else state
         check = self.out / "normals" if records is None else None  # a resumed run's normals passed
-        self.stepper = make_stepper(scene, state, hswl, time, walls_time, check_dir=check)
+        self.stepper = make_stepper(scene, state, hswl, time, walls_time, check_dir=check, device=device)
         self.t_start = self.next_out = float(time)  # a restart's clock starts at the source's time
         self.excluded, self.startup_s, self.wall_before = Counter(), 0.0, 0.0
         self.compile_before = 0.0  # compile_after_start_s of the run's earlier processes (--resume)
@@ -128,21 +131,22 @@ class Run:
     model = property(lambda self: self.stepper.model)
 
     @classmethod
-    def from_initial(cls, scene: Scene, path, out_dir, progress=False, time_origin=None):
+    def from_initial(cls, scene: Scene, path, out_dir, progress=False, time_origin=None, device="cpu"):
         """A run of `scene` from the last snapshot of the state file `path` (written by `sphcore
         init-from` or by any run at the scene's dp), keeping its provenance. Its clock continues
         from the snapshot's time (the source's time for init-from), so prescribed motion keeps its
         phase, unless time_origin [s] says where to start it instead."""
         state, prov, hswl, t = read_initial(scene, path)
         t0 = t if time_origin is None else float(time_origin)
-        return cls(scene, out_dir, state, progress, prov, hswl, time=t0, walls_time=t)
+        return cls(scene, out_dir, state, progress, prov, hswl, time=t0, walls_time=t, device=device)
 
     @classmethod
-    def resume(cls, out_dir, overrides=(), progress=False):
-        """Continue the run in out_dir from its checkpoint (tmax may be raised by overrides)."""
+    def resume(cls, out_dir, overrides=(), progress=False, device="cpu"):
+        """Continue the run in out_dir from its checkpoint (tmax may be raised by overrides), on
+        either device, whichever wrote the checkpoint."""
         out = Path(out_dir)
         scene, state, meta = ckpt.load_run(out / "checkpoint.h5", overrides)
-        run = cls(scene, out, state, progress, meta["provenance"], meta["hswl"], records=meta["records"])
+        run = cls(scene, out, state, progress, meta["provenance"], meta["hswl"], records=meta["records"], device=device)
         run.stepper.set_clock(meta["clock"])
         run.t_start, run.next_out = meta["t_start"], meta["next_out"]
         run.excluded, run.startup_s, run.wall_before = Counter(meta["excluded"]), meta["startup_s"], meta["wall_s"]
@@ -175,11 +179,13 @@ class Run:
             mon.update(s.open.monitors(s.state, s.t))
         self.files.write(s.t, s.state, mon)
         self.history.append((s.t, mon))
+        self._count_exclusions()  # the host's state is current here, whatever the device
         self.next_out += self.scene.output_interval
         return mon
 
     def write_checkpoint(self):
         """What --resume needs to continue bit for bit (io/checkpoint.py)."""
+        self.stepper.download()
         meta = dict(clock=self.stepper.clock(), t_start=self.t_start, next_out=self.next_out, records=self.files.records,
                     scene=self.scene.yaml(), scene_source=self.scene.source, excluded=dict(self.excluded),
                     wall_s=self.wall_before + wallclock.perf_counter() - self._t0, startup_s=self.startup_s,
@@ -260,4 +266,4 @@ class Run:
         return Summary(particles=n, fluid=nf, boundary=n - nf, steps=s.step, t_end=s.t, wall_s=wall_s, startup_s=self.startup_s,
                        particle_steps_per_s=rate, excluded=excluded, timers=dict(s.timers), dt_min_hits=s.dt_min_hits,
                        complete=complete, t_steady=self.t_steady, work={"particle_steps": 0, "pair_interactions": 0, **s.work},
-                       compile_after_start_s=self.compile_after_start())  # fmt: skip
+                       compile_after_start_s=self.compile_after_start(), device=s.device)  # fmt: skip

@@ -16,8 +16,9 @@ from collections import Counter
 import numpy as np
 
 from sphcore.core.codes import ACTIVE, holds_particle
-from sphcore.core.integrators import symplectic_correct, symplectic_predict, variable_dt, verlet_step
+from sphcore.core.integrators import cfl_dt, step_maxima, symplectic_correct, symplectic_predict, verlet_step
 from sphcore.core.neighbours import count_neighbours, sort_by_cell
+from sphcore.gpu.device import GpuUnavailable, cuda_module, unsupported
 from sphcore.openbc.boundaries import OpenBoundaries
 from sphcore.openbc.buffers import zero_buffer_rows
 from sphcore.physics.eos import pressure
@@ -33,6 +34,8 @@ class Stepper:
     """Advances `state` under `model`; walls: None (DBC) or boundary.walls.MdbcWalls; motions:
     None or motion.Motions. `timing` turns the per-term timers on (a run leaves the first,
     compiling step untimed)."""
+
+    device = "cpu"  # what steps the particles (run/gpu_stepper.py: the GPU by name)
 
     def __init__(self, model: Model, state, walls=None, motions=None, t=0.0, open_boundaries=None):
         self.model, self.state, self.walls, self.motions = model, state, walls, motions
@@ -54,7 +57,7 @@ class Stepper:
         self.correction = 0 if sh is None else FULL_ALE if isinstance(sh, Fickian) and sh.ale else sh.correction
         sums = np.zeros((n, 4)) if isinstance(sh, Fickian) or self.ale else None
         self._no_dry = np.zeros(n, np.bool_) if self.correction else None  # DBC walls are never dry (mDBC: walls.off)
-        self.rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), walls.npen if walls else None, sums)
+        self.rates = self._new_rates(n, walls.npen if walls else None, sums)
         self.nfluid = np.zeros(n + 1, np.int64)  # fluid among the first k sorted particles
         self.cells = None
         self.t = float(t)
@@ -69,6 +72,10 @@ class Stepper:
         # the first step and at every sync, times the steps until the next reading)
         self.work = Counter()
         self.pairs = None  # neighbour pairs per step at the last reading
+
+    def _new_rates(self, n, npen, shift_sums) -> Rates:
+        """The arrays the pair loop fills (physics/forces.py Rates) for n particles."""
+        return Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), npen, shift_sums)
 
     @property
     def shift_dr(self):
@@ -114,6 +121,9 @@ class Stepper:
         if self.walls is not None:
             self.walls.update(self.state, self.cells)
         self._read_pairs()
+
+    def download(self):
+        """Make the host's state current (a stepper on another device copies it back)."""
 
     def _read_pairs(self):
         self.pairs = int(count_neighbours(self.state.pos, self.cells, 2.0 * self.model.h)[: self.n_active()].sum())
@@ -183,11 +193,16 @@ class Stepper:
 
     def _time_step(self):
         """The CFL time step [s] of the forces just computed (not yet floored at dt_min)."""
-        m, r = self.model, self.rates
-        dt = variable_dt(self.n_active(), self.state.kind, r.ace, self.state.vel, r.vdt, m.h, m.c0, m.scene.time.cfl, m.dt_visc)
+        m = self.model
+        dt = cfl_dt(*self._maxima(), m.h, m.c0, m.scene.time.cfl, m.dt_visc)
         if not math.isfinite(dt):
             raise FloatingPointError(f"non-finite time step at t = {self.t:.6g} s (step {self.step})")
         return dt
+
+    def _maxima(self):
+        """max |a| and max |v| of fluid, max vdt of all (integrators.step_maxima)."""
+        r = self.rates
+        return step_maxima(self.n_active(), self.state.kind, r.ace, self.state.vel, r.vdt)
 
     def _floored(self, dt):
         if dt < self.model.dt_min:
@@ -203,10 +218,21 @@ class Stepper:
     def _zone(self):
         return self.state.aux["zone"] if self.open is not None else None
 
+    def _predict(self, dt):
+        a = self.state.aux
+        symplectic_predict(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], self._zone())
+
+    def _correct(self, dt, shift):
+        a = self.state.aux
+        symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], self.rates.npen, shift, self._zone())
+
+    def _verlet(self, dt, euler, shift):
+        a = self.state.aux
+        verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], self.rates.npen, shift, self._zone())
+
     def advance(self):
         """One full time step."""
-        st, m, r = self.state, self.model, self.rates
-        a = st.aux
+        m = self.model
         t0 = self._forces(wallclock.perf_counter())
         if self.pairs is None:
             self._read_pairs()
@@ -218,7 +244,7 @@ class Stepper:
             # the step after the first uses the smaller dt of the previous predictor and corrector
             dt = self._floored(dt_n if self.dt_next is None else self.dt_next)
             _, t0 = self._shifting(dt, t0, position=False)
-            symplectic_predict(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], self._zone())
+            self._predict(dt)
             if self.motions is not None:
                 self.move_walls(self.t + 0.5 * dt)
             t0 = self._tick("integration", t0)
@@ -226,12 +252,12 @@ class Stepper:
             self.dt_next = min(dt_n, self._time_step())
             t0 = self._tick("dt", t0)
             shift, t0 = self._shifting(dt, t0)
-            symplectic_correct(dt, *self._particles(), a["pos0"], a["vel0"], a["rho_prev"], r.npen, shift, self._zone())
+            self._correct(dt, shift)
         else:
             dt = self._floored(dt_n)
             shift, t0 = self._shifting(dt, t0)
             euler = (self.step + 1) % m.scene.time.verlet_steps == 0
-            verlet_step(dt, euler, *self._particles(), a["vel_m1"], a["rho_m1"], r.npen, shift, self._zone())
+            self._verlet(dt, euler, shift)
         if self.motions is not None:
             self.move_walls(self.t + dt)
         self._tick("integration", t0)
@@ -240,16 +266,26 @@ class Stepper:
         self.step += 1
 
 
-def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None) -> Stepper:
+def make_stepper(scene, state, hswl=None, t=0.0, walls_time=None, check_dir=None, device="cpu") -> Stepper:
     """The stepper of `scene` over `state` at time t [s]: its model (hswl [m] of the run's start
     when continuing one), walls and motions. Moving walls in the state stand at their scene
     (t = 0) positions, or with walls_time [s] where their motion has them then; normals are
     computed at those reference positions and the walls are then moved to t. With check_dir,
     mDBC normals that cannot run are refused (the report is written there): checked on the
     state, or, when walls_time finds walls that moved against others, on the scene at t = 0.
-    Open boundaries start with the levels of t."""
+    Open boundaries start with the levels of t. device "gpu": the run on a CUDA GPU
+    (run/gpu_stepper.py), refused with gpu.device.GpuUnavailable, before anything is computed
+    or written, without a GPU or for a scene the GPU stepper does not run."""
+    if device == "gpu":
+        cuda_module()
     placed = holds_particle(state.status)
     model = make_model(scene, state.pos[placed], state.kind[placed], hswl)
+    if device == "gpu":
+        if why := unsupported(model):
+            raise GpuUnavailable(f"{scene.source}: --device gpu: " + "; ".join(why))
+        from sphcore.run.gpu_stepper import GpuStepper  # imports numba.cuda: only when asked for
+
+        return GpuStepper(model, state, t)
     motions = make_motions(scene, state, walls_time)
     walls = make_walls(scene, model, state, reference=state.aux["pos_ref"] if motions else None)
     if walls is not None and motions is not None:

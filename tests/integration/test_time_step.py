@@ -32,8 +32,8 @@ def test_symplectic_uses_the_smaller_dt_of_the_previous_predictor_and_corrector(
         used.append(dt)
         return predict(dt, *args)
 
-    solver_dt, predict = stepper.variable_dt, stepper.symplectic_predict
-    monkeypatch.setattr(stepper, "variable_dt", recording_dt)
+    solver_dt, predict = stepper.cfl_dt, stepper.symplectic_predict
+    monkeypatch.setattr(stepper, "cfl_dt", recording_dt)
     monkeypatch.setattr(stepper, "symplectic_predict", recording_predict)
     sc = load_scene(SCENES / "dambreak_2d.yaml", SHORT, dp=0.05)
     run = Run(sc, tmp_path / "r")

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import sphcore
 
-ORDER = ["geometry", "config", "core", "io", "physics", "analysis", "walls", "openbc", "prepare", "run", "remap", "study", "cli"]
+ORDER = ["geometry", "config", "core", "io", "physics", "analysis", "walls", "openbc", "prepare", "gpu", "run", "remap", "study", "cli"]
 ROOT = Path(sphcore.__file__).parent
 
 

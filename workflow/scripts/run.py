@@ -1,5 +1,5 @@
 """Snakemake adaptor: one sphcore run (coarse, direct, restart or a ladder's level) with the rule's
-threads, through the command line (`sphcore run`), so that a study's run is a user's run."""
+threads, on the study's device, through the command line (`sphcore run`), so that a study's run is a user's run."""
 
 import sys
 from pathlib import Path
@@ -19,6 +19,8 @@ args = [
     repr(sm.params.dp),
     "--threads",
     str(sm.threads),
+    "--device",
+    sm.config["device"],
     "--quiet",
 ]
 args += [a for o in sm.params.overrides for a in ("--set", o)]

@@ -9,6 +9,10 @@ properties:
     type: integer
     minimum: 1
     default: 2
+  device:
+    description: "where each simulation job steps its particles: cpu, or gpu (one NVIDIA GPU per job, `sphcore run --device gpu`; needs the gpu extra, numba-cuda; docs/gpu.md says which scenes it runs)"
+    enum: [cpu, gpu]
+    default: cpu
   vtk:
     description: write VTK time series for every run (large; off for studies)
     type: boolean

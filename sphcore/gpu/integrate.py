@@ -1,0 +1,95 @@
+"""Time integration on the GPU: one thread per particle running core/integrators.py's own
+per-particle updates (predict_particle, correct_particle, verlet_particle), and the maxima of
+the CFL step (core/integrators.py step_maxima) as a block reduction with one atomic max per
+block and quantity (a maximum is exact, so the order of the atomics does not matter)."""
+
+import numpy as np
+from numba import cuda, float64
+
+from sphcore.core.codes import FLUID
+from sphcore.core.integrators import Limits, correct_particle, predict_particle, verlet_particle
+from sphcore.gpu.sort import TPB, blocks
+
+
+def limits_args(limits: Limits) -> tuple:
+    """A Limits as kernel arguments: its arrays on the device, its scalars as they are."""
+    return tuple(cuda.to_device(np.ascontiguousarray(v)) if isinstance(v, np.ndarray) else float(v) for v in limits)
+
+
+@cuda.jit
+def _predict(hdt, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, period, rho0, rho_min, rho_max, max_move, pos0, vel0, rho_prev):
+    i = cuda.grid(1)
+    if i < n:
+        lim = Limits(g, lo, hi, period, rho0, rho_min, rho_max, max_move)
+        predict_particle(i, hdt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho_prev, None)
+
+
+@cuda.jit
+def _correct(dt, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, period, rho0, rho_min, rho_max, max_move, pos0, vel0, rho_prev):
+    i = cuda.grid(1)
+    if i < n:
+        lim = Limits(g, lo, hi, period, rho0, rho_min, rho_max, max_move)
+        correct_particle(i, dt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho_prev, None, None, None)
+
+
+@cuda.jit
+def _verlet(dt, euler, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, period, rho0, rho_min, rho_max, max_move, vel_m1, rho_m1):
+    i = cuda.grid(1)
+    if i < n:
+        lim = Limits(g, lo, hi, period, rho0, rho_min, rho_max, max_move)
+        verlet_particle(i, dt, euler, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, None, None, None)
+
+
+def predict(hdt, n, particles, limits, pos0, vel0, rho_prev):
+    """The symplectic predictor of the first n particles by hdt = dt/2 [s]; particles: (pos,
+    vel, rho, kind, status, ace, drho) on the device, limits: limits_args()."""
+    _predict[blocks(n), TPB](hdt, n, *particles, *limits, pos0, vel0, rho_prev)
+
+
+def correct(dt, n, particles, limits, pos0, vel0, rho_prev):
+    """The symplectic corrector of the first n particles over dt [s]."""
+    _correct[blocks(n), TPB](dt, n, *particles, *limits, pos0, vel0, rho_prev)
+
+
+def verlet(dt, euler, n, particles, limits, vel_m1, rho_m1):
+    """One Verlet step (Euler form when `euler`) of the first n particles over dt [s]."""
+    _verlet[blocks(n), TPB](dt, euler, n, *particles, *limits, vel_m1, rho_m1)
+
+
+@cuda.jit
+def _maxima(n, kind, ace, vel, vdt, out):
+    q = cuda.shared.array((3, TPB), float64)
+    t = cuda.threadIdx.x
+    i = cuda.grid(1)
+    for k in range(3):
+        q[k, t] = 0.0
+    if i < n:
+        q[2, t] = vdt[i]
+        if kind[i] == FLUID:
+            q[0, t] = ace[i, 0] ** 2 + ace[i, 1] ** 2 + ace[i, 2] ** 2
+            q[1, t] = vel[i, 0] ** 2 + vel[i, 1] ** 2 + vel[i, 2] ** 2
+    cuda.syncthreads()
+    s = TPB // 2
+    while s > 0:
+        if t < s:
+            for k in range(3):
+                q[k, t] = max(q[k, t], q[k, t + s])
+        cuda.syncthreads()
+        s //= 2
+    if t == 0:
+        for k in range(3):
+            cuda.atomic.max(out, k, q[k, 0])
+
+
+class Maxima:
+    """max |a| and max |v| of fluid and max vdt of all, over the first n particles [SI]."""
+
+    def __init__(self):
+        self.out = cuda.device_array(3, np.float64)
+        self.zeros = cuda.to_device(np.zeros(3))
+
+    def __call__(self, n, kind, ace, vel, vdt):
+        self.out.copy_to_device(self.zeros)
+        _maxima[blocks(n), TPB](n, kind, ace, vel, vdt, self.out)
+        a2, v2, c = self.out.copy_to_host()
+        return float(np.sqrt(a2)), float(np.sqrt(v2)), float(c)

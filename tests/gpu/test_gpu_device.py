@@ -1,0 +1,50 @@
+"""The GPU stepper on a real GPU against the CPU stepper (SPHCORE_TEST_GPU=device pytest
+tests/gpu, on a machine with a GPU and numba-cuda; bench/gpu-device.sh runs it on a lent one).
+
+On a GPU the arithmetic differs from the CPU's in rounding (fused multiply-adds, the device's
+pow and division), so the runs agree to a tolerance, not bit for bit: the dam break's positions
+within 1e-6 dp after 100 steps (float64 throughout), and its front within 0.5% at t = 0.8 s."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphcore.config.scene import load_scene
+from sphcore.gpu.device import GpuUnavailable, cuda_module, simulated
+from sphcore.prepare.model import fresh_state
+from sphcore.run.loop import Run
+from sphcore.run.stepper import make_stepper
+from tests.conftest import SCENES
+
+
+def _gpu():
+    try:
+        cuda_module()
+    except GpuUnavailable:
+        return False
+    return not simulated()
+
+
+pytestmark = pytest.mark.skipif(not _gpu(), reason="needs a CUDA GPU (SPHCORE_TEST_GPU=device)")
+
+
+def test_dam_break_positions_follow_the_cpu_within_1e_6_dp_after_100_steps():
+    sc = load_scene(SCENES / "dambreak_2d.yaml", ["output.vtk=false"])
+    pos = {}
+    for device in ("cpu", "gpu"):
+        s = make_stepper(sc, fresh_state(sc), device=device)
+        for _ in range(100):
+            s.advance()
+        s.sync()
+        pos[device] = s.state.by_id(s.state.pos)
+    assert np.abs(pos["gpu"] - pos["cpu"]).max() < 1e-6 * sc.dp
+
+
+def test_dam_break_front_follows_the_cpu_within_half_a_percent_at_0p8_s(tmp_path):
+    sets = ["output.vtk=false", "time.tmax=0.8", "time.output_interval=0.4"]
+    front = {}
+    for device in ("cpu", "gpu"):
+        Run(load_scene(SCENES / "dambreak_2d.yaml", sets), tmp_path / device, device=device).run()
+        with xr.open_dataset(tmp_path / device / "monitors.nc") as m:
+            front[device] = float(m.front.values[-1])
+    assert abs(front["gpu"] / front["cpu"] - 1.0) < 5e-3

@@ -1,0 +1,233 @@
+"""The GPU stepper (run/gpu_stepper.py, gpu/) under numba's CUDA simulator (tests/gpu/conftest.py;
+CI has no GPU): the scan, the cell sort, and whole runs against the CPU stepper.
+
+In the simulator the kernels run the CPU's shared physics functions in plain Python, in the
+CPU's order (the same neighbours, in the same order, with the same arithmetic), so a GPU run
+gives the CPU run's bits: the comparisons below are exact. On a GPU the arithmetic differs in
+rounding (fused multiply-adds, the device's pow), which tests/gpu/test_gpu_device.py bounds.
+The simulator runs a few thousand threads a second: the scenes here have about 100 particles
+and the runs a few steps."""
+
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from sphcore.config.scene import load_scene
+from sphcore.core.neighbours import make_grid, sort_by_cell
+from sphcore.gpu.device import GpuUnavailable, simulated
+from sphcore.run.loop import Run
+
+pytestmark = pytest.mark.skipif(not simulated(), reason="the simulator tests (SPHCORE_TEST_GPU=device runs test_gpu_device.py)")
+
+TANK_2D = """
+name: tiny_dambreak_2d
+dim: 2
+dp: 0.025
+domain: {min: [-0.1, -0.1], max: [0.5, 0.4]}
+fluid: {rho0: 1000.0, gamma: 7.0, coefsound: 20.0}
+sph: {kernel: wendland, coefh: 1.0}
+physics:
+  viscosity: {model: artificial, alpha: 0.02}
+  density_diffusion: {model: fourtakas, delta: 0.1}
+geometry:
+  - {type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [0.4, 0.3], hollow: true, faces: [xmin, xmax, ymin], layers: 1}
+  - {type: box, role: fluid, mk: 0, min: [0.0, 0.0], max: [0.125, 0.2]}
+time: {tmax: 0.1, output_interval: 0.02, cfl: 0.2, integrator: symplectic}
+output: {vtk: false}
+gauges:
+  - {name: front, type: front, axis: x}
+  - {name: p_wall, type: pressure, point: [0.01, 0.05], kclimit: 0.2}
+"""
+# periodic along x (the gather's wrapped rows), laminar viscosity, a body force, Verlet
+CHANNEL_2D = """
+name: tiny_channel_2d
+dim: 2
+dp: 0.01
+domain: {min: [0.0, -0.03], max: [0.1, 0.07], periodic: [x]}
+fluid: {rho0: 1000.0, gamma: 7.0, c0: 1.0, gravity: [0.0, 0.0]}
+sph: {kernel: cubic, coefh: 1.0, tensile_correction: true}
+physics:
+  viscosity: {model: laminar, nu: 1.0e-3}
+  density_diffusion: {model: molteni, delta: 0.1}
+  body_force: [0.5, 0.0]
+geometry:
+  - {type: box, role: boundary, mk: 0, min: [0.0, 0.0], max: [0.1, 0.04], hollow: true, faces: [ymin, ymax], layers: 1}
+  - {type: box, role: fluid, mk: 0, min: [0.0, 0.0], max: [0.1, 0.04]}
+initial: {density: uniform}
+time: {tmax: 1.0, output_interval: 0.01, integrator: verlet, verlet_steps: 2}
+output: {vtk: false}
+"""
+TANK_3D = """
+name: tiny_dambreak_3d
+dim: 3
+dp: 0.03
+domain: {min: [-0.05, -0.05, -0.05], max: [0.26, 0.17, 0.2]}
+fluid: {rho0: 1000.0, gamma: 7.0, coefsound: 20.0}
+sph: {kernel: wendland, coefh: 1.0}
+physics:
+  viscosity: {model: artificial, alpha: 0.1}
+  density_diffusion: {model: fourtakas_full, delta: 0.1}
+geometry:
+  - {type: box, role: boundary, mk: 0, min: [0.0, 0.0, 0.0], max: [0.21, 0.12, 0.15], hollow: true,
+     faces: [xmin, xmax, ymin, ymax, zmin], layers: 1}
+  - {type: box, role: fluid, mk: 0, min: [0.0, 0.0, 0.0], max: [0.06, 0.12, 0.09]}
+time: {tmax: 0.1, output_interval: 0.02, cfl: 0.2, integrator: symplectic}
+output: {vtk: false}
+"""
+SCENES = {"tank_2d": TANK_2D, "channel_2d": CHANNEL_2D, "tank_3d": TANK_3D}
+
+
+def scene(tmp_path, name, overrides=()):
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(textwrap.dedent(SCENES[name]))
+    return load_scene(path, list(overrides))
+
+
+def steps(tmp_path, name, n):
+    """tmax for about n steps of the scene (its first dt, times n)."""
+    run = Run(scene(tmp_path, name), tmp_path / "probe")
+    run.stepper.sync()
+    return n * run.stepper._time_step()
+
+
+def assert_same_files(a, b):
+    """Every variable of state.nc and monitors.nc of run dirs a and b, bit for bit."""
+    for f in ("state.nc", "monitors.nc"):
+        with xr.open_dataset(a / f) as da, xr.open_dataset(b / f) as db:
+            assert set(da.data_vars) == set(db.data_vars)
+            for v in da.data_vars:
+                assert np.array_equal(da[v].values, db[v].values, equal_nan=True), f"{f}: {v}"
+
+
+@pytest.mark.parametrize("n", [1, 31, 32, 33, 32 * 32 + 5])
+def test_the_scan_sums_across_blocks(n):
+    from numba import cuda
+
+    from sphcore.gpu.sort import inclusive_scan
+
+    a = np.random.default_rng(n).integers(0, 9, n).astype(np.int64)
+    d = cuda.to_device(a)
+    inclusive_scan(d, d)
+    assert np.array_equal(d.copy_to_host(), np.cumsum(a))
+
+
+@pytest.mark.parametrize("dim, periodic", [(2, (False, False, False)), (3, (True, False, False))])
+def test_the_cell_sort_gives_the_cpus_order(dim, periodic):
+    """The order, cell starts and cells of the GPU's sort are those of the CPU's counting sort
+    (stable, inactive particles last), from an arbitrary previous order."""
+    from numba import cuda
+
+    from sphcore.core.state import State
+    from sphcore.gpu.arrays import DeviceArrays
+    from sphcore.gpu.sort import CellSort
+
+    rng = np.random.default_rng(dim)
+    n = 300
+    pos = np.zeros((n, 3))
+    pos[:, :dim] = rng.uniform(0.0, 1.0, (n, dim))
+    grid = make_grid([0.0] * 3, [1.0, 1.0, 1.0 if dim == 3 else 0.0], 0.25, periodic, (3, 1, 1) if dim == 3 else (1, 1, 1))
+    st = State.from_particles(pos, np.zeros((n, 3)), np.full(n, 1000.0), 1.0, np.zeros(n), np.zeros(n))
+    st.status[rng.choice(n, 20, replace=False)] = 1
+    order, cells = sort_by_cell(st.pos, st.status == 0, grid)
+    d = DeviceArrays(cuda, st)
+    sort = CellSort(grid, n)
+    n_active = sort.sort(d)
+    assert n_active == n - 20
+    assert np.array_equal(sort.order.copy_to_host(), order)
+    assert np.array_equal(sort.start.copy_to_host(), cells.start)
+    assert np.array_equal(sort.cell.copy_to_host(), cells.cell)
+    assert np.array_equal(d["idp"].copy_to_host(), st.idp[order])
+
+
+def test_each_cell_gets_its_particles_back_in_their_previous_order():
+    """The scatter leaves a cell's particles in the order its atomics came in (the simulator's
+    happen to come in order); the per-cell pass puts them back in ascending previous index."""
+    from numba import cuda
+
+    from sphcore.gpu.sort import TPB, _order_cells, blocks
+
+    start = np.array([0, 3, 3, 7, 8], np.int64)
+    order = cuda.to_device(np.array([2, 0, 1, 6, 4, 5, 3, 7], np.int64))
+    _order_cells[blocks(4), TPB](cuda.to_device(start), order)
+    assert order.copy_to_host().tolist() == [0, 1, 2, 3, 4, 5, 6, 7]
+
+
+@pytest.mark.parametrize("name, n", [("tank_2d", 3), ("channel_2d", 4), ("tank_3d", 2)])
+def test_a_gpu_run_gives_the_cpu_runs_files(tmp_path, name, n):
+    """state.nc and monitors.nc of a run on the (simulated) GPU are the CPU run's, bit for bit:
+    positions, densities, pressures, gauges, energies. tank_2d: symplectic, Wendland,
+    artificial viscosity, Fourtakas DDT; channel_2d: periodic x, Verlet with its Euler step,
+    cubic spline, laminar viscosity, Molteni DDT, the tensile correction; tank_3d: 3D,
+    fourtakas_full."""
+    tmax = steps(tmp_path, name, n)
+    sets = [f"time.tmax={tmax}", f"time.output_interval={tmax / 2}"]
+    cpu = Run(scene(tmp_path, name, sets), tmp_path / "cpu").run()
+    gpu = Run(scene(tmp_path, name, sets), tmp_path / "gpu", device="gpu").run()
+    assert gpu.steps == cpu.steps >= n
+    assert gpu.device.startswith("CUDA simulator") and cpu.device == "cpu"
+    assert_same_files(tmp_path / "cpu", tmp_path / "gpu")
+
+
+def test_a_run_resumes_across_devices_bit_for_bit(tmp_path):
+    """A GPU run's checkpoint continues on the CPU, and a CPU run's on the GPU, to the files of
+    one uninterrupted CPU run."""
+    t1 = steps(tmp_path, "tank_2d", 2)
+    t2 = 2 * t1
+    common = [f"time.output_interval={t1}"]
+    Run(scene(tmp_path, "tank_2d", [f"time.tmax={t2}", *common]), tmp_path / "whole").run()
+    for first, then in (("gpu", "cpu"), ("cpu", "gpu")):
+        out = tmp_path / f"{first}_{then}"
+        Run(scene(tmp_path, "tank_2d", [f"time.tmax={t1}", *common]), out, device=first).run()
+        Run.resume(out, [f"time.tmax={t2}"], device=then).run()
+        assert_same_files(tmp_path / "whole", out)
+
+
+def test_a_checkpoint_between_outputs_continues_on_the_cpu_bit_for_bit(tmp_path):
+    """What a checkpoint between outputs saves of a GPU run (every array copied back, the
+    integrator's previous step too, and the clock) continues on the CPU to the bits of an
+    uninterrupted CPU run."""
+    from sphcore.core.state import State
+    from sphcore.prepare.model import fresh_state
+    from sphcore.run.stepper import make_stepper
+
+    # moving at 1 m/s (1.2 mm a step): the column at x = 0.065 m crosses the cell edge at
+    # 0.0667 m in the second step, after that step's sort
+    sc = scene(tmp_path, "channel_2d", ["geometry[1].velocity=[1.0, 0.0]", "time.cfl=0.9"])
+    cpu = make_stepper(sc, fresh_state(sc))
+    gpu = make_stepper(sc, fresh_state(sc), device="gpu")
+    for _ in range(2):
+        cpu.advance()
+        gpu.advance()
+    gpu.download()
+    then = make_stepper(sc, State.from_checkpoint(gpu.state.fields()))
+    then.set_clock(gpu.clock())
+    for _ in range(2):
+        cpu.advance()
+        then.advance()
+    assert then.t == cpu.t
+    for k in ("pos", "vel", "rho"):
+        assert np.array_equal(then.state.by_id(getattr(then.state, k)), cpu.state.by_id(getattr(cpu.state, k))), k
+
+
+def test_what_the_gpu_stepper_lacks_is_refused_before_anything_is_written(tmp_path):
+    out = tmp_path / "run"
+    sc = scene(tmp_path, "tank_2d", ["boundary.default.method=mdbc"])
+    with pytest.raises(GpuUnavailable, match=r"tank_2d.yaml: --device gpu: boundary: mDBC walls \(method: mdbc\)"):
+        Run(sc, out, device="gpu")
+    assert not out.exists()
+
+
+def test_the_command_line_refuses_a_gpu_run_without_a_gpu(tmp_path):
+    """Without the simulator and without a GPU (this machine): exit 2, one line, nothing written."""
+    path = tmp_path / "tank.yaml"
+    path.write_text(textwrap.dedent(TANK_2D))
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "sphcore", "run", str(path), "--out", str(out), "--device", "gpu", "--quiet"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("error: --device gpu") and len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
