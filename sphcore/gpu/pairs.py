@@ -16,9 +16,9 @@ from numba import cuda
 from sphcore.core.codes import FLUID
 from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import adjacent, row_range
-from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair
+from sphcore.physics.density_diffusion import ddt_pair
 from sphcore.physics.eos import pressure_of
-from sphcore.physics.forces import momentum_pair, tensile_r
+from sphcore.physics.forces import momentum_pair, store_rates, tensile_r
 from sphcore.physics.viscosity import ETA2, acts_along_velocity
 
 
@@ -89,13 +89,7 @@ def pair_kernel(kernel, visc, ddt, tensile):
                                 dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
                             else:
                                 near_bound = True
-        ace[i, 0] = ax
-        ace[i, 1] = ay
-        ace[i, 2] = az
-        if ddt is not None and near_bound and cancels_near_boundary(ddt):
-            dd = 0.0
-        drho[i] = rho_i * dr + dd if ddt is not None else rho_i * dr
-        vdt[i] = vmax
+        store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, vdt)
 
     return pairs
 

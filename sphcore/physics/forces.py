@@ -96,6 +96,26 @@ def momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr, p_i, p_j, irho_i, irh
     return s, s_v
 
 
+@shared
+def store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, vdt):
+    """What a particle's gather found, into the rates of particle i: ace = (ax, ay, az), drho =
+    rho_i dr (the continuity sum) + dd (the DDT, cancelled near a boundary where the model says
+    so), vdt = vmax."""
+    ace[i, 0] = ax
+    ace[i, 1] = ay
+    ace[i, 2] = az
+    if ddt is not None:
+        if near_bound and cancels_near_boundary(ddt):
+            dd = 0.0
+        drho[i] = rho_i * dr + dd
+    else:
+        drho[i] = rho_i * dr
+    vdt[i] = vmax
+
+
+_store_rates = jit(inline="always")(store_rates)  # the CPU loop's handle: inlined (the call cost 2% in 2D)
+
+
 @jit
 def count_fluid(kind, nfluid):
     """nfluid[k] = number of fluid particles among the sorted particles 0 .. k-1 (nfluid: N + 1)."""
@@ -234,9 +254,7 @@ def pair_loop(
                         dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
                     else:
                         near_bound = True
-            ace[i, 0] = ax
-            ace[i, 1] = ay
-            ace[i, 2] = az
+            _store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, vdt)
             if npen is not None:
                 npen[i, 0] = npx / ncx if ncx else np.nan
                 npen[i, 1] = npy / ncy if ncy else np.nan
@@ -246,11 +264,3 @@ def pair_loop(
                 shift_sums[i, 1] = sh1
                 shift_sums[i, 2] = sh2
                 shift_sums[i, 3] = np.nan if stopped else sh3
-            if ddt is not None:
-                if near_bound and cancels_near_boundary(ddt):
-                    dd = 0.0
-                dr = rho_i * dr + dd
-            else:
-                dr = rho_i * dr
-            drho[i] = dr
-            vdt[i] = vmax
