@@ -17,19 +17,16 @@ def limits_args(limits: Limits) -> tuple:
 
 
 @cuda.jit
-def _predict(hdt, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, period, rho0, rho_min, rho_max, max_move, pos0, vel0, rho_prev):
+def _symplectic(
+    corrector, dt, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, period, rho0, rho_min, rho_max, max_move, pos0, vel0, rho_prev
+):
     i = cuda.grid(1)
     if i < n:
         lim = Limits(g, lo, hi, period, rho0, rho_min, rho_max, max_move)
-        predict_particle(i, hdt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho_prev, None)
-
-
-@cuda.jit
-def _correct(dt, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, period, rho0, rho_min, rho_max, max_move, pos0, vel0, rho_prev):
-    i = cuda.grid(1)
-    if i < n:
-        lim = Limits(g, lo, hi, period, rho0, rho_min, rho_max, max_move)
-        correct_particle(i, dt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho_prev, None, None, None)
+        if corrector:  # the same for every thread of a launch: no divergence
+            correct_particle(i, dt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho_prev, None, None, None)
+        else:
+            predict_particle(i, 0.5 * dt, pos, vel, rho, kind, status, ace, drho, lim, pos0, vel0, rho_prev, None)
 
 
 @cuda.jit
@@ -40,15 +37,15 @@ def _verlet(dt, euler, n, pos, vel, rho, kind, status, ace, drho, g, lo, hi, per
         verlet_particle(i, dt, euler, pos, vel, rho, kind, status, ace, drho, lim, vel_m1, rho_m1, None, None, None)
 
 
-def predict(hdt, n, particles, limits, pos0, vel0, rho_prev):
-    """The symplectic predictor of the first n particles by hdt = dt/2 [s]; particles: (pos,
-    vel, rho, kind, status, ace, drho) on the device, limits: limits_args()."""
-    _predict[blocks(n), TPB](hdt, n, *particles, *limits, pos0, vel0, rho_prev)
+def predict(dt, n, particles, limits, pos0, vel0, rho_prev):
+    """The symplectic predictor of the first n particles over dt/2 [s]; particles: (pos, vel,
+    rho, kind, status, ace, drho) on the device, limits: limits_args()."""
+    _symplectic[blocks(n), TPB](False, dt, n, *particles, *limits, pos0, vel0, rho_prev)
 
 
 def correct(dt, n, particles, limits, pos0, vel0, rho_prev):
     """The symplectic corrector of the first n particles over dt [s]."""
-    _correct[blocks(n), TPB](dt, n, *particles, *limits, pos0, vel0, rho_prev)
+    _symplectic[blocks(n), TPB](True, dt, n, *particles, *limits, pos0, vel0, rho_prev)
 
 
 def verlet(dt, euler, n, particles, limits, vel_m1, rho_m1):

@@ -95,7 +95,7 @@ class GpuStepper(Stepper):
 
     def _predict(self, dt):
         d = self.dev
-        predict(0.5 * dt, self._n, self._particles(), self.limits, d["pos0"], d["vel0"], d["rho_prev"])
+        predict(dt, self._n, self._particles(), self.limits, d["pos0"], d["vel0"], d["rho_prev"])
 
     def _correct(self, dt, shift):
         d = self.dev
