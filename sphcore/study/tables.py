@@ -109,14 +109,24 @@ def cost_until(rec, series, t_sim):
     return rec["cost_s"] - rec["stepping_s"] * (1.0 - done)
 
 
-def route_record(route, key, levels, coarse, direct, last_series, direct_series, quantity, tol):
+def timed_cost(runs, variant, per_pair):
+    """The cost [s] of runs (records) at the rates measured alone: each run's pair interactions
+    times the seconds a pair interaction took at its dp in the study's timing job (per_pair:
+    {(dp, variant): s}); NaN where the timing has no rate for a run's dp. The remaps compute no
+    pair interactions and are left out: their wall time, measured with whatever else the
+    machine ran, would not compare (ic_s has it)."""
+    return sum(r["pair_interactions"] * per_pair.get((float(r["dp"]), variant), math.nan) for r in runs)
+
+
+def route_record(route, key, levels, coarse, direct, last_series, direct_series, quantity, tol, per_pair=None):
     """One route to a fine dp against the direct run there (key: (dp, variant)): the coarse run,
     then levels [(initial conditions, run), ...] (one for the two-level chain, more for a
     ladder), in seconds and as a fraction of the direct run, the relative difference of their steady
     `quantity`, and (tol given) the saving at equal accuracy: the cost each route needs until its
     `quantity` stays within tol of the converged fine value (the direct run's steady value) - the
     direct run up to that time, the route with everything before its last run and that run up
-    to it."""
+    to it. per_pair ({(dp, variant): seconds a pair interaction took}, from a study's timing
+    job) adds chain_over_direct_timed: the route's runs at those rates against the direct run."""
     r, d = levels[-1][1], direct
     ic_s, runs_s = sum(ic["cost_s"] for ic, _ in levels), sum(run["cost_s"] for _, run in levels)
     total = coarse["cost_s"] + ic_s + runs_s
@@ -148,6 +158,9 @@ def route_record(route, key, levels, coarse, direct, last_series, direct_series,
         "relative_difference": qr / qd - 1 if qd else math.nan,
         "restart_error": r["error"],
     }
+    if per_pair is not None:
+        timed = timed_cost([coarse, *(run for _, run in levels)], key[1], per_pair)
+        rec["chain_over_direct_timed"] = timed / timed_cost([d], key[1], per_pair)
     if tol is not None and last_series is not None and direct_series is not None:
         direct_tol = cost_until(d, direct_series, time_within(direct_series[0], direct_series[1], qd, tol))
         route_tol = total - r["cost_s"] + cost_until(r, last_series, time_within(last_series[0], last_series[1], qd, tol))
@@ -162,14 +175,16 @@ def route_record(route, key, levels, coarse, direct, last_series, direct_series,
     return rec
 
 
-def chain_saving(rows, coarse_dp, quantity, series=None, tol=None, ladder=()):
+def chain_saving(rows, coarse_dp, quantity, series=None, tol=None, ladder=(), timing=None):
     """Per fine dp and variant: coarse + IC + fine restart against the direct fine run (route
     "chain"), and per variant the ladder of resolutions against the direct run at its last dp
     (route "ladder", when the study has a ladder and a direct run there): route_record's columns.
 
     rows: {(stage, dp, variant): record}; series: {(stage, dp, variant): (t, quantity, step)} of
-    the runs (none: no saving at equal accuracy)."""
+    the runs (none: no saving at equal accuracy); timing: the rows of the study's step_timing.tsv
+    (none: no chain_over_direct_timed)."""
     series = series or {}
+    per_pair = None if timing is None else {(float(t["dp"]), t["variant"]): 1e-6 * float(t["us_per_pair"]) for t in timing}
     out = []
     for (stage, dp, variant), r in rows.items():
         if stage != "restart":
@@ -177,13 +192,15 @@ def chain_saving(rows, coarse_dp, quantity, series=None, tol=None, ladder=()):
         levels = [(rows[("ic", dp, variant)], r)]
         d = rows[("direct", dp, variant)]
         last, direct = series.get(("restart", dp, variant)), series.get(("direct", dp, variant))
-        out.append(route_record("chain", (dp, variant), levels, rows[("coarse", coarse_dp, variant)], d, last, direct, quantity, tol))
+        coarse = rows[("coarse", coarse_dp, variant)]
+        out.append(route_record("chain", (dp, variant), levels, coarse, d, last, direct, quantity, tol, per_pair))
     for (stage, dp, variant), d in rows.items():
         if not ladder or stage != "direct" or dp != ladder[-1]:
             continue
         levels = [(rows[("ladder_ic", k, variant)], rows[("ladder", k, variant)]) for k in ladder]
         last, direct = series.get(("ladder", dp, variant)), series.get(("direct", dp, variant))
-        out.append(route_record("ladder", (dp, variant), levels, rows[("coarse", coarse_dp, variant)], d, last, direct, quantity, tol))
+        coarse = rows[("coarse", coarse_dp, variant)]
+        out.append(route_record("ladder", (dp, variant), levels, coarse, d, last, direct, quantity, tol, per_pair))
     return out
 
 
@@ -295,12 +312,12 @@ def write_study(jobs, study: dict, outputs: dict, root="."):
     step_timing.tsv (read). Returns the saving rows."""
     rows, series = study_rows(jobs, study, root)
     quantity = study_quantity(study)
-    saving = chain_saving(rows, study["coarse"]["dp"], quantity, series, study["fine"]["tolerance"], study["ladder"])
+    timing = read_tsv(outputs["timing"]) if study.get("timing") else None
+    saving = chain_saving(rows, study["coarse"]["dp"], quantity, series, study["fine"]["tolerance"], study["ladder"], timing)
     fits = convergence_fits(list(rows.values()))
     write_tsv(outputs["cost"], list(rows.values()))
     write_tsv(outputs["saving"], saving)
     write_tsv(outputs["convergence"], fits)
-    timing = read_tsv(outputs["timing"]) if study.get("timing") else None
     write_tsv(outputs["options"], option_costs(list(rows.values()), study["variants"][0]["name"], timing))
     machines = sorted({r["machine"] for r in rows.values() if "machine" in r})
     title = f"study {jobs[0].study}: {jobs[0].scene}, reference {study['reference'].get('kind', 'none')}\non {'; '.join(machines)}"

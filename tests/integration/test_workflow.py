@@ -245,14 +245,19 @@ def test_tiny_convergence_study_end_to_end(tmp_path):
 def test_the_savings_from_work_and_stepping_do_not_depend_on_the_schedule(tmp_path):
     # the tiny study from an empty numba cache with a busy process beside it, then again with the
     # cache filled and the machine to itself: the pair interactions are the same to the last one,
-    # so the saving from the work is the same; the time stepping leaves the compilation out
+    # so the saving from the work is the same; costed at the rates its timing job measured alone
+    # (every dp in one process, alternated), the saving agrees within 5% (1.8% and 1.4% measured
+    # for the chain and the ladder; the stepping time differed by 85% and 90%). The time stepping
+    # leaves the compilation out but not the load: printed, not compared
     cache = tmp_path / "numba-cache"
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    timed = yaml.safe_load(yaml.safe_dump(TINY))
+    timed["studies"]["tiny"]["timing"] = {"steps": 20, "rounds": 7}
     savings = {}
     for name in ("cold_and_busy", "warm_and_alone"):
         work = tmp_path / name
         work.mkdir()
-        cfg = write(work / "tiny.yaml", TINY)
+        cfg = write(work / "tiny.yaml", timed)
         hog = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if name == "cold_and_busy" else None
         try:
             r = smk(work, "--cores", "2", config=cfg, env=env)
@@ -266,10 +271,11 @@ def test_the_savings_from_work_and_stepping_do_not_depend_on_the_schedule(tmp_pa
             f"tiny study {a['route']}: whole jobs {float(a['chain_over_direct']):.3f} cold and busy against "
             f"{float(b['chain_over_direct']):.3f} warm; time stepping {float(a['chain_over_direct_stepping']):.3f} against "
             f"{float(b['chain_over_direct_stepping']):.3f}; work {float(a['chain_over_direct_work']):.4f} against "
-            f"{float(b['chain_over_direct_work']):.4f}"
+            f"{float(b['chain_over_direct_work']):.4f}; at the rates measured alone {float(a['chain_over_direct_timed']):.3f} "
+            f"against {float(b['chain_over_direct_timed']):.3f}"
         )
         assert float(a["chain_over_direct_work"]) == float(b["chain_over_direct_work"])
-        assert float(a["chain_over_direct_stepping"]) == pytest.approx(float(b["chain_over_direct_stepping"]), rel=0.25)
+        assert float(a["chain_over_direct_timed"]) == pytest.approx(float(b["chain_over_direct_timed"]), rel=0.05)
 
 
 def test_second_run_is_a_noop(tiny_study):

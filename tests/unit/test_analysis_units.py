@@ -106,6 +106,28 @@ def test_chain_saving():
     assert "chain_over_direct_at_tolerance" not in s  # no series: no saving at equal accuracy
 
 
+def test_chain_saving_at_the_rates_measured_alone():
+    # the timing job's seconds per pair interaction at each dp (2 us coarse, 3 us fine) turn the
+    # runs' work into seconds (the remap, which computes no pairs, left out): (1e6 x 2 + 3e6 x 3) / (2e7 x 3)
+    def rec(dp, pairs):
+        return {"dp": dp, "cost_s": 1.0, "stepping_s": 1.0, "pair_interactions": pairs, "steady": 1, "error": 0.0, "time_to_steady_s": -1.0}
+
+    rows = {
+        ("coarse", 0.04, "base"): rec(0.04, 1e6),
+        ("ic", 0.02, "base"): {"cost_s": 2.0, "stepping_s": 0.5},
+        ("restart", 0.02, "base"): rec(0.02, 3e6),
+        ("direct", 0.02, "base"): rec(0.02, 2e7),
+    }
+    timing = [{"dp": "0.04", "variant": "base", "us_per_pair": "2.0"}, {"dp": "0.02", "variant": "base", "us_per_pair": "3.0"}]
+    (s,) = chain_saving(rows, 0.04, "u", timing=timing)
+    assert s["chain_over_direct_timed"] == pytest.approx((2.0 + 9.0) / 60.0, rel=1e-12)
+    # a dp the timing job did not time gives no figure rather than a wrong one
+    (s,) = chain_saving(rows, 0.04, "u", timing=timing[1:])
+    assert math.isnan(s["chain_over_direct_timed"])
+    (s,) = chain_saving(rows, 0.04, "u")
+    assert "chain_over_direct_timed" not in s
+
+
 def test_chain_saving_at_equal_accuracy():
     # the direct run (80 s, 70 s of it stepping) comes within 1% of its steady value 1.0 at
     # t = 5 of 10 s; the restart (20 s, 16 s stepping; its clock continues the coarse run's, 20 s)
@@ -163,8 +185,9 @@ def test_step_rows_take_the_median_of_each_rounds_ratio():
     # b costs 1.5 a; the machine slows 3x from round 3, which b (timed after a) meets first: the
     # paired ratios are 1.5 but for the one round the spell split, where a ratio of medians reads 4.5
     times = {"a": [1.0, 1.0, 1.0, 3.0, 3.0], "b": [1.5, 1.5, 4.5, 4.5, 4.5]}
-    rows = {r["variant"]: r for r in step_rows(times, "a", steps=10, dp=0.02, particles={"a": 5, "b": 5})}
+    rows = {r["variant"]: r for r in step_rows(times, "a", steps=10, dp=0.02, particles={"a": 5, "b": 5}, pairs={"a": 50.0, "b": 0.0})}
     assert rows["a"]["step_over_baseline"] == 1.0 and rows["a"]["step_ms"] == 100.0
+    assert rows["a"]["us_per_pair"] == 2000.0 and math.isnan(rows["b"]["us_per_pair"])  # 100 ms over 50 pairs; none counted
     assert rows["b"]["step_over_baseline"] == 1.5 and rows["b"]["step_ms"] == 450.0
     assert (rows["b"]["step_over_baseline_low"], rows["b"]["step_over_baseline_high"]) == (1.5, 4.5)
     assert rows["b"]["step_ms_min"] == 150.0 and rows["b"]["rounds"] == 5

@@ -1,5 +1,5 @@
-"""Snakemake adaptor: one step's time of every variant of a study at each fine dp, alternated in
-one process (sphcore.study.timing), with the simulations' thread count."""
+"""Snakemake adaptor: one step's time of every variant of a study at each dp of its routes,
+alternated in one process (sphcore.study.timing), with the simulations' thread count."""
 
 import sys
 
@@ -13,7 +13,10 @@ sm = snakemake  # noqa: F821
 set_threads(sm.params.sim_threads)
 s = sm.params.study
 variants = {v["name"]: v["set"] for v in s["variants"]}
-rows = time_variants(s["scene_path"], s["set"], variants, s["fine"]["dp"], s["timing"]["steps"], s["timing"]["rounds"])
+# every dp a route runs at (the fine ones; the coarse one and the ladder's with a chain or a ladder), so that
+# chain_saving.tsv can cost each run's work at its own dp's rate
+dps = sorted({*s["fine"]["dp"], *((s["coarse"]["dp"], *s["ladder"]) if s["chain"] or s["ladder"] else ())}, reverse=True)
+rows = time_variants(s["scene_path"], s["set"], variants, dps, s["timing"]["steps"], s["timing"]["rounds"])
 for r in rows:
     print(r)
 write_tsv(sm.output.timing, rows)

@@ -121,7 +121,7 @@ properties:
             fields: {description: "more per-particle variables of the source to interpolate into the new state (p, vel and rho always are)", type: array, items: {type: string}, uniqueItems: true, default: []}
             kc_limit: {description: "smallest kernel sum for Shepard values; below it hydrostatic pressure and zero velocity", type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
         timing:
-          description: "time one step of every variant at each fine dp in one process, alternated over rounds (results/STUDY/step_timing.tsv, sphcore.study.timing), so that options.tsv gets a stepping-time ratio that machine noise does not swamp: the per-step ratio times the runs' step-count ratio"
+          description: "time one step of every variant at each dp of the study's routes (fine; coarse and ladder with the chain) in one process, alternated over rounds (results/STUDY/step_timing.tsv, sphcore.study.timing), so that options.tsv gets a stepping-time ratio that machine noise does not swamp (the per-step ratio times the runs' step-count ratio) and chain_saving.tsv a saving at rates measured alone (chain_over_direct_timed: each run's pair interactions at its dp's time per pair)"
           type: object
           additionalProperties: false
           properties:
