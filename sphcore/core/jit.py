@@ -84,8 +84,9 @@ def shared(f):
     """Decorator: physics written once for the CPU loops and the GPU kernels. f stays a plain
     Python function (so numba's CUDA simulator runs it as it is) and is what jitted code calls
     under its name, on the CPU and in CUDA kernels (a generic overload, compiled on its own so
-    that its `if term is not None:` branches are pruned for the term types it is called with;
-    LLVM inlines it)."""
+    that its `if term is not None:` branches are pruned for the term types it is called with).
+    Compiled on its own, it is a call: a CPU loop where that costs calls jit(inline="always")(f)
+    instead (the integrators' updates: a plain call halved the Verlet update's speed)."""
 
     @overload(f)
     @functools.wraps(f)

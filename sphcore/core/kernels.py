@@ -39,6 +39,7 @@ def name_of(kernel) -> str:
 
 
 def w_wendland(k, r):
+    """W(r) of the Wendland kernel."""
     q = r * k.ih
     if q >= 2.0:
         return 0.0
@@ -47,6 +48,7 @@ def w_wendland(k, r):
 
 
 def f_wendland(k, r):
+    """F(r) of the Wendland kernel."""
     q = r * k.ih
     if q >= 2.0:
         return 0.0
@@ -55,6 +57,7 @@ def f_wendland(k, r):
 
 
 def w_cubic(k, r):
+    """W(r) of the cubic spline."""
     q = r * k.ih
     if q >= 2.0:
         return 0.0
@@ -65,6 +68,7 @@ def w_cubic(k, r):
 
 
 def f_cubic(k, r):
+    """F(r) of the cubic spline."""
     q = r * k.ih
     if q >= 2.0:
         return 0.0

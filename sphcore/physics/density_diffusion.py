@@ -57,10 +57,12 @@ def pow1m(x, a):
 
 
 def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """ddt_pair of Molteni & Colagrossi."""
     return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
 
 
 def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """ddt_pair of Fourtakas et al. (both variants: they differ at boundaries only)."""
     x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
     rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
     return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b

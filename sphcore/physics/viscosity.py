@@ -33,12 +33,14 @@ def make_viscosity(spec: dict, c0: float, h: float):
 
 
 def artificial(visc, vr, r2, ir, F, rho_a, rho_b):
+    """viscous_scalars of the artificial viscosity."""
     # -Pi_ab F with Pi_ab = -alpha c0 h vr / ((r^2 + eta^2) rhobar_ab), approaching pairs
     # only: min() rather than a test that the pair loop would mispredict half the time
     return 2.0 * visc.alpha_c0_h * min(vr, 0.0) * F * ir / (rho_a + rho_b), 0.0
 
 
 def laminar(visc, vr, r2, ir, F, rho_a, rho_b):
+    """viscous_scalars of the laminar viscosity."""
     return 0.0, visc.nu4 * F * r2 * ir / (rho_a + rho_b)
 
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.core.kernels import CubicSpline, Wendland, evaluate, make_kernel
+from sphcore.core.kernels import CubicSpline, Wendland, evaluate, kernel_f, kernel_w, make_kernel
 
 
 @pytest.mark.parametrize("name", ["wendland", "cubic"])
@@ -57,3 +57,14 @@ def test_cubic_is_continuous_at_q1():
 def test_unknown_kernel():
     with pytest.raises(ValueError, match="unknown kernel"):
         make_kernel("gauss", 1.0, 2)
+
+
+@pytest.mark.parametrize("name", ["wendland", "cubic"])
+def test_a_kernel_reads_the_same_in_plain_python_as_jitted(name):
+    """kernel_w and kernel_f pick the formula by the kernel's class in plain Python (what the
+    CUDA simulator runs) as the jitted code does at compile time: the same values, bit for bit."""
+    k = make_kernel(name, 0.013, 2)
+    r = np.linspace(1e-4, 2.1 * 0.013, 57)
+    w, f = evaluate(k, r)
+    assert [kernel_w(k, float(x)) for x in r] == w.tolist()
+    assert [kernel_f(k, float(x)) for x in r] == f.tolist()
