@@ -203,7 +203,7 @@ def cmd_info(a):
     if not path.is_file():
         return _fail(StateFileError(f"{path}: no such file"))
     try:
-        ds = xr.open_dataset(path)
+        ds = xr.open_dataset(path, engine="netcdf4")  # what sphcore writes; guessing warns once per engine tried
     except (OSError, ValueError) as e:
         return _fail(StateFileError(f"{path}: not a netCDF file sphcore can read ({str(e).splitlines()[0]})"))
     with ds:

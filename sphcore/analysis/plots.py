@@ -71,7 +71,7 @@ def monitors_over_time(series, quantity, path, title, reference=None):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
     for label, mon_path in series:
-        with xr.open_dataset(mon_path) as m:
+        with xr.open_dataset(mon_path, engine="netcdf4") as m:
             if quantity in m:
                 ax.plot(m.time.values, m[quantity].values, label=label, lw=1.2)
     if reference is not None:

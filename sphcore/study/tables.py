@@ -33,14 +33,14 @@ def benchmark_seconds(path):
 def remap_seconds(state_nc):
     """The seconds an initial state's remap took without numba's compiling (its ic_work_s: the
     source read, the remap and the file written; NaN for a file written without it)."""
-    with xr.open_dataset(state_nc) as st:
+    with xr.open_dataset(state_nc, engine="netcdf4") as st:
         return float(st.attrs.get("ic_work_s", math.nan))
 
 
 def run_record(state_nc, monitors_nc, benchmark_tsv, reference, window=0.2, quantity=None):
     """One row of the cost table for a simulation, and the series (t, quantity, step) of its
     compared monitor (None when the run has no such monitor)."""
-    with xr.open_dataset(state_nc) as st, xr.open_dataset(monitors_nc) as mon:
+    with xr.open_dataset(state_nc, engine="netcdf4") as st, xr.open_dataset(monitors_nc, engine="netcdf4") as mon:
         at = st.attrs
         rec = {
             "particles": st.sizes["particle"],
