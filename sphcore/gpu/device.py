@@ -34,9 +34,12 @@ def cuda_module():
 
 def simulated() -> bool:
     """True when numba.cuda is the CUDA simulator (kernels run as plain Python): decided when
-    numba.cuda was first imported, whatever numba's configuration says since."""
-    from numba import cuda
-
+    numba.cuda was first imported, whatever numba's configuration says since (False without
+    numba.cuda)."""
+    try:
+        from numba import cuda
+    except ImportError:
+        return False
     return "simulator" in getattr(cuda.jit, "__module__", "")
 
 

@@ -14,8 +14,10 @@ import sphcore.core.jit  # noqa: F401 (it reloads numba's configuration on impor
 if os.environ.get("SPHCORE_TEST_GPU") != "device":
     os.environ["NUMBA_ENABLE_CUDASIM"] = "1"
     numba.config.reload_config()
-    from numba import cuda  # noqa: F401 (imported now: the simulator)
-
+    try:
+        from numba import cuda  # noqa: F401 (imported now: the simulator)
+    except ImportError:  # a numba without its CUDA target (then numba-cuda is needed): the tests skip
+        pass
     del os.environ["NUMBA_ENABLE_CUDASIM"]
 
 
