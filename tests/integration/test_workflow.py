@@ -278,6 +278,18 @@ def test_the_savings_from_work_and_stepping_do_not_depend_on_the_schedule(tmp_pa
         assert float(a["chain_over_direct_timed"]) == pytest.approx(float(b["chain_over_direct_timed"]), rel=0.05)
 
 
+def test_a_gpu_study_asks_one_gpu_for_each_simulation_and_none_for_the_remaps(tmp_path):
+    # device: gpu runs every simulation with --device gpu and gives it the `gpu` resource (on
+    # SLURM, snakemake-executor-plugin-slurm's --gpus=1); the remaps stay on the CPU
+    found = {}
+    for device in ("gpu", "cpu"):
+        r = smk(tmp_path, "-n", "--cores", "2", config=write(tmp_path / f"{device}.yaml", {**TINY, "device": device}))
+        assert r.returncode == 0, r.stderr[-2000:]
+        found[device] = re.findall(r"Job \d+: (\w+) run of tiny at \S+ \(base\) \[[^]]*?(, 1 GPU)?\]", r.stdout + r.stderr)
+    assert len(found["gpu"]) == 5 and all(gpu for _, gpu in found["gpu"]), found  # coarse, restart, direct, 2 ladder levels
+    assert len(found["cpu"]) == 5 and not any(gpu for _, gpu in found["cpu"]), found
+
+
 def test_second_run_is_a_noop(tiny_study):
     work, cfg = tiny_study
     r = smk(work, "-n", config=cfg)

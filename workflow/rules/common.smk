@@ -123,6 +123,12 @@ def job_resources():
     return {"mem_mb": pick(0), "runtime": pick(1)}
 
 
+def gpu_resources():
+    """A simulation of a `device: gpu` study asks for one GPU (the `gpu` resource: on SLURM,
+    snakemake-executor-plugin-slurm's --gpus=1)."""
+    return {"gpu": 1} if config["device"] == "gpu" else {}
+
+
 def run_priority(w):
     """A simulation's scheduling priority: its estimated particle steps in millions, so that the
     longest runs start first and short ones fill in beside them (not a long run at the end

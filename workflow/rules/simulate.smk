@@ -18,10 +18,12 @@ rule simulate:
     threads: config["threads"]
     resources:
         **job_resources(),
+        **gpu_resources(),
     params:
         dp=dp_of,
         overrides=lambda w: overrides(job_of(w)),
+        gpus=lambda w, resources: f", {resources.gpu} GPU" if resources.get("gpu") else "",
     message:
-        "{wildcards.stage} run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min]"
+        "{wildcards.stage} run of {wildcards.study} at {wildcards.dp} ({wildcards.variant}) [{threads} threads, {resources.mem_mb} MB, {resources.runtime} min{params.gpus}]"
     script:
         "../scripts/run.py"
