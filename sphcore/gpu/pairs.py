@@ -24,14 +24,16 @@ from sphcore.physics.viscosity import ETA2, acts_along_velocity
 
 @functools.cache
 def pair_kernel(kernel, visc, ddt, tensile):
-    """The kernel pairs(pos, vel, rho, irho, p, mass, kind, start, cell, n, div, period,
-    n_active, ace, drho, vdt) of these terms (namedtuples of floats; None: off)."""
+    """The kernel pairs(pos, vel, rho, irho, p, mass, kind, start, cell, nfluid, n, div, period,
+    n_active, ace, drho, vdt) of these terms (namedtuples of floats; None: off); nfluid: the
+    fluid among the first k sorted particles (gpu.sort.count_fluid), so that a boundary particle
+    visits only the rows that hold fluid, as any_in_reach spares the CPU's the dry ones."""
     h = kernel.h
     s2 = 4.0 * h * h
     eta2 = ETA2 * h * h
 
     @cuda.jit
-    def pairs(pos, vel, rho, irho, p, mass, kind, start, cell, n, div, period, n_active, ace, drho, vdt):
+    def pairs(pos, vel, rho, irho, p, mass, kind, start, cell, nfluid, n, div, period, n_active, ace, drho, vdt):
         i = cuda.grid(1)
         if i >= n_active:
             return
@@ -54,8 +56,8 @@ def pair_kernel(kernel, visc, ddt, tensile):
                 row = nx * (y + ny * z)
                 for seg in range(3):
                     first, end, ix, on = row_range(seg, start, row, cx, div[0], nx, period[0])
-                    if not on:
-                        continue
+                    if not on or not (fluid_i or nfluid[end] > nfluid[first]):
+                        continue  # a boundary particle sees fluid only: rows without any are skipped
                     sx, sy, sz = ix * period[0], iy * period[1], iz * period[2]
                     for j in range(first, end):
                         dx = xi - pos[j, 0] - sx

@@ -12,7 +12,7 @@ particles; the inactive bin, which may hold many, too) -> every array gathered i
 import numpy as np
 from numba import cuda
 
-from sphcore.core.codes import ACTIVE
+from sphcore.core.codes import ACTIVE, FLUID
 from sphcore.core.neighbours import Grid, cell_coords
 from sphcore.gpu.device import simulated
 
@@ -119,6 +119,20 @@ def _gather_rows(order, src, dst):
 def gather(order, src, dst):
     """dst[k] = src[order[k]] for 1D or 2D (rows) device arrays."""
     (_gather if src.ndim == 1 else _gather_rows)[blocks(order.size), TPB](order, src, dst)
+
+
+@cuda.jit
+def _is_fluid(kind, flag):
+    k = cuda.grid(1)
+    if k < kind.size:
+        flag[k] = kind[k] == FLUID
+
+
+def count_fluid(kind, flag, nfluid):
+    """nfluid[k] = fluid particles among the sorted particles 0 .. k-1 (nfluid: N + 1, its first
+    entry 0; flag: an int64 scratch array of N), as physics.forces.count_fluid on the CPU."""
+    _is_fluid[blocks(kind.size), TPB](kind, flag)
+    inclusive_scan(flag, nfluid[1:])
 
 
 class CellSort:

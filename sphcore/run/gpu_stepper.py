@@ -22,7 +22,7 @@ from sphcore.gpu.arrays import DeviceArrays
 from sphcore.gpu.device import name as gpu_name
 from sphcore.gpu.integrate import Maxima, correct, limits_args, predict, verlet
 from sphcore.gpu.pairs import pair_kernel, pressure_kernel
-from sphcore.gpu.sort import TPB, CellSort, blocks
+from sphcore.gpu.sort import TPB, CellSort, blocks, count_fluid
 from sphcore.physics.forces import Rates
 from sphcore.run.stepper import Stepper
 
@@ -38,6 +38,8 @@ class GpuStepper(Stepper):
         self.dev = DeviceArrays(cuda, state)
         self.sorter = CellSort(model.grid, n)
         self.irho = cuda.to_device(np.zeros(n))
+        self.dev_nfluid = cuda.to_device(np.zeros(n + 1, np.int64))  # its first entry stays 0
+        self.fluid_flag = cuda.device_array(n, np.int64)
         self.limits = limits_args(model.limits)
         self.pairs_of = pair_kernel(model.kernel, model.visc, model.ddt, model.tensile)
         self.pressures = pressure_kernel(model.eos)
@@ -58,6 +60,7 @@ class GpuStepper(Stepper):
     def _sort(self):
         d = self.dev
         self._n = self.sorter.sort(d)
+        count_fluid(d["kind"], self.fluid_flag, self.dev_nfluid)
         self.pressures[blocks(len(self.state)), TPB](d["rho"], d["p"], self.irho)
 
     def download(self):
@@ -81,7 +84,8 @@ class GpuStepper(Stepper):
         t0 = self._tick("neighbours", t0)
         d, s = self.dev, self.sorter
         n, (_, _, grid_n, period, div) = self._n, s.grid
-        args = (d["pos"], d["vel"], d["rho"], self.irho, d["p"], d["mass"], d["kind"], s.start, s.cell, grid_n, div, period, n)
+        args = (d["pos"], d["vel"], d["rho"], self.irho, d["p"], d["mass"], d["kind"], s.start, s.cell, self.dev_nfluid)
+        args += (grid_n, div, period, n)
         self.pairs_of[blocks(n), TPB](*args, *self.rates[:3])
         return self._tick("forces", t0)
 
@@ -107,4 +111,5 @@ class GpuStepper(Stepper):
 
     def nbytes(self) -> int:
         """Bytes of GPU memory the run holds (state, spares, sort, rates)."""
-        return self.dev.nbytes() + self.sorter.nbytes() + sum(int(a.nbytes) for a in (*self.rates[:3], self.irho))
+        own = (*self.rates[:3], self.irho, self.dev_nfluid, self.fluid_flag)
+        return self.dev.nbytes() + self.sorter.nbytes() + sum(int(a.nbytes) for a in own)
