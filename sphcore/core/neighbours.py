@@ -68,14 +68,23 @@ def cell_coords(grid, x, y, z):
     return cx, cy, cz
 
 
+@shared
+def point_cell(grid, x, y, z):
+    """Cell number of an arbitrary point (clamped into the grid), x fastest."""
+    cx, cy, cz = cell_coords(grid, x, y, z)
+    return cx + grid.n[0] * (cy + grid.n[1] * cz)
+
+
+_point_cell = jit(inline="always")(point_cell)  # the sort's handle: inlined into its loop
+
+
 @pjit
 def _cell_index(pos, active, grid):
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     out = np.empty(pos.shape[0], np.int64)
     for i in prange(pos.shape[0]):
         if active[i]:
-            cx, cy, cz = cell_coords(grid, pos[i, 0], pos[i, 1], pos[i, 2])
-            out[i] = cx + grid.n[0] * (cy + grid.n[1] * cz)
+            out[i] = _point_cell(grid, pos[i, 0], pos[i, 1], pos[i, 2])
         else:
             out[i] = nc
     return out
@@ -310,13 +319,6 @@ def wrap_point(grid, x, y, z):
     if grid.period[2] != 0.0:
         z = grid.lo[2] + (z - grid.lo[2]) % grid.period[2]
     return x, y, z
-
-
-@jit
-def point_cell(grid, x, y, z):
-    """Cell number of an arbitrary point (clamped into the grid)."""
-    cx, cy, cz = cell_coords(grid, x, y, z)
-    return cx + grid.n[0] * (cy + grid.n[1] * cz)
 
 
 @pjit

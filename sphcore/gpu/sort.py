@@ -3,7 +3,7 @@ counting sort gives (core/neighbours.py sort_by_cell: stable, so a cell's partic
 previous order; inactive particles last, in a bin after the last cell). The neighbours of a
 particle then come in the CPU's order, and a run repeats bit for bit on one device.
 
-cell of each particle (the shared cell_coords) -> particles per cell (atomic adds) -> start of
+cell of each particle (the shared point_cell) -> particles per cell (atomic adds) -> start of
 each cell (exclusive scan) -> scatter (an atomic cursor per cell: any order within a cell) ->
 each cell's slice put back in the previous order (an insertion sort: a cell holds a few
 particles; the inactive bin, which may hold many, too) -> every array gathered in that order.
@@ -13,7 +13,7 @@ import numpy as np
 from numba import cuda
 
 from sphcore.core.codes import ACTIVE, FLUID
-from sphcore.core.neighbours import Grid, cell_coords
+from sphcore.core.neighbours import Grid, point_cell
 from sphcore.gpu.device import simulated
 
 # threads per block of every launch; the simulator runs each thread as a Python thread, and
@@ -32,8 +32,7 @@ def _cell_index(pos, status, lo, cs, n, period, div, cidx, count):
     if i < pos.shape[0]:
         c = n[0] * n[1] * n[2]  # the inactive bin
         if status[i] == ACTIVE:
-            cx, cy, cz = cell_coords(Grid(lo, cs, n, period, div), pos[i, 0], pos[i, 1], pos[i, 2])
-            c = cx + n[0] * (cy + n[1] * cz)
+            c = point_cell(Grid(lo, cs, n, period, div), pos[i, 0], pos[i, 1], pos[i, 2])
         cidx[i] = c
         cuda.atomic.add(count, c, 1)
 
