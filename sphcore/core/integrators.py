@@ -36,7 +36,7 @@ from sphcore.core.jit import jit, pjit, shared
 Limits = namedtuple("Limits", ["g", "lo", "hi", "period", "rho0", "rho_min", "rho_max", "max_move"])
 
 
-@shared
+@shared(inline=True)
 def _exclude(i, vel, status, code):
     status[i] = code
     vel[i, 0] = 0.0
@@ -44,14 +44,14 @@ def _exclude(i, vel, status, code):
     vel[i, 2] = 0.0
 
 
-@shared
+@shared(inline=True)
 def _wrap(i, pos, lim):
     for d in range(3):
         if lim.period[d] != 0.0:
             pos[i, d] = lim.lo[d] + (pos[i, d] - lim.lo[d]) % lim.period[d]
 
 
-@shared
+@shared(inline=True)
 def _finish(i, pos, vel, rho, status, lim, move2):
     """Wrap a fluid particle along periodic axes, then exclude it if it broke a limit."""
     _wrap(i, pos, lim)

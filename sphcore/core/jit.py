@@ -85,10 +85,12 @@ def shared(f=None, *, inline=False):
     Python function (so numba's CUDA simulator runs it as it is) and is what jitted code calls
     under its name, on the CPU and in CUDA kernels (a generic overload, compiled on its own so
     that its `if term is not None:` branches are pruned for the term types it is called with).
-    Compiled on its own, it is a call: a CPU loop where that costs calls jit(inline="always")(f)
-    instead (the integrators' updates: a plain call halved the Verlet update's speed).
-    `@shared(inline=True)`: inlined where it is called (for a small f with no None to prune,
-    called from inside other formulas, where no loop can hold a handle)."""
+    Compiled on its own, it is a call, and a call that takes arrays is dear (every array goes
+    through as its whole struct: the Verlet update ran at a quarter of its speed while its
+    exclusion test was such a call). So `@shared(inline=True)`, inlined where it is called, is
+    for every f called per particle or per pair that has no None to prune; an f that prunes
+    one cannot be an inlined overload (its None branch would be typed), and a CPU loop calls
+    jit(inline="always")(f) instead, a handle inlined before typing."""
     if f is None:
         return functools.partial(shared, inline=inline)
 

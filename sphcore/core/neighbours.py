@@ -59,7 +59,7 @@ def make_grid(lo, hi, support, periodic=(False, False, False), div=(1, 1, 1)):
     return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period), np.array(div, dtype=np.int64))
 
 
-@shared
+@shared(inline=True)
 def cell_coords(grid, x, y, z):
     """Integer cell coordinates of a point, clamped into the grid."""
     cx = min(max(int((x - grid.lo[0]) / grid.cs[0]), 0), grid.n[0] - 1)
@@ -68,14 +68,11 @@ def cell_coords(grid, x, y, z):
     return cx, cy, cz
 
 
-@shared
+@shared(inline=True)
 def point_cell(grid, x, y, z):
     """Cell number of an arbitrary point (clamped into the grid), x fastest."""
     cx, cy, cz = cell_coords(grid, x, y, z)
     return cx + grid.n[0] * (cy + grid.n[1] * cz)
-
-
-_point_cell = jit(inline="always")(point_cell)  # the sort's handle: inlined into its loop
 
 
 @pjit
@@ -84,7 +81,7 @@ def _cell_index(pos, active, grid):
     out = np.empty(pos.shape[0], np.int64)
     for i in prange(pos.shape[0]):
         if active[i]:
-            out[i] = _point_cell(grid, pos[i, 0], pos[i, 1], pos[i, 2])
+            out[i] = point_cell(grid, pos[i, 0], pos[i, 1], pos[i, 2])
         else:
             out[i] = nc
     return out
@@ -121,7 +118,7 @@ def adjacent(c, o, n, period):
     return a % n, (1 if a >= n else -1), True
 
 
-@shared
+@shared(inline=True)
 def row_range(seg, start, row, cx, dv, nx, period_x):
     """Segment seg of the x cells cx - dv .. cx + dv of the row of cells that starts at cell
     `row`, as sorted particles (first, end), their image along x in periods, and whether it
@@ -182,7 +179,7 @@ def image_shift(cells, c, k):
     )
 
 
-@shared
+@shared(inline=True)
 def image_offset(x, y, z, pos, j, sx, sy, sz):
     """(d, |d|^2) [m, m^2], d = the point (x, y, z) - particle j's image shifted by (sx, sy, sz)."""
     dx = x - pos[j, 0] - sx
@@ -203,11 +200,13 @@ def _neighbour_ranges(start, grid):
     rng = np.empty((nc, kmax, 2), np.int32)
     image = np.empty((nc, kmax, 3), np.int8)
     nrng = np.empty(nc, np.int64)
+    ncand = np.empty(nc, np.int64)  # candidates of each cell (the particles in its ranges)
     for c in prange(nc):
         cx = c % nx
         cy = (c // nx) % ny
         cz = c // (nx * ny)
         k = 0
+        m = 0
         for oz in range(-dz, dz + 1):
             z, iz, ok = adjacent(cz, oz, nz, grid.period[2])
             if not ok:
@@ -221,19 +220,10 @@ def _neighbour_ranges(start, grid):
                     first, end, ix, ok = row_range(seg, start, row, cx, dv, nx, grid.period[0])
                     if ok:
                         k = _put(rng, image, c, k, first, end, ix, iy, iz)
+                        m += end - first
         nrng[c] = k
-    return rng, image, nrng
-
-
-@jit
-def _most_candidates(rng, nrng):
-    most = 0
-    for c in range(nrng.size):
-        m = 0
-        for k in range(nrng[c]):
-            m += rng[c, k, 1] - rng[c, k, 0]
-        most = max(most, m)
-    return most
+        ncand[c] = m
+    return rng, image, nrng, ncand
 
 
 def sort_by_cell(pos, active, grid):
@@ -246,14 +236,14 @@ def sort_by_cell(pos, active, grid):
     cidx = _cell_index(pos, active, grid)
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     order, start = _counting_sort(cidx, nc + 1)
-    rng, image, nrng = _neighbour_ranges(start, grid)
+    rng, image, nrng, ncand = _neighbour_ranges(start, grid)
     cells = Cells(
         start=start,
         cell=cidx[order],
         rng=rng,
         image=image,
         nrng=nrng,
-        most=_most_candidates(rng, nrng),
+        most=int(ncand.max()),
         period=grid.period,
     )
     return order, cells
@@ -333,7 +323,7 @@ def count_neighbours(pos, cells, support):
     return out
 
 
-@shared
+@shared(inline=True)
 def wrap_point(grid, x, y, z):
     """The point (x, y, z) [m] brought into the box along periodic axes."""
     if grid.period[0] != 0.0:
@@ -390,5 +380,11 @@ def nearest_to(points, others, reach, index=False):
 @pjit
 def gather_rows(order, src, dst):
     """dst[k] = src[order[k]] for a 1D or 2D array (rows), in parallel."""
-    for k in prange(order.size):
-        dst[k] = src[order[k]]
+    if src.ndim == 1:
+        for k in prange(order.size):
+            dst[k] = src[order[k]]
+    else:  # element by element: a row assigned as an array costs 3x as much (a view per row)
+        for k in prange(order.size):
+            o = order[k]
+            for d in range(src.shape[1]):
+                dst[k, d] = src[o, d]

@@ -113,7 +113,7 @@ def store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, 
     vdt[i] = vmax
 
 
-@shared
+@shared(inline=True)
 def slip_velocity(tvel, j, ui, vi, wi, dx, dy, dz):
     """What the viscous terms of fluid i see of mDBC wall particle j: v_i - tvel_j [m/s] and its
     product with r_ij = (dx, dy, dz) [m], as (dvx, dvy, dvz, vr) (tvel: walls/model.py Walls)."""
@@ -123,11 +123,8 @@ def slip_velocity(tvel, j, ui, vi, wi, dx, dy, dz):
     return dvx, dvy, dvz, dvx * dx + dvy * dy + dvz * dz
 
 
-# the CPU loop's handles: inlined (a call to store_rates cost 2% in 2D)
+# the CPU loop's handle on store_rates, which prunes its None term: inlined (a call cost 2% in 2D)
 _store_rates = jit(inline="always")(store_rates)
-_no_penetration = jit(inline="always")(no_penetration)
-_slip_velocity = jit(inline="always")(slip_velocity)
-_add_shift_pair = jit(inline="always")(add_shift_pair)
 
 
 @jit
@@ -211,7 +208,7 @@ def pair_loop(
                     continue
                 vr_visc = vr
                 if visc is not None and walls is not None and not fluid_j:  # the wall's slip velocity
-                    dvx, dvy, dvz, vr_visc = _slip_velocity(walls.tvel, j, ui, vi, wi, dx, dy, dz)
+                    dvx, dvy, dvz, vr_visc = slip_velocity(walls.tvel, j, ui, vi, wi, dx, dy, dz)
                 s, s_v = momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr_visc, p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i)
                 if visc is not None and acts_along_velocity(visc):
                     ax += m_j * s_v * dvx
@@ -223,10 +220,10 @@ def pair_loop(
                 az += s * dz
                 if npen is not None and not fluid_j and walls.nopen[j]:
                     ux, uy, uz = ui - vel[j, 0], vi - vel[j, 1], wi - vel[j, 2]
-                    npen_sums = _no_penetration(npen_sums, walls.normal, walls.ndist, walls.dp, j, dx, dy, dz, r2, ux, uy, uz)
+                    npen_sums = no_penetration(npen_sums, walls.normal, walls.ndist, walls.dp, j, dx, dy, dz, r2, ux, uy, uz)
                 if shift is not None:
                     vF, uj, vj, wj = m_j * irho_j * F, vel[j, 0], vel[j, 1], vel[j, 2]
-                    shift_acc = _add_shift_pair(
+                    shift_acc = add_shift_pair(
                         shift_acc, shift, j, fluid_j, kind[j], vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j
                     )
                 if ddt is not None:

@@ -17,7 +17,7 @@ from sphcore.core.jit import shared
 NO_SUMS = (0.0, 0.0, 0.0, 0, 0, 0)  # what a fluid particle's gather starts its sums from
 
 
-@shared
+@shared(inline=True)
 def no_penetration(sums, normal, ndist, dp, j, dx, dy, dz, r2, ux, uy, uz):
     """The sums (dv_x, dv_y, dv_z [m/s], and on how many walls each axis counts) of fluid a's
     correction with wall particle j's contribution added: j's unit normal and distance [m] to
@@ -44,7 +44,7 @@ def no_penetration(sums, normal, ndist, dp, j, dx, dy, dz, r2, ux, uy, uz):
     return sums[0] + qx, sums[1] + qy, sums[2] + qz, sums[3] + kx, sums[4] + ky, sums[5] + kz
 
 
-@shared
+@shared(inline=True)
 def store_no_penetration(i, npen, sums):
     """npen[i] = the corrections summed over the walls that apply (no_penetration's sums),
     averaged per axis [m/s]; NaN on an axis none applies to."""

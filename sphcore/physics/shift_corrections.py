@@ -29,13 +29,13 @@ def ale_pair(ar, br, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
 NO_CORRECTION = (0.0, 0.0, 0.0, 0.0)  # what a particle's correction sums start from
 
 
-@shared
+@shared(inline=True)
 def skips_correction(mode, i, kind, dr):
     """True where particle i gets no correction: not fluid, or not shifted (taylor)."""
     return kind[i] != FLUID or mode == TAYLOR and dr[i, 0] == 0.0 and dr[i, 1] == 0.0 and dr[i, 2] == 0.0
 
 
-@shared
+@shared(inline=True)
 def correction_pair(sums, mode, i, j, kind, vel, rho, tvel, off, dr, vF, dx, dy, dz):
     """The running sums (du, dv, dw, drho) of particle i's correction (correct_shift's modes) with
     neighbour j's part added; vF = V_j F_ij (grad W = F r), (dx, dy, dz) = r_ij [m]."""
@@ -59,19 +59,13 @@ def correction_pair(sums, mode, i, j, kind, vel, rho, tvel, off, dr, vF, dx, dy,
     return du, dv, dw, dr_
 
 
-@shared
+@shared(inline=True)
 def store_correction(i, ace, drho, inv_dt, sums):
     """Particle i's correction sums into its rates, times inv_dt [1/s]."""
     ace[i, 0] += inv_dt * sums[0]
     ace[i, 1] += inv_dt * sums[1]
     ace[i, 2] += inv_dt * sums[2]
     drho[i] += inv_dt * sums[3]
-
-
-# the CPU loop's handles: inlined
-_skips = jit(inline="always")(skips_correction)
-_correction_pair = jit(inline="always")(correction_pair)
-_store = jit(inline="always")(store_correction)
 
 
 @pjit
@@ -94,7 +88,7 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, off, cells, dr, ace, 
         nb = np.empty(cells.most, np.int64)
         r2s = np.empty(cells.most)
         for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
-            if _skips(mode, i, kind, dr):
+            if skips_correction(mode, i, kind, dr):
                 continue
             m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             sums = NO_CORRECTION
@@ -102,8 +96,8 @@ def correct_shift(kernel, pos, vel, rho, mass, kind, tvel, off, cells, dr, ace, 
                 j = nb[q]
                 dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, j)
                 vF = mass[j] / rho[j] * kernel_f(kernel, math.sqrt(r2s[q]))
-                sums = _correction_pair(sums, mode, i, j, kind, vel, rho, tvel, off, dr, vF, dx, dy, dz)
-            _store(i, ace, drho, inv_dt, sums)
+                sums = correction_pair(sums, mode, i, j, kind, vel, rho, tvel, off, dr, vF, dx, dy, dz)
+            store_correction(i, ace, drho, inv_dt, sums)
 
 
 @shared(inline=True)

@@ -149,14 +149,14 @@ def shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui,
 NO_SHIFT_SUMS = (0.0, 0.0, 0.0, 0.0, False)  # what a particle's gather starts its sums from
 
 
-@shared
+@shared(inline=True)
 def add_shift_pair(sums, shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j):
     """The running sums (s0, s1, s2, s3, stop) with shift_pair's part of neighbour j added."""
     c0, c1, c2, c3, stop = shift_pair(shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j)
     return sums[0] + c0, sums[1] + c1, sums[2] + c2, sums[3] + c3, sums[4] or stop
 
 
-@shared
+@shared(inline=True)
 def store_shift_sums(i, out, sums):
     """What a particle's gather summed with add_shift_pair, into out[i] (NaN in out[i, 3]: a wall
     stops its shift)."""
@@ -171,7 +171,7 @@ def _clamp(v, most):
     return min(max(v, -most), most)
 
 
-@shared
+@shared(inline=True)
 def fickian_particle(term, scale, i, kind, vel, sums, dr):
     """dr[i] [m]: particle i's Fickian shift at scale = A h dt [m s], from the pair loop's sums
     (N, 4): grad C [1/m] and div r (NaN: not shifted)."""
@@ -188,16 +188,13 @@ def fickian_particle(term, scale, i, kind, vel, sums, dr):
         dr[i, d] = _clamp(u * sums[i, d], term.max_shift)
 
 
-_fickian_particle = jit(inline="always")(fickian_particle)  # the CPU loop's handle: inlined
-
-
 @pjit
 def fickian_shift(term, dt, n, kind, vel, sums, dr):
     """dr (N, 3) [m]: the Fickian shift of the first n particles over dt [s], from the pair loop's
     sums (N, 4): grad C [1/m] and div r (NaN: not shifted)."""
     scale = term.ah * dt
     for i in prange(n):
-        _fickian_particle(term, scale, i, kind, vel, sums, dr)
+        fickian_particle(term, scale, i, kind, vel, sums, dr)
 
 
 @shared(inline=True)
@@ -220,7 +217,7 @@ def add_ale(n, kind, ace, drho, sums, inv_dt):
 INTERIOR, SURFACE, NONE = 0, 1, 2  # the classes of the advanced model (NONE: never shifted)
 
 
-@shared
+@shared(inline=True)
 def _normal(gx, gy, gz, l11, l12, l13, l22, l23, l33, dim):
     """-L^-1 grad C normalised (the outward surface normal), L symmetric; zeros if singular."""
     if dim == 2:
@@ -254,7 +251,7 @@ def _normal(gx, gy, gz, l11, l12, l13, l22, l23, l33, dim):
 NO_CLASS_SUMS = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0)
 
 
-@shared
+@shared(inline=True)
 def class_pair(term, kernel, sums, j, kind, mass, rho, dx, dy, dz, r2):
     """Pass 1's sums (NO_CLASS_SUMS) with neighbour j at r_ij = (dx, dy, dz) [m], r2 = |r_ij|^2
     added."""
@@ -279,7 +276,7 @@ def class_pair(term, kernel, sums, j, kind, mass, rho, dx, dy, dz, r2):
     )
 
 
-@shared
+@shared(inline=True)
 def candidate_class(term, sums):
     """The class by div r from pass 1's sums, before the umbrella test: (INTERIOR, NONE, or
     SURFACE for a free-surface candidate, and a candidate's normal (3 floats))."""
@@ -294,7 +291,7 @@ def candidate_class(term, sums):
     return INTERIOR, 0.0, 0.0, 0.0
 
 
-@shared
+@shared(inline=True)
 def in_umbrella(h, nx, ny, nz, dx, dy, dz, r2):
     """True when the neighbour at r_ij = (dx, dy, dz) [m] (r2 = |r_ij|^2) lies in the umbrella
     region around T = x_i + h n (Marrone et al. 2010): fluid beyond a surface candidate."""
@@ -306,17 +303,13 @@ def in_umbrella(h, nx, ny, nz, dx, dy, dz, r2):
     return abs(en) + math.sqrt(px * px + py * py + pz * pz) < h
 
 
-@shared
+@shared(inline=True)
 def store_class(i, sums, c, nx, ny, nz, gradc, normal, cls, touch):
     """Pass 1's result for particle i: grad C, the wall contact, the class and the normal."""
     gradc[i, 0], gradc[i, 1], gradc[i, 2] = sums[0], sums[1], sums[2]
     touch[i] = sums[10]
     cls[i] = c
     normal[i, 0], normal[i, 1], normal[i, 2] = nx, ny, nz
-
-
-_class_pair = jit(inline="always")(class_pair)
-_in_umbrella = jit(inline="always")(in_umbrella)
 
 
 @pjit
@@ -339,12 +332,12 @@ def _classify(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, tou
             sums = NO_CLASS_SUMS
             for q in range(m):
                 dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, nb[q])
-                sums = _class_pair(term, kernel, sums, nb[q], kind, mass, rho, dx, dy, dz, r2s[q])
+                sums = class_pair(term, kernel, sums, nb[q], kind, mass, rho, dx, dy, dz, r2s[q])
             c, nx, ny, nz = candidate_class(term, sums)
             if c == SURFACE:
                 for q in range(m):
                     dx, dy, dz = offset(periodic, cells, pos[i, 0], pos[i, 1], pos[i, 2], pos, nb[q])
-                    if _in_umbrella(h, nx, ny, nz, dx, dy, dz, r2s[q]):
+                    if in_umbrella(h, nx, ny, nz, dx, dy, dz, r2s[q]):
                         c = INTERIOR
                         break
             store_class(i, sums, c, nx, ny, nz, gradc, normal, cls, touch)
@@ -358,7 +351,7 @@ def _count_surface(cls, nsurf):
         nsurf[k + 1] = nsurf[k] + (cls[k] == SURFACE)
 
 
-@shared
+@shared(inline=True)
 def shift_begins(i, kind, cls, touch, dr):
     """dr[i] zeroed; True when particle i may be shifted (fluid, not splash, no wall stopping it)."""
     dr[i, 0] = 0.0
@@ -375,7 +368,7 @@ def no_surface_sums(h):
     return 2.0 * h, 0.0, 0.0, 0.0, 0.0, False
 
 
-@shared
+@shared(inline=True)
 def surface_pair(kernel, sums, i, j, surface_i, kind, cls, mass, rho, normal, r2):
     """Pass 2's sums with neighbour j (r2 = |r_ij|^2 [m^2]) added when it is a surface particle;
     surface_i: i is one itself (then the angle between the normals counts)."""
@@ -390,7 +383,7 @@ def surface_pair(kernel, sums, i, j, surface_i, kind, cls, mass, rho, normal, r2
     return min(sums[0], r), sums[1] + vw * normal[j, 0], sums[2] + vw * normal[j, 1], sums[3] + vw * normal[j, 2], sums[4] + vw, corner
 
 
-@shared
+@shared(inline=True)
 def store_shift(term, i, sums, cls, touch, gradc, normal, dr):
     """Particle i's advanced shift dr[i] [m] from pass 2's sums: down grad C, tangential only on
     or near the surface, none for a surface particle that touches a wall or sits on a corner."""
@@ -416,9 +409,6 @@ def store_shift(term, i, sums, cls, touch, gradc, normal, dr):
         dr[i, 2] = _clamp(a * gz, term.max_shift)
 
 
-_surface_pair = jit(inline="always")(surface_pair)
-
-
 @pjit
 def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch, nsurf, dr):
     """Pass 2 of the advanced model: the shift dr (N, 3) [m] of every sorted active particle.
@@ -439,7 +429,7 @@ def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch,
                 m = within(pos[i, 0], pos[i, 1], pos[i, 2], i, pos, cells, cells.cell[i], s2, nb, r2s)
             sums = no_surface_sums(h)
             for q in range(m):
-                sums = _surface_pair(kernel, sums, i, nb[q], surface_i, kind, cls, mass, rho, normal, r2s[q])
+                sums = surface_pair(kernel, sums, i, nb[q], surface_i, kind, cls, mass, rho, normal, r2s[q])
             store_shift(term, i, sums, cls, touch, gradc, normal, dr)
 
 

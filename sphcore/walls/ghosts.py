@@ -49,7 +49,7 @@ KSUM_MIN = 0.1
 Mdbc = namedtuple("Mdbc", ["dp", "c0", "rho0", "g"])
 
 
-@shared
+@shared(inline=True)
 def solve_small(a, b, n, m, x):
     """Solve the n x n system a x = b (n <= 4) by Gauss-Jordan with partial pivoting, into x (4,);
     m: (4, 8) scratch. Returns (det, cond) with cond = ||a||_inf ||a^-1||_inf; det = 0 (and x = 0)
@@ -113,7 +113,7 @@ def add_moments(a, V, W, F, rx, ry, rz, dp, dim):
     return gw, y
 
 
-@shared
+@shared(inline=True)
 def ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs):
     """Start the update of sorted particle b: a wall particle's slip velocity and `off` flag reset
     (its own velocity, not dry), ghost[b] set, a (4, 4) and rhs (4,) zeroed. Returns (whether b
@@ -137,7 +137,7 @@ def ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, o
     return True, gx, gy, gz, nx, ny, nz, d2
 
 
-@shared
+@shared(inline=True)
 def ghost_sum(kernel, dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs):
     """Fluid neighbour j (its image shifted by s [m]) of the ghost node x_g, into the system a x =
     rhs of the module docstring. Returns its share of (S, V W u_g) as (dS, dux, duy, duz), all 0
@@ -208,7 +208,7 @@ def ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, r
     tangential(tvel, b, ux, uy, uz, nx, ny, nz)
 
 
-@shared
+@shared(inline=True)
 def tangential(tvel, b, ux, uy, uz, nx, ny, nz):
     """tvel[b] = the part of u [m/s] tangential to the unit normal n."""
     un = ux * nx + uy * ny + uz * nz
@@ -217,9 +217,7 @@ def tangential(tvel, b, ux, uy, uz, nx, ny, nz):
     tvel[b, 2] = uz - un * nz
 
 
-# the CPU loop's handles: inlined (a call per wall neighbour would cost)
-_ghost_node = jit(inline="always")(ghost_node)
-_ghost_sum = jit(inline="always")(ghost_sum)
+# the CPU loop's handle on ghost_density, which prunes its None terms: inlined
 _ghost_density = jit(inline="always")(ghost_density)
 
 
@@ -240,7 +238,7 @@ def mdbc_update(
     for b in prange(n_active):
         a = np.empty((4, 4))
         rhs = np.empty(4)
-        on, gx, gy, gz, nx, ny, nz, d2 = _ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs)
+        on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs)
         if not on:
             continue
         c = point_cell(grid, gx, gy, gz)
@@ -248,7 +246,7 @@ def mdbc_update(
         for k in range(nrng[c]):
             sx, sy, sz = image_shift(cells, c, k)
             for j in range(rng[c, k, 0], rng[c, k, 1]):
-                dS, dux, duy, duz = _ghost_sum(kernel, md.dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs)
+                dS, dux, duy, duz = ghost_sum(kernel, md.dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs)
                 S += dS
                 ugx += dux
                 ugy += duy

@@ -57,8 +57,8 @@ def test_counts_match_brute_force(dim, periodic, div):
 )
 def test_a_cells_ranges_hold_the_cells_within_div_along_each_axis_once(periodic, div):
     """The ranges of each cell hold exactly the particles of the cells within div[d] along each
-    axis d (across periodic edges with the shift of their image, none twice), at most cells.most
-    of them: checked cell by cell against the cell coordinates of every particle."""
+    axis d (across periodic edges with the shift of their image, none twice), and cells.most is
+    the most of any cell: checked cell by cell against the cell coordinates of every particle."""
     rng = np.random.default_rng(5)
     n = 900
     hi = np.array([1.0, 0.7, 0.5])
@@ -85,6 +85,8 @@ def test_a_cells_ranges_hold_the_cells_within_div_along_each_axis_once(periodic,
                 image = coords[j] - o - own  # whole periods of cells the image lies away
                 assert np.allclose(shifts.get(j, [np.nan] * 3), -image * grid.cs * (grid.period > 0), atol=1e-12)
         assert sorted(got) == want and len(got) == len(set(got)) and len(got) <= cells.most
+    counts = [sum(e - f for f, e in cells.rng[c, : cells.nrng[c]]) for c in range(nx * ny * nz)]
+    assert cells.most == max(counts)  # what each gather's buffers are sized by: no less, no more
 
 
 def test_within_gives_each_neighbour_with_its_image_offset():
