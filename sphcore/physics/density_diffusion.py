@@ -17,9 +17,12 @@ from sphcore.core.jit import by_term, shared, type_flag
 
 # c = delta 2h c0 [m^2/s]
 MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])
-# c = delta 2h c0; rho0 [kg/m^3]; k = rho0/B [s^2/m^2]; gx, gy, gz [m/s^2]; inv_gamma
-Fourtakas = namedtuple("Fourtakas", ["c", "rho0", "k", "gx", "gy", "gz", "inv_gamma"])
-FourtakasFull = namedtuple("FourtakasFull", ["c", "rho0", "k", "gx", "gy", "gz", "inv_gamma"])
+# c = delta 2h c0 [m^2/s]; kgx, kgy, kgz = -(rho0/B) g [1/m], so that x = kg . r_ab; rho0
+# [kg/m^3]; inv_gamma; b1 .. b5 = rho0 C(1/gamma, n) [kg/m^3], the binomial series of
+# rho0 [(1 + x)^(1/gamma) - 1] (hydrostatic_rho)
+_FOURTAKAS = ["c", "kgx", "kgy", "kgz", "rho0", "inv_gamma", "b1", "b2", "b3", "b4", "b5"]
+Fourtakas = namedtuple("Fourtakas", _FOURTAKAS)
+FourtakasFull = namedtuple("FourtakasFull", _FOURTAKAS)
 
 MODELS = ("none", "molteni", "fourtakas", "fourtakas_full")
 
@@ -34,7 +37,9 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
     if model == "molteni":
         return MolteniColagrossi(c)
     g = [float(v) for v in gravity] + [0.0] * (3 - len(gravity))
-    args = (c, eos.rho0, eos.rho0 / eos.B, g[0], g[1], g[2], 1.0 / eos.gamma)
+    k = eos.rho0 / eos.B
+    a = 1.0 / eos.gamma
+    args = (c, -k * g[0], -k * g[1], -k * g[2], eos.rho0, a, *(eos.rho0 * b for b in binomial_series(a)))
     if model == "fourtakas":
         return Fourtakas(*args)
     if model == "fourtakas_full":
@@ -42,18 +47,24 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
     raise ValueError(f"unknown density diffusion model {model!r}")
 
 
-@shared
-def pow1m(x, a):
-    """(1 + x)^a - 1. Here |x| = rho0 |g| |z_ab| / B is ~1e-3 (B ~ 100 rho0 g hswl), where five
-    terms of the binomial series give it to < 2e-11 relative (|x| <= 1e-2; four terms would
-    leave 1.5e-9 at a = 1/7) at a fraction of the cost of pow."""
+def binomial_series(a, terms=5):
+    """The coefficients C(a, n), n = 1 .. terms, of (1 + x)^a - 1 = sum_n C(a, n) x^n."""
+    out, c = [], 1.0
+    for n in range(1, terms + 1):
+        c *= (a - n + 1) / n
+        out.append(c)
+    return out
+
+
+@shared(inline=True)
+def hydrostatic_rho(ddt, x):
+    """rho0 [(1 + x)^(1/gamma) - 1] [kg/m^3] of a Fourtakas term. Here |x| = rho0 |g| |z_ab| / B
+    is ~1e-3 (B ~ 100 rho0 g hswl), where the five terms of the binomial series in ddt.b1 ..
+    b5, summed by Horner's rule, give it to < 2e-11 relative (|x| <= 1e-2; four terms would
+    leave 1.5e-9 at 1/gamma = 1/7) at a fraction of the cost of pow."""
     if abs(x) > 1e-2:
-        return (1.0 + x) ** a - 1.0
-    return (
-        a
-        * x
-        * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0) * (1.0 + (a - 3.0) * x * 0.25 * (1.0 + (a - 4.0) * x * 0.2))))
-    )
+        return ddt.rho0 * ((1.0 + x) ** ddt.inv_gamma - 1.0)
+    return x * (ddt.b1 + x * (ddt.b2 + x * (ddt.b3 + x * (ddt.b4 + x * ddt.b5))))
 
 
 def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
@@ -63,8 +74,7 @@ def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
 
 def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     """ddt_pair of Fourtakas et al. (both variants: they differ at boundaries only)."""
-    x = -ddt.k * (ddt.gx * dx + ddt.gy * dy + ddt.gz * dz)
-    rho_h = ddt.rho0 * pow1m(x, ddt.inv_gamma)
+    rho_h = hydrostatic_rho(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
     return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
 
 

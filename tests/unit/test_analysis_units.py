@@ -1,5 +1,5 @@
 """Units of the small functions every study figure rests on, on synthetic inputs with known
-answers: the steady-state test, the Fourtakas series (its 1e-9 claim), the Martin & Moyce front
+answers: the steady-state test, the Fourtakas series (its 2e-11 claim), the Martin & Moyce front
 error, the chain saving, the options table's timed ratios and the cluster resource estimate."""
 
 import dataclasses
@@ -11,7 +11,8 @@ from numba import njit
 
 from sphcore.analysis.references import martin_moyce, martin_moyce_error
 from sphcore.config.scene import Steady
-from sphcore.physics.density_diffusion import pow1m
+from sphcore.physics.density_diffusion import hydrostatic_rho, make_ddt
+from sphcore.physics.eos import make_tait
 from sphcore.run.callbacks import is_steady
 from sphcore.study.estimate import Estimate, job_resources
 from sphcore.study.tables import chain_saving, option_costs
@@ -53,19 +54,23 @@ def test_is_steady_on_the_means_of_a_noisy_flow():
 
 
 @njit
-def _pow1m(x, a):
-    return pow1m(x, a)
+def _hydrostatic_rho(ddt, x):
+    return hydrostatic_rho(ddt, x)
 
 
-@pytest.mark.parametrize("a", [1 / 7, 1 / 1.4])
-def test_pow1m_series_meets_its_claim(a):
+@pytest.mark.parametrize("gamma", [7.0, 1.4])
+def test_hydrostatic_rho_series_meets_its_claim(gamma):
+    """rho0 [(1 + x)^(1/gamma) - 1] from the Fourtakas term's five series coefficients, against
+    expm1(log1p(x) / gamma) (correctly rounded to a few ulp), for 1e-10 <= |x| <= 1e-2."""
+    rho0 = 1000.0
+    ddt = make_ddt({"model": "fourtakas", "delta": 0.1}, 0.01, 20.0, make_tait(rho0, 20.0, gamma), [0.0, 0.0, -9.81])
     x = np.concatenate([-np.logspace(-10, -2, 200), np.logspace(-10, -2, 200)])
-    exact = np.array([math.expm1(a * math.log1p(v)) for v in x])
-    got = np.array([_pow1m(v, a) for v in x])
+    exact = np.array([rho0 * math.expm1(math.log1p(v) / gamma) for v in x])
+    got = np.array([_hydrostatic_rho(ddt, v) for v in x])
     rel = np.abs(got / exact - 1)
-    print(f"pow1m, a = {a:.4f}: largest relative error {rel.max():.2e} for |x| <= 1e-2")
+    print(f"hydrostatic_rho, gamma = {gamma}: largest relative error {rel.max():.2e} for |x| <= 1e-2")
     assert rel.max() < 2e-11
-    assert _pow1m(0.5, a) == (1.5) ** a - 1.0  # beyond the series' range: pow itself
+    assert _hydrostatic_rho(ddt, 0.5) == rho0 * (1.5 ** (1 / gamma) - 1.0)  # beyond the series' range: pow itself
 
 
 def test_front_error_against_martin_moyce():

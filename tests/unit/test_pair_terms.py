@@ -125,7 +125,7 @@ def test_density_diffusion_models():
 
 def test_fourtakas_vanishes_on_an_exact_hydrostatic_state():
     # a at the free surface (p = 0), b below it at the Tait density of p = rho0 g depth: the pair's
-    # density difference is exactly rho^H_ab, so a's Fourtakas term is zero (pow1m to < 1e-9)
+    # density difference is exactly rho^H_ab, so a's Fourtakas term is zero (hydrostatic_rho to < 2e-11)
     depth = 0.5 * DP
     rho_b = 1000.0 * (1 + 1000.0 * 9.81 * depth / EOS.B) ** (1 / 7)
     s = Pairs([(0.0, 0.0), (0.3 * DP, -depth)], [(0, 0), (0, 0)], [1000.0, rho_b], [FLUID, FLUID])
