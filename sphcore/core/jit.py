@@ -85,12 +85,14 @@ def shared(f=None, *, inline=False):
     Python function (so numba's CUDA simulator runs it as it is) and is what jitted code calls
     under its name, on the CPU and in CUDA kernels (a generic overload, compiled on its own so
     that its `if term is not None:` branches are pruned for the term types it is called with).
-    Compiled on its own, it is a call, and a call that takes arrays is dear (every array goes
-    through as its whole struct: the Verlet update ran at a quarter of its speed while its
-    exclusion test was such a call). So `@shared(inline=True)`, inlined where it is called, is
-    for every f called per particle or per pair that has no None to prune; an f that prunes
-    one cannot be an inlined overload (its None branch would be typed), and a CPU loop calls
-    jit(inline="always")(f) instead, a handle inlined before typing."""
+    Compiled on its own, it is a call: cheap in a loop that does much per call (a wall
+    particle's ghost node), dear in a short loop that would otherwise be optimised as a whole
+    (the Verlet update ran at a quarter of its speed while its exclusion test was a call).
+    `@shared(inline=True)`: inlined where it is called, for such hot helpers with no None to
+    prune. Each inlined site is typed again: inlining every helper doubled the compile time of
+    the mDBC update (7.9 -> 15.5 s), so inline where a measurement shows that it pays.
+    A helper that prunes a None cannot be an inlined overload (its None branch would be typed):
+    a CPU loop calls jit(inline="always")(f) instead, a handle inlined before typing."""
     if f is None:
         return functools.partial(shared, inline=inline)
 

@@ -59,7 +59,7 @@ def make_grid(lo, hi, support, periodic=(False, False, False), div=(1, 1, 1)):
     return Grid(np.array(lo), np.array(cs), np.array(n, dtype=np.int64), np.array(period), np.array(div, dtype=np.int64))
 
 
-@shared(inline=True)
+@shared
 def cell_coords(grid, x, y, z):
     """Integer cell coordinates of a point, clamped into the grid."""
     cx = min(max(int((x - grid.lo[0]) / grid.cs[0]), 0), grid.n[0] - 1)
@@ -68,11 +68,14 @@ def cell_coords(grid, x, y, z):
     return cx, cy, cz
 
 
-@shared(inline=True)
+@shared
 def point_cell(grid, x, y, z):
     """Cell number of an arbitrary point (clamped into the grid), x fastest."""
     cx, cy, cz = cell_coords(grid, x, y, z)
     return cx + grid.n[0] * (cy + grid.n[1] * cz)
+
+
+_point_cell = jit(inline="always")(point_cell)  # the sort's handle: inlined into its loop
 
 
 @pjit
@@ -81,7 +84,7 @@ def _cell_index(pos, active, grid):
     out = np.empty(pos.shape[0], np.int64)
     for i in prange(pos.shape[0]):
         if active[i]:
-            out[i] = point_cell(grid, pos[i, 0], pos[i, 1], pos[i, 2])
+            out[i] = _point_cell(grid, pos[i, 0], pos[i, 1], pos[i, 2])
         else:
             out[i] = nc
     return out
@@ -118,7 +121,7 @@ def adjacent(c, o, n, period):
     return a % n, (1 if a >= n else -1), True
 
 
-@shared(inline=True)
+@shared
 def row_range(seg, start, row, cx, dv, nx, period_x):
     """Segment seg of the x cells cx - dv .. cx + dv of the row of cells that starts at cell
     `row`, as sorted particles (first, end), their image along x in periods, and whether it
@@ -179,7 +182,7 @@ def image_shift(cells, c, k):
     )
 
 
-@shared(inline=True)
+@shared
 def image_offset(x, y, z, pos, j, sx, sy, sz):
     """(d, |d|^2) [m, m^2], d = the point (x, y, z) - particle j's image shifted by (sx, sy, sz)."""
     dx = x - pos[j, 0] - sx
@@ -323,7 +326,7 @@ def count_neighbours(pos, cells, support):
     return out
 
 
-@shared(inline=True)
+@shared
 def wrap_point(grid, x, y, z):
     """The point (x, y, z) [m] brought into the box along periodic axes."""
     if grid.period[0] != 0.0:

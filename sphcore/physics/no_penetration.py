@@ -44,7 +44,7 @@ def no_penetration(sums, normal, ndist, dp, j, dx, dy, dz, r2, ux, uy, uz):
     return sums[0] + qx, sums[1] + qy, sums[2] + qz, sums[3] + kx, sums[4] + ky, sums[5] + kz
 
 
-@shared(inline=True)
+@shared
 def store_no_penetration(i, npen, sums):
     """npen[i] = the corrections summed over the walls that apply (no_penetration's sums),
     averaged per axis [m/s]; NaN on an axis none applies to."""

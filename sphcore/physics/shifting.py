@@ -156,7 +156,7 @@ def add_shift_pair(sums, shift, j, fluid_j, kind_j, vF, dx, dy, dz, r2, dui, dvi
     return sums[0] + c0, sums[1] + c1, sums[2] + c2, sums[3] + c3, sums[4] or stop
 
 
-@shared(inline=True)
+@shared
 def store_shift_sums(i, out, sums):
     """What a particle's gather summed with add_shift_pair, into out[i] (NaN in out[i, 3]: a wall
     stops its shift)."""
@@ -217,7 +217,7 @@ def add_ale(n, kind, ace, drho, sums, inv_dt):
 INTERIOR, SURFACE, NONE = 0, 1, 2  # the classes of the advanced model (NONE: never shifted)
 
 
-@shared(inline=True)
+@shared
 def _normal(gx, gy, gz, l11, l12, l13, l22, l23, l33, dim):
     """-L^-1 grad C normalised (the outward surface normal), L symmetric; zeros if singular."""
     if dim == 2:
@@ -276,7 +276,7 @@ def class_pair(term, kernel, sums, j, kind, mass, rho, dx, dy, dz, r2):
     )
 
 
-@shared(inline=True)
+@shared
 def candidate_class(term, sums):
     """The class by div r from pass 1's sums, before the umbrella test: (INTERIOR, NONE, or
     SURFACE for a free-surface candidate, and a candidate's normal (3 floats))."""
@@ -303,7 +303,7 @@ def in_umbrella(h, nx, ny, nz, dx, dy, dz, r2):
     return abs(en) + math.sqrt(px * px + py * py + pz * pz) < h
 
 
-@shared(inline=True)
+@shared
 def store_class(i, sums, c, nx, ny, nz, gradc, normal, cls, touch):
     """Pass 1's result for particle i: grad C, the wall contact, the class and the normal."""
     gradc[i, 0], gradc[i, 1], gradc[i, 2] = sums[0], sums[1], sums[2]
@@ -351,7 +351,7 @@ def _count_surface(cls, nsurf):
         nsurf[k + 1] = nsurf[k] + (cls[k] == SURFACE)
 
 
-@shared(inline=True)
+@shared
 def shift_begins(i, kind, cls, touch, dr):
     """dr[i] zeroed; True when particle i may be shifted (fluid, not splash, no wall stopping it)."""
     dr[i, 0] = 0.0
@@ -383,7 +383,7 @@ def surface_pair(kernel, sums, i, j, surface_i, kind, cls, mass, rho, normal, r2
     return min(sums[0], r), sums[1] + vw * normal[j, 0], sums[2] + vw * normal[j, 1], sums[3] + vw * normal[j, 2], sums[4] + vw, corner
 
 
-@shared(inline=True)
+@shared
 def store_shift(term, i, sums, cls, touch, gradc, normal, dr):
     """Particle i's advanced shift dr[i] [m] from pass 2's sums: down grad C, tangential only on
     or near the surface, none for a surface particle that touches a wall or sits on a corner."""

@@ -49,7 +49,7 @@ KSUM_MIN = 0.1
 Mdbc = namedtuple("Mdbc", ["dp", "c0", "rho0", "g"])
 
 
-@shared(inline=True)
+@shared
 def solve_small(a, b, n, m, x):
     """Solve the n x n system a x = b (n <= 4) by Gauss-Jordan with partial pivoting, into x (4,);
     m: (4, 8) scratch. Returns (det, cond) with cond = ||a||_inf ||a^-1||_inf; det = 0 (and x = 0)
@@ -208,7 +208,7 @@ def ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, r
     tangential(tvel, b, ux, uy, uz, nx, ny, nz)
 
 
-@shared(inline=True)
+@shared
 def tangential(tvel, b, ux, uy, uz, nx, ny, nz):
     """tvel[b] = the part of u [m/s] tangential to the unit normal n."""
     un = ux * nx + uy * ny + uz * nz

@@ -79,7 +79,7 @@ def frame_at(spec, t) -> np.ndarray:
     return f
 
 
-@shared(inline=True)
+@shared
 def move_particle(f, i, x0, pos, vel, acc):
     """Particle i of reference position x0[i] [m] under frame f: its position, velocity and
     acceleration into pos, vel, acc [m, m/s, m/s^2] (not wrapped)."""
@@ -98,7 +98,7 @@ def move_particle(f, i, x0, pos, vel, acc):
     acc[i, 0], acc[i, 1], acc[i, 2] = al * k0 + om * om * q0, al * k1 + om * om * q1, al * k2 + om * om * q2
 
 
-@shared(inline=True)
+@shared
 def _turn(f, at, x, y, z):
     """M (x, y, z) for the 3 x 3 matrix M stored row by row in f[at : at + 9]."""
     return (
