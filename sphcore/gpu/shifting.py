@@ -1,5 +1,5 @@
-"""Particle shifting on the GPU, one thread per particle running physics/shifting.py's and
-physics/shift_corrections.py's own steps: the Fickian shift from the sums the pair kernel
+"""Particle shifting on the GPU, one thread per particle running physics/shifting.py's,
+shifting_advanced.py's and shift_corrections.py's own steps: the Fickian shift from the sums the pair kernel
 gathered (gpu/pairs.py, the `shift` term), the advanced model's ALE terms added from that
 kernel's sums once dt is known, the shift's corrections (and the Fickian model's ALE terms) in
 one neighbour pass once the shift is known, the held volume (block sums, then the blocks' sums
@@ -26,15 +26,14 @@ from sphcore.physics.shift_corrections import (
     store_correction,
     volume_rates,
 )
-from sphcore.physics.shifting import (
+from sphcore.physics.shifting import add_ale_particle, fickian_particle
+from sphcore.physics.shifting_advanced import (
     INTERIOR,
     NO_CLASS_SUMS,
     NONE,
     SURFACE,
-    add_ale_particle,
     candidate_class,
     class_pair,
-    fickian_particle,
     in_umbrella,
     no_surface_sums,
     shift_begins,
@@ -240,7 +239,7 @@ def _advanced(term, kernel):
 
 
 class AdvancedShift:
-    """physics/shifting.py advanced_shift on the device for n particles, with its work arrays."""
+    """physics/shifting_advanced.py advanced_shift on the device for n particles, with its work arrays."""
 
     def __init__(self, term, kernel, n: int):
         self.term, self.kernel = term, kernel

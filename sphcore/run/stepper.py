@@ -24,7 +24,8 @@ from sphcore.openbc.buffers import zero_buffer_rows
 from sphcore.physics.eos import pressure
 from sphcore.physics.forces import Rates, count_fluid, interact
 from sphcore.physics.shift_corrections import FULL_ALE, correct_shift, hold_volume
-from sphcore.physics.shifting import Advanced, Fickian, add_ale, advanced_shift, advanced_work, fickian_shift, pair_term
+from sphcore.physics.shifting import Advanced, Fickian, add_ale, fickian_shift, pair_term
+from sphcore.physics.shifting_advanced import advanced_shift, advanced_work
 from sphcore.prepare.model import Model, fresh_state, make_model
 from sphcore.walls.model import make_walls
 from sphcore.walls.motion import make_motions, tank_translation

@@ -198,7 +198,8 @@ def test_the_advanced_shifts_passes_give_the_cpus_classes_and_shift():
     from sphcore.gpu.arrays import DeviceArrays
     from sphcore.gpu.shifting import AdvancedShift
     from sphcore.gpu.sort import CellSort
-    from sphcore.physics.shifting import INTERIOR, SURFACE, advanced_shift, advanced_work, make_shifting
+    from sphcore.physics.shifting import make_shifting
+    from sphcore.physics.shifting_advanced import INTERIOR, SURFACE, advanced_shift, advanced_work
 
     dp, h, rng, pos, kind = disordered_block(12, 8, seed=7)
     st = State.from_particles(pos, np.zeros_like(pos), np.full(len(pos), 1000.0), 0.1, kind, np.zeros(len(pos)))

@@ -13,7 +13,7 @@ from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import martin_moyce_error
 from sphcore.config.scene import SceneError, load_scene
 from sphcore.core.codes import FLUID
-from sphcore.physics import shift_corrections, shifting
+from sphcore.physics import shift_corrections, shifting, shifting_advanced
 from sphcore.physics.flows import decay_rate
 from sphcore.physics.forces import interact
 from sphcore.run.loop import Run
@@ -71,7 +71,7 @@ def test_each_particle_is_moved_by_its_own_advanced_shift(tmp_path, monkeypatch,
     seen = {}
 
     def computed(term, kernel, state, cells, work):
-        shifting.advanced_shift(term, kernel, state, cells, work)
+        shifting_advanced.advanced_shift(term, kernel, state, cells, work)
         seen["computed"] = state.by_id(state.aux["shift"]).copy()
 
     def applied(name):
@@ -207,8 +207,8 @@ def test_advanced_shifts_only_along_the_free_surface(tmp_path, case):
     fluid = st.kind == FLUID
     st.pos[fluid, : m.dim] += rng.uniform(-0.1, 0.1, (fluid.sum(), m.dim)) * dp
     r.stepper.sync()
-    work = shifting.advanced_work(len(st))
-    shifting.advanced_shift(m.shifting, m.kernel, st, r.stepper.cells, work)
+    work = shifting_advanced.advanced_work(len(st))
+    shifting_advanced.advanced_shift(m.shifting, m.kernel, st, r.stepper.cells, work)
     gradc, normal, cls, touch, _ = work
     fluid = st.kind == FLUID
     inside = fluid.copy()
@@ -217,7 +217,7 @@ def test_advanced_shifts_only_along_the_free_surface(tmp_path, case):
     top = inside & (st.pos[:, up] > top_z - dp)
     deep = inside & (st.pos[:, up] < top_z - 3 * m.h)
     assert top.sum() >= 4 and deep.sum() >= 4
-    assert (cls[top] == shifting.SURFACE).all() and (cls[deep] == shifting.INTERIOR).all()
+    assert (cls[top] == shifting_advanced.SURFACE).all() and (cls[deep] == shifting_advanced.INTERIOR).all()
     assert normal[top, up].min() > 0.9
     dr = st.aux["shift"]
     along_normal = np.abs(np.einsum("ij,ij->i", dr[top], normal[top]))
