@@ -5,6 +5,7 @@ C_D = 5.5795, C_L = 0.010619, delta p = p(0.15, 0.2) - p(0.25, 0.2) = 0.11752 Pa
 rho = 1000 kg/m^3 is 117.52 Pa; the coefficients here are normalised by the flow the run has
 (its bulk speed and density upstream of the cylinder), not by the inlet's nominal U and rho0."""
 
+import numpy as np
 import pytest
 
 from sphcore.analysis.errors import window_mean
@@ -93,3 +94,51 @@ def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path, figures):
     assert cl_se < 0.035, cl_se
     assert abs(cl - 0.0106) < 3 * cl_se, (cl, cl_se)
     print(f"  C_L {cl:.4f} against the gate 0..0.05: {'inside' if 0.0 <= cl <= 0.05 else 'outside, within the noise'}")
+
+
+def section_profile(st, x0, x1, t0, t1, H=0.41, dp=0.01):
+    """Time-mean u(y) [m/s] over t0..t1 [s] of the fluid between x0 and x1 [m], in bins of dp
+    across the channel (the bins' centres y [m] first)."""
+    t = st.time.values
+    w = np.flatnonzero((t >= t0) & (t <= t1))
+    edges = np.linspace(0.0, H, int(round(H / dp)) + 1)
+    u_sum, count = np.zeros(edges.size - 1), np.zeros(edges.size - 1)
+    fluid = st.kind.values == 0
+    for k in w:
+        pos, vel = st.pos.values[k], st.vel.values[k]
+        sel = fluid & (st.status.values[k] == 0) & (st.zone.values[k] < 0) & (pos[:, 0] >= x0) & (pos[:, 0] < x1)
+        b = np.clip(np.digitize(pos[sel, 1], edges) - 1, 0, edges.size - 2)
+        np.add.at(u_sum, b, vel[sel, 0])
+        np.add.at(count, b, 1)
+    return 0.5 * (edges[1:] + edges[:-1]), u_sum / np.maximum(count, 1)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="the channel's flow flattens from the inlet's parabola: its peak is 0.952 of 1.5 x the bulk speed at "
+    "the cylinder's station and 0.92 at x = 1 m, the same over 34..40 s (README, Known limits)",
+)
+def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, figures):
+    """The 2D-1 channel without its cylinder at dp = 0.01 (H/dp 41, Re 82 on H): the parabola the
+    inlet imposes is plane Poiseuille flow, the steady solution of the channel, so the profile
+    must keep it downstream, peak = 1.5 x the bulk speed, where the cylinder stands (x = 0.2 m)
+    and at mid-length. About 5 minutes on 2 cores (14 s; the 8..14 s means equal those of
+    34..40 s of a 40 s run to 0.003)."""
+    channel = [
+        "geometry=[{type: box, role: boundary, mk: 0, min: [-0.1, 0.0], max: [2.3, 0.41], hollow: true, faces: [ymin, ymax]},"
+        " {type: fillbox, seed: [1.0, 0.1], min: [0.0, 0.0], max: [2.2, 0.41]}]",
+        "gauges=[]", "steady.quantities=[kinetic_energy]", "steady.min_time=14.0", "time.tmax=14.0", "time.output_interval=0.5",
+    ]  # fmt: skip
+    summary, st, _ = run_scene(tmp_path, "cylinder_schafer_turek_2d", channel, dp=0.01)
+    ratio = {}
+    for x in (0.2, 1.0):
+        y, u = section_profile(st, x - 0.015, x + 0.015, 8.0, 14.0)
+        ratio[x] = u.max() / (1.5 * u.mean())  # the bins' mean is the bulk speed: Q / H
+        print(f"x = {x} m: peak {u.max():.4f} m/s, bulk {u.mean():.4f} m/s, peak / (1.5 bulk) {ratio[x]:.4f}")
+    fig = figures("schafer_turek")
+    for x, name in ((0.2, "channel_peak_ratio_x0p2"), (1.0, "channel_peak_ratio_x1")):
+        what = f"channel without the cylinder, dp 0.01: peak / (1.5 bulk) at x = {x:g} m"
+        fig.check(name, ratio[x], tol=0.005, what=what, gate="> 0.98")
+    assert not any(summary.excluded.values())
+    assert ratio[0.2] > 0.98 and ratio[1.0] > 0.98, ratio
