@@ -67,17 +67,41 @@ def run_dir(workdir, stage):
     return workdir / "results" / "tiny" / "poiseuille_2d" / dp / "base" / stage
 
 
-def test_study_through_slurm_equals_local(tmp_path):
+def submitted(stderr):
+    """(SLURM job id, stage) of each job a snakemake run submitted, the stage read from its log's
+    folder (rule_simulate/tiny_poiseuille_2d_dp5em05_base_coarse/31.log)."""
+    return re.findall(r"submitted with SLURM jobid (\d+) \(log: \S+_base_(\w+)/\d+\.log\)", stderr)
+
+
+def test_a_study_through_slurm_reports_a_failed_job_resumes_and_equals_local(tmp_path):
+    """One study on the cluster with its direct run made to fail (a file stands where its
+    directory must go): the failure is reported, the other branch goes on, and after the fix only
+    the missing job runs again; every run went through sbatch and equals the local run's, bit
+    for bit. (One test: a second cluster study of its own cost about a minute of the suite.)"""
     local, cluster = tmp_path / "local", tmp_path / "cluster"
     r = snakemake(local, "--cores", "2")
     assert r.returncode == 0, r.stderr[-3000:]
+    blocker = run_dir(cluster, "direct")
+    blocker.parent.mkdir(parents=True)
+    blocker.write_text("a file where the direct run's directory must go\n")  # the job cannot write
+    r = on_slurm(cluster, "--keep-going")
+    assert r.returncode != 0
+    assert re.search(r"Error in rule simulate", r.stderr), r.stderr[-3000:]
+    assert (run_dir(cluster, "restart") / "state.nc").is_file()  # the other branch went on
+    assert not (cluster / "results" / "tiny" / "cost.tsv").exists()
+    first = submitted(r.stderr)
+    assert {stage for _, stage in first} == set(RUNS), first  # the failing direct run too (and its retry)
+    blocker.unlink()  # the fix
     r = on_slurm(cluster)
     assert r.returncode == 0, r.stderr[-3000:]
-    # every run was submitted with sbatch: one SLURM job id per run, each with its log; the
-    # analysis is a local rule (seconds of work on the submitting host)
-    ids = re.findall(r"submitted with SLURM jobid (\d+)", r.stderr)
-    assert len(set(ids)) == len(RUNS), r.stderr[-3000:]
+    # only the missing work ran again: the direct run through sbatch, then the (local) analysis
+    again = submitted(r.stderr)
+    assert [stage for _, stage in again] == ["direct"], r.stderr[-3000:]
     assert re.search(r"Finished jobid: \d+ \(Rule: analyse\)", r.stderr), r.stderr[-3000:]
+    # every run went through sbatch: one SLURM job id per submission, each with its log; the
+    # analysis is a local rule (seconds of work on the submitting host)
+    ids = [i for i, _ in first + again]
+    assert len(set(ids)) == len(ids), ids
     logs = list((cluster / ".snakemake" / "slurm_logs").rglob("*.log"))
     assert {p.stem for p in logs} >= set(ids)
     for stage in RUNS:
@@ -85,22 +109,3 @@ def test_study_through_slurm_equals_local(tmp_path):
             for v in ("pos", "vel", "rho", "p"):
                 assert np.array_equal(a[v].values, b[v].values), (stage, v)
     assert (cluster / "results" / "tiny" / "cost.tsv").is_file()
-
-
-def test_failed_job_is_reported_and_the_study_resumes(tmp_path):
-    work = tmp_path / "w"
-    blocker = run_dir(work, "direct")
-    blocker.parent.mkdir(parents=True)
-    blocker.write_text("a file where the direct run's directory must go\n")  # the job cannot write
-    r = on_slurm(work, "--keep-going")
-    assert r.returncode != 0
-    assert re.search(r"Error in rule simulate", r.stderr), r.stderr[-3000:]
-    assert (run_dir(work, "restart") / "state.nc").is_file()  # the other branch went on
-    assert not (work / "results" / "tiny" / "cost.tsv").exists()
-    blocker.unlink()  # the fix
-    r = on_slurm(work)
-    assert r.returncode == 0, r.stderr[-3000:]
-    assert (run_dir(work, "direct") / "state.nc").is_file() and (work / "results" / "tiny" / "cost.tsv").is_file()
-    # only the missing work ran again: the direct run through sbatch, then the (local) analysis
-    assert len(re.findall(r"submitted with SLURM jobid", r.stderr)) == 1, r.stderr[-3000:]
-    assert re.search(r"Finished jobid: \d+ \(Rule: analyse\)", r.stderr), r.stderr[-3000:]
