@@ -11,6 +11,7 @@ from sphcore.core.codes import ACTIVE, FLUID
 from sphcore.core.neighbours import sort_by_cell
 from sphcore.core.state import State
 from sphcore.physics.forces import Rates, count_fluid, interact
+from sphcore.physics.shifting import pair_term
 
 WALLS = {
     "dbc": [],
@@ -64,19 +65,29 @@ def test_the_matrix_covers_every_value():
 
 
 def internal_force(run):
-    """sum_a m_a dv_a/dt over the active fluid alone (walls removed) and sum_a m_a |dv_a/dt|."""
-    st, m = run.state, run.model
+    """sum_a m_a dv_a/dt over the active fluid alone (walls removed) and sum_a m_a |dv_a/dt|.
+
+    The pair loop gets the run's wall and shifting terms (their arrays cut to the fluid) and
+    the run's kinds of rates, so that it is the loop the run compiled, not a second one (4-5 s
+    a row): between fluid particles those terms change no acceleration (the walls' act on
+    boundary neighbours only, shifting's sums go to shift_sums)."""
+    st, m, stepper = run.state, run.model, run.stepper
     keep = (st.kind == FLUID) & (st.status == ACTIVE)
-    pos, vel, rho, p, mass, kind = (a[keep].copy() for a in (st.pos, st.vel, st.rho, st.p, st.mass, st.kind))
-    order, cells = sort_by_cell(pos, np.ones(len(rho), bool), m.grid)
-    pos, vel, rho, p, mass, kind = (a[order] for a in (pos, vel, rho, p, mass, kind))
+    pos = st.pos[keep]
+    order, cells = sort_by_cell(pos, np.ones(len(pos), bool), m.grid)
+    cut = lambda a: a[keep][order] if isinstance(a, np.ndarray) else a  # noqa: E731
+    walls = stepper.walls.term(st) if stepper.walls is not None else None
+    shift = pair_term(m.shifting, st)
+    walls, shift = (None if t is None else type(t)(*map(cut, t)) for t in (walls, shift))
+    pos, vel, rho, p, mass, kind = (cut(a) for a in (st.pos, st.vel, st.rho, st.p, st.mass, st.kind))
     n = len(rho)
     nfluid = np.zeros(n + 1, np.int64)
     count_fluid(kind, nfluid)
     fluid = State.from_particles(pos, vel, rho, mass, kind, np.zeros(n))
     fluid.p = p
-    rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), None, None)
-    interact(fluid, cells, nfluid, m.pair_terms(), rates)
+    r = stepper.rates
+    rates = Rates(*(None if a is None else np.zeros((n, *a.shape[1:])) for a in r))
+    interact(fluid, cells, nfluid, m.pair_terms(walls, shift), rates)
     f = mass[:, None] * rates.ace
     return f.sum(0), np.abs(f).sum(0)
 
