@@ -51,11 +51,15 @@ def coefficients(mon, st, t0, t1, force="drag_relative"):
     return float(cd.mean()), float(cd.std()), cl, cl_se, float(dp.mean()), (speed, rho, speed * D / 1.0e-3)
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="by the measured flow C_D is +5.2% at D/dp = 20 (gate 5%): 5.867 +- 0.255, bulk speed 0.1978 m/s, Re 19.78; "
-    "the excess that does not shrink with dp is not yet traced (README, Known limits)",
+def known_defect(reason):
+    """A slow test of a defect not yet fixed: a strict xfail, so that the fix shows as a failure
+    (XPASS) until the mark goes."""
+    return lambda test: pytest.mark.slow(pytest.mark.xfail(strict=True, reason=reason)(test))
+
+
+@known_defect(
+    "by the measured flow C_D is +5.2% at D/dp = 20 (gate 5%): 5.867 +- 0.255, bulk speed 0.1978 m/s, Re 19.78; "
+    "the excess that does not shrink with dp is not yet traced (README, Known limits)"
 )
 def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path, figures):
     # 36 minutes on 2 cores (2138 s, 2026-12-23): 3 s of ramp, then 11 s (one flow-through, L / U = 11 s) of which the
@@ -113,11 +117,9 @@ def section_profile(st, x0, x1, t0, t1, H=0.41, dp=0.01):
     return 0.5 * (edges[1:] + edges[:-1]), u_sum / np.maximum(count, 1)
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="the channel's flow flattens from the inlet's parabola: its peak is 0.952 of 1.5 x the bulk speed at "
-    "the cylinder's station and 0.92 at x = 1 m, the same over 34..40 s (README, Known limits)",
+@known_defect(
+    "the channel's flow flattens from the inlet's parabola: its peak is 0.953 of 1.5 x the bulk speed at "
+    "the cylinder's station and 0.922 at x = 1 m, the same over 34..40 s (README, Known limits)"
 )
 def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, figures):
     """The 2D-1 channel without its cylinder at dp = 0.01 (H/dp 41, Re 82 on H): the parabola the
