@@ -15,6 +15,19 @@ from ..conftest import run_scene
 U, D = 0.2, 0.1
 
 
+def in_section(st, w, x0, x1):
+    """Which particles are fluid of the run (not a buffer's) between x0 and x1 [m] at each
+    output time that w selects: (times, particles) bool, and `per_time`, which gives a per-particle
+    variable as (times, particles) or (1, particles) whether or not it changes with time (slots
+    change hands with open boundaries)."""
+    per_time = lambda a: a[w] if a.ndim == 2 else a[None, :]  # noqa: E731
+    x = st.pos.values[w, :, 0]
+    fluid = per_time(st.kind.values) == 0
+    if "zone" in st:
+        fluid = fluid & (per_time(st.zone.values) < 0)
+    return fluid & (st.status.values[w] == 0) & (x >= x0) & (x < x1), per_time
+
+
 def measured_flow(st, t0, t1, x0=0.05, x1=0.10, H=0.41):
     """The flow the cylinder meets, over t0..t1 [s]: the bulk speed [m/s] through the cross-section
     x0..x1 upstream of it, sum_i u_i V_i / (H (x1 - x0)) over its fluid (the flux Q / H, V = m/rho),
@@ -23,12 +36,8 @@ def measured_flow(st, t0, t1, x0=0.05, x1=0.10, H=0.41):
     0.87% above rho0, the bulk speed is U rho0 / rho below U."""
     t = st.time.values
     w = (t >= t0) & (t <= t1)
-    x, u, rho = st.pos.values[w, :, 0], st.vel.values[w, :, 0], st.rho.values[w]
-    per_time = lambda a: a[w] if a.ndim == 2 else a[None, :]  # noqa: E731 (slots change hands with open boundaries)
-    fluid = per_time(st.kind.values) == 0
-    if "zone" in st:
-        fluid = fluid & (per_time(st.zone.values) < 0)
-    section = fluid & (st.status.values[w] == 0) & (x >= x0) & (x < x1)
+    section, per_time = in_section(st, w, x0, x1)
+    u, rho = st.vel.values[w, :, 0], st.rho.values[w]
     V = per_time(st.mass.values) / rho
     speed = (u * V * section).sum(1) / (H * (x1 - x0))
     return float(speed.mean()), float(rho[section].mean())
@@ -101,20 +110,15 @@ def test_schafer_turek_2d1_at_d_over_dp_20(tmp_path, figures):
 
 
 def section_profile(st, x0, x1, t0, t1, H=0.41, dp=0.01):
-    """Time-mean u(y) [m/s] over t0..t1 [s] of the fluid between x0 and x1 [m], in bins of dp
-    across the channel (the bins' centres y [m] first)."""
+    """Time-mean u [m/s] over t0..t1 [s] of the fluid between x0 and x1 [m], in bins of dp across
+    the channel (0..H [m])."""
     t = st.time.values
-    w = np.flatnonzero((t >= t0) & (t <= t1))
-    edges = np.linspace(0.0, H, int(round(H / dp)) + 1)
-    u_sum, count = np.zeros(edges.size - 1), np.zeros(edges.size - 1)
-    fluid = st.kind.values == 0
-    for k in w:
-        pos, vel = st.pos.values[k], st.vel.values[k]
-        sel = fluid & (st.status.values[k] == 0) & (st.zone.values[k] < 0) & (pos[:, 0] >= x0) & (pos[:, 0] < x1)
-        b = np.clip(np.digitize(pos[sel, 1], edges) - 1, 0, edges.size - 2)
-        np.add.at(u_sum, b, vel[sel, 0])
-        np.add.at(count, b, 1)
-    return 0.5 * (edges[1:] + edges[:-1]), u_sum / np.maximum(count, 1)
+    w = (t >= t0) & (t <= t1)
+    section, _ = in_section(st, w, x0, x1)
+    y, u = st.pos.values[w, :, 1][section], st.vel.values[w, :, 0][section]
+    nbins = int(round(H / dp))
+    b = np.clip((y / dp).astype(int), 0, nbins - 1)
+    return np.bincount(b, u, nbins) / np.maximum(np.bincount(b, minlength=nbins), 1)
 
 
 @known_defect(
@@ -125,7 +129,7 @@ def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, fi
     """The 2D-1 channel without its cylinder at dp = 0.01 (H/dp 41, Re 82 on H): the parabola the
     inlet imposes is plane Poiseuille flow, the steady solution of the channel, so the profile
     must keep it downstream, peak = 1.5 x the bulk speed, where the cylinder stands (x = 0.2 m)
-    and at mid-length. About 5 minutes on 2 cores (14 s; the 8..14 s means equal those of
+    and at mid-length. About 7 minutes on 2 cores (14 s; the 8..14 s means equal those of
     34..40 s of a 40 s run to 0.003)."""
     channel = [
         "geometry=[{type: box, role: boundary, mk: 0, min: [-0.1, 0.0], max: [2.3, 0.41], hollow: true, faces: [ymin, ymax]},"
@@ -135,7 +139,7 @@ def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, fi
     summary, st, _ = run_scene(tmp_path, "cylinder_schafer_turek_2d", channel, dp=0.01)
     ratio = {}
     for x in (0.2, 1.0):
-        y, u = section_profile(st, x - 0.015, x + 0.015, 8.0, 14.0)
+        u = section_profile(st, x - 0.015, x + 0.015, 8.0, 14.0)
         ratio[x] = u.max() / (1.5 * u.mean())  # the bins' mean is the bulk speed: Q / H
         print(f"x = {x} m: peak {u.max():.4f} m/s, bulk {u.mean():.4f} m/s, peak / (1.5 bulk) {ratio[x]:.4f}")
     fig = figures("schafer_turek")
