@@ -6,7 +6,8 @@
 # Particle shifting): with Fickian shifting the wake sheds at St 0.317 (2..6 s) and the kernel sum stays
 # above 0.86 of the median after 20 D/U (closest pair 0.35 dp); without, St 0.294, 0.84, 0.19 dp.
 # Both under-predict the mean C_D (2.2-2.4 against about 3.2): D/dp = 10 puts one particle across
-# the boundary layer (D / sqrt(Re)).
+# the boundary layer (D / sqrt(Re)). At D/dp = 20 (`--dp 0.005`, 3 s; tests/validation/test_schafer_turek.py,
+# slow) over 2..3 s: mean C_D 3.14, St 0.293.
 name: cylinder_schafer_turek_2d2
 description: Schafer-Turek 2D-2, a cylinder wake at Re = 100 with a parabolic inlet (open boundaries), Fickian shifting
 dim: 2

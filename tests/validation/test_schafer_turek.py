@@ -8,7 +8,7 @@ rho = 1000 kg/m^3 is 117.52 Pa; the coefficients here are normalised by the flow
 import numpy as np
 import pytest
 
-from sphcore.analysis.errors import window_mean
+from sphcore.analysis.errors import oscillation_period, window_mean
 
 from ..conftest import run_scene
 
@@ -117,6 +117,47 @@ def test_the_drag_is_within_3_percent(run_d_over_dp_20):
     assert abs(cd / 5.5795 - 1) < 0.03, cd
 
 
+def wake_coefficients(mon, st, t0, t1):
+    """2D-2's figures over t0..t1 [s], normalised by the measured flow (measured_flow): mean C_D,
+    the largest C_L, the Strouhal number D f / U of the transverse velocity behind the cylinder
+    (the median period between its upward crossings) and that velocity's standard deviation
+    [m/s], with (speed, density)."""
+    t = mon.time.values
+    w = (t > t0) & (t <= t1)
+    speed, rho = measured_flow(st, t0, t1)
+    q = 0.5 * rho * speed**2 * D  # [N/m]
+    v = mon.v_wake_y.values[w]
+    St = D / (speed * oscillation_period(t[w], v))
+    cd, cl = mon.drag_relative_x.values[w] / q, mon.drag_relative_y.values[w] / q
+    return float(cd.mean()), float(cl.max()), St, float(v.std()), (speed, rho)
+
+
+@pytest.mark.slow
+def test_schafer_turek_2d2_at_d_over_dp_20(tmp_path, figures):
+    """2D-2 (Re 100, Fickian shifting, 1500 Pa) at D/dp = 20 over 2..3 s (after 20 D/U; the inlet
+    ramps over the first second): the wake sheds and the drag the benchmark's. Schafer & Turek
+    tabulate the largest C_D (3.22..3.24) and C_L (0.99..1.01) and St 0.295..0.305; the drag swings
+    by a few hundredths only, so its mean stands against the largest. At D/dp = 10 the mean was
+    2.29 (one particle across the boundary layer, D / sqrt(Re) = 0.01 m;
+    test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). 67 minutes on 2 cores beside other jobs
+    (4039 s, 52,661 steps)."""
+    summary, st, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d2", ["time.tmax=3.0"], dp=0.005)
+    cd, cl_max, St, v_std, (speed, rho) = wake_coefficients(mon, st, 2.0, 3.0)
+    print(
+        f"Schafer-Turek 2D-2 at D/dp = 20 over 2..3 s (bulk {speed:.4f} m/s, density {rho:.2f} kg/m^3): C_D mean {cd:.3f} "
+        f"({cd / 3.23 - 1:+.1%} of 3.23), C_L max {cl_max:.3f}, St {St:.3f}, wake v std {v_std:.3f} m/s"
+    )
+    fig = figures("schafer_turek")
+    fig.check(
+        "2d2_cd_mean_dp20", cd, tol=0.02, what="2D-2 (Re 100), D/dp 20: mean C_D (benchmark's largest 3.22..3.24)", gate="within 4% of 3.23"
+    )
+    fig.check("2d2_strouhal_dp20", St, tol=0.005, what="2D-2, D/dp 20: Strouhal number (benchmark 0.295..0.305)", gate="within 10% of 0.30")
+    fig.check("2d2_cl_max_dp20", cl_max, tol=0.05, what="2D-2, D/dp 20: largest C_L (benchmark 0.99..1.01)")
+    assert not any(summary.excluded.values())
+    assert abs(cd / 3.23 - 1) < 0.04, cd
+    assert v_std > 0.05 and abs(St / 0.30 - 1) < 0.10, (v_std, St)
+
+
 def section_profile(st, x0, x1, t0, t1, H=0.41, dp=0.01):
     """Time-mean u [m/s] over t0..t1 [s] of the fluid between x0 and x1 [m], in bins of dp across
     the channel (0..H [m])."""
@@ -129,32 +170,48 @@ def section_profile(st, x0, x1, t0, t1, H=0.41, dp=0.01):
     return np.bincount(b, u, nbins) / np.maximum(np.bincount(b, minlength=nbins), 1)
 
 
+# the channel's walls and fluid without the cylinder, each scene's own openings
+NO_CYLINDER = [
+    "geometry=[{type: box, role: boundary, mk: 0, min: [-0.1, 0.0], max: [2.3, 0.41], hollow: true, faces: [ymin, ymax]},"
+    " {type: fillbox, seed: [1.0, 0.1], min: [0.0, 0.0], max: [2.2, 0.41]}]",
+    "gauges=[]",
+]
+CHANNELS = [
+    # 2D-1 (Re 82 on H), means over 8..14 s; its steady check watches the kinetic energy
+    pytest.param(
+        "cylinder_schafer_turek_2d",
+        ["steady.quantities=[kinetic_energy]", "steady.min_time=14.0", "time.tmax=14.0", "time.output_interval=0.5"],
+        (8.0, 14.0), "", (0.2, 1.0), id="2d1",
+    ),
+    # 2D-2 (u_max 1.5 m/s, Re 615 on H, Fickian shifting, 1500 Pa), 2.5..4 s: a particle from the
+    # inlet reaches x = 1 m in about 1 s; the gate is at the cylinder's place only
+    pytest.param("cylinder_schafer_turek_2d2", ["time.tmax=4.0", "time.output_interval=0.1"], (2.5, 4.0), "2", (0.2,), id="2d2"),
+]  # fmt: skip
+
+
 @pytest.mark.slow
-def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, figures):
-    """The 2D-1 channel without its cylinder at dp = 0.01 (H/dp 41, Re 82 on H): the parabola the
-    inlet imposes is plane Poiseuille flow, the steady solution of the channel, so the profile
+@pytest.mark.parametrize("scene, over, window, tag, gated", CHANNELS)
+def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, figures, scene, over, window, tag, gated):
+    """The channel of 2D-1 and of 2D-2 without its cylinder at dp = 0.01 (H/dp 41): the parabola
+    the inlet imposes is plane Poiseuille flow, the steady solution of the channel, so the profile
     must keep it downstream, peak = 1.5 x the bulk speed, where the cylinder stands (x = 0.2 m)
-    and at mid-length. Under the 200 Pa background the scene had, it flattened to 0.953 and 0.922
-    (the lattice's yield stress: test_the_channels_plane_poiseuille_flow_under_a_background_pressure);
-    at 50 Pa about 2% is left. About 5 minutes on 2 cores (290 s; at 200 Pa the 8..14 s means
-    equalled those of 34..40 s of a 40 s run to 0.003)."""
-    channel = [
-        "geometry=[{type: box, role: boundary, mk: 0, min: [-0.1, 0.0], max: [2.3, 0.41], hollow: true, faces: [ymin, ymax]},"
-        " {type: fillbox, seed: [1.0, 0.1], min: [0.0, 0.0], max: [2.2, 0.41]}]",
-        "gauges=[]", "steady.quantities=[kinetic_energy]", "steady.min_time=14.0", "time.tmax=14.0", "time.output_interval=0.5",
-    ]  # fmt: skip
-    summary, st, _ = run_scene(tmp_path, "cylinder_schafer_turek_2d", channel, dp=0.01)
+    and, for 2D-1, at mid-length. Under the 200 Pa background 2D-1 had, it flattened to 0.953 and
+    0.922 (the lattice's yield stress: test_the_channels_plane_poiseuille_flow_under_a_background_pressure);
+    at 50 Pa about 2% is left. 2D-2 (1500 Pa): 0.979 at x = 0.2 m, 0.94 at 1 m (recorded, not
+    gated: its flow flattens further down). About 5 minutes (2D-1, 290 s) and 8 minutes (2D-2) on
+    2 cores (at 200 Pa the 2D-1 means over 8..14 s equalled those of 34..40 s of a 40 s run to 0.003)."""
+    summary, st, _ = run_scene(tmp_path, scene, [*NO_CYLINDER, *over], dp=0.01)
     ratio = {}
     for x in (0.2, 1.0):
-        u = section_profile(st, x - 0.015, x + 0.015, 8.0, 14.0)
+        u = section_profile(st, x - 0.015, x + 0.015, *window)
         ratio[x] = u.max() / (1.5 * u.mean())  # the bins' mean is the bulk speed: Q / H
-        print(f"x = {x} m: peak {u.max():.4f} m/s, bulk {u.mean():.4f} m/s, peak / (1.5 bulk) {ratio[x]:.4f}")
+        print(f"{scene}, x = {x} m: peak {u.max():.4f} m/s, bulk {u.mean():.4f} m/s, peak / (1.5 bulk) {ratio[x]:.4f}")
     fig = figures("schafer_turek")
-    for x, name in ((0.2, "channel_peak_ratio_x0p2"), (1.0, "channel_peak_ratio_x1")):
-        what = f"channel without the cylinder, dp 0.01: peak / (1.5 bulk) at x = {x:g} m"
-        fig.check(name, ratio[x], tol=0.005, what=what, gate="> 0.97")
+    for x, name in ((0.2, "x0p2"), (1.0, "x1")):
+        what = f"{'2D-2 ' if tag else ''}channel without the cylinder, dp 0.01: peak / (1.5 bulk) at x = {x:g} m"
+        fig.check(f"channel{tag}_peak_ratio_{name}", ratio[x], tol=0.005, what=what, gate="> 0.97" if x in gated else "")
     assert not any(summary.excluded.values())
-    assert ratio[0.2] > 0.97 and ratio[1.0] > 0.97, ratio
+    assert all(ratio[x] > 0.97 for x in gated), ratio
 
 
 def poiseuille_startup(y, t, H, F, nu, modes=50):
