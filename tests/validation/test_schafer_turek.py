@@ -137,7 +137,7 @@ def test_schafer_turek_2d2_at_d_over_dp_20(tmp_path, figures):
     """2D-2 (Re 100, Fickian shifting, 1500 Pa) at D/dp = 20 over 2..3 s (after 20 D/U; the inlet
     ramps over the first second): the wake sheds and the drag the benchmark's. Schafer & Turek
     tabulate the largest C_D (3.22..3.24) and C_L (0.99..1.01) and St 0.295..0.305; the drag swings
-    by a few hundredths only, so its mean stands against the largest. At D/dp = 10 the mean was
+    far less than the lift (at twice its frequency), so its mean stands against the largest. At D/dp = 10 the mean was
     2.29 (one particle across the boundary layer, D / sqrt(Re) = 0.01 m;
     test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). 67 minutes on 2 cores beside other jobs
     (4039 s, 52,661 steps)."""
