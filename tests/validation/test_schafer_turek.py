@@ -137,10 +137,10 @@ def test_schafer_turek_2d2_at_d_over_dp_20(tmp_path, figures):
     """2D-2 (Re 100, Fickian shifting, 1500 Pa) at D/dp = 20 over 2..3 s (after 20 D/U; the inlet
     ramps over the first second): the wake sheds and the drag the benchmark's. Schafer & Turek
     tabulate the largest C_D (3.22..3.24) and C_L (0.99..1.01) and St 0.295..0.305; the drag swings
-    far less than the lift (at twice its frequency), so its mean stands against the largest. At D/dp = 10 the mean was
-    2.29 (one particle across the boundary layer, D / sqrt(Re) = 0.01 m;
-    test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). 67 minutes on 2 cores beside other jobs
-    (4039 s, 52,661 steps)."""
+    far less than the lift (at twice its frequency), so its mean stands against the largest. At
+    D/dp = 10 the mean was 2.29 (one particle across the boundary layer, D / sqrt(Re) = 0.01 m;
+    test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). 67 minutes on 2 cores
+    beside other jobs (4039 s, 52,661 steps)."""
     summary, st, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d2", ["time.tmax=3.0"], dp=0.005)
     cd, cl_max, St, v_std, (speed, rho) = wake_coefficients(mon, st, 2.0, 3.0)
     print(
@@ -198,8 +198,8 @@ def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, fi
     and, for 2D-1, at mid-length. Under the 200 Pa background 2D-1 had, it flattened to 0.953 and
     0.922 (the lattice's yield stress: test_the_channels_plane_poiseuille_flow_under_a_background_pressure);
     at 50 Pa about 2% is left. 2D-2 (1500 Pa): 0.979 at x = 0.2 m, 0.94 at 1 m (recorded, not
-    gated: its flow flattens further down). About 5 minutes (2D-1, 290 s) and 8 minutes (2D-2) on
-    2 cores (at 200 Pa the 2D-1 means over 8..14 s equalled those of 34..40 s of a 40 s run to 0.003)."""
+    gated: its flow flattens further down). About 5 minutes (2D-1, 290 s) and 12 minutes (2D-2; 21
+    beside another run) on 2 cores (at 200 Pa the 2D-1 means over 8..14 s equalled those of 34..40 s of a 40 s run to 0.003)."""
     summary, st, _ = run_scene(tmp_path, scene, [*NO_CYLINDER, *over], dp=0.01)
     ratio = {}
     for x in (0.2, 1.0):
