@@ -7,10 +7,14 @@ rho = 1000 kg/m^3 is 117.52 Pa; the coefficients here are normalised by the flow
 
 import numpy as np
 import pytest
+import xarray as xr
 
+from sphcore.analysis.disorder import median_kernel_sum
 from sphcore.analysis.errors import oscillation_period, window_mean
+from sphcore.config.scene import load_scene
+from sphcore.run.loop import Run
 
-from ..conftest import run_scene
+from ..conftest import SCENES, run_scene
 
 U, D = 0.2, 0.1
 
@@ -132,20 +136,37 @@ def wake_coefficients(mon, st, t0, t1):
     return float(cd.mean()), float(cl.max()), St, float(v.std()), (speed, rho)
 
 
+def wake_thinning(model, st, k=-1):
+    """The fluid's median kernel sum in the wake (0.5..2.15 m, off the walls) over the inflow's
+    (0.05..0.15 m, the inlet's lattice) at output k: below 1 where the particles have spread further
+    apart than their volumes m/rho say, which a shift without its ALE terms does in the wake while
+    the outlet's pressure pins the density (docs/shifting.md)."""
+    args = (model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
+    wake = median_kernel_sum(*args, box=((0.5, 2.15), (0.05, 0.36)))
+    return wake / median_kernel_sum(*args, box=((0.05, 0.15), (0.05, 0.36)))
+
+
 @pytest.mark.slow
 def test_schafer_turek_2d2_at_d_over_dp_20(tmp_path, figures):
-    """2D-2 (Re 100, Fickian shifting, 1500 Pa) at D/dp = 20 over 2..3 s (after 20 D/U; the inlet
-    ramps over the first second): the wake sheds and the drag the benchmark's. Schafer & Turek
-    tabulate the largest C_D (3.22..3.24) and C_L (0.99..1.01) and St 0.295..0.305; the drag swings
-    far less than the lift (at twice its frequency), so its mean stands against the largest. At
-    D/dp = 10 the mean was 2.29 (one particle across the boundary layer, D / sqrt(Re) = 0.01 m;
-    test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). 67 minutes on 2 cores
-    beside other jobs (4039 s, 52,661 steps)."""
-    summary, st, mon = run_scene(tmp_path, "cylinder_schafer_turek_2d2", ["time.tmax=3.0"], dp=0.005)
+    """2D-2 (Re 100, Fickian shifting with its ALE terms, 1500 Pa) at D/dp = 20 over 2..3 s (after
+    20 D/U; the inlet ramps over the first second): the wake sheds, the drag is the benchmark's
+    and the fluid has not thinned (wake_thinning). Schafer & Turek tabulate the largest C_D
+    (3.22..3.24) and C_L (0.99..1.01) and St 0.295..0.305; the drag swings far less than the lift
+    (at twice its frequency), so its mean stands against the largest. At D/dp = 10 the mean is
+    lower (one particle across the boundary layer, D / sqrt(Re) = 0.01 m;
+    test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). Measured: C_D 3.329
+    (+3.1%), St 0.284, the largest C_L 0.62, the wake's kernel sum 1.000 of the inflow's; with
+    the bare shift 3.143, 0.293, 0.68 on a fluid thinned to 0.959. 33 minutes on 2 cores."""
+    sc = load_scene(SCENES / "cylinder_schafer_turek_2d2.yaml", ["output.vtk=false", "time.tmax=3.0"], 0.005)
+    run = Run(sc, tmp_path / "run")
+    summary = run.run()
+    st, mon = xr.open_dataset(tmp_path / "run" / "state.nc"), xr.open_dataset(tmp_path / "run" / "monitors.nc")
+    thin = wake_thinning(run.model, st)
     cd, cl_max, St, v_std, (speed, rho) = wake_coefficients(mon, st, 2.0, 3.0)
     print(
         f"Schafer-Turek 2D-2 at D/dp = 20 over 2..3 s (bulk {speed:.4f} m/s, density {rho:.2f} kg/m^3): C_D mean {cd:.3f} "
-        f"({cd / 3.23 - 1:+.1%} of 3.23), C_L max {cl_max:.3f}, St {St:.3f}, wake v std {v_std:.3f} m/s"
+        f"({cd / 3.23 - 1:+.1%} of 3.23), C_L max {cl_max:.3f}, St {St:.3f}, wake v std {v_std:.3f} m/s; "
+        f"kernel sum of the wake over the inflow's at 3 s {thin:.4f}"
     )
     fig = figures("schafer_turek")
     fig.check(
@@ -153,7 +174,11 @@ def test_schafer_turek_2d2_at_d_over_dp_20(tmp_path, figures):
     )
     fig.check("2d2_strouhal_dp20", St, tol=0.005, what="2D-2, D/dp 20: Strouhal number (benchmark 0.295..0.305)", gate="within 10% of 0.30")
     fig.check("2d2_cl_max_dp20", cl_max, tol=0.05, what="2D-2, D/dp 20: largest C_L (benchmark 0.99..1.01)")
+    fig.check(
+        "2d2_thinning_dp20", thin, tol=0.005, what="2D-2, D/dp 20: median kernel sum of the wake over the inflow's at 3 s", gate="> 0.98"
+    )
     assert not any(summary.excluded.values())
+    assert thin > 0.98, thin
     assert abs(cd / 3.23 - 1) < 0.04, cd
     assert v_std > 0.05 and abs(St / 0.30 - 1) < 0.10, (v_std, St)
 
@@ -183,7 +208,7 @@ CHANNELS = [
         ["steady.quantities=[kinetic_energy]", "steady.min_time=14.0", "time.tmax=14.0", "time.output_interval=0.5"],
         (8.0, 14.0), "", (0.2, 1.0), id="2d1",
     ),
-    # 2D-2 (u_max 1.5 m/s, Re 615 on H, Fickian shifting, 1500 Pa), 2.5..4 s: a particle from the
+    # 2D-2 (u_max 1.5 m/s, Re 615 on H, Fickian shifting with ALE, 1500 Pa), 2.5..4 s: a particle from the
     # inlet reaches x = 1 m in about 1 s; the gate is at the cylinder's place only
     pytest.param("cylinder_schafer_turek_2d2", ["time.tmax=4.0", "time.output_interval=0.1"], (2.5, 4.0), "2", (0.2,), id="2d2"),
 ]  # fmt: skip
@@ -197,9 +222,10 @@ def test_the_channel_without_the_cylinder_keeps_the_inlets_parabola(tmp_path, fi
     must keep it downstream, peak = 1.5 x the bulk speed, where the cylinder stands (x = 0.2 m)
     and, for 2D-1, at mid-length. Under the 200 Pa background 2D-1 had, it flattened to 0.953 and
     0.922 (the lattice's yield stress: test_the_channels_plane_poiseuille_flow_under_a_background_pressure);
-    at 50 Pa about 2% is left. 2D-2 (1500 Pa): 0.979 at x = 0.2 m, 0.94 at 1 m (recorded, not
-    gated: its flow flattens further down). About 5 minutes (2D-1, 290 s) and 12 minutes (2D-2; 21
-    beside another run) on 2 cores (at 200 Pa the 2D-1 means over 8..14 s equalled those of 34..40 s of a 40 s run to 0.003)."""
+    at 50 Pa about 2% is left. 2D-2 (1500 Pa, Fickian shifting with ALE): 0.980 at x = 0.2 m,
+    0.947 at 1 m (recorded, not gated: its flow flattens further down; 0.979 and 0.941 with the
+    bare shift). About 5 minutes (2D-1, 290 s) and 6 minutes (2D-2, 343 s) on 2 cores (at 200 Pa
+    the 2D-1 means over 8..14 s equalled those of 34..40 s of a 40 s run to 0.003)."""
     summary, st, _ = run_scene(tmp_path, scene, [*NO_CYLINDER, *over], dp=0.01)
     ratio = {}
     for x in (0.2, 1.0):

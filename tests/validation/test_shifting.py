@@ -19,6 +19,7 @@ from sphcore.physics.forces import interact
 from sphcore.run.loop import Run
 
 from ..conftest import SCENES, reference, run_scene, still_tank
+from .test_schafer_turek import wake_thinning
 
 TG = ["output.vtk=false"]
 
@@ -319,6 +320,39 @@ def test_fickian_ale_pass_equals_the_pair_loop_ale_term(tmp_path):
     assert fick.model.shifting.ale and fick.model.term_names()["shifting"] == "fickian+ale"
 
 
+def test_the_fickian_shift_lowers_the_kernel_sum_which_only_its_ale_term_carries(tmp_path):
+    # docs/physics.md section 13: moving particle a by dr_a changes the kernel sums of a and its
+    # neighbours by 2 dr_a . grad C_a in all (equal volumes), and the Fickian shift points down
+    # grad C, so it lowers the total kernel sum; the bare continuity density does not follow it,
+    # the ALE continuity term does (2 rho dr_a . G_a per particle at uniform density, G_a the
+    # same pair sum as grad C_a). On the periodic Taylor-Green lattice jittered by 0.2 dp, at
+    # rest at one density and moving at 1 m/s (the shift scales with |v|), one shift of about
+    # 5e-4 dp: the total kernel sum must fall, by the ALE term's sum of drho / rho to first order
+    # (measured: -0.05803 and -0.05810 over 2500 particles; without the term's rho_a (du_a - du_b)
+    # part, which carries it all, the ALE sum is 0)
+    r = tg_run(tmp_path, ["physics.shifting.model=fickian", "physics.shifting.free_surface_threshold=0", "initial.flow=null"])
+    st, m = r.state, r.model
+    fluid = st.kind == FLUID
+    st.pos[fluid, :2] += np.random.default_rng(5).uniform(-0.2, 0.2, (fluid.sum(), 2)) * m.dp
+    st.rho[:], st.vel[:] = 1000.0, [1.0, 0.0, 0.0]
+    s = sums_of(r)
+    n = len(st)
+    dr = np.zeros((n, 3))
+    shifting.fickian_shift(m.shifting, 1e-4, n, st.kind, st.vel, s, dr)
+    ace, drho = np.zeros((n, 3)), np.zeros(n)
+    args = (st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, np.zeros(n, bool), r.stepper.cells, dr, ace, drho, 1.0)
+    shift_corrections.correct_shift(m.kernel, *args, shift_corrections.FULL_ALE)
+    phi0 = spread(m, st.pos, st.rho, st.mass, st.kind)[1].sum()
+    phi1 = spread(m, st.pos + dr, st.rho, st.mass, st.kind)[1].sum()
+    carried = (drho / st.rho)[fluid].sum()
+    print(
+        f"Fickian shift of {np.abs(dr).max() / m.dp:.1e} dp at most: total kernel sum {phi1 - phi0:.4e}, "
+        f"the ALE continuity term {carried:.4e} (over {fluid.sum()} particles)"
+    )
+    assert phi1 - phi0 < -0.01  # the sums are of 2500 values near 1: round-off is 1e-12
+    assert carried == pytest.approx(phi1 - phi0, rel=0.005)
+
+
 @pytest.mark.parametrize(
     "key, value, words",
     [
@@ -595,12 +629,14 @@ def test_cylinder_wake_stays_free_of_voids_with_shifting(tmp_path, figures):
 
 @pytest.mark.slow
 def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path, figures):
-    # the open-boundary wake: cylinder_schafer_turek_2d2 (Re = 100, D/dp = 10, Fickian shifting) for
-    # 60 D/U. After 20 D/U no interior fluid point (0.05 m off the openings) has a kernel sum below
-    # 0.8 of the median, and the wake sheds near the benchmark's St = 0.295..0.305 (Schafer & Turek
-    # 1996) in the transverse velocity behind the cylinder (the median period between its upward
-    # crossings over 2..6 s). Measured: kernel sum down to 0.859, closest pair 0.35 dp; St 0.317,
-    # wake v std 0.18 m/s, C_D mean 2.29 (unshifted: 0.843, 0.19 dp, St 0.294, C_D 2.37)
+    # the open-boundary wake: cylinder_schafer_turek_2d2 (Re = 100, D/dp = 10, Fickian shifting with
+    # its ALE terms) for 60 D/U. After 20 D/U no interior fluid point (0.05 m off the openings) has a
+    # kernel sum below 0.8 of the median; at 6 s the wake's median kernel sum is within 2% of the
+    # inflow's (the shift without ALE: 0.93, the fluid thinned by the spread at a pinned density);
+    # and the wake sheds near the benchmark's St = 0.295..0.305 (Schafer & Turek 1996) in the
+    # transverse velocity behind the cylinder (the median period between its upward crossings over
+    # 2..6 s). Measured without ALE: kernel sum down to 0.859, closest pair 0.35 dp; St 0.317, wake
+    # v std 0.18 m/s, C_D mean 2.29 (unshifted: 0.843, 0.19 dp, St 0.294, C_D 2.37)
     D, U = 0.1, 1.0
     sc = load_scene(SCENES / "cylinder_schafer_turek_2d2.yaml", TG)
     run = Run(sc, tmp_path / "st2")
@@ -608,38 +644,46 @@ def test_schafer_turek_2d2_wake_sheds_with_shifting(tmp_path, figures):
     assert sum(s.excluded.values()) == 0
     st = xr.open_dataset(tmp_path / "st2" / "state.nc")
     worst, _, closest = worst_disorder(run, st, 20 * D / U, x_range=(0.05, 2.15))
+    thin = wake_thinning(run.model, st)
     mon = xr.open_dataset(tmp_path / "st2" / "monitors.nc")
     t, v = mon.time.values, mon.v_wake_y.values
     late = t > 20 * D / U
     St = D / (U * oscillation_period(t[late], v[late]))
     cd = 2.0 * mon.drag_relative_x.values[late] / (1000.0 * U**2 * D)  # rho0 = 1000
     print(
-        f"Schafer-Turek 2D-2, Fickian shifting, D/dp = 10: after 20 D/U kernel sum down to {worst:.3f} of the median, "
-        f"closest pair {closest:.2f} dp; wake v std {v[late].std():.3f} m/s, St {St:.3f}; C_D mean {cd.mean():.2f} "
-        "(benchmark about 3.2)"
+        f"Schafer-Turek 2D-2, Fickian shifting with ALE, D/dp = 10: after 20 D/U kernel sum down to {worst:.3f} of the median, "
+        f"closest pair {closest:.2f} dp, the wake's over the inflow's {thin:.4f} at 6 s; wake v std {v[late].std():.3f} m/s, "
+        f"St {St:.3f}; C_D mean {cd.mean():.2f} (benchmark about 3.2)"
     )
     fig = figures("schafer_turek")
     fig.check(
         "2d2_strouhal_dp10_fickian",
         St,
         tol=0.005,
-        what="2D-2 (Re 100), D/dp 10, Fickian shifting: Strouhal number (benchmark 0.295..0.305)",
+        what="2D-2 (Re 100), D/dp 10, Fickian shifting with ALE: Strouhal number (benchmark 0.295..0.305)",
         gate="within 15% of 0.30",
     )
     fig.check(
         "2d2_kernel_sum_min_dp10_fickian",
         worst,
         tol=0.01,
-        what="2D-2, D/dp 10, Fickian: smallest interior kernel sum over the median after 20 D/U",
+        what="2D-2, D/dp 10, Fickian with ALE: smallest interior kernel sum over the median after 20 D/U",
         gate="> 0.8",
     )
     fig.check(
         "2d2_cd_mean_dp10_fickian",
         cd.mean(),
         tol=0.02,
-        what="2D-2, D/dp 10, Fickian: mean C_D relative to the reference pressure (benchmark 3.22..3.24)",
+        what="2D-2, D/dp 10, Fickian with ALE: mean C_D relative to the reference pressure (benchmark 3.22..3.24)",
     )
-    assert worst > 0.8
+    fig.check(
+        "2d2_thinning_dp10",
+        thin,
+        tol=0.005,
+        what="2D-2, D/dp 10: median kernel sum of the wake over the inflow's at 6 s",
+        gate="> 0.98",
+    )
+    assert worst > 0.8 and thin > 0.98, (worst, thin)
     assert v[late].std() > 0.05 and abs(St / 0.30 - 1) < 0.15
 
 
