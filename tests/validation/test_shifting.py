@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphcore.analysis.disorder import spread
+from sphcore.analysis.disorder import median_kernel_sum, spread
 from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import martin_moyce_error
 from sphcore.config.scene import SceneError, load_scene
@@ -532,6 +532,39 @@ def test_dambreak_front_with_shifting(tmp_path, model, figures):
     )
     assert err < 0.10
     assert sum(s.excluded.values()) == 0
+
+
+@pytest.mark.slow
+def test_a_shift_swells_a_dam_breaks_water_and_its_ale_terms_cut_that(tmp_path, figures):
+    # dambreak_2d at dp 0.04 for 4 s (the surge hits the far wall near 1.2 s and the water churns
+    # after): the free surface pins the density as an outlet does, so a shift's drift (docs/physics.md
+    # section 13) shows as water that takes more room than its volume m/rho. Measured: the median
+    # kernel sum at 4 s against the unshifted run's, each model bare and with ale: true: 0.870 and
+    # 0.962 (Fickian), 0.699 and 0.911 (advanced); at dp 0.02 bare Fickian 0.88, advanced 0.72,
+    # Fickian + ALE 0.97. The ALE terms must leave at most 0.4 of the bare shift's deficit (they
+    # leave 0.29 and 0.30; without their continuity term they would leave all of it)
+    ratio, unshifted = {}, None
+    for name in ("none", "fickian", "fickian_ale", "advanced", "advanced_ale"):
+        model, ale = name.split("_")[0], name.endswith("_ale")
+        over = ["time.tmax=4.0", "time.output_interval=1.0", f"physics.shifting.model={model}", f"physics.shifting.ale={str(ale).lower()}"]
+        run = Run(load_scene(SCENES / "dambreak_2d.yaml", [*TG, *over], dp=0.04), tmp_path / name)
+        run.run()
+        st = xr.open_dataset(tmp_path / name / "state.nc")
+        phi = median_kernel_sum(run.model, st.pos.values[-1], st.rho.values[-1], st.mass.values, st.kind.values, st.status.values[-1])
+        unshifted = phi if name == "none" else unshifted
+        ratio[name] = phi / unshifted
+    print("dam break dp 0.04 at 4 s, median kernel sum over the unshifted run's " + ", ".join(f"{k} {v:.4f}" for k, v in ratio.items()))
+    fig = figures("dam_break")
+    for k in ("fickian", "fickian_ale", "advanced", "advanced_ale"):
+        fig.check(
+            f"kernel_sum_4s_dp0.04_{k}",
+            ratio[k],
+            tol=0.01,
+            what=f"dam break dp 0.04, {k.replace('_ale', ' + ALE')} shifting: the water's median kernel sum at 4 s over unshifted",
+            gate="1 - it < 0.4 (1 - the bare shift's)" if k.endswith("_ale") else "",
+        )
+    for model in ("fickian", "advanced"):
+        assert 1 - ratio[f"{model}_ale"] < 0.4 * (1 - ratio[model]), ratio
 
 
 def wake_box(st, box=((0.3, 0.5), (0.1, 0.3))):
