@@ -542,7 +542,7 @@ def test_a_shift_swells_a_dam_breaks_water_and_its_ale_terms_cut_that(tmp_path, 
     # kernel sum at 4 s against the unshifted run's, each model bare and with ale: true: 0.870 and
     # 0.962 (Fickian), 0.699 and 0.911 (advanced); at dp 0.02 bare Fickian 0.88, advanced 0.72,
     # Fickian + ALE 0.97. The ALE terms must leave at most 0.4 of the bare shift's deficit (they
-    # leave 0.29 and 0.30; without their continuity term they would leave all of it)
+    # leave 0.29 and 0.30)
     ratio, unshifted = {}, None
     for name in ("none", "fickian", "fickian_ale", "advanced", "advanced_ale"):
         model, ale = name.split("_")[0], name.endswith("_ale")
