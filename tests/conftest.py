@@ -15,15 +15,22 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENES = ROOT / "config" / "scenes"
 
 
-def run_scene(tmp_path, scene, overrides=(), dp=None, name="run"):
-    """Run a shipped scene (no VTK) into tmp_path/name; returns (summary, state, monitors)."""
+def scene_run(tmp_path, scene, overrides=(), dp=None, name="run"):
+    """Run a shipped scene (no VTK) into tmp_path/name; returns (the Run, whose model the
+    analyses take, summary, state, monitors)."""
     from sphcore.config.scene import load_scene
     from sphcore.run.loop import Run
 
     sc = load_scene(SCENES / f"{scene}.yaml", ["output.vtk=false", *overrides], dp)
     out = tmp_path / name
-    summary = Run(sc, out).run()
-    return summary, xr.open_dataset(out / "state.nc"), xr.open_dataset(out / "monitors.nc")
+    run = Run(sc, out)
+    summary = run.run()
+    return run, summary, xr.open_dataset(out / "state.nc"), xr.open_dataset(out / "monitors.nc")
+
+
+def run_scene(tmp_path, scene, overrides=(), dp=None, name="run"):
+    """scene_run without the Run: (summary, state, monitors)."""
+    return scene_run(tmp_path, scene, overrides, dp, name)[1:]
 
 
 @pytest.fixture(scope="session")

@@ -49,11 +49,16 @@ def spread(model, pos, rho, mass, kind, status=None):
     return near[:n][fluid] / model.dp, phi[:n][fluid], p[:n][fluid]
 
 
-def median_kernel_sum(model, pos, rho, mass, kind, status=None, box=((-np.inf, np.inf), (-np.inf, np.inf))):
-    """The median kernel sum phi of the active fluid particles inside box ((x0, x1), (y0, y1)) [m]
-    of one snapshot. Against a region of the inflow's lattice it shows a fluid that has thinned:
-    particles spread further apart than their volumes m/rho say, with no void to see."""
+EVERYWHERE = ((-np.inf, np.inf), (-np.inf, np.inf))
+
+
+def median_kernel_sums(model, pos, rho, mass, kind, status=None, boxes=(EVERYWHERE,)):
+    """The median kernel sum phi of the active fluid particles inside each box ((x0, x1), (y0, y1))
+    [m] of one snapshot, as a list. Against a region of the inflow's lattice it shows a fluid that
+    has thinned: particles spread further apart than their volumes m/rho say, with no void to see."""
     _, phi, where = spread(model, pos, rho, mass, kind, status)
-    (x0, x1), (y0, y1) = box
-    inside = (where[:, 0] > x0) & (where[:, 0] < x1) & (where[:, 1] > y0) & (where[:, 1] < y1)
-    return float(np.median(phi[inside]))
+    medians = []
+    for (x0, x1), (y0, y1) in boxes:
+        inside = (where[:, 0] > x0) & (where[:, 0] < x1) & (where[:, 1] > y0) & (where[:, 1] < y1)
+        medians.append(float(np.median(phi[inside])))
+    return medians

@@ -7,14 +7,11 @@ rho = 1000 kg/m^3 is 117.52 Pa; the coefficients here are normalised by the flow
 
 import numpy as np
 import pytest
-import xarray as xr
 
-from sphcore.analysis.disorder import median_kernel_sum
+from sphcore.analysis.disorder import median_kernel_sums
 from sphcore.analysis.errors import oscillation_period, window_mean
-from sphcore.config.scene import load_scene
-from sphcore.run.loop import Run
 
-from ..conftest import SCENES, run_scene
+from ..conftest import run_scene, scene_run
 
 U, D = 0.2, 0.1
 
@@ -142,8 +139,8 @@ def wake_thinning(model, st, k=-1):
     apart than their volumes m/rho say, which a shift without its ALE terms does in the wake while
     the outlet's pressure pins the density (docs/shifting.md)."""
     args = (model, st.pos.values[k], st.rho.values[k], st.mass.values, st.kind.values, st.status.values[k])
-    wake = median_kernel_sum(*args, box=((0.5, 2.15), (0.05, 0.36)))
-    return wake / median_kernel_sum(*args, box=((0.05, 0.15), (0.05, 0.36)))
+    wake, inflow = median_kernel_sums(*args, boxes=(((0.5, 2.15), (0.05, 0.36)), ((0.05, 0.15), (0.05, 0.36))))
+    return wake / inflow
 
 
 @pytest.mark.slow
@@ -157,10 +154,7 @@ def test_schafer_turek_2d2_at_d_over_dp_20(tmp_path, figures):
     test_shifting.py::test_schafer_turek_2d2_wake_sheds_with_shifting). Measured: C_D 3.329
     (+3.1%), St 0.284, the largest C_L 0.62, the wake's kernel sum 1.000 of the inflow's; with
     the bare shift 3.143, 0.293, 0.68 on a fluid thinned to 0.959. 33 minutes on 2 cores."""
-    sc = load_scene(SCENES / "cylinder_schafer_turek_2d2.yaml", ["output.vtk=false", "time.tmax=3.0"], 0.005)
-    run = Run(sc, tmp_path / "run")
-    summary = run.run()
-    st, mon = xr.open_dataset(tmp_path / "run" / "state.nc"), xr.open_dataset(tmp_path / "run" / "monitors.nc")
+    run, summary, st, mon = scene_run(tmp_path, "cylinder_schafer_turek_2d2", ["time.tmax=3.0"], dp=0.005)
     thin = wake_thinning(run.model, st)
     cd, cl_max, St, v_std, (speed, rho) = wake_coefficients(mon, st, 2.0, 3.0)
     print(

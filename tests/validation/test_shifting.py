@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from sphcore.analysis.disorder import median_kernel_sum, spread
+from sphcore.analysis.disorder import median_kernel_sums, spread
 from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import martin_moyce_error
 from sphcore.config.scene import SceneError, load_scene
@@ -18,7 +18,7 @@ from sphcore.physics.flows import decay_rate
 from sphcore.physics.forces import interact
 from sphcore.run.loop import Run
 
-from ..conftest import SCENES, reference, run_scene, still_tank
+from ..conftest import SCENES, reference, run_scene, scene_run, still_tank
 from .test_schafer_turek import wake_thinning
 
 TG = ["output.vtk=false"]
@@ -547,10 +547,8 @@ def test_a_shift_swells_a_dam_breaks_water_and_its_ale_terms_cut_that(tmp_path, 
     for name in ("none", "fickian", "fickian_ale", "advanced", "advanced_ale"):
         model, ale = name.split("_")[0], name.endswith("_ale")
         over = ["time.tmax=4.0", "time.output_interval=1.0", f"physics.shifting.model={model}", f"physics.shifting.ale={str(ale).lower()}"]
-        run = Run(load_scene(SCENES / "dambreak_2d.yaml", [*TG, *over], dp=0.04), tmp_path / name)
-        run.run()
-        st = xr.open_dataset(tmp_path / name / "state.nc")
-        phi = median_kernel_sum(run.model, st.pos.values[-1], st.rho.values[-1], st.mass.values, st.kind.values, st.status.values[-1])
+        run, _, st, _ = scene_run(tmp_path, "dambreak_2d", over, dp=0.04, name=name)
+        (phi,) = median_kernel_sums(run.model, st.pos.values[-1], st.rho.values[-1], st.mass.values, st.kind.values, st.status.values[-1])
         unshifted = phi if name == "none" else unshifted
         ratio[name] = phi / unshifted
     print("dam break dp 0.04 at 4 s, median kernel sum over the unshifted run's " + ", ".join(f"{k} {v:.4f}" for k, v in ratio.items()))
