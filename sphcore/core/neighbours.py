@@ -17,6 +17,7 @@ import numpy as np
 from numba import prange
 
 from sphcore.core.jit import jit, pjit, shared
+from sphcore.core.passes import row_passes
 
 # lo: lower corner [m]; cs: cell side per axis [m]; n: cells per axis; period: image shift per
 # axis [m] (0 for non-periodic axes). Arrays of 3 (numba's parallel loops do not take nested
@@ -27,8 +28,9 @@ Grid = namedtuple("Grid", ["lo", "cs", "n", "period", "div"])
 # (int32), image[c, k]: the periods (-1, 0, 1 per axis, int8) that bring those particles to their
 # image next to cell c (image_shift); nrng[c]: ranges used;
 # most: the largest number of candidates (particles in all ranges) of any cell; period: the
-# grid's image shift per axis [m] (0: not periodic), for `offset`.
-Cells = namedtuple("Cells", ["start", "cell", "rng", "image", "nrng", "most", "period"])
+# grid's image shift per axis [m] (0: not periodic), for `offset`; rows, passes: the rows of
+# cells in the passes of the symmetric pair loop (core/passes.py row_passes).
+Cells = namedtuple("Cells", ["start", "cell", "rng", "image", "nrng", "most", "period", "rows", "passes"])
 BLOCK = 64  # sorted particles per task of a parallel loop that gathers with `within` (one buffer each)
 
 
@@ -240,6 +242,7 @@ def sort_by_cell(pos, active, grid):
     nc = grid.n[0] * grid.n[1] * grid.n[2]
     order, start = _counting_sort(cidx, nc + 1)
     rng, image, nrng, ncand = _neighbour_ranges(start, grid)
+    rows, passes = row_passes(grid)
     cells = Cells(
         start=start,
         cell=cidx[order],
@@ -248,14 +251,17 @@ def sort_by_cell(pos, active, grid):
         nrng=nrng,
         most=int(ncand.max()),
         period=grid.period,
+        rows=rows,
+        passes=passes,
     )
     return order, cells
 
 
 @jit(inline="always")
-def within(x, y, z, skip, pos, cells, c, s2, idx, r2s):
+def within(x, y, z, skip, pos, cells, c, s2, idx, r2s, after=0):
     """Collect the particles closer than sqrt(s2) [m] to the point (x, y, z) among the candidates
-    of cell c, except particle `skip` (-1: none): their indices into idx and their r^2 [m^2]
+    of cell c numbered `after` or higher, except particle `skip` (-1: none): their indices into
+    idx and their r^2 [m^2]
     (to their image within reach) into r2s. Returns how many; idx and r2s need cells.most
     entries; `offset` gives each one's d = point - particle image.
 
@@ -266,7 +272,7 @@ def within(x, y, z, skip, pos, cells, c, s2, idx, r2s):
     m = 0
     for k in range(cells.nrng[c]):
         sx, sy, sz = image_shift(cells, c, k)
-        for j in range(np.int64(cells.rng[c, k, 0]), np.int64(cells.rng[c, k, 1])):
+        for j in range(max(np.int64(cells.rng[c, k, 0]), after), np.int64(cells.rng[c, k, 1])):
             dx = x - pos[j, 0] - sx
             dy = y - pos[j, 1] - sy
             dz = z - pos[j, 2] - sz

@@ -1,17 +1,22 @@
 """The fused pair loop: momentum, continuity and density diffusion for every active particle.
 
-Gather form over the cell list: each particle sums its own neighbours, so the loop runs in
-parallel without atomics and gives the same bits for the same inputs, whatever the thread count.
-The parallel loop runs over blocks of BLOCK particles that share one neighbour buffer: a
-particle first collects its neighbours without a branch (`neighbours.within`), then sums over
-them. The terms that are on arrive as namedtuples, the ones that are off as None; numba prunes
-`is not None` branches at compile time, so a scene pays only for the terms it uses.
+Symmetric form over the cell list: each pair is evaluated once, from its lower sorted index i
+(the candidates j > i of i's cell), and its share is added to both particles, since the pair
+terms are equal and opposite or equal per unit neighbour mass (docs/physics.md §3-5): half the
+scan over candidates and half the pair arithmetic of summing each particle's neighbours on its
+own (bench/README.md). The rows of cells run in passes whose writes do not collide
+(core/passes.py), so the loop runs in parallel without atomics and gives the same bits for the
+same inputs, whatever the thread count. The GPU (gpu/pairs.py) gathers each particle's
+neighbours instead, with the same per-pair physics: the two agree to rounding. A particle first
+collects its neighbours without a branch (`neighbours.within`), then sums over them. The terms
+that are on arrive as namedtuples, the ones that are off as None; numba prunes `is not None`
+branches at compile time, so a scene pays only for the terms it uses.
 
 Fluid particle a (docs/physics.md §3-4):
     dv_a/dt   = -sum_b m_b [(p_a + p_b)/(rho_a rho_b) + tensile_ab] F_ab r_ab + viscous_a
     drho_a/dt =  rho_a sum_b V_b (v_ab . r_ab) F_ab + D_a
 DBC boundary particle a (fluid neighbours only): drho_a/dt = rho_a sum_j V_j (v_aj . r_aj) F_aj;
-one with no fluid among its candidates (most of a dry or thick 3D wall) is not gathered at all,
+one with no fluid among its candidates (most of a dry or thick 3D wall) is not visited at all,
 found from `nfluid` (count_fluid) without looking at the candidates.
 Also per particle: vdt_a = max_b |v_ab . r_ab| / (r^2 + eta^2) [1/s], the viscous part of the
 CFL time step (integrators.variable_dt multiplies it by h).
@@ -37,15 +42,15 @@ not write back into arrays reached through a tuple argument (checked with numba 
 from collections import namedtuple
 
 import numpy as np
-from numba import prange
+from numba import get_num_threads, prange
 
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f, kernel_w
-from sphcore.core.neighbours import BLOCK, any_in_reach, is_periodic, offset, within
+from sphcore.core.neighbours import any_in_reach, is_periodic, offset, within
 from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
-from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, store_shift_sums
+from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, shift_pair, store_shift_sums
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 # Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
@@ -60,6 +65,7 @@ Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift
 # is on): Fickian grad C [1/m] and div r (NaN: a wall stops the shift), or the ALE terms of
 # ace and drho per unit 1/dt
 Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
+TASKS = 4  # tasks per thread in a pass of the pair loop: its rows dealt out in turn, for balance
 
 
 @shared
@@ -142,97 +148,234 @@ def interact(state, cells, nfluid, terms: Terms, rates: Rates):
     st = state
     # 1/rho once per particle, not once per pair (the same bits: numpy rounds it as a division)
     irho = np.reciprocal(st.rho)
-    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, *terms, *rates)
+    tasks = TASKS * get_num_threads()  # an argument: read in the loop, it would keep numba from caching it
+    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, tasks, *terms, *rates)
+
+
+@jit(inline="always")
+def _momentum(
+    kernel, visc, tensile, walls, fluid_b, b, r, r2, ir, F, dx, dy, dz, dvx, dvy, dvz, vr, ua, va, wa,
+    p_a, p_b, irho_a, irho_b, rho_a, rho_b, R_a,
+):  # fmt: skip
+    """The acceleration of fluid particle a due to particle b per unit m_b [m/s^2 / kg], as a
+    vector: r_ab = (dx, dy, dz), v_ab = (dvx, dvy, dvz), vr = v_ab . r_ab, v_a = (ua, va, wa)
+    (the viscous terms see an mDBC wall b's slip velocity). For a fluid pair b's is the negative
+    of a's."""
+    vr_visc = vr
+    if visc is not None and walls is not None and not fluid_b:  # the wall's slip velocity
+        dvx, dvy, dvz, vr_visc = slip_velocity(walls.tvel, b, ua, va, wa, dx, dy, dz)
+    s, s_v = momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr_visc, p_a, p_b, irho_a, irho_b, rho_a, rho_b, R_a)
+    if visc is not None and acts_along_velocity(visc):
+        return s * dx + s_v * dvx, s * dy + s_v * dvy, s * dz + s_v * dvz
+    return s * dx, s * dy, s * dz
+
+
+@jit(inline="always")
+def _ddt(ddt, walls, fluid_b, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """Neighbour b's part of fluid particle a's DDT [kg/m^3/s] and whether b is a boundary
+    neighbour that does not enter the sum (the cancellation's test)."""
+    if fluid_b or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[b]):
+        return ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b), False
+    return 0.0, True
+
+
+@jit(inline="always")
+def _pairs_of(
+    i, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
+    ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
+):  # fmt: skip
+    """The pairs of sorted particle i with its neighbours j > i, added to both: ace, drho (the
+    continuity sum), vdt, dd (the DDT sum), near (a boundary neighbour outside the DDT's sum),
+    npen and walls_seen (the no-penetration sums), shift_sums and stopped (the shift's sums);
+    nb and r2s: the task's neighbour buffers."""
+    fluid_i = kind[i] == FLUID
+    xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
+    c = cells.cell[i]
+    if fluid_i or any_in_reach(cells, c, nfluid):
+        m = within(xi, yi, zi, -1, pos, cells, c, s2, nb, r2s, i + 1)
+    else:
+        m = 0  # a boundary particle sees fluid only: none in reach
+    ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
+    rho_i = rho[i]
+    irho_i = irho[i]
+    p_i = p[i]
+    m_i = mass[i]
+    if walls is not None and not fluid_i and walls.off[i]:
+        m_i = 0.0  # a dry mDBC wall particle exerts nothing
+    ax = 0.0
+    ay = 0.0
+    az = 0.0
+    dr = 0.0
+    ddi = 0.0
+    vmax = 0.0
+    near_i = False
+    R_i = tensile_r(p_i, irho_i) if tensile is not None else 0.0
+    # every variable set in the parallel loop set unconditionally: numba would take one set
+    # under `if term is not None` for a reduction across the passes
+    npen_sums = NO_SUMS
+    shift_acc = NO_SHIFT_SUMS
+    dui, dvi, dwi = 0.0, 0.0, 0.0
+    if shift is not None:
+        dui, dvi, dwi = own_shift(shift, i)
+    for q in range(m):
+        j = nb[q]
+        fluid_j = kind[j] == FLUID
+        if not (fluid_i or fluid_j):
+            continue  # no boundary-boundary interaction
+        dx, dy, dz = offset(periodic, cells, xi, yi, zi, pos, j)
+        r2 = r2s[q]
+        r = np.sqrt(r2)
+        F = kernel_f(kernel, r)
+        uj, vj, wj = vel[j, 0], vel[j, 1], vel[j, 2]
+        dvx, dvy, dvz = ui - uj, vi - vj, wi - wj
+        vr = dvx * dx + dvy * dy + dvz * dz
+        m_j = mass[j]
+        if walls is not None and not fluid_j and walls.off[j]:
+            m_j = 0.0
+        rho_j = rho[j]
+        irho_j = irho[j]
+        ir = 1.0 / (r2 + eta2)
+        vrF = vr * F  # v_ji . r_ji = v_ij . r_ij: continuity adds on both sides
+        dr += m_j * irho_j * vrF
+        drho[j] += m_i * irho_i * vrF
+        vv = abs(vr) * ir
+        vmax = max(vmax, vv)
+        vdt[j] = max(vdt[j], vv)
+        if fluid_i:
+            ex, ey, ez = _momentum(
+                kernel, visc, tensile, walls, fluid_j, j, r, r2, ir, F, dx, dy, dz, dvx, dvy, dvz, vr, ui, vi, wi,
+                p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i,
+            )  # fmt: skip
+            ax += m_j * ex
+            ay += m_j * ey
+            az += m_j * ez
+            if fluid_j:  # equal and opposite
+                ace[j, 0] -= m_i * ex
+                ace[j, 1] -= m_i * ey
+                ace[j, 2] -= m_i * ez
+        elif fluid_j:  # i a wall: j sees it from its side
+            R_j = tensile_r(p[j], irho_j) if tensile is not None else 0.0
+            ex, ey, ez = _momentum(
+                kernel, visc, tensile, walls, False, i, r, r2, ir, F, -dx, -dy, -dz, -dvx, -dvy, -dvz, vr, uj, vj, wj,
+                p[j], p_i, irho_j, irho_i, rho_j, rho_i, R_j,
+            )  # fmt: skip
+            ace[j, 0] += m_i * ex
+            ace[j, 1] += m_i * ey
+            ace[j, 2] += m_i * ez
+        if npen is not None and fluid_i != fluid_j:  # a fluid particle and a wall particle
+            w, sign = (j, 1.0) if fluid_i else (i, -1.0)
+            if walls.nopen[w]:  # r and u from the fluid particle's side
+                sx, sy, sz, ux, uy, uz = sign * dx, sign * dy, sign * dz, sign * dvx, sign * dvy, sign * dvz
+                qx, qy, qz, kx, ky, kz = no_penetration(NO_SUMS, walls.normal, walls.ndist, walls.dp, w, sx, sy, sz, r2, ux, uy, uz)
+                if fluid_i:
+                    n0, n1, n2, n3, n4, n5 = npen_sums
+                    npen_sums = (n0 + qx, n1 + qy, n2 + qz, n3 + kx, n4 + ky, n5 + kz)
+                else:
+                    npen[j, 0] += qx
+                    npen[j, 1] += qy
+                    npen[j, 2] += qz
+                    walls_seen[j, 0] += kx
+                    walls_seen[j, 1] += ky
+                    walls_seen[j, 2] += kz
+        if shift is not None:
+            if fluid_i:
+                vF = m_j * irho_j * F
+                shift_acc = add_shift_pair(
+                    shift_acc, shift, j, fluid_j, kind[j], vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j
+                )
+            if fluid_j:
+                duj, dvj, dwj = own_shift(shift, j)
+                vF = m_i * irho_i * F
+                g0, g1, g2, g3, stop_j = shift_pair(
+                    shift, i, fluid_i, kind[i], vF, -dx, -dy, -dz, r2, duj, dvj, dwj, uj, vj, wj, rho_j, ui, vi, wi, rho_i
+                )
+                shift_sums[j, 0] += g0
+                shift_sums[j, 1] += g1
+                shift_sums[j, 2] += g2
+                shift_sums[j, 3] += g3
+                if stop_j:
+                    stopped[j] = True
+        if ddt is not None:
+            if fluid_i:
+                d_ij, nb_ij = _ddt(ddt, walls, fluid_j, j, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
+                ddi += d_ij
+                near_i = near_i or nb_ij
+            if fluid_j:
+                d_ji, nb_ji = _ddt(ddt, walls, fluid_i, i, -dx, -dy, -dz, r2, ir, F, rho_j, rho_i, m_i * irho_i)
+                dd[j] += d_ji
+                if nb_ji:
+                    near[j] = True
+    ace[i, 0] += ax
+    ace[i, 1] += ay
+    ace[i, 2] += az
+    drho[i] += dr
+    dd[i] += ddi
+    vdt[i] = max(vdt[i], vmax)
+    if near_i:
+        near[i] = True
+    if npen is not None:
+        npen[i, 0] += npen_sums[0]
+        npen[i, 1] += npen_sums[1]
+        npen[i, 2] += npen_sums[2]
+        walls_seen[i, 0] += npen_sums[3]
+        walls_seen[i, 1] += npen_sums[4]
+        walls_seen[i, 2] += npen_sums[5]
+    if shift is not None:
+        shift_sums[i, 0] += shift_acc[0]
+        shift_sums[i, 1] += shift_acc[1]
+        shift_sums[i, 2] += shift_acc[2]
+        shift_sums[i, 3] += shift_acc[3]
+        if shift_acc[4]:
+            stopped[i] = True
 
 
 @pjit
 def pair_loop(
-    pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
+    pos, vel, rho, irho, p, mass, kind, cells, nfluid, tasks, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
 ):
     """The loop of `interact` over plain arrays (irho = 1/rho [m^3/kg]) and the members of Terms
-    and Rates."""
+    and Rates; a pass runs in at most `tasks` parallel tasks. Until the last loop drho holds the
+    continuity sum without its factor rho_a, and npen the corrections' sums (their counts in
+    `walls_seen`)."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
     eta2 = ETA2 * h * h
     periodic = is_periodic(cells)
-    for block in prange((n_active + BLOCK - 1) // BLOCK):
-        nb = np.empty(cells.most, np.int64)
-        r2s = np.empty(cells.most)
-        for i in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
-            fluid_i = kind[i] == FLUID
-            xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
-            c = cells.cell[i]
-            if fluid_i or any_in_reach(cells, c, nfluid):
-                m = within(xi, yi, zi, i, pos, cells, c, s2, nb, r2s)
-            else:
-                m = 0  # a boundary particle sees fluid only: none in reach
-            ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
-            rho_i = rho[i]
-            irho_i = irho[i]
-            p_i = p[i]
-            ax = 0.0
-            ay = 0.0
-            az = 0.0
-            dr = 0.0
-            dd = 0.0
-            vmax = 0.0
-            near_bound = False
-            R_i = tensile_r(p_i, irho_i) if tensile is not None else 0.0
-            npen_sums = NO_SUMS
-            if shift is not None:
-                shift_acc = NO_SHIFT_SUMS
-                dui, dvi, dwi = own_shift(shift, i)
-            for q in range(m):
-                j = nb[q]
-                fluid_j = kind[j] == FLUID
-                if not (fluid_i or fluid_j):
-                    continue  # no boundary-boundary interaction
-                dx, dy, dz = offset(periodic, cells, xi, yi, zi, pos, j)
-                r2 = r2s[q]
-                r = np.sqrt(r2)
-                F = kernel_f(kernel, r)
-                dvx = ui - vel[j, 0]
-                dvy = vi - vel[j, 1]
-                dvz = wi - vel[j, 2]
-                vr = dvx * dx + dvy * dy + dvz * dz
-                m_j = mass[j]
-                if walls is not None and not fluid_j and walls.off[j]:
-                    m_j = 0.0  # a dry mDBC wall particle exerts nothing
-                rho_j = rho[j]
-                irho_j = irho[j]
-                ir = 1.0 / (r2 + eta2)
-                dr += m_j * irho_j * vr * F
-                vmax = max(vmax, abs(vr) * ir)
-                if not fluid_i:
-                    continue
-                vr_visc = vr
-                if visc is not None and walls is not None and not fluid_j:  # the wall's slip velocity
-                    dvx, dvy, dvz, vr_visc = slip_velocity(walls.tvel, j, ui, vi, wi, dx, dy, dz)
-                s, s_v = momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr_visc, p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i)
-                if visc is not None and acts_along_velocity(visc):
-                    ax += m_j * s_v * dvx
-                    ay += m_j * s_v * dvy
-                    az += m_j * s_v * dvz
-                s *= m_j  # s: the acceleration along r_ab
-                ax += s * dx
-                ay += s * dy
-                az += s * dz
-                if npen is not None and not fluid_j and walls.nopen[j]:
-                    ux, uy, uz = ui - vel[j, 0], vi - vel[j, 1], wi - vel[j, 2]
-                    npen_sums = no_penetration(npen_sums, walls.normal, walls.ndist, walls.dp, j, dx, dy, dz, r2, ux, uy, uz)
-                if shift is not None:
-                    vF, uj, vj, wj = m_j * irho_j * F, vel[j, 0], vel[j, 1], vel[j, 2]
-                    shift_acc = add_shift_pair(
-                        shift_acc, shift, j, fluid_j, kind[j], vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j
-                    )
-                if ddt is not None:
-                    if fluid_j or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[j]):
-                        dd += ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
-                    else:
-                        near_bound = True
-            _store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, vdt)
-            if npen is not None:
-                store_no_penetration(i, npen, npen_sums)
-            if shift is not None:
-                store_shift_sums(i, shift_sums, shift_acc)
+    dd = np.empty(n_active)  # the DDT sums
+    near = np.empty(n_active, np.bool_)  # a boundary neighbour that the DDT does not sum
+    walls_seen = np.empty((n_active if npen is not None else 0, 3), np.int64)  # no-penetration: walls per axis
+    stopped = np.empty(n_active if shift is not None else 0, np.bool_)  # Fickian: a wall stops the shift
+    for a in prange(n_active):  # (its own index: numba's parallel passes take a name reused
+        for d in range(3):  # across loops for a reduction)
+            ace[a, d] = 0.0
+        drho[a] = 0.0
+        vdt[a] = 0.0
+        dd[a] = 0.0
+        near[a] = False
+        if npen is not None:
+            for d in range(3):
+                npen[a, d] = 0.0
+                walls_seen[a, d] = 0
+        if shift is not None:
+            for d in range(4):
+                shift_sums[a, d] = 0.0
+            stopped[a] = False
+    for k in range(cells.passes.size - 1):
+        lo, hi = cells.passes[k], cells.passes[k + 1]
+        ntask = min(hi - lo, tasks)
+        for t in prange(ntask):
+            nb = np.empty(cells.most, np.int64)
+            r2s = np.empty(cells.most)
+            for row in range(lo + t, hi, ntask):
+                for i in range(cells.start[cells.rows[row, 0]], cells.start[cells.rows[row, 1]]):
+                    _pairs_of(
+                        i, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
+                        ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
+                    )  # fmt: skip
+    for b in prange(n_active):
+        _store_rates(b, ddt, near[b], rho[b], ace[b, 0], ace[b, 1], ace[b, 2], drho[b], dd[b], vdt[b], ace, drho, vdt)
+        if npen is not None:
+            store_no_penetration(b, npen, (npen[b, 0], npen[b, 1], npen[b, 2], walls_seen[b, 0], walls_seen[b, 1], walls_seen[b, 2]))
+        if shift is not None:
+            store_shift_sums(b, shift_sums, (shift_sums[b, 0], shift_sums[b, 1], shift_sums[b, 2], shift_sums[b, 3], stopped[b]))

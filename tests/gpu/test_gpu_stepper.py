@@ -1,10 +1,14 @@
 """The GPU stepper (run/gpu_stepper.py, gpu/) under numba's CUDA simulator (tests/gpu/conftest.py;
 CI has no GPU): the scan, the cell sort, and whole runs against the CPU stepper.
 
-In the simulator the kernels run the CPU's shared physics functions in plain Python, in the
-CPU's order (the same neighbours, in the same order, with the same arithmetic), so a GPU run
-gives the CPU run's bits: the comparisons below are exact. On a GPU the arithmetic differs in
-rounding (fused multiply-adds, the device's pow), which tests/gpu/test_gpu_device.py bounds.
+In the simulator the kernels run the CPU's shared physics functions in plain Python with the
+same arithmetic, and every pass but the pair loop visits the neighbours in the CPU's order, so
+those compare exactly. The pair kernel gathers each particle's neighbours, where the CPU
+evaluates each pair once and adds it to both particles (physics/forces.py): the same terms
+summed in another order, so whole runs agree to rounding (RTOL below, 80 times what they
+differ by; a neighbour missed or a term left out moves them by orders of magnitude more).
+On a GPU the arithmetic differs in rounding too (fused multiply-adds, the device's pow), which
+tests/gpu/test_gpu_device.py bounds.
 The simulator runs a few thousand threads a second: the scenes here have about 100 particles
 and the runs a few steps."""
 
@@ -122,13 +126,31 @@ def steps(tmp_path, name, n):
     return n * run.stepper._time_step()
 
 
+# the runs here differ by at most 1.3e-14 of a variable's largest magnitude after their few
+# steps (the pressure; the CPU's symmetric pair loop against the simulator's gather): RTOL
+# leaves 80 times that
+RTOL = 1e-12
+
+
+def assert_agree(x, y, what):
+    """Integers and flags the same; floats within RTOL of the largest magnitude of x, NaN where
+    the other is NaN."""
+    if not np.issubdtype(x.dtype, np.floating):
+        assert np.array_equal(x, y), what
+        return
+    assert np.array_equal(np.isnan(x), np.isnan(y)), f"{what}: NaN"
+    scale = np.nanmax(np.abs(x), initial=0.0)
+    diff = np.nanmax(np.abs(x - y), initial=0.0)
+    assert diff <= RTOL * scale, f"{what} differs by {diff:.3g} of {scale:.3g}"
+
+
 def assert_same_files(a, b):
-    """Every variable of state.nc and monitors.nc of run dirs a and b, bit for bit."""
+    """Every variable of state.nc and monitors.nc of run dirs a and b, to rounding (assert_agree)."""
     for f in ("state.nc", "monitors.nc"):
         with xr.open_dataset(a / f) as da, xr.open_dataset(b / f) as db:
             assert set(da.data_vars) == set(db.data_vars)
             for v in da.data_vars:
-                assert np.array_equal(da[v].values, db[v].values, equal_nan=True), f"{f}: {v}"
+                assert_agree(da[v].values, db[v].values, f"{f}: {v}")
 
 
 @pytest.mark.parametrize("n", [1, 31, 32, 33, 32 * 32 + 5])
@@ -372,7 +394,7 @@ RUNS = [
 
 @pytest.mark.parametrize("name, n, settings", RUNS)
 def test_a_gpu_run_gives_the_cpu_runs_files(tmp_path, name, n, settings):
-    """state.nc and monitors.nc of a run on the (simulated) GPU are the CPU run's, bit for bit:
+    """state.nc and monitors.nc of a run on the (simulated) GPU are the CPU run's to rounding:
     positions, densities, pressures, gauges, energies, for each combination in RUNS."""
     tmax = steps(tmp_path, name, n)
     sets = [*settings, f"time.tmax={tmax}", f"time.output_interval={tmax / 2}"]
@@ -406,7 +428,7 @@ OPEN_RUNS = [
 @pytest.mark.parametrize("settings", OPEN_RUNS)
 def test_a_gpu_run_with_open_boundaries_gives_the_cpu_runs_files(tmp_path, settings):
     """Open boundaries on the (simulated) GPU, their zone work on the host (gpu/zones.py): the
-    files of the CPU run, bit for bit, over steps in which particles cross both openings (the
+    files of the CPU run to rounding, over steps in which particles cross both openings (the
     inflow and outflow monitors count them) and the buffers' rows stay out of the update."""
     tmax = steps(tmp_path, "open_2d", 5)
     sets = [*settings, f"time.tmax={tmax}", f"time.output_interval={tmax / 2}"]
@@ -435,9 +457,9 @@ def test_the_buffer_rows_of_the_accelerations_are_zero_on_the_gpu(tmp_path):
     assert (zone >= 0).sum() > 10 and not ace[zone >= 0].any() and ace[zone < 0].any()
 
 
-def test_a_run_resumes_across_devices_bit_for_bit(tmp_path):
+def test_a_run_resumes_across_devices(tmp_path):
     """A GPU run's checkpoint continues on the CPU, and a CPU run's on the GPU, to the files of
-    one uninterrupted CPU run: mDBC slip 2 with Fickian shifting, symplectic."""
+    one uninterrupted CPU run (to rounding): mDBC slip 2 with Fickian shifting, symplectic."""
     t1 = steps(tmp_path, "tank_2d", 2)
     t2 = 2 * t1
     common = [*MATRIX_MDBC2_FICKIAN, f"time.output_interval={t1}"]
@@ -449,10 +471,10 @@ def test_a_run_resumes_across_devices_bit_for_bit(tmp_path):
         assert_same_files(tmp_path / "whole", out)
 
 
-def test_a_checkpoint_between_outputs_continues_on_the_cpu_bit_for_bit(tmp_path):
+def test_a_checkpoint_between_outputs_continues_on_the_cpu(tmp_path):
     """What a checkpoint between outputs saves of a GPU run (every array copied back, the
-    integrator's previous step too, and the clock) continues on the CPU to the bits of an
-    uninterrupted CPU run."""
+    integrator's previous step too, and the clock) continues on the CPU to an uninterrupted CPU
+    run, to rounding."""
     from sphcore.core.state import State
     from sphcore.prepare.model import fresh_state
     from sphcore.run.stepper import make_stepper
@@ -471,9 +493,9 @@ def test_a_checkpoint_between_outputs_continues_on_the_cpu_bit_for_bit(tmp_path)
     for _ in range(2):
         cpu.advance()
         then.advance()
-    assert then.t == cpu.t
+    assert abs(then.t - cpu.t) <= RTOL * cpu.t
     for k in ("pos", "vel", "rho"):
-        assert np.array_equal(then.state.by_id(getattr(then.state, k)), cpu.state.by_id(getattr(cpu.state, k))), k
+        assert_agree(cpu.state.by_id(getattr(cpu.state, k)), then.state.by_id(getattr(then.state, k)), k)
 
 
 def test_the_command_line_refuses_a_gpu_run_without_a_gpu(tmp_path):
