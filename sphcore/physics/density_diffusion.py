@@ -60,11 +60,21 @@ def binomial_series(a, terms=5):
 def hydrostatic_rho(ddt, x):
     """rho0 [(1 + x)^(1/gamma) - 1] [kg/m^3] of a Fourtakas term. Here |x| = rho0 |g| |z_ab| / B
     is ~1e-3 (B ~ 100 rho0 g hswl), where the five terms of the binomial series in ddt.b1 ..
-    b5, summed by Horner's rule, give it to < 2e-11 relative (|x| <= 1e-2; four terms would
-    leave 1.5e-9 at 1/gamma = 1/7) at a fraction of the cost of pow."""
+    b5 give it to < 2e-11 relative (|x| <= 1e-2; four terms would leave 1.5e-9 at 1/gamma =
+    1/7) at a fraction of the cost of pow."""
+    return hydrostatic_rho_pair(ddt, x)[0]
+
+
+@shared(inline=True)
+def hydrostatic_rho_pair(ddt, x):
+    """(hydrostatic_rho(x), hydrostatic_rho(-x)) [kg/m^3]: rho^H_ab and rho^H_ba of a pair, from
+    the series' odd and even parts (E + O and E - O), each summed by Horner's rule in x^2."""
     if abs(x) > 1e-2:
-        return ddt.rho0 * ((1.0 + x) ** ddt.inv_gamma - 1.0)
-    return x * (ddt.b1 + x * (ddt.b2 + x * (ddt.b3 + x * (ddt.b4 + x * ddt.b5))))
+        return ddt.rho0 * ((1.0 + x) ** ddt.inv_gamma - 1.0), ddt.rho0 * ((1.0 - x) ** ddt.inv_gamma - 1.0)
+    x2 = x * x
+    odd = x * (ddt.b1 + x2 * (ddt.b3 + x2 * ddt.b5))
+    even = x2 * (ddt.b2 + x2 * ddt.b4)
+    return even + odd, even - odd
 
 
 def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
@@ -76,6 +86,25 @@ def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     """ddt_pair of Fourtakas et al. (both variants: they differ at boundaries only)."""
     rho_h = hydrostatic_rho(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
     return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
+
+
+def molteni_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
+    """ddt_pairs of Molteni & Colagrossi."""
+    k = ddt.c * (rho_a - rho_b) * F * r2 * ir
+    return k * V_b, -k * V_a
+
+
+def fourtakas_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
+    """ddt_pairs of Fourtakas et al."""
+    rho_ab, rho_ba = hydrostatic_rho_pair(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
+    k = -ddt.c * F * r2 * ir
+    return k * ((rho_b - rho_a) - rho_ab) * V_b, k * ((rho_a - rho_b) - rho_ba) * V_a
+
+
+@by_term({MolteniColagrossi: molteni_pairs, Fourtakas: fourtakas_pairs, FourtakasFull: fourtakas_pairs})
+def ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
+    """A fluid pair's two contributions [kg/m^3/s], (b's to D_a, a's to D_b), r_ab = (dx, dy,
+    dz): ddt_pair on each side, the common factors computed once (the symmetric pair loop)."""
 
 
 @by_term({MolteniColagrossi: molteni, Fourtakas: fourtakas, FourtakasFull: fourtakas})

@@ -18,8 +18,13 @@ def make_tait(rho0: float, c0: float, gamma: float) -> Tait:
 
 @shared
 def pressure_of(eos, rho):
-    """p [Pa] of one density rho [kg/m^3]."""
-    return eos.B * ((rho / eos.rho0) ** eos.gamma - 1.0)
+    """p [Pa] of one density rho [kg/m^3]. gamma = 7 (water) by four products, where pow costs
+    as much as the rest of the sort's pass over the particles."""
+    x = rho / eos.rho0
+    if eos.gamma == 7.0:
+        x2 = x * x
+        return eos.B * (x2 * x2 * x2 * x - 1.0)
+    return eos.B * (x**eos.gamma - 1.0)
 
 
 @shared

@@ -48,7 +48,7 @@ from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f, kernel_w
 from sphcore.core.neighbours import any_in_reach, is_periodic, offset, within
-from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, sums_mdbc_walls
+from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, ddt_pairs, sums_mdbc_walls
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, shift_pair, store_shift_sums
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
@@ -171,10 +171,10 @@ def _momentum(
 
 
 @jit(inline="always")
-def _ddt(ddt, walls, fluid_b, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """Neighbour b's part of fluid particle a's DDT [kg/m^3/s] and whether b is a boundary
-    neighbour that does not enter the sum (the cancellation's test)."""
-    if fluid_b or (walls is not None and sums_mdbc_walls(ddt) and walls.ghost[b]):
+def _ddt(ddt, walls, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """Boundary neighbour b's part of fluid particle a's DDT [kg/m^3/s] and whether b does not
+    enter the sum (the cancellation's test)."""
+    if walls is not None and sums_mdbc_walls(ddt) and walls.ghost[b]:
         return ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b), False
     return 0.0, True
 
@@ -296,12 +296,16 @@ def _pairs_of(
                 if stop_j:
                     stopped[j] = True
         if ddt is not None:
-            if fluid_i:
-                d_ij, nb_ij = _ddt(ddt, walls, fluid_j, j, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
+            if fluid_i and fluid_j:
+                d_ij, d_ji = ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_i * irho_i, m_j * irho_j)
+                ddi += d_ij
+                dd[j] += d_ji
+            elif fluid_i:
+                d_ij, nb_ij = _ddt(ddt, walls, j, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
                 ddi += d_ij
                 near_i = near_i or nb_ij
-            if fluid_j:
-                d_ji, nb_ji = _ddt(ddt, walls, fluid_i, i, -dx, -dy, -dz, r2, ir, F, rho_j, rho_i, m_i * irho_i)
+            else:
+                d_ji, nb_ji = _ddt(ddt, walls, i, -dx, -dy, -dz, r2, ir, F, rho_j, rho_i, m_i * irho_i)
                 dd[j] += d_ji
                 if nb_ji:
                     near[j] = True
