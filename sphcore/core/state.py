@@ -18,7 +18,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import prange
 
+from sphcore.core.jit import pjit
 from sphcore.core.neighbours import gather_rows
 
 BASE_FIELDS = ("pos", "vel", "rho", "mass", "kind", "mk", "idp", "status")
@@ -95,21 +97,30 @@ class State:
 
     def permute(self, order):
         """Reorder every per-particle array by `order`, through reused buffers (no allocation
-        after the first call)."""
+        after the first call): the base fields and p in one parallel pass, each aux array in
+        its own."""
         if not hasattr(self, "_spare"):
             self._spare = {}
-        for k in BASE_FIELDS + ("p",):
-            self._swap(k, getattr(self, k), order, lambda v, k=k: setattr(self, k, v))
+        keys = BASE_FIELDS + ("p",)
+        now = [getattr(self, k) for k in keys]
+        spares = [self._spare_of(k, a) for k, a in zip(keys, now)]
+        _gather_base(order, *now, *spares)
+        for k, a, spare in zip(keys, now, spares):
+            self._spare[k] = a
+            setattr(self, k, spare)
         for k in list(self.aux):
-            self._swap("aux_" + k, self.aux[k], order, lambda v, k=k: self.aux.__setitem__(k, v))
+            a = self.aux[k]
+            spare = self._spare_of("aux_" + k, a)
+            gather_rows(order, a, spare)
+            self._spare["aux_" + k] = a
+            self.aux[k] = spare
 
-    def _swap(self, key, a, order, put):
+    def _spare_of(self, key, a):
+        """The spare buffer for array a (kept under key), made when missing or of another shape."""
         spare = self._spare.get(key)
         if spare is None or spare.shape != a.shape or spare.dtype != a.dtype:
             spare = np.empty_like(a)
-        gather_rows(order, a, spare)
-        self._spare[key] = a
-        put(spare)
+        return spare
 
     def nbytes(self) -> int:
         """Bytes held by the state's arrays, the sort's spare buffers included."""
@@ -121,3 +132,22 @@ class State:
         out = np.empty_like(a)
         out[self.idp] = a
         return out
+
+
+@pjit
+def _gather_base(order, pos, vel, rho, mass, kind, mk, idp, status, p, pos_, vel_, rho_, mass_, kind_, mk_, idp_, status_, p_):
+    """The base fields and p in `order` (row k = row order[k]), into the second set of arrays,
+    in one parallel pass: one pass per array paid numba's dispatch and launch nine times
+    (96 us a sort of the 2D dam break's 5,502 particles, on 1 thread or 2)."""
+    for k in prange(order.size):
+        o = order[k]
+        for d in range(3):
+            pos_[k, d] = pos[o, d]
+            vel_[k, d] = vel[o, d]
+        rho_[k] = rho[o]
+        mass_[k] = mass[o]
+        kind_[k] = kind[o]
+        mk_[k] = mk[o]
+        idp_[k] = idp[o]
+        status_[k] = status[o]
+        p_[k] = p[o]
