@@ -13,6 +13,7 @@ import sphcore.run.stepper as stepper
 from sphcore.config.scene import load_scene, scene_from_dict
 from sphcore.core.codes import FLUID, OUT_RHO
 from sphcore.core.integrators import Limits, symplectic_predict
+from sphcore.physics.forces import Rates, pair_loop
 from sphcore.run.loop import Run
 
 from ..conftest import SCENES
@@ -127,8 +128,8 @@ Run(sc, sys.argv[2]).run()
 
 
 def test_one_and_two_threads_give_the_same_bits(tmp_path):
-    # the pair loop gathers per particle (no atomics, no shared sums): the thread count cannot
-    # change the order of any sum
+    # the pair loop's passes write to disjoint particles (core/passes.py) and the other loops
+    # gather per particle: the thread count cannot change the order of any sum
     for k in (1, 2):
         r = subprocess.run(
             [sys.executable, "-c", CHILD, str(SCENES / "dambreak_2d.yaml"), str(tmp_path / f"t{k}"), str(k)], capture_output=True, text=True
@@ -137,6 +138,31 @@ def test_one_and_two_threads_give_the_same_bits(tmp_path):
     a, b = (xr.open_dataset(tmp_path / f"t{k}" / "state.nc") for k in (1, 2))
     for v in ("pos", "vel", "rho", "p"):
         assert np.array_equal(a[v].values, b[v].values), v
+
+
+def test_the_pair_loop_gives_the_same_bits_however_a_pass_is_dealt_out(tmp_path):
+    """The rows of a pass of the pair loop write to disjoint particles (core/passes.py), so
+    dealing them out to 1, 3 or 8 tasks (the order in which a thread meets them) leaves every
+    rate bit for bit: CHILD's scene after 0.05 s (mDBC slip 2 with no-penetration)."""
+    sets = ["output.vtk=false", "time.tmax=0.05", "time.output_interval=0.05", "boundary.default.method=mdbc", "boundary.default.slip=2"]
+    sc = load_scene(SCENES / "dambreak_2d.yaml", [*sets, "boundary.default.no_penetration=true"], dp=0.05)
+    run = Run(sc, tmp_path / "r")
+    run.run()
+    s, st = run.stepper, run.state
+    s.sync()
+    walls = s.walls.term(st)
+    out = []
+    for tasks in (1, 3, 8):
+        n = len(st.rho)
+        rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan), None)
+        terms = run.model.pair_terms(walls, None)
+        pair_loop(st.pos, st.vel, st.rho, 1.0 / st.rho, st.p, st.mass, st.kind, s.cells, s.nfluid, tasks, *terms, *rates)
+        out.append(rates)
+    assert np.abs(out[0].ace).max() > 0.0 and np.abs(out[0].drho).max() > 0.0
+    for other in out[1:]:
+        for a, b in zip(out[0], other):
+            if a is not None:
+                assert np.array_equal(a, b, equal_nan=True)
 
 
 def test_advance_works_without_run_and_timers_do_not_overlap(tmp_path):
