@@ -2,8 +2,9 @@
 neighbour ranges of its cell in the order of the CPU's table (core/neighbours.py cell_range),
 with the CPU's per-pair physics (physics/forces.py momentum_pair and slip_velocity,
 physics/density_diffusion.py ddt_pair, physics/no_penetration.py, core/kernels.py kernel_f), so
-that it fills the same ace, drho, vdt and npen (physics/forces.py's docstring has the
-equations, the mDBC walls' part included). No atomics and no neighbour list.
+that it fills the same ace, drho, vdt and npen to rounding (physics/forces.py's docstring has
+the equations, the mDBC walls' part included; the CPU evaluates each pair once for both
+particles, so it sums them in another order). No atomics and no neighbour list.
 
 The terms are compiled into the kernel as constants (a kernel per run's terms, memoised): a
 term that is off is None there and its branch is pruned, as on the CPU, and no None is passed
