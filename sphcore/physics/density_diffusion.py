@@ -77,28 +77,29 @@ def hydrostatic_rho_pair(ddt, x):
     return even + odd, even - odd
 
 
-def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """ddt_pair of Molteni & Colagrossi."""
-    return ddt.c * (rho_a - rho_b) * F * r2 * ir * V_b
-
-
-def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """ddt_pair of Fourtakas et al. (both variants: they differ at boundaries only)."""
-    rho_h = hydrostatic_rho(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
-    return -ddt.c * ((rho_b - rho_a) - rho_h) * F * r2 * ir * V_b
-
-
+@shared(inline=True)
 def molteni_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
     """ddt_pairs of Molteni & Colagrossi."""
     k = ddt.c * (rho_a - rho_b) * F * r2 * ir
     return k * V_b, -k * V_a
 
 
+@shared(inline=True)
 def fourtakas_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
-    """ddt_pairs of Fourtakas et al."""
+    """ddt_pairs of Fourtakas et al. (both variants: they differ at boundaries only)."""
     rho_ab, rho_ba = hydrostatic_rho_pair(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
     k = -ddt.c * F * r2 * ir
     return k * ((rho_b - rho_a) - rho_ab) * V_b, k * ((rho_a - rho_b) - rho_ba) * V_a
+
+
+def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """ddt_pair of Molteni & Colagrossi: b's side of molteni_pairs."""
+    return molteni_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, 0.0, V_b)[0]
+
+
+def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """ddt_pair of Fourtakas et al.: b's side of fourtakas_pairs."""
+    return fourtakas_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, 0.0, V_b)[0]
 
 
 @by_term({MolteniColagrossi: molteni_pairs, Fourtakas: fourtakas_pairs, FourtakasFull: fourtakas_pairs})
