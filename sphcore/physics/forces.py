@@ -313,10 +313,11 @@ def _pairs_of(
     ace[i, 1] += ay
     ace[i, 2] += az
     drho[i] += dr
-    dd[i] += ddi
     vdt[i] = max(vdt[i], vmax)
-    if near_i:
-        near[i] = True
+    if ddt is not None:
+        dd[i] += ddi
+        if near_i:
+            near[i] = True
     if npen is not None:
         npen[i, 0] += npen_sums[0]
         npen[i, 1] += npen_sums[1]
@@ -346,8 +347,8 @@ def pair_loop(
     s2 = 4.0 * h * h
     eta2 = ETA2 * h * h
     periodic = is_periodic(cells)
-    dd = np.empty(n_active)  # the DDT sums
-    near = np.empty(n_active, np.bool_)  # a boundary neighbour that the DDT does not sum
+    dd = np.empty(n_active if ddt is not None else 0)  # the DDT sums
+    near = np.empty(n_active if ddt is not None else 0, np.bool_)  # a boundary neighbour the DDT does not sum
     walls_seen = np.empty((n_active if npen is not None else 0, 3), np.int64)  # no-penetration: walls per axis
     stopped = np.empty(n_active if shift is not None else 0, np.bool_)  # Fickian: a wall stops the shift
     for a in prange(n_active):  # (its own index: numba's parallel passes take a name reused
@@ -355,8 +356,9 @@ def pair_loop(
             ace[a, d] = 0.0
         drho[a] = 0.0
         vdt[a] = 0.0
-        dd[a] = 0.0
-        near[a] = False
+        if ddt is not None:
+            dd[a] = 0.0
+            near[a] = False
         if npen is not None:
             for d in range(3):
                 npen[a, d] = 0.0
@@ -378,7 +380,10 @@ def pair_loop(
                         ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
                     )  # fmt: skip
     for b in prange(n_active):
-        _store_rates(b, ddt, near[b], rho[b], ace[b, 0], ace[b, 1], ace[b, 2], drho[b], dd[b], vdt[b], ace, drho, vdt)
+        dd_b, near_b = 0.0, False
+        if ddt is not None:
+            dd_b, near_b = dd[b], near[b]
+        _store_rates(b, ddt, near_b, rho[b], ace[b, 0], ace[b, 1], ace[b, 2], drho[b], dd_b, vdt[b], ace, drho, vdt)
         if npen is not None:
             store_no_penetration(b, npen, (npen[b, 0], npen[b, 1], npen[b, 2], walls_seen[b, 0], walls_seen[b, 1], walls_seen[b, 2]))
         if shift is not None:
