@@ -11,15 +11,12 @@ starts a fresh cache, and unchanged code shares it between processes and jobs.""
 import functools
 import hashlib
 import os
-import re
 import time
-import warnings
 from pathlib import Path
 
 import numba
 from numba import types
 from numba.core import event
-from numba.core.errors import NumbaPerformanceWarning
 from numba.extending import overload
 
 
@@ -45,23 +42,6 @@ _use_cache_for_these_sources()
 
 jit = functools.partial(numba.njit, cache=True, error_model="numpy")
 pjit = functools.partial(numba.njit, cache=True, parallel=True, error_model="numpy")
-
-
-def sjit(f):
-    """A serial function compiled through numba's parallel pipeline (no prange in it), for a long
-    body of inlined helpers. That pipeline simplifies the IR (copy propagation, dead code) before
-    lowering, and the copies of arrays that the inlined calls make go with their reference
-    counts (atomic operations): the pair loop's task (physics/forces.py) has 21 increfs in its
-    LLVM IR instead of 71, and ran twice as fast as with `jit` (2.38e6 against 1.41e6
-    particle-steps/s, 2D dam break, 1 thread). Numba's warning that nothing became parallel is
-    silenced for f's file only."""
-    warnings.filterwarnings(
-        "ignore",
-        message="(?s).*'parallel=True' was specified but no transformation",  # after its colour codes
-        category=NumbaPerformanceWarning,
-        module=re.escape(f.__code__.co_filename.removesuffix(".py")) + "$",
-    )
-    return pjit(f)
 
 
 def set_threads(n: int | None) -> int:

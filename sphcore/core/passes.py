@@ -25,8 +25,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from sphcore.core.jit import jit
-
 
 def _axis_colours(n: int, periodic: bool, div: int, one_sided: bool):
     """Colour per row index 0 .. n-1 along an axis of n cells, rows of a colour further apart
@@ -65,27 +63,3 @@ def row_passes(grid):
     n = tuple(int(v) for v in grid.n)
     div = tuple(int(v) for v in grid.div)
     return _row_passes(n, tuple(bool(p != 0.0) for p in grid.period), div)
-
-
-@jit
-def deal_rows(rows, lo, hi, start, nfluid, ntask):
-    """Rows lo .. hi-1 of a pass (rows: row_passes' rows; start: the cells' first sorted
-    particles; nfluid: count_fluid's prefix of fluid particles) cut into ntask runs of
-    consecutive rows with about equal work, a fluid particle counting twice a boundary one (it
-    sums all its neighbours; a boundary particle only its fluid ones): bounds (ntask + 1,),
-    run t holding rows bounds[t] .. bounds[t + 1] - 1. Any cut gives the same bits: no two rows
-    of a pass write to the same particle."""
-    work = np.empty(hi - lo + 1, np.int64)  # work of rows lo .. lo + q - 1
-    work[0] = 0
-    for q in range(hi - lo):
-        a, b = start[rows[lo + q, 0]], start[rows[lo + q, 1]]
-        work[q + 1] = work[q] + (b - a) + (nfluid[b] - nfluid[a])
-    bounds = np.empty(ntask + 1, np.int64)
-    bounds[0] = lo
-    q = 0
-    for t in range(1, ntask):
-        while q < hi - lo and work[q] * ntask < work[hi - lo] * t:
-            q += 1
-        bounds[t] = lo + q
-    bounds[ntask] = hi
-    return bounds

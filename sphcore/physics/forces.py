@@ -9,9 +9,8 @@ own (bench/README.md). The rows of cells run in passes whose writes do not colli
 same inputs, whatever the thread count. The GPU (gpu/pairs.py) gathers each particle's
 neighbours instead, with the same per-pair physics: the two agree to rounding. A particle first
 collects its neighbours without a branch (`neighbours.within`), then sums over them. The terms
-that are on arrive as namedtuples (members of one `Terms`, passed to the jitted loop one by one),
-the ones that are off as None; numba prunes `is not None` branches at compile time, so a scene
-pays only for the terms it uses.
+that are on arrive as namedtuples, the ones that are off as None; numba prunes `is not None`
+branches at compile time, so a scene pays only for the terms it uses.
 
 Fluid particle a (docs/physics.md §3-4):
     dv_a/dt   = -sum_b m_b [(p_a + p_b)/(rho_a rho_b) + tensile_ab] F_ab r_ab + viscous_a
@@ -21,6 +20,9 @@ one with no fluid among its candidates (most of a dry or thick 3D wall) is not v
 found from `nfluid` (count_fluid) without looking at the candidates.
 Also per particle: vdt_a = max_b |v_ab . r_ab| / (r^2 + eta^2) [1/s], the viscous part of the
 CFL time step (integrators.variable_dt multiplies it by h).
+
+The terms arrive as one `Terms` tuple (kernel, viscosity, DDT, tensile, walls, shift); `interact`
+passes its members to the jitted loop as arguments, where an absent one (None) is pruned.
 
 mDBC walls (walls/model.py) enter through `walls` (None without mDBC). A wall particle that is
 off (dry) has its mass set to zero, as DualSPHysics does: it exerts no force and no continuity or
@@ -43,10 +45,9 @@ import numpy as np
 from numba import get_num_threads, prange
 
 from sphcore.core.codes import FLUID
-from sphcore.core.jit import jit, pjit, shared, sjit
+from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f, kernel_w
 from sphcore.core.neighbours import any_in_reach, is_periodic, offset, within
-from sphcore.core.passes import deal_rows
 from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, ddt_pairs, sums_mdbc_walls
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, shift_pair, store_shift_sums
@@ -64,6 +65,7 @@ Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift
 # is on): Fickian grad C [1/m] and div r (NaN: a wall stops the shift), or the ALE terms of
 # ace and drho per unit 1/dt
 Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
+TASKS = 4  # tasks per thread in a pass of the pair loop: its rows dealt out in turn, for balance
 
 
 @shared
@@ -146,9 +148,8 @@ def interact(state, cells, nfluid, terms: Terms, rates: Rates):
     st = state
     # 1/rho once per particle, not once per pair (the same bits: numpy rounds it as a division)
     irho = np.reciprocal(st.rho)
-    # a pass in as many runs of rows as threads, of equal work (numba's schedule is static); an
-    # argument: read in the loop, the thread count would keep numba from caching it
-    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, get_num_threads(), *terms, *rates)
+    tasks = TASKS * get_num_threads()  # an argument: read in the loop, it would keep numba from caching it
+    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, tasks, *terms, *rates)
 
 
 @jit(inline="always")
@@ -167,6 +168,15 @@ def _momentum(
     if visc is not None and acts_along_velocity(visc):
         return s * dx + s_v * dvx, s * dy + s_v * dvy, s * dz + s_v * dvz
     return s * dx, s * dy, s * dz
+
+
+@jit(inline="always")
+def _ddt(ddt, walls, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
+    """Boundary neighbour b's part of fluid particle a's DDT [kg/m^3/s] and whether b does not
+    enter the sum (the cancellation's test)."""
+    if walls is not None and sums_mdbc_walls(ddt) and walls.ghost[b]:
+        return ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b), False
+    return 0.0, True
 
 
 @jit(inline="always")
@@ -231,29 +241,27 @@ def _pairs_of(
         vv = abs(vr) * ir
         vmax = max(vmax, vv)
         vdt[j] = max(vdt[j], vv)
-        # the momentum of fluid a due to b: a = i (b = j), or j seeing wall particle i (b = i),
-        # one call site, so that the inlined terms are typed once
-        sg = 1.0 if fluid_i else -1.0
         if fluid_i:
-            a_b, b = fluid_j, j
-            ua, va, wa, p_a, p_b, irho_a, irho_b, rho_a, rho_b = ui, vi, wi, p_i, p[j], irho_i, irho_j, rho_i, rho_j
-            R_a = R_i
-        else:
-            a_b, b = False, i
-            ua, va, wa, p_a, p_b, irho_a, irho_b, rho_a, rho_b = uj, vj, wj, p[j], p_i, irho_j, irho_i, rho_j, rho_i
-            R_a = tensile_r(p_a, irho_a) if tensile is not None else 0.0
-        ex, ey, ez = _momentum(
-            kernel, visc, tensile, walls, a_b, b, r, r2, ir, F, sg * dx, sg * dy, sg * dz, sg * dvx, sg * dvy, sg * dvz,
-            vr, ua, va, wa, p_a, p_b, irho_a, irho_b, rho_a, rho_b, R_a,
-        )  # fmt: skip
-        if fluid_i:
+            ex, ey, ez = _momentum(
+                kernel, visc, tensile, walls, fluid_j, j, r, r2, ir, F, dx, dy, dz, dvx, dvy, dvz, vr, ui, vi, wi,
+                p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i,
+            )  # fmt: skip
             ax += m_j * ex
             ay += m_j * ey
             az += m_j * ez
-        if fluid_j:  # equal and opposite, or j's own side of a wall particle i
-            ace[j, 0] -= sg * m_i * ex
-            ace[j, 1] -= sg * m_i * ey
-            ace[j, 2] -= sg * m_i * ez
+            if fluid_j:  # equal and opposite
+                ace[j, 0] -= m_i * ex
+                ace[j, 1] -= m_i * ey
+                ace[j, 2] -= m_i * ez
+        elif fluid_j:  # i a wall: j sees it from its side
+            R_j = tensile_r(p[j], irho_j) if tensile is not None else 0.0
+            ex, ey, ez = _momentum(
+                kernel, visc, tensile, walls, False, i, r, r2, ir, F, -dx, -dy, -dz, -dvx, -dvy, -dvz, vr, uj, vj, wj,
+                p[j], p_i, irho_j, irho_i, rho_j, rho_i, R_j,
+            )  # fmt: skip
+            ace[j, 0] += m_i * ex
+            ace[j, 1] += m_i * ey
+            ace[j, 2] += m_i * ez
         if npen is not None and fluid_i != fluid_j:  # a fluid particle and a wall particle
             w, sign = (j, 1.0) if fluid_i else (i, -1.0)
             if walls.nopen[w]:  # r and u from the fluid particle's side
@@ -292,18 +300,15 @@ def _pairs_of(
                 d_ij, d_ji = ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_i * irho_i, m_j * irho_j)
                 ddi += d_ij
                 dd[j] += d_ji
-            else:  # fluid a and boundary particle b, as for the momentum
-                d_ab, nb_ab = 0.0, True  # b's part, and whether b stays out of the sum (the cancellation's test)
-                if walls is not None and sums_mdbc_walls(ddt) and walls.ghost[b]:
-                    V_b = (m_j if fluid_i else m_i) * irho_b
-                    d_ab, nb_ab = ddt_pair(ddt, sg * dx, sg * dy, sg * dz, r2, ir, F, rho_a, rho_b, V_b), False
-                if fluid_i:
-                    ddi += d_ab
-                    near_i = near_i or nb_ab
-                else:
-                    dd[j] += d_ab
-                    if nb_ab:
-                        near[j] = True
+            elif fluid_i:
+                d_ij, nb_ij = _ddt(ddt, walls, j, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
+                ddi += d_ij
+                near_i = near_i or nb_ij
+            else:
+                d_ji, nb_ji = _ddt(ddt, walls, i, -dx, -dy, -dz, r2, ir, F, rho_j, rho_i, m_i * irho_i)
+                dd[j] += d_ji
+                if nb_ji:
+                    near[j] = True
     ace[i, 0] += ax
     ace[i, 1] += ay
     ace[i, 2] += az
@@ -329,30 +334,12 @@ def _pairs_of(
             stopped[i] = True
 
 
-@sjit
-def _task(
-    first, end, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
-    ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, s2, eta2, periodic,
-):  # fmt: skip
-    """One task of a pass of pair_loop: the pairs of the particles in rows first .. end - 1. A
-    function of its own, called once per task, because numba types and compiles the body of a
-    parallel loop twice: inlined there, the pair loop compiled in 10.5 s, with this in 8.8 s."""
-    nb = np.empty(cells.most, np.int64)  # the task's neighbour buffers
-    r2s = np.empty(cells.most)
-    for row in range(first, end):
-        for i in range(cells.start[cells.rows[row, 0]], cells.start[cells.rows[row, 1]]):
-            _pairs_of(
-                i, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
-                ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
-            )  # fmt: skip
-
-
 @pjit
 def pair_loop(
     pos, vel, rho, irho, p, mass, kind, cells, nfluid, tasks, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
 ):
     """The loop of `interact` over plain arrays (irho = 1/rho [m^3/kg]) and the members of Terms
-    and Rates; a pass runs in at most `tasks` parallel tasks (passes.deal_rows). Until the last loop drho holds the
+    and Rates; a pass runs in at most `tasks` parallel tasks. Until the last loop drho holds the
     continuity sum without its factor rho_a, and npen the corrections' sums (their counts in
     `walls_seen`)."""
     n_active = cells.start[cells.start.size - 2]
@@ -382,12 +369,16 @@ def pair_loop(
             stopped[a] = False
     for k in range(cells.passes.size - 1):
         lo, hi = cells.passes[k], cells.passes[k + 1]
-        bounds = deal_rows(cells.rows, lo, hi, cells.start, nfluid, min(hi - lo, tasks))
-        for t in prange(bounds.size - 1):
-            _task(
-                bounds[t], bounds[t + 1], pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls,
-                shift, ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, s2, eta2, periodic,
-            )  # fmt: skip
+        ntask = min(hi - lo, tasks)
+        for t in prange(ntask):
+            nb = np.empty(cells.most, np.int64)
+            r2s = np.empty(cells.most)
+            for row in range(lo + t, hi, ntask):
+                for i in range(cells.start[cells.rows[row, 0]], cells.start[cells.rows[row, 1]]):
+                    _pairs_of(
+                        i, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
+                        ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
+                    )  # fmt: skip
     for b in prange(n_active):
         dd_b, near_b = 0.0, False
         if ddt is not None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sphcore.core.neighbours import adjacent, make_grid
-from sphcore.core.passes import deal_rows, row_passes
+from sphcore.core.passes import row_passes
 
 
 def reach(grid, first, end):
@@ -55,27 +55,3 @@ def test_the_rows_of_a_pass_write_to_disjoint_cells(hi, periodic, div, npasses):
             assert not (r & seen), f"pass {k}: row from cell {first} writes where another row of the pass does"
             seen |= r
     assert passes.size - 1 == npasses
-
-
-@pytest.mark.parametrize("ntask", [1, 3, 8, 40])
-def test_a_pass_is_cut_into_runs_of_consecutive_rows_of_about_equal_work(ntask):
-    """deal_rows: the runs of a pass cover its rows in order, once each, and no run holds more
-    than an equal share of the work (fluid particles twice, boundary ones once) plus one row's:
-    the balance of the pair loop's threads. Rows of uneven load: a column of fluid over part
-    of a tank, rows 0 .. 5 empty."""
-    rng = np.random.default_rng(3)
-    nrows, nx = 30, 7
-    rows = np.stack([np.arange(nrows) * nx, np.arange(nrows) * nx + nx], axis=1)
-    counts = rng.integers(0, 40, nrows * nx)
-    counts[: 6 * nx] = 0
-    start = np.concatenate([[0], np.cumsum(counts)])
-    kind_fluid = rng.random(start[-1]) < 0.7
-    nfluid = np.concatenate([[0], np.cumsum(kind_fluid)])
-    lo, hi = 4, 27
-    bounds = deal_rows(rows, lo, hi, start, nfluid, ntask)
-    assert bounds[0] == lo and bounds[-1] == hi and bounds.size == ntask + 1 and (np.diff(bounds) >= 0).all()
-    a, b = start[rows[:, 0]], start[rows[:, 1]]
-    work = (b - a) + (nfluid[b] - nfluid[a])
-    runs = [work[bounds[t] : bounds[t + 1]].sum() for t in range(ntask)]
-    assert sum(runs) == work[lo:hi].sum()
-    assert max(runs) <= work[lo:hi].sum() / ntask + work[lo:hi].max()
