@@ -38,7 +38,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f, kernel_w
-from sphcore.core.neighbours import image_offset, image_shift, point_cell, wrap_point
+from sphcore.core.neighbours import BLOCK, image_offset, image_shift, point_cell, wrap_point
 from sphcore.physics.eos import pressure_of
 
 DET_MIN = 1e-3
@@ -235,21 +235,25 @@ def mdbc_update(
     n_active = start[start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
-    for b in prange(n_active):
+    for block in prange((n_active + BLOCK - 1) // BLOCK):
+        # scratch allocated once per block: four allocations per wall particle made the update 1.5-3x slower
         a = np.empty((4, 4))
         rhs = np.empty(4)
-        on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs)
-        if not on:
-            continue
-        c = point_cell(grid, gx, gy, gz)
-        S, ugx, ugy, ugz = 0.0, 0.0, 0.0, 0.0
-        for k in range(nrng[c]):
-            sx, sy, sz = image_shift(cells, c, k)
-            for j in range(rng[c, k, 0], rng[c, k, 1]):
-                dS, dux, duy, duz = ghost_sum(kernel, md.dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs)
-                S += dS
-                ugx += dux
-                ugy += duy
-                ugz += duz
-        gs = (S, ugx, ugy, ugz)
-        _ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, rhs, np.empty((4, 8)), np.empty(4), rho, p, tvel, off)
+        m = np.empty((4, 8))
+        x = np.empty(4)
+        for b in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+            on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs)
+            if not on:
+                continue
+            c = point_cell(grid, gx, gy, gz)
+            S, ugx, ugy, ugz = 0.0, 0.0, 0.0, 0.0
+            for k in range(nrng[c]):
+                sx, sy, sz = image_shift(cells, c, k)
+                for j in range(rng[c, k, 0], rng[c, k, 1]):
+                    dS, dux, duy, duz = ghost_sum(kernel, md.dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs)
+                    S += dS
+                    ugx += dux
+                    ugy += duy
+                    ugz += duz
+            gs = (S, ugx, ugy, ugz)
+            _ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)
