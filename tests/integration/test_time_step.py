@@ -151,11 +151,10 @@ def test_the_pair_loop_gives_the_same_bits_however_a_pass_is_dealt_out(tmp_path)
     s, st = run.stepper, run.state
     s.sync()
     walls = s.walls.term(st)
+    terms, n = run.model.pair_terms(walls, None), len(st.rho)
     out = []
     for tasks in (1, 3, 8):
-        n = len(st.rho)
         rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan), None)
-        terms = run.model.pair_terms(walls, None)
         pair_loop(st.pos, st.vel, st.rho, 1.0 / st.rho, st.p, st.mass, st.kind, s.cells, s.nfluid, tasks, *terms, *rates)
         out.append(rates)
     assert np.abs(out[0].ace).max() > 0.0 and np.abs(out[0].drho).max() > 0.0
