@@ -1,7 +1,7 @@
 """Cost of mDBC walls against DBC on the same case: the 2D dam break (1 x 2 column, 4 x 3 tank,
 dp = 0.02, walls of ceil(2h/dp) layers, CaseDambreakVal2D physics), each boundary set-up in a
 fresh process with a shared, warm numba cache. Prints particle-steps/s, wall time per step and
-its ratio to DBC (median of --repeat runs), and the share of the ghost-node update.
+its ratio to DBC (median of --repeat runs, interleaved), and the share of the ghost-node update.
 
     python bench/mdbc.py [--tmax 0.5] [--repeat 3] [--threads 1]
 """
@@ -71,14 +71,19 @@ def main():
             child(SETTINGS + sets, a.threads, 0.001, cache)
         print(f"dam break dp = 0.02, {a.tmax} s simulated, {a.threads} thread(s), median of {a.repeat}")
         print(f"{'walls':>20} {'particles':>9} {'steps':>6} {'p-steps/s':>10} {'ms/step':>8} {'vs DBC':>7} {'ghost %':>8}")
+        # the repeats interleaved (every case, then again): a slow spell of a shared machine then
+        # weighs on every case alike, not on the ratios
+        measured = {name: [] for name in CASES}
+        for _ in range(a.repeat):
+            for name, sets in CASES.items():
+                measured[name].append(child(SETTINGS + sets, a.threads, a.tmax, cache))
         base = None
-        for name, sets in CASES.items():
-            runs = [child(SETTINGS + sets, a.threads, a.tmax, cache) for _ in range(a.repeat)]
+        for name, runs in measured.items():
             rate = statistics.median(r["rate"] for r in runs)
             r = runs[0]
             ms = 1e3 * r["particles"] / rate
             base = base or ms
-            share = 100 * r["timers"].get("mdbc", 0.0) / sum(r["timers"].values())
+            share = statistics.median(100 * q["timers"].get("mdbc", 0.0) / sum(q["timers"].values()) for q in runs)
             print(f"{name:>20} {r['particles']:>9} {r['steps']:>6} {rate:>10.3g} {ms:>8.3f} {ms / base:>6.2f}x {share:>7.1f}%")
 
 

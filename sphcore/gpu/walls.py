@@ -14,7 +14,7 @@ from numba import cuda, float64
 
 from sphcore.core.neighbours import Grid, cell_coords, cell_range
 from sphcore.gpu.arrays import optional
-from sphcore.walls.ghosts import Mdbc, ghost_density, ghost_node, ghost_sum
+from sphcore.walls.ghosts import NO_GHOST_SUMS, Mdbc, ghost_density, ghost_node, ghost_sum
 
 
 def wall_constants(md: Mdbc) -> Mdbc:
@@ -40,28 +40,23 @@ def ghost_kernel(kernel, eos, md, dim, moving):
         if b >= n_active:
             return
         grid = Grid(lo, cs, n, period, div)
-        a = cuda.local.array((4, 4), float64)
-        rhs = cuda.local.array(4, float64)
-        on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs)
+        on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost)
         if not on:
             return
         cx, cy, cz = cell_coords(grid, gx, gy, gz)
-        S, ugx, ugy, ugz = 0.0, 0.0, 0.0, 0.0
+        s = NO_GHOST_SUMS
         for q in range(nq):
             first, end, ix, iy, iz, ok = cell_range(q, cx, cy, cz, start, n, div, period)
             if not ok or nfluid[end] == nfluid[first]:
                 continue
             sx, sy, sz = ix * period[0], iy * period[1], iz * period[2]
             for j in range(first, end):
-                dS, dux, duy, duz = ghost_sum(kernel, md.dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs)
-                S += dS
-                ugx += dux
-                ugy += duy
-                ugz += duz
+                s = ghost_sum(s, kernel, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2)
+        a = cuda.local.array((4, 4), float64)
+        rhs = cuda.local.array(4, float64)
         m = cuda.local.array((4, 8), float64)
         x = cuda.local.array(4, float64)
-        gs = (S, ugx, ugy, ugz)
-        ghost_density(b, md, eos, dim, mode, acc_of(wall_acc), vel, gs, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)
+        ghost_density(b, md, eos, dim, mode, acc_of(wall_acc), vel, s, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)
         irho[b] = 1.0 / rho[b]
 
     return ghosts

@@ -118,7 +118,7 @@ class GpuStepper(Stepper):
         self.download()
         super()._sort()
         if self.walls is not None:
-            self.walls.update(self.state, self.cells)
+            self.walls.update(self.state, self.cells, self.nfluid)
         super()._read_pairs()
 
     def _zones_on_host(self):

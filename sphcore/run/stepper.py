@@ -120,7 +120,7 @@ class Stepper:
         next interaction sees them: what a measurement of the current state needs."""
         self._sort()
         if self.walls is not None:
-            self.walls.update(self.state, self.cells)
+            self.walls.update(self.state, self.cells, self.nfluid)
         self._read_pairs()
 
     def download(self):
@@ -157,7 +157,7 @@ class Stepper:
             t0 = self._tick("open_boundaries", t0)
         walls = None
         if self.walls is not None:
-            self.walls.update(st, self.cells, first)
+            self.walls.update(st, self.cells, self.nfluid, first)
             t0 = self._tick("mdbc", t0)
             walls = self.walls.term(st)
         if first and self.shift_work is not None:

@@ -21,6 +21,12 @@ Slip modes (English et al. 2022; DualSPHysics 5.4's mDBC2):
 A ghost node that falls across a periodic edge is wrapped into the box; its neighbours are then
 found with their periodic images, as for a particle there.
 
+The scan over a ghost node's neighbours adds plain sums (GhostSums, with r = x_g - x_j and
+grad W = F r): A's entries are A_00 = sum V W, A_0u = -sum V W r_u / dp, A_u0 = dp sum V F r_u,
+A_uw = -sum V F r_u r_w (symmetric), c = (sum m W, dp sum m F r) and S = -(the trace of the
+V F r r^T sums). Summed as scalars they stay in registers; adding each neighbour into the
+matrix in memory made the update about 15% slower.
+
 The condition number is that of the dp-scaled matrix above, so the limit 50 means the same at any
 dp and in any unit. DualSPHysics builds A in metres and scales its condition number by dp^2
 (kappa = dp^2 ||A|| ||A^-1||). Its rows mix units (1, m, 1/m), so the row-sum norms are
@@ -47,6 +53,17 @@ KSUM_MIN = 0.1
 
 # dp [m], c0 [m/s], rho0 [kg/m^3], g (3,) imposed body acceleration, gravity + body force [m/s^2]
 Mdbc = namedtuple("Mdbc", ["dp", "c0", "rho0", "g"])
+
+# A ghost node's sums over its fluid neighbours j (module docstring), V = m_j / rho_j:
+# vw = sum V W [1], vw_r = sum V W r [m], vf_r = sum V F r [1/m], vf_rr = sum V F r r^T [1]
+# (xx, xy, xz, yy, yz, zz), mw = sum m W [kg/m^3], mf_r = sum m F r [kg/m^4],
+# vw_u = sum V W u_j [m/s] (the Shepard velocity's numerator)
+GhostSums = namedtuple(
+    "GhostSums",
+    ["vw", "vw_rx", "vw_ry", "vw_rz", "vf_rx", "vf_ry", "vf_rz", "vf_xx", "vf_xy", "vf_xz", "vf_yy", "vf_yz", "vf_zz",
+     "mw", "mf_rx", "mf_ry", "mf_rz", "vw_ux", "vw_uy", "vw_uz"],
+)  # fmt: skip
+NO_GHOST_SUMS = GhostSums(*([0.0] * len(GhostSums._fields)))
 
 
 @shared
@@ -75,18 +92,23 @@ def solve_small(a, b, n, m, x):
                 piv = r
         if m[piv, c] == 0.0:
             return 0.0, math.inf
+        # columns c .. n - 1 and 4 .. 4 + n - 1: the others are zero in every row from here on
         if piv != c:
             for k in range(8):
                 m[c, k], m[piv, k] = m[piv, k], m[c, k]
             det = -det
         pv = m[c, c]
         det *= pv
-        for k in range(8):
+        for k in range(c, n):
+            m[c, k] /= pv
+        for k in range(4, 4 + n):
             m[c, k] /= pv
         for r in range(n):
             if r != c and m[r, c] != 0.0:
                 f = m[r, c]
-                for k in range(8):
+                for k in range(c, n):
+                    m[r, k] -= f * m[c, k]
+                for k in range(4, 4 + n):
                     m[r, k] -= f * m[c, k]
     norm_inv = 0.0
     for r in range(n):
@@ -101,7 +123,9 @@ def solve_small(a, b, n, m, x):
 @shared
 def add_moments(a, V, W, F, rx, ry, rz, dp, dim):
     """Add neighbour j's terms to the matrix A of the module docstring: V = V_j, W = W(x_g - x_j),
-    F = dp (grad W)/(x_g - x_j), r = x_g - x_j [m]. Returns (dp grad W, y_j) as 3-tuples."""
+    F = dp (grad W)/(x_g - x_j), r = x_g - x_j [m]. Returns (dp grad W, y_j) as 3-tuples. The
+    per-neighbour form, for the open boundaries' extrapolation (openbc/buffers.py), which sums
+    its fields' right-hand sides beside it; the ghost nodes add GhostSums instead."""
     gw = (F * rx, F * ry, F * rz)
     y = (-rx / dp, -ry / dp, -rz / dp)
     a[0, 0] += V * W
@@ -114,11 +138,10 @@ def add_moments(a, V, W, F, rx, ry, rz, dp, dim):
 
 
 @shared(inline=True)
-def ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs):
+def ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost):
     """Start the update of sorted particle b: a wall particle's slip velocity and `off` flag reset
-    (its own velocity, not dry), ghost[b] set, a (4, 4) and rhs (4,) zeroed. Returns (whether b
-    takes its density from a ghost node now, and the ghost node x_g [m], wrapped into the box,
-    the unit normal n and 2d [m])."""
+    (its own velocity, not dry), ghost[b] set. Returns (whether b takes its density from a ghost
+    node now, and the ghost node x_g [m], wrapped into the box, the unit normal n and 2d [m])."""
     if kind[b] == FLUID:
         return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     mb = mode[b]
@@ -127,10 +150,6 @@ def ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, o
     ghost[b] = mb != 0 and ndist[b] > 0.0
     if not ghost[b] or (mb == 1 and not with_mode1):
         return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    for r in range(4):
-        rhs[r] = 0.0
-        for c in range(4):
-            a[r, c] = 0.0
     nx, ny, nz = normal[b, 0], normal[b, 1], normal[b, 2]
     d2 = 2.0 * ndist[b]
     gx, gy, gz = wrap_point(grid, pos[b, 0] + d2 * nx, pos[b, 1] + d2 * ny, pos[b, 2] + d2 * nz)
@@ -138,37 +157,59 @@ def ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, o
 
 
 @shared(inline=True)
-def ghost_sum(kernel, dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs):
-    """Fluid neighbour j (its image shifted by s [m]) of the ghost node x_g, into the system a x =
-    rhs of the module docstring. Returns its share of (S, V W u_g) as (dS, dux, duy, duz), all 0
-    when j is a wall particle or out of reach (s2 = (2h)^2 [m^2])."""
+def ghost_sum(s, kernel, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2):
+    """The GhostSums s of the ghost node x_g with neighbour j (its image shifted by (sx, sy, sz)
+    [m]) added: s itself when j is a wall particle or out of reach (s2 = (2h)^2 [m^2])."""
     if kind[j] != FLUID:
-        return 0.0, 0.0, 0.0, 0.0
+        return s
     rx, ry, rz, r2 = image_offset(gx, gy, gz, pos, j, sx, sy, sz)
     if r2 >= s2:
-        return 0.0, 0.0, 0.0, 0.0
+        return s
     r = math.sqrt(r2)
-    V = mass[j] / rho[j]
+    m = mass[j]
     W = kernel_w(kernel, r)
-    Fk = kernel_f(kernel, r)  # grad W = Fk (x_g - x_j)
-    gw, y = add_moments(a, V, W, Fk * dp, rx, ry, rz, dp, dim)
-    rhs[0] += mass[j] * W
-    for u in range(dim):
-        rhs[1 + u] += mass[j] * gw[u]
-    return -(V * Fk * r2), V * W * vel[j, 0], V * W * vel[j, 1], V * W * vel[j, 2]
+    F = kernel_f(kernel, r)  # grad W = F (x_g - x_j)
+    V = m / rho[j]
+    vw = V * W
+    vf = V * F
+    mf = m * F
+    return GhostSums(
+        s.vw + vw, s.vw_rx + vw * rx, s.vw_ry + vw * ry, s.vw_rz + vw * rz,
+        s.vf_rx + vf * rx, s.vf_ry + vf * ry, s.vf_rz + vf * rz,
+        s.vf_xx + vf * rx * rx, s.vf_xy + vf * rx * ry, s.vf_xz + vf * rx * rz,
+        s.vf_yy + vf * ry * ry, s.vf_yz + vf * ry * rz, s.vf_zz + vf * rz * rz,
+        s.mw + m * W, s.mf_rx + mf * rx, s.mf_ry + mf * ry, s.mf_rz + mf * rz,
+        s.vw_ux + vw * vel[j, 0], s.vw_uy + vw * vel[j, 1], s.vw_uz + vw * vel[j, 2],
+    )  # fmt: skip
+
+
+@shared(inline=True)
+def ghost_system(s, dp, a, rhs):
+    """The dp-scaled system a x = rhs of the module docstring from a ghost node's sums s (a (4, 4)
+    and rhs (4,) filled whole; in 2D the z entries are zero)."""
+    idp = 1.0 / dp
+    a[0, 0], a[0, 1], a[0, 2], a[0, 3] = s.vw, -s.vw_rx * idp, -s.vw_ry * idp, -s.vw_rz * idp
+    a[1, 0], a[1, 1], a[1, 2], a[1, 3] = s.vf_rx * dp, -s.vf_xx, -s.vf_xy, -s.vf_xz
+    a[2, 0], a[2, 1], a[2, 2], a[2, 3] = s.vf_ry * dp, -s.vf_xy, -s.vf_yy, -s.vf_yz
+    a[3, 0], a[3, 1], a[3, 2], a[3, 3] = s.vf_rz * dp, -s.vf_xz, -s.vf_yz, -s.vf_zz
+    rhs[0], rhs[1], rhs[2], rhs[3] = s.mw, s.mf_rx * dp, s.mf_ry * dp, s.mf_rz * dp
 
 
 @shared
-def ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off):
-    """Finish the update of wall particle b from its ghost node's sums gs = (S, V W u_g summed)
-    and system a x = rhs (module docstring; m (4, 8) and x (4,) scratch): rho [kg/m^3], p [Pa],
-    and for modes 2/3/11 the slip velocity tvel [m/s] and the dry flag `off`. wall_acc: (N, 3)
-    [m/s^2] or None (fixed walls)."""
+def ghost_density(b, md, eos, dim, mode, wall_acc, vel, s, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off):
+    """Finish the update of wall particle b from its ghost node's GhostSums s (module docstring;
+    a (4, 4), rhs (4,), m (4, 8) and x (4,) scratch): rho [kg/m^3], p [Pa], and for modes 2/3/11
+    the slip velocity tvel [m/s] and the dry flag `off`. wall_acc: (N, 3) [m/s^2] or None (fixed
+    walls)."""
     mb = mode[b]
-    S = gs[0]
-    ksum = a[0, 0]
-    shepard = rhs[0] / ksum if ksum > 0.0 else md.rho0
-    det, cond = solve_small(a, rhs, dim + 1, m, x)
+    S = -(s.vf_xx + s.vf_yy + s.vf_zz)
+    ksum = s.vw
+    if ksum > 0.0:
+        shepard = s.mw / ksum
+        ghost_system(s, md.dp, a, rhs)
+        det, cond = solve_small(a, rhs, dim + 1, m, x)
+    else:  # no fluid within reach: A = 0, singular
+        shepard, det, cond = md.rho0, 0.0, math.inf
     if mb == 1:
         if abs(det) >= DET_MIN:
             # x_b - x_g = -2 d n, and x[1:] = dp grad rho_g
@@ -200,7 +241,7 @@ def ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, r
         ux, uy, uz = vel[b, 0], vel[b, 1], vel[b, 2]
     else:
         iks = 1.0 / ksum
-        ux, uy, uz = gs[1] * iks, gs[2] * iks, gs[3] * iks
+        ux, uy, uz = s.vw_ux * iks, s.vw_uy * iks, s.vw_uz * iks
         if mb == 2:
             ux = 2.0 * vel[b, 0] - ux
             uy = 2.0 * vel[b, 1] - uy
@@ -223,37 +264,37 @@ _ghost_density = jit(inline="always")(ghost_density)
 
 @pjit
 def mdbc_update(
-    pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, grid, kernel, eos, md, dim, with_mode1, tvel, off, ghost
+    pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, nfluid, grid, kernel, eos, md, dim, with_mode1, tvel, off, ghost
 ):
     """Set rho [kg/m^3] and p [Pa] (Tait) of every sorted active wall particle with an mDBC mode
     and a normal, and
     for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
     takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
-    symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics)."""
+    symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics); nfluid:
+    (N + 1,) fluid among the first k sorted particles (physics.forces.count_fluid)."""
     start, rng, nrng = cells.start, cells.rng, cells.nrng
     n_active = start[start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
-    for block in prange((n_active + BLOCK - 1) // BLOCK):
-        # scratch allocated once per block: four allocations per wall particle made the update 1.5-3x slower
-        a = np.empty((4, 4))
-        rhs = np.empty(4)
-        m = np.empty((4, 8))
-        x = np.empty(4)
+    blocks = (n_active + BLOCK - 1) // BLOCK
+    # the solver's scratch, one set per block, allocated once per call (four allocations per
+    # wall particle made the update 1.5-3x slower)
+    a_of, rhs_of = np.empty((blocks, 4, 4)), np.empty((blocks, 4))
+    m_of, x_of = np.empty((blocks, 4, 8)), np.empty((blocks, 4))
+    for block in prange(blocks):
+        a, rhs, m, x = a_of[block], rhs_of[block], m_of[block], x_of[block]
         for b in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
-            on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost, a, rhs)
+            on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost)
             if not on:
                 continue
             c = point_cell(grid, gx, gy, gz)
-            S, ugx, ugy, ugz = 0.0, 0.0, 0.0, 0.0
+            s = NO_GHOST_SUMS
             for k in range(nrng[c]):
+                first, end = rng[c, k, 0], rng[c, k, 1]
+                if nfluid[end] == nfluid[first]:
+                    continue  # no fluid in the range
                 sx, sy, sz = image_shift(cells, c, k)
-                for j in range(rng[c, k, 0], rng[c, k, 1]):
-                    dS, dux, duy, duz = ghost_sum(kernel, md.dp, dim, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2, a, rhs)
-                    S += dS
-                    ugx += dux
-                    ugy += duy
-                    ugz += duz
-            gs = (S, ugx, ugy, ugz)
-            _ghost_density(b, md, eos, dim, mode, wall_acc, vel, gs, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)
+                for j in range(first, end):
+                    s = ghost_sum(s, kernel, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2)
+            _ghost_density(b, md, eos, dim, mode, wall_acc, vel, s, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)

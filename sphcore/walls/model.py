@@ -42,9 +42,10 @@ class MdbcWalls:
         self.tvel, self.off, self.ghost = np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool)
         self.npen = np.full((n, 3), np.nan) if a["nopen"].any() else None
 
-    def update(self, state, cells, with_mode1=True):
+    def update(self, state, cells, nfluid, with_mode1=True):
         """Wall densities, pressures and slip velocities of the sorted state from the ghost nodes
-        (mode 1 only when with_mode1: the symplectic corrector keeps its integrated density)."""
+        (mode 1 only when with_mode1: the symplectic corrector keeps its integrated density);
+        nfluid: (N + 1,) fluid among the first k sorted particles (physics.forces.count_fluid)."""
         m, a = self.model, state.aux
         mdbc_update(
             state.pos,
@@ -58,6 +59,7 @@ class MdbcWalls:
             a["normal_dist"],
             a.get("wall_acc"),
             cells,
+            nfluid,
             m.grid,
             m.kernel,
             m.eos,

@@ -441,6 +441,7 @@ def periodic_ghost_wall(shift):
         ndist,
         None,
         cells,
+        np.concatenate([[0], np.cumsum(kind == FLUID)]),
         grid,
         make_kernel("wendland", h, 2),
         eos,
