@@ -31,7 +31,7 @@ Grid = namedtuple("Grid", ["lo", "cs", "n", "period", "div"])
 # grid's image shift per axis [m] (0: not periodic), for `offset`; rows, passes: the rows of
 # cells in the passes of the symmetric pair loop (core/passes.py row_passes).
 Cells = namedtuple("Cells", ["start", "cell", "rng", "image", "nrng", "most", "period", "rows", "passes"])
-BLOCK = 64  # sorted particles per task of a parallel loop with scratch of its own (a gather's buffers, a ghost node's system)
+BLOCK = 64  # sorted particles per task of a parallel loop with scratch of its own (a gather's buffers); ghost nodes deal them out
 
 
 def make_grid(lo, hi, support, periodic=(False, False, False), div=(1, 1, 1)):

@@ -264,37 +264,39 @@ _ghost_density = jit(inline="always")(ghost_density)
 
 @pjit
 def mdbc_update(
-    pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, nfluid, grid, kernel, eos, md, dim, with_mode1, tvel, off, ghost
-):
+    pos, vel, rho, p, mass, kind, mode, normal, ndist, wall_acc, cells, nfluid, grid, kernel, eos, md, dim, with_mode1, tasks,
+    tvel, off, ghost,
+):  # fmt: skip
     """Set rho [kg/m^3] and p [Pa] (Tait) of every sorted active wall particle with an mDBC mode
     and a normal, and
     for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
     takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
     symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics); nfluid:
-    (N + 1,) fluid among the first k sorted particles (physics.forces.count_fluid)."""
+    (N + 1,) fluid among the first k sorted particles (physics.forces.count_fluid); tasks: how
+    many parts the blocks of particles are dealt to (the threads)."""
     start, rng, nrng = cells.start, cells.rng, cells.nrng
     n_active = start[start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
     blocks = (n_active + BLOCK - 1) // BLOCK
-    # the solver's scratch, one set per block, allocated once per call (four allocations per
-    # wall particle made the update 1.5-3x slower)
-    a_of, rhs_of = np.empty((blocks, 4, 4)), np.empty((blocks, 4))
-    m_of, x_of = np.empty((blocks, 4, 8)), np.empty((blocks, 4))
-    for block in prange(blocks):
-        a, rhs, m, x = a_of[block], rhs_of[block], m_of[block], x_of[block]
-        for b in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
-            on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost)
-            if not on:
-                continue
-            c = point_cell(grid, gx, gy, gz)
-            s = NO_GHOST_SUMS
-            for k in range(nrng[c]):
-                first, end = rng[c, k, 0], rng[c, k, 1]
-                if nfluid[end] == nfluid[first]:
-                    continue  # no fluid in the range
-                sx, sy, sz = image_shift(cells, c, k)
-                for j in range(first, end):
-                    s = ghost_sum(s, kernel, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2)
-            _ghost_density(b, md, eos, dim, mode, wall_acc, vel, s, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)
+    for task in prange(tasks):
+        # blocks dealt out in turn (numba's schedule hands each thread one run of tasks: the walls
+        # lie in a few runs of rows); the solver's scratch once per task (four allocations per
+        # wall particle made the update 1.5-3x slower)
+        a, rhs, m, x = np.empty((4, 4)), np.empty(4), np.empty((4, 8)), np.empty(4)
+        for block in range(task, blocks, tasks):
+            for b in range(block * BLOCK, min(n_active, (block + 1) * BLOCK)):
+                on, gx, gy, gz, nx, ny, nz, d2 = ghost_node(b, grid, pos, vel, kind, mode, normal, ndist, with_mode1, tvel, off, ghost)
+                if not on:
+                    continue
+                c = point_cell(grid, gx, gy, gz)
+                s = NO_GHOST_SUMS
+                for k in range(nrng[c]):
+                    first, end = rng[c, k, 0], rng[c, k, 1]
+                    if nfluid[end] == nfluid[first]:
+                        continue  # no fluid in the range
+                    sx, sy, sz = image_shift(cells, c, k)
+                    for j in range(first, end):
+                        s = ghost_sum(s, kernel, pos, vel, rho, mass, kind, j, gx, gy, gz, sx, sy, sz, s2)
+                _ghost_density(b, md, eos, dim, mode, wall_acc, vel, s, nx, ny, nz, d2, a, rhs, m, x, rho, p, tvel, off)

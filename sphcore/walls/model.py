@@ -10,6 +10,7 @@ asks for no-penetration), normal (N, 3) and normal_dist (N,) [m] (zero away from
 from collections import namedtuple
 
 import numpy as np
+from numba import get_num_threads
 
 from sphcore.config.scene import SceneError
 from sphcore.walls.conditions import boundary_arrays, uses_mdbc
@@ -66,6 +67,7 @@ class MdbcWalls:
             self.constants,
             m.dim,
             with_mode1,
+            get_num_threads(),  # an argument: read in the loop, it would keep numba from caching it
             self.tvel,
             self.off,
             self.ghost,

@@ -448,6 +448,7 @@ def periodic_ghost_wall(shift):
         Mdbc(dp, 20.0, 1000.0, np.array([0.0, -9.81, 0.0])),
         2,
         True,
+        2,
         tvel,
         off,
         ghost,
