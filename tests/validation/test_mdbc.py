@@ -403,6 +403,7 @@ def periodic_ghost_wall(shift):
     from sphcore.core.kernels import make_kernel
     from sphcore.core.neighbours import make_grid, sort_by_cell
     from sphcore.physics.eos import make_tait, pressure
+    from sphcore.physics.forces import count_fluid
     from sphcore.walls.ghosts import Mdbc, mdbc_update
 
     dp, L = 0.05, 1.0
@@ -429,6 +430,8 @@ def periodic_ghost_wall(shift):
     p = pressure(eos, rho, np.empty(n))
     mode = np.where(kind != FLUID, 1, 0).astype(np.int32)
     tvel, off, ghost = np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool)
+    nfluid = np.zeros(n + 1, np.int64)
+    count_fluid(kind, nfluid)
     mdbc_update(
         pos,
         np.zeros((n, 3)),
@@ -441,7 +444,7 @@ def periodic_ghost_wall(shift):
         ndist,
         None,
         cells,
-        np.concatenate([[0], np.cumsum(kind == FLUID)]),
+        nfluid,
         grid,
         make_kernel("wendland", h, 2),
         eos,
