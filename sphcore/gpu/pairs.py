@@ -20,7 +20,7 @@ from numba import cuda
 from sphcore.core.codes import FLUID
 from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import cell_range, image_offset
-from sphcore.physics.density_diffusion import ddt_pair, sums_mdbc_walls
+from sphcore.physics.density_diffusion import ddt_pair
 from sphcore.physics.eos import pressure_of
 from sphcore.physics.forces import momentum_pair, slip_velocity, store_rates, tensile_r
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
@@ -56,7 +56,7 @@ def pair_kernel(kernel, visc, ddt, tensile, walls=None, shift=None, ale=False):
     mdbc = walls is not None
     with_npen = mdbc and walls.nopen
     dp = walls.dp if mdbc else 0.0
-    ddt_walls = ddt is not None and mdbc and sums_mdbc_walls(ddt)
+    ddt_walls = ddt is not None and mdbc and ddt.sums_walls
     with_shift = shift is not None or ale
     if ale:
         term_of = _ale_term

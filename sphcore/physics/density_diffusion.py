@@ -13,16 +13,21 @@ DBC wall but sums mDBC walls like fluid, with their ghost-interpolated density.
 
 from collections import namedtuple
 
-from sphcore.core.jit import by_term, shared, type_flag
+from sphcore.core.jit import shared
 
-# c = delta 2h c0 [m^2/s]
-MolteniColagrossi = namedtuple("MolteniColagrossi", ["c"])
-# c = delta 2h c0 [m^2/s]; kgx, kgy, kgz = -(rho0/B) g [1/m], so that x = kg . r_ab; rho0
-# [kg/m^3]; inv_gamma; b1 .. b5 = rho0 C(1/gamma, n) [kg/m^3], the binomial series of
-# rho0 [(1 + x)^(1/gamma) - 1] (hydrostatic_rho)
-_FOURTAKAS = ["c", "kgx", "kgy", "kgz", "rho0", "inv_gamma", "b1", "b2", "b3", "b4", "b5"]
-Fourtakas = namedtuple("Fourtakas", _FOURTAKAS)
-FourtakasFull = namedtuple("FourtakasFull", _FOURTAKAS)
+# The three models as one term, so that they share one compiled pair loop: Molteni's is
+# Fourtakas' with rho^H = 0, and the flags are tested at run time (`hydrostatic` once per fluid
+# pair, the same way for every pair of a run; the others at boundary neighbours only).
+# c = delta 2h c0 [m^2/s]; hydrostatic: rho^H enters (fourtakas, fourtakas_full); kgx, kgy, kgz
+# = -(rho0/B) g [1/m], so that x = kg . r_ab; rho0 [kg/m^3]; inv_gamma; b1 .. b5 = rho0
+# C(1/gamma, n) [kg/m^3], the binomial series of rho0 [(1 + x)^(1/gamma) - 1]
+# (hydrostatic_rho); cancels: a boundary neighbour switches the particle's whole DDT off
+# (molteni, fourtakas); sums_walls: mDBC wall neighbours enter the sum like fluid ones, with
+# their ghost-interpolated density (molteni)
+DensityDiffusion = namedtuple(
+    "DensityDiffusion",
+    ["c", "hydrostatic", "kgx", "kgy", "kgz", "rho0", "inv_gamma", "b1", "b2", "b3", "b4", "b5", "cancels", "sums_walls"],
+)
 
 MODELS = ("none", "molteni", "fourtakas", "fourtakas_full")
 
@@ -33,18 +38,22 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
     model = spec["model"]
     if model == "none" or float(spec["delta"]) == 0.0:
         return None
+    if model not in MODELS:
+        raise ValueError(f"unknown density diffusion model {model!r}")
     c = float(spec["delta"]) * 2.0 * h * c0
-    if model == "molteni":
-        return MolteniColagrossi(c)
     g = [float(v) for v in gravity] + [0.0] * (3 - len(gravity))
     k = eos.rho0 / eos.B
     a = 1.0 / eos.gamma
-    args = (c, -k * g[0], -k * g[1], -k * g[2], eos.rho0, a, *(eos.rho0 * b for b in binomial_series(a)))
-    if model == "fourtakas":
-        return Fourtakas(*args)
-    if model == "fourtakas_full":
-        return FourtakasFull(*args)
-    raise ValueError(f"unknown density diffusion model {model!r}")
+    return DensityDiffusion(
+        c, model != "molteni", -k * g[0], -k * g[1], -k * g[2], eos.rho0, a, *(eos.rho0 * b for b in binomial_series(a)),
+        cancels=model != "fourtakas_full", sums_walls=model == "molteni",
+    )  # fmt: skip
+
+
+def ddt_name(ddt) -> str:
+    """The model of a DDT term as the outputs name it: MolteniColagrossi, Fourtakas or
+    FourtakasFull."""
+    return "MolteniColagrossi" if ddt.sums_walls else "Fourtakas" if ddt.cancels else "FourtakasFull"
 
 
 def binomial_series(a, terms=5):
@@ -78,46 +87,18 @@ def hydrostatic_rho_pair(ddt, x):
 
 
 @shared(inline=True)
-def molteni_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
-    """ddt_pairs of Molteni & Colagrossi."""
-    k = ddt.c * (rho_a - rho_b) * F * r2 * ir
-    return k * V_b, -k * V_a
-
-
-@shared(inline=True)
-def fourtakas_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
-    """ddt_pairs of Fourtakas et al. (both variants: they differ at boundaries only)."""
-    rho_ab, rho_ba = hydrostatic_rho_pair(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
+def ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
+    """A fluid pair's two contributions [kg/m^3/s], (b's to D_a, a's to D_b), r_ab = (dx, dy,
+    dz), ir = 1/(r^2 + eta^2): ddt_pair on each side, the common factors computed once (the
+    symmetric pair loop)."""
+    rho_ab, rho_ba = 0.0, 0.0
+    if ddt.hydrostatic:  # (Molteni's costs 6% more with the series evaluated at x = 0)
+        rho_ab, rho_ba = hydrostatic_rho_pair(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
     k = -ddt.c * F * r2 * ir
     return k * ((rho_b - rho_a) - rho_ab) * V_b, k * ((rho_a - rho_b) - rho_ba) * V_a
 
 
-def molteni(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """ddt_pair of Molteni & Colagrossi: b's side of molteni_pairs."""
-    return molteni_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, 0.0, V_b)[0]
-
-
-def fourtakas(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """ddt_pair of Fourtakas et al.: b's side of fourtakas_pairs."""
-    return fourtakas_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, 0.0, V_b)[0]
-
-
-@by_term({MolteniColagrossi: molteni_pairs, Fourtakas: fourtakas_pairs, FourtakasFull: fourtakas_pairs})
-def ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
-    """A fluid pair's two contributions [kg/m^3/s], (b's to D_a, a's to D_b), r_ab = (dx, dy,
-    dz): ddt_pair on each side, the common factors computed once (the symmetric pair loop)."""
-
-
-@by_term({MolteniColagrossi: molteni, Fourtakas: fourtakas, FourtakasFull: fourtakas})
+@shared(inline=True)
 def ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
-    """Contribution of fluid neighbour b to D_a [kg/m^3/s], ir = 1/(r^2 + eta^2)."""
-
-
-@type_flag(lambda cls: cls is not FourtakasFull)
-def cancels_near_boundary(ddt):
-    """True when a boundary neighbour switches the particle's whole DDT off ."""
-
-
-@type_flag(lambda cls: cls is MolteniColagrossi)
-def sums_mdbc_walls(ddt):
-    """True when mDBC wall neighbours enter the sum like fluid ones ."""
+    """Contribution of neighbour b to D_a [kg/m^3/s]: b's side of ddt_pairs."""
+    return ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, 0.0, V_b)[0]

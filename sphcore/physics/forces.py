@@ -48,7 +48,7 @@ from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f, kernel_w
 from sphcore.core.neighbours import any_in_reach, is_periodic, offset, within
-from sphcore.physics.density_diffusion import cancels_near_boundary, ddt_pair, ddt_pairs, sums_mdbc_walls
+from sphcore.physics.density_diffusion import ddt_pair, ddt_pairs
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, shift_pair, store_shift_sums
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
@@ -111,7 +111,7 @@ def store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, 
     ace[i, 1] = ay
     ace[i, 2] = az
     if ddt is not None:
-        if near_bound and cancels_near_boundary(ddt):
+        if near_bound and ddt.cancels:
             dd = 0.0
         drho[i] = rho_i * dr + dd
     else:
@@ -174,7 +174,7 @@ def _momentum(
 def _ddt(ddt, walls, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     """Boundary neighbour b's part of fluid particle a's DDT [kg/m^3/s] and whether b does not
     enter the sum (the cancellation's test)."""
-    if walls is not None and sums_mdbc_walls(ddt) and walls.ghost[b]:
+    if walls is not None and ddt.sums_walls and walls.ghost[b]:
         return ddt_pair(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b), False
     return 0.0, True
 

@@ -16,7 +16,7 @@ from sphcore.core.kernels import evaluate, make_kernel
 from sphcore.core.neighbours import Grid, make_grid
 from sphcore.core.state import State
 from sphcore.openbc.pool import add_zones
-from sphcore.physics.density_diffusion import make_ddt
+from sphcore.physics.density_diffusion import ddt_name, make_ddt
 from sphcore.physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from sphcore.physics.flows import FLOWS
 from sphcore.physics.forces import Tensile, Terms
@@ -67,7 +67,7 @@ class Model:
         return {
             "kernel": type(self.kernel).__name__,
             "viscosity": type(self.visc).__name__ if self.visc else "none",
-            "density_diffusion": type(self.ddt).__name__ if self.ddt else "none",
+            "density_diffusion": ddt_name(self.ddt) if self.ddt else "none",
             "tensile_correction": "on" if self.tensile else "off",
             "mdbc": "on" if self.mdbc else "off",
             "moving_boundaries": "on" if self.moving else "off",

@@ -5,7 +5,6 @@ import subprocess
 import sys
 
 from sphcore.config.scene import load_scene
-from sphcore.physics.density_diffusion import Fourtakas, MolteniColagrossi
 from sphcore.physics.viscosity import Artificial, Laminar
 from sphcore.run.loop import Run
 
@@ -19,11 +18,11 @@ def model_of(*overrides):
 
 def test_terms_follow_the_scene():
     r = model_of()
-    assert isinstance(r.model.visc, Artificial) and isinstance(r.model.ddt, Fourtakas) and r.model.tensile is None
+    assert isinstance(r.model.visc, Artificial) and r.model.term_names()["density_diffusion"] == "Fourtakas" and r.model.tensile is None
     r = model_of("physics.viscosity.model=none", "physics.density_diffusion.model=none")
     assert r.model.visc is None and r.model.ddt is None
     r = model_of("physics.viscosity.model=laminar", "physics.density_diffusion.model=molteni")
-    assert isinstance(r.model.visc, Laminar) and isinstance(r.model.ddt, MolteniColagrossi)
+    assert isinstance(r.model.visc, Laminar) and r.model.term_names()["density_diffusion"] == "MolteniColagrossi"
     r = model_of("sph.kernel=cubic", "sph.tensile_correction=true")
     assert r.model.tensile is not None
     # a coefficient that makes a term vanish prunes it like `none`
@@ -59,6 +58,19 @@ def test_second_process_does_not_recompile(tmp_path):
         outs.append(r.stdout.split())
     # the second process loads the specialised pair loop from numba's cache
     assert outs[1][-3:] == ["1", "misses", "0"], outs
+
+
+def test_the_density_diffusion_models_share_one_pair_loop(tmp_path):
+    from sphcore.physics import forces
+
+    seen = []
+    for model in ("fourtakas", "molteni", "fourtakas_full"):
+        r = model_of("time.tmax=0.002", "time.output_interval=0.001", f"physics.density_diffusion.model={model}")
+        r.out = tmp_path / model
+        r.run()
+        seen.append(len(forces.pair_loop.signatures))
+    # the first run adds its combination (or finds it there); the other models add none
+    assert seen[1:] == [seen[0], seen[0]], seen
 
 
 def test_no_ghost_loop_and_no_motion_unless_asked(tmp_path, monkeypatch):
