@@ -10,6 +10,7 @@ warning.
         figures("dam_break").check("front_rms_dp0.04", err, tol=0.005, what="front error, dp 0.04", gate="< 0.10")
 """
 
+import fcntl
 import json
 import math
 import warnings
@@ -28,7 +29,7 @@ class CaseFigures:
         if not self.path.parent.is_dir():
             raise FileNotFoundError(f"{self.path.parent} is missing: every validation case has its page there")
         self.update, self.changed = update, changed
-        self.data = changed.get(self.path) or (json.loads(self.path.read_text(encoding="utf-8")) if self.path.is_file() else {})
+        self.data = changed.get(self.path) or (_read(self.path) if self.path.is_file() else {})
 
     def check(self, name: str, value: float, tol: float, what: str, unit: str = "", gate: str = "", test: str = ""):
         """Compare `value` with the recorded figure `name` (|value - recorded| <= tol, absolute,
@@ -40,9 +41,8 @@ class CaseFigures:
         if self.update or name not in self.data:
             if not self.update:  # a figure never recorded (a slow test's first run) is recorded, not failed
                 warnings.warn(f"{self.path}: recorded a new figure {name!r} = {value:.6g}; render the page", stacklevel=2)
-            self.data[name] = entry
+            self.data = _record(self.path, name, entry)  # at once: a long slow run that is stopped keeps what it measured
             self.changed[self.path] = self.data
-            _write(self.path, self.data)  # at once: a long slow run that is stopped keeps what it measured
             return
         recorded = self.data[name]["value"]
         assert math.isfinite(value) and abs(value - recorded) <= tol, (
@@ -62,8 +62,27 @@ def pytest_addoption(parser):
     parser.addoption("--update-figures", action="store_true", help="record the validation figures the tests measure")
 
 
-def _write(path, data):
-    path.write_text(json.dumps(dict(sorted(data.items())), indent=1) + "\n", encoding="utf-8")
+def _read(path) -> dict:
+    """The figures of the file `path`, read under a shared lock (a worker may be writing it)."""
+    with open(path, encoding="utf-8") as fh:
+        fcntl.flock(fh, fcntl.LOCK_SH)
+        return json.loads(fh.read())
+
+
+def _record(path, name, entry) -> dict:
+    """Add figure `name` to the file `path` and return what the file holds then: read, changed and
+    written under an exclusive lock, since the suite's workers (pytest -n) record into the same
+    files."""
+    path.touch()
+    with open(path, "r+", encoding="utf-8") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)  # released when the file closes
+        text = fh.read()
+        data = json.loads(text) if text.strip() else {}
+        data[name] = entry
+        fh.seek(0)
+        fh.truncate()
+        fh.write(json.dumps(dict(sorted(data.items())), indent=1) + "\n")
+    return data
 
 
 @pytest.fixture(scope="session")

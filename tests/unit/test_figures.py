@@ -29,3 +29,11 @@ def test_a_figure_not_recorded_yet_is_recorded_with_a_warning(case, tmp_path):
     with pytest.warns(UserWarning, match="recorded a new figure"):
         case().check("gap", 1.0, tol=5e-3, unit="dp", what="gap", test="t::b")
     assert json.loads((tmp_path / "tank" / "figures.json").read_text())["gap"]["unit"] == "dp"
+
+
+def test_two_workers_recording_into_one_file_keep_both_figures(case, tmp_path):
+    # two workers of `pytest -n --update-figures` read the case's file before either writes
+    first, second = case(update=True), case(update=True)
+    first.check("front", 1.0, tol=1e-3, what="front", test="t::c")
+    second.check("gap", 2.0, tol=1e-3, what="gap", test="t::d")
+    assert set(json.loads((tmp_path / "tank" / "figures.json").read_text())) == {"front", "gap"}
