@@ -87,13 +87,20 @@ def hydrostatic_rho_pair(ddt, x):
 
 
 @shared(inline=True)
+def hydrostatic_part(ddt, dx, dy, dz):
+    """(rho^H_ab, rho^H_ba) [kg/m^3] of a pair r_ab = (dx, dy, dz) [m]; zero without the
+    hydrostatic part (Molteni: the series evaluated at x = 0 made its pair loop 6% slower)."""
+    if not ddt.hydrostatic:
+        return 0.0, 0.0
+    return hydrostatic_rho_pair(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
+
+
+@shared(inline=True)
 def ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_a, V_b):
     """A fluid pair's two contributions [kg/m^3/s], (b's to D_a, a's to D_b), r_ab = (dx, dy,
     dz), ir = 1/(r^2 + eta^2): ddt_pair on each side, the common factors computed once (the
     symmetric pair loop)."""
-    rho_ab, rho_ba = 0.0, 0.0
-    if ddt.hydrostatic:  # (Molteni's costs 6% more with the series evaluated at x = 0)
-        rho_ab, rho_ba = hydrostatic_rho_pair(ddt, ddt.kgx * dx + ddt.kgy * dy + ddt.kgz * dz)
+    rho_ab, rho_ba = hydrostatic_part(ddt, dx, dy, dz)
     k = -ddt.c * F * r2 * ir
     return k * ((rho_b - rho_a) - rho_ab) * V_b, k * ((rho_a - rho_b) - rho_ba) * V_a
 
