@@ -44,9 +44,10 @@ def make_ddt(spec: dict, h: float, c0: float, eos, gravity):
     g = [float(v) for v in gravity] + [0.0] * (3 - len(gravity))
     k = eos.rho0 / eos.B
     a = 1.0 / eos.gamma
+    b1, b2, b3, b4, b5 = (eos.rho0 * b for b in binomial_series(a))
     return DensityDiffusion(
-        c, model != "molteni", -k * g[0], -k * g[1], -k * g[2], eos.rho0, a, *(eos.rho0 * b for b in binomial_series(a)),
-        cancels=model != "fourtakas_full", sums_walls=model == "molteni",
+        c=c, hydrostatic=model != "molteni", kgx=-k * g[0], kgy=-k * g[1], kgz=-k * g[2], rho0=eos.rho0, inv_gamma=a,
+        b1=b1, b2=b2, b3=b3, b4=b4, b5=b5, cancels=model != "fourtakas_full", sums_walls=model == "molteni",
     )  # fmt: skip
 
 
