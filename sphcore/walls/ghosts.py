@@ -204,6 +204,12 @@ def ghost_density(b, md, eos, dim, mode, wall_acc, vel, s, nx, ny, nz, d2, a, rh
     mb = mode[b]
     S = -(s.vf_xx + s.vf_yy + s.vf_zz)
     ksum = s.vw
+    if mb != 1 and S <= 0.0:  # dry: no fluid in the ghost's support (before the solve it would not use)
+        off[b] = True
+        rho[b] = md.rho0
+        p[b] = 0.0
+        tangential(tvel, b, vel[b, 0], vel[b, 1], vel[b, 2], nx, ny, nz)
+        return
     if ksum > 0.0:
         shepard = s.mw / ksum
         ghost_system(s, md.dp, a, rhs)
@@ -217,12 +223,6 @@ def ghost_density(b, md, eos, dim, mode, wall_acc, vel, s, nx, ny, nz, d2, a, rh
         else:
             rho[b] = shepard
         p[b] = pressure_of(eos, rho[b])
-        return
-    if S <= 0.0:  # dry: no fluid in the ghost's support
-        off[b] = True
-        rho[b] = md.rho0
-        p[b] = 0.0
-        tangential(tvel, b, vel[b, 0], vel[b, 1], vel[b, 2], nx, ny, nz)
         return
     if ksum < KSUM_MIN:
         rho_g = max(md.rho0, shepard)
@@ -268,8 +268,7 @@ def mdbc_update(
     tvel, off, ghost,
 ):  # fmt: skip
     """Set rho [kg/m^3] and p [Pa] (Tait) of every sorted active wall particle with an mDBC mode
-    and a normal, and
-    for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
+    and a normal, and for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
     takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
     symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics); nfluid:
