@@ -26,7 +26,7 @@ Grid = namedtuple("Grid", ["lo", "cs", "n", "period", "div"])
 # start[c]..start[c+1]: sorted particles of cell c (c = ncell is the inactive bin);
 # cell[i]: cell of sorted particle i; rng[c, k] = (first, end) of neighbour range k of cell c
 # (int32), image[c, k]: the periods (-1, 0, 1 per axis, int8) that bring those particles to their
-# image next to cell c (image_shift); nrng[c]: ranges used;
+# image next to cell c (image_shift); nrng[c]: ranges used (only those with particles);
 # most: the largest number of candidates (particles in all ranges) of any cell; period: the
 # grid's image shift per axis [m] (0: not periodic), for `offset`; rows, passes: the rows of
 # cells in the passes of the symmetric pair loop (core/passes.py row_passes).
@@ -193,6 +193,11 @@ def image_offset(x, y, z, pos, j, sx, sy, sz):
     return dx, dy, dz, dx * dx + dy * dy + dz * dz
 
 
+# the table's handles on the helpers it calls per cell, inlined into its loop
+_adjacent = jit(inline="always")(adjacent)
+_row_range = jit(inline="always")(row_range)
+
+
 @pjit
 def _neighbour_ranges(start, grid):
     nx, ny, nz = grid.n[0], grid.n[1], grid.n[2]
@@ -206,28 +211,30 @@ def _neighbour_ranges(start, grid):
     image = np.empty((nc, kmax, 3), np.int8)
     nrng = np.empty(nc, np.int64)
     ncand = np.empty(nc, np.int64)  # candidates of each cell (the particles in its ranges)
-    for c in prange(nc):
-        cx = c % nx
-        cy = (c // nx) % ny
-        cz = c // (nx * ny)
-        k = 0
-        m = 0
-        for oz in range(-dz, dz + 1):
-            z, iz, ok = adjacent(cz, oz, nz, grid.period[2])
-            if not ok:
-                continue
-            for oy in range(-dy, dy + 1):
-                y, iy, ok = adjacent(cy, oy, ny, grid.period[1])
+    segs = 3 if grid.period[0] != 0.0 else 1  # the row's own cells, and across a periodic x edge
+    for r in prange(ny * nz):  # by rows of cells: no divisions per cell
+        cy = r % ny
+        cz = r // ny
+        for cx in range(nx):
+            c = cx + nx * r
+            k = 0
+            m = 0
+            for oz in range(-dz, dz + 1):
+                z, iz, ok = _adjacent(cz, oz, nz, grid.period[2])
                 if not ok:
                     continue
-                row = nx * (y + ny * z)
-                for seg in range(3):
-                    first, end, ix, ok = row_range(seg, start, row, cx, dv, nx, grid.period[0])
-                    if ok:
-                        k = _put(rng, image, c, k, first, end, ix, iy, iz)
-                        m += end - first
-        nrng[c] = k
-        ncand[c] = m
+                for oy in range(-dy, dy + 1):
+                    y, iy, ok = _adjacent(cy, oy, ny, grid.period[1])
+                    if not ok:
+                        continue
+                    row = nx * (y + ny * z)
+                    for seg in range(segs):
+                        first, end, ix, ok = _row_range(seg, start, row, cx, dv, nx, grid.period[0])
+                        if ok and end > first:  # an empty range is left out: nothing to visit
+                            k = _put(rng, image, c, k, first, end, ix, iy, iz)
+                            m += end - first
+            nrng[c] = k
+            ncand[c] = m
     return rng, image, nrng, ncand
 
 
@@ -342,48 +349,6 @@ def wrap_point(grid, x, y, z):
     if grid.period[2] != 0.0:
         z = grid.lo[2] + (z - grid.lo[2]) % grid.period[2]
     return x, y, z
-
-
-@pjit
-def nearest(points, pos, cells, grid, rmax):
-    """Distance [m] from each point (M, 3) to the nearest sorted active particle, capped at rmax
-    (which must not exceed the grid's cell side), and that particle's sorted index (-1: none)."""
-    out = np.empty(points.shape[0])
-    idx = np.full(points.shape[0], -1, np.int64)
-    for a in prange(points.shape[0]):
-        c = point_cell(grid, points[a, 0], points[a, 1], points[a, 2])
-        best = rmax * rmax
-        for k in range(cells.nrng[c]):
-            sx, sy, sz = image_shift(cells, c, k)
-            for j in range(cells.rng[c, k, 0], cells.rng[c, k, 1]):
-                dx = points[a, 0] - pos[j, 0] - sx
-                dy = points[a, 1] - pos[j, 1] - sy
-                dz = points[a, 2] - pos[j, 2] - sz
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 < best:
-                    best = r2
-                    idx[a] = j
-        out[a] = np.sqrt(best)
-    return out, idx
-
-
-def nearest_to(points, others, reach, index=False):
-    """Distance [m] from each point (M, 3) to the nearest of `others` (n, 3), capped at `reach`
-    (and, with index=True, which of `others` it is, -1 for none in reach).
-
-    The grid spans the bounding box of `others` grown by `reach` on the axes where they spread
-    (a point outside it has none in reach); an axis on which they all sit at one coordinate,
-    such as z in 2D, keeps a single cell, so 2D queries cost a 2D grid."""
-    if len(others) == 0 or len(points) == 0:
-        d, k = np.full(len(points), np.inf), np.full(len(points), -1)
-        return (d, k) if index else d
-    lo, hi = others.min(0), others.max(0)
-    pad = np.where(hi > lo, reach, 0.0)
-    grid = make_grid(lo - pad, hi + pad, reach)
-    order, cells = sort_by_cell(others, np.ones(len(others), bool), grid)
-    d, k = nearest(np.ascontiguousarray(points), others[order], cells, grid, reach)
-    k = np.where(k >= 0, order[np.maximum(k, 0)], -1)
-    return (d, k) if index else d
 
 
 @pjit

@@ -16,7 +16,7 @@ import numpy as np
 from sphcore.config.errors import SceneError
 from sphcore.config.zones import AXES, Zone, buffer_points
 from sphcore.core.codes import FLUID, FREE
-from sphcore.core.neighbours import nearest_to
+from sphcore.core.nearest import nearest_to
 
 CLEAR_FLUID = 0.7  # fluid closer than this many dp to a buffer particle is removed at set-up
 CLEAR_WALL = 0.5  # a wall particle closer than this many dp to a buffer particle is an error

@@ -16,7 +16,7 @@ import numpy as np
 from sphcore.config.scene import Scene, SceneError
 from sphcore.core.codes import FIXED, FLUID, MOVING
 from sphcore.core.jit import jit
-from sphcore.core.neighbours import nearest_to
+from sphcore.core.nearest import nearest_to
 from sphcore.geometry import mesh, shapes
 
 FILL_CLEARANCE = 0.9  # a fillbox point must be this many dp from any particle drawn before

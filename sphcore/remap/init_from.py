@@ -32,7 +32,7 @@ import numpy as np
 from sphcore.analysis import plots
 from sphcore.config.scene import Scene, SceneError
 from sphcore.core.codes import FLUID
-from sphcore.core.neighbours import nearest_to
+from sphcore.core.nearest import nearest_to
 from sphcore.core.state import State
 from sphcore.openbc.pool import add_zones
 from sphcore.physics.eos import density

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sphcore.core.codes import FLUID
-from sphcore.core.neighbours import nearest_to
+from sphcore.core.nearest import nearest_to
 from sphcore.geometry import mesh, shapes
 
 CLEAR = 0.52  # [dp] dp/2 beyond a valid interface point, no boundary particle is this near

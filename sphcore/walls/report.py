@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from sphcore.core.codes import FLUID
-from sphcore.core.neighbours import nearest_to
+from sphcore.core.nearest import nearest_to
 from sphcore.io.vtk import write_particles
 from sphcore.walls import conditions
 from sphcore.walls.normals import NormalCheck, check_normals, compute_normals

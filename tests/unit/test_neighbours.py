@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from sphcore.core.neighbours import count_neighbours, image_shift, make_grid, nearest, nearest_to, offset, sort_by_cell, within
+from sphcore.core.nearest import nearest, nearest_to
+from sphcore.core.neighbours import count_neighbours, image_shift, make_grid, offset, sort_by_cell, within
 
 
 def brute_force(pos, support, period):
@@ -57,8 +58,9 @@ def test_counts_match_brute_force(dim, periodic, div):
 )
 def test_a_cells_ranges_hold_the_cells_within_div_along_each_axis_once(periodic, div):
     """The ranges of each cell hold exactly the particles of the cells within div[d] along each
-    axis d (across periodic edges with the shift of their image, none twice), and cells.most is
-    the most of any cell: checked cell by cell against the cell coordinates of every particle."""
+    axis d (across periodic edges with the shift of their image, none twice), none of them empty,
+    and cells.most is the most of any cell: checked cell by cell against the cell coordinates of
+    every particle."""
     rng = np.random.default_rng(5)
     n = 900
     hi = np.array([1.0, 0.7, 0.5])
@@ -87,6 +89,8 @@ def test_a_cells_ranges_hold_the_cells_within_div_along_each_axis_once(periodic,
         assert sorted(got) == want and len(got) == len(set(got)) and len(got) <= cells.most
     counts = [sum(e - f for f, e in cells.rng[c, : cells.nrng[c]]) for c in range(nx * ny * nz)]
     assert cells.most == max(counts)  # what each gather's buffers are sized by: no less, no more
+    # no empty range is kept (a loop over a cell's ranges visits only ranges with particles)
+    assert all((cells.rng[c, : cells.nrng[c], 1] > cells.rng[c, : cells.nrng[c], 0]).all() for c in range(nx * ny * nz))
 
 
 def test_within_gives_each_neighbour_with_its_image_offset():

@@ -438,7 +438,7 @@ def moving_remap(shared_runs, tmp_path, name, target=(), t0=None):
 
 @pytest.mark.parametrize("name", MOVING)
 def test_moving_walls_are_remapped_where_they_stand(shared_runs, tmp_path, name):
-    from sphcore.core.neighbours import nearest_to
+    from sphcore.core.nearest import nearest_to
     from sphcore.walls.motion import walls_at
 
     source, sc, ic = moving_remap(shared_runs, tmp_path, name)
