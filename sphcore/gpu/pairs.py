@@ -22,9 +22,10 @@ from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import cell_range, image_offset
 from sphcore.physics.density_diffusion import ddt_pair
 from sphcore.physics.eos import pressure_of
-from sphcore.physics.forces import momentum_pair, slip_velocity, store_rates, tensile_r
+from sphcore.physics.forces import momentum_pair, slip_velocity, store_rates
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, Ale, add_shift_pair, own_shift, store_shift_sums
+from sphcore.physics.tensile import tensile_r
 from sphcore.physics.viscosity import ETA2, acts_along_velocity
 
 # The mDBC walls as the pair kernel is built for them (None: DBC walls): dp [m], and whether

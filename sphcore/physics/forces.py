@@ -46,15 +46,14 @@ from numba import get_num_threads, prange
 
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
-from sphcore.core.kernels import kernel_f, kernel_w
+from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import any_in_reach, is_periodic, offset, within
 from sphcore.physics.density_diffusion import ddt_pair, ddt_pairs
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, shift_pair, store_shift_sums
+from sphcore.physics.tensile import tensile_pair, tensile_r
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
-# Monaghan (2000) tensile correction (cubic spline only): inv_wdp = 1 / W(h / 1.5)
-Tensile = namedtuple("Tensile", ["inv_wdp"])
 # The pair terms of a run, each None when off: kernel (core/kernels.py), visc (viscosity.py), ddt
 # (density_diffusion.py), tensile (above), walls (walls/model.py), shift (shifting.py: the
 # Fickian sums or the ALE terms). A new term adds a member
@@ -66,22 +65,6 @@ Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift
 # ace and drho per unit 1/dt
 Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
 TASKS = 4  # tasks per thread in a pass of the pair loop: its rows dealt out in turn, for balance
-
-
-@shared
-def tensile_r(p, irho):
-    """Monaghan's R of a particle at pressure p [Pa] and 1/rho [m^3/kg]: 0.01 p/rho^2 under
-    compression, -0.2 p/rho^2 under tension."""
-    return (0.01 if p > 0.0 else -0.2) * p * irho * irho
-
-
-@shared
-def tensile_pair(tensile, kernel, r, R_i, R_j):
-    """The tensile correction of a pair at distance r [m], (R_i + R_j) (W(r) / W(dp'))^4, added
-    to (p_i + p_j)/(rho_i rho_j)."""
-    fab = kernel_w(kernel, r) * tensile.inv_wdp
-    fab2 = fab * fab
-    return (R_i + R_j) * fab2 * fab2
 
 
 @shared
@@ -179,161 +162,6 @@ def _ddt(ddt, walls, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
     return 0.0, True
 
 
-@jit(inline="always")
-def _pairs_of(
-    i, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
-    ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
-):  # fmt: skip
-    """The pairs of sorted particle i with its neighbours j > i, added to both: ace, drho (the
-    continuity sum), vdt, dd (the DDT sum), near (a boundary neighbour outside the DDT's sum),
-    npen and walls_seen (the no-penetration sums), shift_sums and stopped (the shift's sums);
-    nb and r2s: the task's neighbour buffers."""
-    fluid_i = kind[i] == FLUID
-    xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
-    c = cells.cell[i]
-    if fluid_i or any_in_reach(cells, c, nfluid):
-        m = within(xi, yi, zi, -1, pos, cells, c, s2, nb, r2s, i + 1)
-    else:
-        m = 0  # a boundary particle sees fluid only: none in reach
-    ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
-    rho_i = rho[i]
-    irho_i = irho[i]
-    p_i = p[i]
-    m_i = mass[i]
-    if walls is not None and not fluid_i and walls.off[i]:
-        m_i = 0.0  # a dry mDBC wall particle exerts nothing
-    ax = 0.0
-    ay = 0.0
-    az = 0.0
-    dr = 0.0
-    ddi = 0.0
-    vmax = 0.0
-    near_i = False
-    R_i = tensile_r(p_i, irho_i) if tensile is not None else 0.0
-    # every variable set in the parallel loop set unconditionally: numba would take one set
-    # under `if term is not None` for a reduction across the passes
-    npen_sums = NO_SUMS
-    shift_acc = NO_SHIFT_SUMS
-    dui, dvi, dwi = 0.0, 0.0, 0.0
-    if shift is not None:
-        dui, dvi, dwi = own_shift(shift, i)
-    for q in range(m):
-        j = nb[q]
-        fluid_j = kind[j] == FLUID
-        if not (fluid_i or fluid_j):
-            continue  # no boundary-boundary interaction
-        dx, dy, dz = offset(periodic, cells, xi, yi, zi, pos, j)
-        r2 = r2s[q]
-        r = np.sqrt(r2)
-        F = kernel_f(kernel, r)
-        uj, vj, wj = vel[j, 0], vel[j, 1], vel[j, 2]
-        dvx, dvy, dvz = ui - uj, vi - vj, wi - wj
-        vr = dvx * dx + dvy * dy + dvz * dz
-        m_j = mass[j]
-        if walls is not None and not fluid_j and walls.off[j]:
-            m_j = 0.0
-        rho_j = rho[j]
-        irho_j = irho[j]
-        ir = 1.0 / (r2 + eta2)
-        vrF = vr * F  # v_ji . r_ji = v_ij . r_ij: continuity adds on both sides
-        dr += m_j * irho_j * vrF
-        drho[j] += m_i * irho_i * vrF
-        vv = abs(vr) * ir
-        vmax = max(vmax, vv)
-        vdt[j] = max(vdt[j], vv)
-        if fluid_i:
-            ex, ey, ez = _momentum(
-                kernel, visc, tensile, walls, fluid_j, j, r, r2, ir, F, dx, dy, dz, dvx, dvy, dvz, vr, ui, vi, wi,
-                p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i,
-            )  # fmt: skip
-            ax += m_j * ex
-            ay += m_j * ey
-            az += m_j * ez
-            if fluid_j:  # equal and opposite
-                ace[j, 0] -= m_i * ex
-                ace[j, 1] -= m_i * ey
-                ace[j, 2] -= m_i * ez
-        elif fluid_j:  # i a wall: j sees it from its side
-            R_j = tensile_r(p[j], irho_j) if tensile is not None else 0.0
-            ex, ey, ez = _momentum(
-                kernel, visc, tensile, walls, False, i, r, r2, ir, F, -dx, -dy, -dz, -dvx, -dvy, -dvz, vr, uj, vj, wj,
-                p[j], p_i, irho_j, irho_i, rho_j, rho_i, R_j,
-            )  # fmt: skip
-            ace[j, 0] += m_i * ex
-            ace[j, 1] += m_i * ey
-            ace[j, 2] += m_i * ez
-        if npen is not None and fluid_i != fluid_j:  # a fluid particle and a wall particle
-            w, sign = (j, 1.0) if fluid_i else (i, -1.0)
-            if walls.nopen[w]:  # r and u from the fluid particle's side
-                sx, sy, sz, ux, uy, uz = sign * dx, sign * dy, sign * dz, sign * dvx, sign * dvy, sign * dvz
-                qx, qy, qz, kx, ky, kz = no_penetration(NO_SUMS, walls.normal, walls.ndist, walls.dp, w, sx, sy, sz, r2, ux, uy, uz)
-                if fluid_i:
-                    n0, n1, n2, n3, n4, n5 = npen_sums
-                    npen_sums = (n0 + qx, n1 + qy, n2 + qz, n3 + kx, n4 + ky, n5 + kz)
-                else:
-                    npen[j, 0] += qx
-                    npen[j, 1] += qy
-                    npen[j, 2] += qz
-                    walls_seen[j, 0] += kx
-                    walls_seen[j, 1] += ky
-                    walls_seen[j, 2] += kz
-        if shift is not None:
-            if fluid_i:
-                vF = m_j * irho_j * F
-                shift_acc = add_shift_pair(
-                    shift_acc, shift, j, fluid_j, kind[j], vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj, rho_j
-                )
-            if fluid_j:
-                duj, dvj, dwj = own_shift(shift, j)
-                vF = m_i * irho_i * F
-                g0, g1, g2, g3, stop_j = shift_pair(
-                    shift, i, fluid_i, kind[i], vF, -dx, -dy, -dz, r2, duj, dvj, dwj, uj, vj, wj, rho_j, ui, vi, wi, rho_i
-                )
-                shift_sums[j, 0] += g0
-                shift_sums[j, 1] += g1
-                shift_sums[j, 2] += g2
-                shift_sums[j, 3] += g3
-                if stop_j:
-                    stopped[j] = True
-        if ddt is not None:
-            if fluid_i and fluid_j:
-                d_ij, d_ji = ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_i * irho_i, m_j * irho_j)
-                ddi += d_ij
-                dd[j] += d_ji
-            elif fluid_i:
-                d_ij, nb_ij = _ddt(ddt, walls, j, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
-                ddi += d_ij
-                near_i = near_i or nb_ij
-            else:
-                d_ji, nb_ji = _ddt(ddt, walls, i, -dx, -dy, -dz, r2, ir, F, rho_j, rho_i, m_i * irho_i)
-                dd[j] += d_ji
-                if nb_ji:
-                    near[j] = True
-    ace[i, 0] += ax
-    ace[i, 1] += ay
-    ace[i, 2] += az
-    drho[i] += dr
-    vdt[i] = max(vdt[i], vmax)
-    if ddt is not None:
-        dd[i] += ddi
-        if near_i:
-            near[i] = True
-    if npen is not None:
-        npen[i, 0] += npen_sums[0]
-        npen[i, 1] += npen_sums[1]
-        npen[i, 2] += npen_sums[2]
-        walls_seen[i, 0] += npen_sums[3]
-        walls_seen[i, 1] += npen_sums[4]
-        walls_seen[i, 2] += npen_sums[5]
-    if shift is not None:
-        shift_sums[i, 0] += shift_acc[0]
-        shift_sums[i, 1] += shift_acc[1]
-        shift_sums[i, 2] += shift_acc[2]
-        shift_sums[i, 3] += shift_acc[3]
-        if shift_acc[4]:
-            stopped[i] = True
-
-
 @pjit
 def pair_loop(
     pos, vel, rho, irho, p, mass, kind, cells, nfluid, tasks, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
@@ -374,11 +202,180 @@ def pair_loop(
             nb = np.empty(cells.most, np.int64)
             r2s = np.empty(cells.most)
             for row in range(lo + t, hi, ntask):
+                # the pairs of sorted particle i with its neighbours j > i, added to both: ace,
+                # drho (the continuity sum), vdt, dd (the DDT sum), near (a boundary neighbour
+                # outside the DDT's sum), npen and walls_seen (the no-penetration sums),
+                # shift_sums and stopped (the shift's sums). Written out here, not inlined from
+                # a function of its own: numba copies an inlined function's IR block by block,
+                # each copy with the function's whole scope, and inlining this body took 2-3 s
+                # of the loop's compile (bench/README.md)
                 for i in range(cells.start[cells.rows[row, 0]], cells.start[cells.rows[row, 1]]):
-                    _pairs_of(
-                        i, pos, vel, rho, irho, p, mass, kind, cells, nfluid, kernel, visc, ddt, tensile, walls, shift,
-                        ace, drho, vdt, npen, shift_sums, dd, near, walls_seen, stopped, nb, r2s, s2, eta2, periodic,
-                    )  # fmt: skip
+                    fluid_i = kind[i] == FLUID
+                    xi, yi, zi = pos[i, 0], pos[i, 1], pos[i, 2]
+                    c = cells.cell[i]
+                    if fluid_i or any_in_reach(cells, c, nfluid):
+                        m = within(xi, yi, zi, -1, pos, cells, c, s2, nb, r2s, i + 1)
+                    else:
+                        m = 0  # a boundary particle sees fluid only: none in reach
+                    ui, vi, wi = vel[i, 0], vel[i, 1], vel[i, 2]
+                    rho_i = rho[i]
+                    irho_i = irho[i]
+                    p_i = p[i]
+                    m_i = mass[i]
+                    if walls is not None and not fluid_i and walls.off[i]:
+                        m_i = 0.0  # a dry mDBC wall particle exerts nothing
+                    ax = 0.0
+                    ay = 0.0
+                    az = 0.0
+                    dr = 0.0
+                    ddi = 0.0
+                    vmax = 0.0
+                    near_i = False
+                    R_i = tensile_r(p_i, irho_i) if tensile is not None else 0.0
+                    # every variable set in the parallel loop set unconditionally: numba would take one set
+                    # under `if term is not None` for a reduction across the passes
+                    npen_sums = NO_SUMS
+                    shift_acc = NO_SHIFT_SUMS
+                    dui, dvi, dwi = 0.0, 0.0, 0.0
+                    if shift is not None:
+                        dui, dvi, dwi = own_shift(shift, i)
+                    for q in range(m):
+                        j = nb[q]
+                        fluid_j = kind[j] == FLUID
+                        if not (fluid_i or fluid_j):
+                            continue  # no boundary-boundary interaction
+                        dx, dy, dz = offset(periodic, cells, xi, yi, zi, pos, j)
+                        r2 = r2s[q]
+                        r = np.sqrt(r2)
+                        F = kernel_f(kernel, r)
+                        uj, vj, wj = vel[j, 0], vel[j, 1], vel[j, 2]
+                        dvx, dvy, dvz = ui - uj, vi - vj, wi - wj
+                        vr = dvx * dx + dvy * dy + dvz * dz
+                        m_j = mass[j]
+                        if walls is not None and not fluid_j and walls.off[j]:
+                            m_j = 0.0
+                        rho_j = rho[j]
+                        irho_j = irho[j]
+                        ir = 1.0 / (r2 + eta2)
+                        vrF = vr * F  # v_ji . r_ji = v_ij . r_ij: continuity adds on both sides
+                        dr += m_j * irho_j * vrF
+                        drho[j] += m_i * irho_i * vrF
+                        vv = abs(vr) * ir
+                        vmax = max(vmax, vv)
+                        vdt[j] = max(vdt[j], vv)
+                        if fluid_i:
+                            ex, ey, ez = _momentum(
+                                kernel, visc, tensile, walls, fluid_j, j, r, r2, ir, F, dx, dy, dz, dvx, dvy, dvz, vr, ui, vi, wi,
+                                p_i, p[j], irho_i, irho_j, rho_i, rho_j, R_i,
+                            )  # fmt: skip
+                            ax += m_j * ex
+                            ay += m_j * ey
+                            az += m_j * ez
+                            if fluid_j:  # equal and opposite
+                                ace[j, 0] -= m_i * ex
+                                ace[j, 1] -= m_i * ey
+                                ace[j, 2] -= m_i * ez
+                        elif fluid_j:  # i a wall: j sees it from its side
+                            R_j = tensile_r(p[j], irho_j) if tensile is not None else 0.0
+                            ex, ey, ez = _momentum(
+                                kernel, visc, tensile, walls, False, i, r, r2, ir, F, -dx, -dy, -dz, -dvx, -dvy, -dvz, vr, uj, vj, wj,
+                                p[j], p_i, irho_j, irho_i, rho_j, rho_i, R_j,
+                            )  # fmt: skip
+                            ace[j, 0] += m_i * ex
+                            ace[j, 1] += m_i * ey
+                            ace[j, 2] += m_i * ez
+                        if npen is not None and fluid_i != fluid_j:  # a fluid particle and a wall particle
+                            w, sign = (j, 1.0) if fluid_i else (i, -1.0)
+                            if walls.nopen[w]:  # r and u from the fluid particle's side
+                                sx, sy, sz, ux, uy, uz = sign * dx, sign * dy, sign * dz, sign * dvx, sign * dvy, sign * dvz
+                                qx, qy, qz, kx, ky, kz = no_penetration(
+                                    NO_SUMS, walls.normal, walls.ndist, walls.dp, w, sx, sy, sz, r2, ux, uy, uz
+                                )
+                                if fluid_i:
+                                    n0, n1, n2, n3, n4, n5 = npen_sums
+                                    npen_sums = (n0 + qx, n1 + qy, n2 + qz, n3 + kx, n4 + ky, n5 + kz)
+                                else:
+                                    npen[j, 0] += qx
+                                    npen[j, 1] += qy
+                                    npen[j, 2] += qz
+                                    walls_seen[j, 0] += kx
+                                    walls_seen[j, 1] += ky
+                                    walls_seen[j, 2] += kz
+                        if shift is not None:
+                            if fluid_i:
+                                vF = m_j * irho_j * F
+                                shift_acc = add_shift_pair(
+                                    shift_acc,
+                                    shift,
+                                    j,
+                                    fluid_j,
+                                    kind[j],
+                                    vF,
+                                    dx,
+                                    dy,
+                                    dz,
+                                    r2,
+                                    dui,
+                                    dvi,
+                                    dwi,
+                                    ui,
+                                    vi,
+                                    wi,
+                                    rho_i,
+                                    uj,
+                                    vj,
+                                    wj,
+                                    rho_j,
+                                )
+                            if fluid_j:
+                                duj, dvj, dwj = own_shift(shift, j)
+                                vF = m_i * irho_i * F
+                                g0, g1, g2, g3, stop_j = shift_pair(
+                                    shift, i, fluid_i, kind[i], vF, -dx, -dy, -dz, r2, duj, dvj, dwj, uj, vj, wj, rho_j, ui, vi, wi, rho_i
+                                )
+                                shift_sums[j, 0] += g0
+                                shift_sums[j, 1] += g1
+                                shift_sums[j, 2] += g2
+                                shift_sums[j, 3] += g3
+                                if stop_j:
+                                    stopped[j] = True
+                        if ddt is not None:
+                            if fluid_i and fluid_j:
+                                d_ij, d_ji = ddt_pairs(ddt, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_i * irho_i, m_j * irho_j)
+                                ddi += d_ij
+                                dd[j] += d_ji
+                            elif fluid_i:
+                                d_ij, nb_ij = _ddt(ddt, walls, j, dx, dy, dz, r2, ir, F, rho_i, rho_j, m_j * irho_j)
+                                ddi += d_ij
+                                near_i = near_i or nb_ij
+                            else:
+                                d_ji, nb_ji = _ddt(ddt, walls, i, -dx, -dy, -dz, r2, ir, F, rho_j, rho_i, m_i * irho_i)
+                                dd[j] += d_ji
+                                if nb_ji:
+                                    near[j] = True
+                    ace[i, 0] += ax
+                    ace[i, 1] += ay
+                    ace[i, 2] += az
+                    drho[i] += dr
+                    vdt[i] = max(vdt[i], vmax)
+                    if ddt is not None:
+                        dd[i] += ddi
+                        if near_i:
+                            near[i] = True
+                    if npen is not None:
+                        npen[i, 0] += npen_sums[0]
+                        npen[i, 1] += npen_sums[1]
+                        npen[i, 2] += npen_sums[2]
+                        walls_seen[i, 0] += npen_sums[3]
+                        walls_seen[i, 1] += npen_sums[4]
+                        walls_seen[i, 2] += npen_sums[5]
+                    if shift is not None:
+                        shift_sums[i, 0] += shift_acc[0]
+                        shift_sums[i, 1] += shift_acc[1]
+                        shift_sums[i, 2] += shift_acc[2]
+                        shift_sums[i, 3] += shift_acc[3]
+                        if shift_acc[4]:
+                            stopped[i] = True
     for b in prange(n_active):
         dd_b, near_b = 0.0, False
         if ddt is not None:

@@ -19,9 +19,10 @@ from sphcore.openbc.pool import add_zones
 from sphcore.physics.density_diffusion import ddt_name, make_ddt
 from sphcore.physics.eos import Tait, density, hydrostatic_density, make_tait, pressure
 from sphcore.physics.flows import FLOWS
-from sphcore.physics.forces import Tensile, Terms
+from sphcore.physics.forces import Terms
 from sphcore.physics.shift_corrections import CORRECTION
 from sphcore.physics.shifting import make_shifting
+from sphcore.physics.tensile import Tensile
 from sphcore.physics.viscosity import Laminar, make_viscosity
 from sphcore.prepare.particles import build_particles
 from sphcore.walls.conditions import uses_mdbc

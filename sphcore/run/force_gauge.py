@@ -23,7 +23,7 @@ from sphcore.core.codes import FLUID
 from sphcore.core.jit import pjit
 from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import BLOCK, is_periodic, offset, within
-from sphcore.physics.forces import tensile_pair, tensile_r
+from sphcore.physics.tensile import tensile_pair, tensile_r
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 

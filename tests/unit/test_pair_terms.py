@@ -15,7 +15,8 @@ from sphcore.core.kernels import evaluate, make_kernel
 from sphcore.core.neighbours import make_grid, sort_by_cell
 from sphcore.physics.density_diffusion import make_ddt
 from sphcore.physics.eos import make_tait, pressure
-from sphcore.physics.forces import Rates, Tensile, Terms, count_fluid, interact
+from sphcore.physics.forces import Rates, Terms, count_fluid, interact
+from sphcore.physics.tensile import Tensile
 from sphcore.physics.viscosity import make_viscosity
 from sphcore.prepare.model import make_model
 from sphcore.prepare.particles import build_particles
