@@ -446,9 +446,13 @@ def taylor_green_figures(tmp_path, runs, record=None):
         )
         if record is not None:
             what = f"Taylor-Green Re 100, L/dp 50, 2 L/U, shifting {name}"
-            record.check(f"{name}_umax_error", figures[name][0], tol=1e-3, what=f"{what}: largest max|u| error against exp(bt)")
-            record.check(f"{name}_ke_error", figures[name][1], tol=2e-3, what=f"{what}: largest kinetic energy error against exp(2bt)")
-            record.check(f"{name}_spread_dp", near.std(), tol=2e-3, unit="dp", what=f"{what}: spread of the nearest-neighbour distance")
+            # a change in the order of the pair loop's sums moved the shifted vortex's errors by up
+            # to 3.9e-3 and its spread by 1.7e-3 dp (rounding grown over the run: bench/README.md,
+            # accuracy kept); the unshifted vortex, which falls apart, by 9.7e-3 and 3.0e-3 dp
+            tol, tol_dp = (2e-2, 5e-3) if name == "none" else (5e-3, 3e-3)
+            record.check(f"{name}_umax_error", figures[name][0], tol=tol, what=f"{what}: largest max|u| error against exp(bt)")
+            record.check(f"{name}_ke_error", figures[name][1], tol=tol, what=f"{what}: largest kinetic energy error against exp(2bt)")
+            record.check(f"{name}_spread_dp", near.std(), tol=tol_dp, unit="dp", what=f"{what}: spread of the nearest-neighbour distance")
         assert sum(s.excluded.values()) == 0
         assert (st.status[st.kind == FLUID] == 0).sum() == 2500  # every particle, so all the mass, stays in the run
     return figures
@@ -461,7 +465,7 @@ def test_taylor_green_decays_at_the_analytic_rate_with_shifting(tmp_path, figure
     eu, ek, spread_dp, nearest, momentum = figures["advanced"]
     assert eu < 0.02 and ek < 0.04
     # shifting keeps the particles evenly spread (measured: spread 0.051 dp against 0.099 dp,
-    # closest pair 0.80 dp against 0.53 dp); errors measured 1.53% / 1.63% at the scene's A = -0.4
+    # closest pair 0.76 dp against 0.53 dp); errors measured 1.14% / 1.97% at the scene's A = -0.4
     assert spread_dp < 0.6 * figures["none"][2] and nearest > 0.7 > figures["none"][3]
     assert momentum < 1e-10  # no ALE: shifting moves particles, not momentum
     assert figures["none"][0] > 0.2  # without shifting the vortex falls apart (a test that can fail)
