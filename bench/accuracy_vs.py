@@ -71,14 +71,14 @@ def hydrostatic(out):
 
 def poiseuille(out):
     """The fluid's velocity profile u(y) by rows at tau = 0.2 and at the end, against u_max."""
-    umax, L = 1.25e-5, 1e-3
+    L, umax, dp = 1e-3, 1.25e-5, 2.5e-5  # poiseuille_2d.yaml: plates L apart, u_max = F L^2/(8 nu), its dp
     figures = {}
     with xr.open_dataset(out / "state.nc") as st:
         fluid = st.kind.values == 0
         for name, k in (("0.2 s", int(np.argmin(abs(st.time.values - 0.2)))), ("the end", -1)):
             y, u = st.pos.values[k, fluid, 1], st.vel.values[k, fluid, 0]
-            rows = np.round(y / 2.5e-5 - 0.5).astype(int)  # rows of dp
-            profile = np.array([u[rows == r].mean() for r in range(int(L / 2.5e-5))])
+            rows = np.round(y / dp - 0.5).astype(int)
+            profile = np.array([u[rows == r].mean() for r in range(round(L / dp))])
             figures[f"u(y) by rows at {name} [m/s]"] = (profile, umax)
     return figures
 
