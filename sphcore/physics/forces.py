@@ -55,9 +55,9 @@ from sphcore.physics.tensile import tensile_pair, tensile_r
 from sphcore.physics.viscosity import ETA2, acts_along_velocity, viscous_scalars
 
 # The pair terms of a run, each None when off: kernel (core/kernels.py), visc (viscosity.py), ddt
-# (density_diffusion.py), tensile (above), walls (walls/model.py), shift (shifting.py: the
-# Fickian sums or the ALE terms). A new term adds a member
-# here and a parameter of pair_loop, in the same place.
+# (density_diffusion.py), tensile (tensile.py), walls (walls/model.py), shift (shifting.py: the
+# Fickian sums or the ALE terms). A new term adds a member here and a parameter of pair_loop,
+# in the same place.
 Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift"])
 # What the pair loop fills: ace (N, 3) [m/s^2], drho (N,) [kg/m^3/s], vdt (N,) [1/s], npen
 # (N, 3) [m/s] (None without no-penetration) and shift_sums (N, 4) (None unless the shift term
