@@ -18,9 +18,10 @@ ELEVATION_THRESHOLD = {2: 0.4, 3: 0.5}
 
 
 @pjit
-def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_fluid=True):
+def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_fluid):
     """At each point (M, 3): kernel sum sum V_j W, and the unnormalised sums of p and v, over
-    the fluid particles (of_fluid) or the boundary particles.
+    the fluid particles (of_fluid) or the boundary particles. of_fluid has no default: every
+    caller passes a bool, so that each kernel compiles one signature (4-5 s), not two.
 
     Returns (ksum (M,), psum (M,), vsum (M, 3)); divide by ksum for Shepard values."""
     m = points.shape[0]
@@ -73,7 +74,8 @@ def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, 
     pts = np.zeros((m * nz, 3))
     pts[:, : dim - 1] = np.repeat(columns, nz, axis=0)
     pts[:, dim - 1] = np.tile(zs, m)
-    ksum = shepard_sums(pts, state.pos, state.vel, state.p, state.rho, state.mass, state.kind, cells, grid, kernel)[0].reshape(m, nz)
+    ksum = shepard_sums(pts, state.pos, state.vel, state.p, state.rho, state.mass, state.kind, cells, grid, kernel, True)[0]
+    ksum = ksum.reshape(m, nz)
     out = np.full(m, np.nan)
     for a in range(m):
         thr = threshold * min(ksum[a].max(), 1.0) if per_column else threshold

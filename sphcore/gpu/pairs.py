@@ -18,11 +18,12 @@ from collections import namedtuple
 from numba import cuda
 
 from sphcore.core.codes import FLUID
+from sphcore.core.jit import shared
 from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import cell_range, image_offset
 from sphcore.physics.density_diffusion import ddt_pair
 from sphcore.physics.eos import pressure_of
-from sphcore.physics.forces import momentum_pair, slip_velocity, store_rates
+from sphcore.physics.forces import momentum_pair, slip_velocity
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, Ale, add_shift_pair, own_shift, store_shift_sums
 from sphcore.physics.tensile import tensile_r
@@ -31,6 +32,23 @@ from sphcore.physics.viscosity import ETA2, acts_along_velocity
 # The mDBC walls as the pair kernel is built for them (None: DBC walls): dp [m], and whether
 # some wall asks for no-penetration
 WallTerm = namedtuple("WallTerm", ["dp", "nopen"])
+
+
+@shared
+def store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, vdt):
+    """What a particle's gather found, into the rates of particle i: ace = (ax, ay, az), drho =
+    rho_i dr (the continuity sum) + dd (the DDT, cancelled near a boundary where the model says
+    so), vdt = vmax."""
+    ace[i, 0] = ax
+    ace[i, 1] = ay
+    ace[i, 2] = az
+    if ddt is not None:
+        if near_bound and ddt.cancels:
+            dd = 0.0
+        drho[i] = rho_i * dr + dd
+    else:
+        drho[i] = rho_i * dr
+    vdt[i] = vmax
 
 
 @cuda.jit(device=True)

@@ -85,23 +85,6 @@ def momentum_pair(kernel, visc, tensile, r, r2, ir, F, vr, p_i, p_j, irho_i, irh
     return s, s_v
 
 
-@shared
-def store_rates(i, ddt, near_bound, rho_i, ax, ay, az, dr, dd, vmax, ace, drho, vdt):
-    """What a particle's gather found, into the rates of particle i: ace = (ax, ay, az), drho =
-    rho_i dr (the continuity sum) + dd (the DDT, cancelled near a boundary where the model says
-    so), vdt = vmax."""
-    ace[i, 0] = ax
-    ace[i, 1] = ay
-    ace[i, 2] = az
-    if ddt is not None:
-        if near_bound and ddt.cancels:
-            dd = 0.0
-        drho[i] = rho_i * dr + dd
-    else:
-        drho[i] = rho_i * dr
-    vdt[i] = vmax
-
-
 @shared(inline=True)
 def slip_velocity(tvel, j, ui, vi, wi, dx, dy, dz):
     """What the viscous terms of fluid i see of mDBC wall particle j: v_i - tvel_j [m/s] and its
@@ -110,10 +93,6 @@ def slip_velocity(tvel, j, ui, vi, wi, dx, dy, dz):
     dvy = vi - tvel[j, 1]
     dvz = wi - tvel[j, 2]
     return dvx, dvy, dvz, dvx * dx + dvy * dy + dvz * dz
-
-
-# the CPU loop's handle on store_rates, which prunes its None term: inlined (a call cost 2% in 2D)
-_store_rates = jit(inline="always")(store_rates)
 
 
 @jit
@@ -163,11 +142,54 @@ def _ddt(ddt, walls, b, dx, dy, dz, r2, ir, F, rho_a, rho_b, V_b):
 
 
 @pjit
+def start_sums(n, ace, drho, vdt, dd, near, npen, walls_seen, shift_sums, stopped):
+    """Zero the sums of the pair loop for particles 0 .. n-1: ace, drho, vdt and, where they have
+    rows (their terms on), the DDT's dd and near, the no-penetration's npen and walls_seen, the
+    shift's shift_sums and stopped. One signature for every combination of terms."""
+    for a in prange(n):
+        for d in range(3):
+            ace[a, d] = 0.0
+        drho[a] = 0.0
+        vdt[a] = 0.0
+        if dd.size:
+            dd[a] = 0.0
+            near[a] = False
+        if npen.size:
+            for d in range(3):
+                npen[a, d] = 0.0
+                walls_seen[a, d] = 0
+        if shift_sums.size:
+            for d in range(4):
+                shift_sums[a, d] = 0.0
+            stopped[a] = False
+
+
+@pjit
+def finish_rates(n, rho, cancels, drho, dd, near, npen, walls_seen, shift_sums, stopped):
+    """The pair loop's sums into rates for particles 0 .. n-1: drho = rho (the continuity sum) +
+    the DDT sum dd (0 next to a boundary neighbour outside its sum where the model `cancels`);
+    npen from its sums and counts (store_no_penetration), shift_sums with stopped
+    (store_shift_sums). Arrays of terms that are off have no rows."""
+    for b in prange(n):
+        if dd.size:
+            dd_b = dd[b]
+            if near[b] and cancels:
+                dd_b = 0.0
+            drho[b] = rho[b] * drho[b] + dd_b
+        else:
+            drho[b] = rho[b] * drho[b]
+        if npen.size:
+            store_no_penetration(b, npen, (npen[b, 0], npen[b, 1], npen[b, 2], walls_seen[b, 0], walls_seen[b, 1], walls_seen[b, 2]))
+        if shift_sums.size:
+            store_shift_sums(b, shift_sums, (shift_sums[b, 0], shift_sums[b, 1], shift_sums[b, 2], shift_sums[b, 3], stopped[b]))
+
+
+@pjit
 def pair_loop(
     pos, vel, rho, irho, p, mass, kind, cells, nfluid, tasks, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
 ):
     """The loop of `interact` over plain arrays (irho = 1/rho [m^3/kg]) and the members of Terms
-    and Rates; a pass runs in at most `tasks` parallel tasks. Until the last loop drho holds the
+    and Rates; a pass runs in at most `tasks` parallel tasks. Until finish_rates drho holds the
     continuity sum without its factor rho_a, and npen the corrections' sums (their counts in
     `walls_seen`)."""
     n_active = cells.start[cells.start.size - 2]
@@ -179,22 +201,21 @@ def pair_loop(
     near = np.empty(n_active if ddt is not None else 0, np.bool_)  # a boundary neighbour the DDT does not sum
     walls_seen = np.empty((n_active if npen is not None else 0, 3), np.int64)  # no-penetration: walls per axis
     stopped = np.empty(n_active if shift is not None else 0, np.bool_)  # Fickian: a wall stops the shift
-    for a in prange(n_active):  # (its own index: numba's parallel passes take a name reused
-        for d in range(3):  # across loops for a reduction)
-            ace[a, d] = 0.0
-        drho[a] = 0.0
-        vdt[a] = 0.0
-        if ddt is not None:
-            dd[a] = 0.0
-            near[a] = False
-        if npen is not None:
-            for d in range(3):
-                npen[a, d] = 0.0
-                walls_seen[a, d] = 0
-        if shift is not None:
-            for d in range(4):
-                shift_sums[a, d] = 0.0
-            stopped[a] = False
+    # the arrays of the terms that are off have no rows: the loops before and after the passes
+    # are compiled once for every combination of terms (start_sums, finish_rates), not with each
+    # (a parallel loop of its own in here took 12-20% of a new combination's compile)
+    if npen is not None:
+        npen_rows = npen
+    else:
+        npen_rows = np.empty((0, 3))
+    if shift is not None:
+        shift_rows = shift_sums
+    else:
+        shift_rows = np.empty((0, 4))
+    cancels = False
+    if ddt is not None:
+        cancels = ddt.cancels
+    start_sums(n_active, ace, drho, vdt, dd, near, npen_rows, walls_seen, shift_rows, stopped)
     for k in range(cells.passes.size - 1):
         lo, hi = cells.passes[k], cells.passes[k + 1]
         ntask = min(hi - lo, tasks)
@@ -376,12 +397,4 @@ def pair_loop(
                         shift_sums[i, 3] += shift_acc[3]
                         if shift_acc[4]:
                             stopped[i] = True
-    for b in prange(n_active):
-        dd_b, near_b = 0.0, False
-        if ddt is not None:
-            dd_b, near_b = dd[b], near[b]
-        _store_rates(b, ddt, near_b, rho[b], ace[b, 0], ace[b, 1], ace[b, 2], drho[b], dd_b, vdt[b], ace, drho, vdt)
-        if npen is not None:
-            store_no_penetration(b, npen, (npen[b, 0], npen[b, 1], npen[b, 2], walls_seen[b, 0], walls_seen[b, 1], walls_seen[b, 2]))
-        if shift is not None:
-            store_shift_sums(b, shift_sums, (shift_sums[b, 0], shift_sums[b, 1], shift_sums[b, 2], shift_sums[b, 3], stopped[b]))
+    finish_rates(n_active, rho, cancels, drho, dd, near, npen_rows, walls_seen, shift_rows, stopped)

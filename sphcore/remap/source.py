@@ -133,7 +133,7 @@ def shepard(points, src: Source, field=None):
     """Kernel sum, a scalar field (default: pressure [Pa]) and velocity [m/s] at points (M, 3),
     Shepard-normalised (NaN where the kernel sum is zero)."""
     ksum, psum, vsum = shepard_sums(
-        points, src.pos, src.vel, src.p if field is None else field, src.rho, src.mass, src.kind, src.cells, src.grid, src.kernel
+        points, src.pos, src.vel, src.p if field is None else field, src.rho, src.mass, src.kind, src.cells, src.grid, src.kernel, True
     )
     with np.errstate(invalid="ignore", divide="ignore"):
         return ksum, psum / ksum, vsum / ksum[:, None]
