@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from revision import ROOT, checked_out
 
-ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sphcore.analysis.references import martin_moyce_error  # noqa: E402
@@ -107,29 +107,24 @@ def main():
     ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
     args = ap.parse_args()
     worst = 0.0
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, checked_out(args.rev) as old:
         tmp = Path(tmp)
-        old = tmp / "old"
-        subprocess.run(["git", "worktree", "add", "-q", "--detach", str(old), args.rev], cwd=ROOT, check=True)
-        try:
-            for case in args.cases:
-                scene, sets, dp = CASES[case]
-                got = {}
-                for name, code in (("this tree", ROOT), (args.rev, old)):
-                    run(code, scene, sets, dp, tmp / name / case, args.threads)
-                    got[name] = FIGURES[case](tmp / name / case)
-                print(f"{case} ({scene}{f', dp {dp}' if dp else ''}):")
-                for fig, (new, scale) in got["this tree"].items():
-                    ref = got[args.rev][fig][0]
-                    diff = float(np.max(np.abs(np.asarray(new) - np.asarray(ref)))) / scale
-                    worst = max(worst, diff)
-                    shown = (lambda v: f"{v:.6g}") if np.ndim(new) == 0 else (lambda v: f"({np.size(v)} values)")
-                    print(
-                        f"  {fig:52s} {args.rev} {shown(ref):>14s}  this {shown(new):>14s}  "
-                        f"difference {diff:.2e} of {scale:g}  {'ok' if diff <= args.rtol else 'ABOVE ' + format(args.rtol, 'g')}"
-                    )
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(old)], cwd=ROOT)
+        for case in args.cases:
+            scene, sets, dp = CASES[case]
+            got = {}
+            for name, code in (("this tree", ROOT), (args.rev, old)):
+                run(code, scene, sets, dp, tmp / name / case, args.threads)
+                got[name] = FIGURES[case](tmp / name / case)
+            print(f"{case} ({scene}{f', dp {dp}' if dp else ''}):")
+            for fig, (new, scale) in got["this tree"].items():
+                ref = got[args.rev][fig][0]
+                diff = float(np.max(np.abs(np.asarray(new) - np.asarray(ref)))) / scale
+                worst = max(worst, diff)
+                shown = (lambda v: f"{v:.6g}") if np.ndim(new) == 0 else (lambda v: f"({np.size(v)} values)")
+                print(
+                    f"  {fig:52s} {args.rev} {shown(ref):>14s}  this {shown(new):>14s}  "
+                    f"difference {diff:.2e} of {scale:g}  {'ok' if diff <= args.rtol else 'ABOVE ' + format(args.rtol, 'g')}"
+                )
     print(f"largest relative difference {worst:.2e} (bound {args.rtol:g})")
     return 0 if worst <= args.rtol else 1
 

@@ -19,8 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-
-ROOT = Path(__file__).resolve().parents[1]
+from revision import ROOT, checked_out
 
 
 def run(code_dir, scene, out, args, dp):
@@ -96,46 +95,41 @@ def main():
     args = ap.parse_args()
     import yaml
 
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, checked_out(args.rev) as old:
         tmp = Path(tmp)
-        old = tmp / "old"
-        subprocess.run(["git", "worktree", "add", "-q", "--detach", str(old), args.rev], cwd=ROOT, check=True)
-        try:
-            same = 0
-            scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
-            if args.scenes:
-                unknown = set(args.scenes) - {s.stem for s in scenes}
-                if unknown:
-                    ap.error(f"no shipped scene {', '.join(sorted(unknown))}")
-                scenes = [s for s in scenes if s.stem in args.scenes]
-            new_scenes = [s.stem for s in scenes if not (old / "config" / "scenes" / s.name).exists()]
-            if new_scenes:
-                print(f"not in {args.rev} (skipped): {', '.join(new_scenes)}")
-            scenes = [s for s in scenes if s.stem not in new_scenes]
-            for scene in scenes:
-                dp0 = float(yaml.safe_load(scene.read_text(encoding="utf-8"))["dp"])
-                for dp in (args.dp_scale * dp0, dp0):  # the scene's own dp where the coarser one is refused
-                    try:
-                        for name, code in (("new", ROOT), ("old", old)):
-                            run(code, scene, tmp / name / scene.stem, args, dp)
-                        break
-                    except RuntimeError as e:
-                        error = e
-                else:
-                    print(f"{scene.stem:28s} not compared: {error}")
-                    continue
-                files = ["state.nc", "monitors.nc"]
-                if scene.stem in CHAIN:
-                    src = tmp / "new" / scene.stem / "state.nc"
+        same = 0
+        scenes = sorted((ROOT / "config" / "scenes").glob("*.yaml"))
+        if args.scenes:
+            unknown = set(args.scenes) - {s.stem for s in scenes}
+            if unknown:
+                ap.error(f"no shipped scene {', '.join(sorted(unknown))}")
+            scenes = [s for s in scenes if s.stem in args.scenes]
+        new_scenes = [s.stem for s in scenes if not (old / "config" / "scenes" / s.name).exists()]
+        if new_scenes:
+            print(f"not in {args.rev} (skipped): {', '.join(new_scenes)}")
+        scenes = [s for s in scenes if s.stem not in new_scenes]
+        for scene in scenes:
+            dp0 = float(yaml.safe_load(scene.read_text(encoding="utf-8"))["dp"])
+            for dp in (args.dp_scale * dp0, dp0):  # the scene's own dp where the coarser one is refused
+                try:
                     for name, code in (("new", ROOT), ("old", old)):
-                        chain(code, scene, src, tmp / name / f"{scene.stem}_chain", args, 0.8 * dp)
-                    files += [f"../{scene.stem}_chain/{s}/{f}" for s in ("ic", "restart") for f in files]
-                diff = [f"{f}: {d}" for f in files for d in differences(tmp / "new" / scene.stem / f, tmp / "old" / scene.stem / f)]
-                same += not diff
-                print(f"{scene.stem:28s} " + ("identical" if not diff else "DIFFERS " + "; ".join(diff)))
-            print(f"{same} of {len(scenes)} scenes bit-identical to {args.rev}")
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(old)], cwd=ROOT)
+                        run(code, scene, tmp / name / scene.stem, args, dp)
+                    break
+                except RuntimeError as e:
+                    error = e
+            else:
+                print(f"{scene.stem:28s} not compared: {error}")
+                continue
+            files = ["state.nc", "monitors.nc"]
+            if scene.stem in CHAIN:
+                src = tmp / "new" / scene.stem / "state.nc"
+                for name, code in (("new", ROOT), ("old", old)):
+                    chain(code, scene, src, tmp / name / f"{scene.stem}_chain", args, 0.8 * dp)
+                files += [f"../{scene.stem}_chain/{s}/{f}" for s in ("ic", "restart") for f in files]
+            diff = [f"{f}: {d}" for f in files for d in differences(tmp / "new" / scene.stem / f, tmp / "old" / scene.stem / f)]
+            same += not diff
+            print(f"{scene.stem:28s} " + ("identical" if not diff else "DIFFERS " + "; ".join(diff)))
+        print(f"{same} of {len(scenes)} scenes bit-identical to {args.rev}")
 
 
 if __name__ == "__main__":

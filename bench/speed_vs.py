@@ -15,12 +15,10 @@ import os
 import statistics
 import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
+from revision import ROOT, checked_out
 from throughput import BASELINE, CASES, DUALSPHYSICS
 
-ROOT = Path(__file__).resolve().parents[1]
 CHILD = r"""
 import json, sys, tempfile
 from sphcore.core.jit import set_threads
@@ -53,30 +51,25 @@ def main():
     ap.add_argument("--repeat", type=int, default=3, help="runs per tree (median reported)")
     a = ap.parse_args()
     tmax = a.tmax or (0.3 if a.case == "2d" else 0.05)
-    with tempfile.TemporaryDirectory() as tmp:
-        old = Path(tmp) / "old"
-        subprocess.run(["git", "worktree", "add", "-q", "--detach", str(old), a.rev], cwd=ROOT, check=True)
-        try:
-            trees = {f"{a.rev}": old, "this tree": ROOT}
-            for code in trees.values():  # compile both, outside the measurements
-                rate(code, a.case, 1, 0.002)
-            for threads in a.threads:
-                rates = {k: [] for k in trees}
-                for _ in range(a.repeat):  # alternate, so that the machine's drift hits both alike
-                    for k, code in trees.items():
-                        rates[k].append(rate(code, a.case, threads, tmax))
-                print(f"{a.case}, {threads} thread(s), dp 0.02, {tmax} s:")
-                for k, v in rates.items():
-                    print(f"{k:>12}: particle-steps/s {', '.join(f'{x:.3g}' for x in v)}; median {statistics.median(v):.3g}")
-                old_rate, new_rate = (statistics.median(v) for v in rates.values())
-                line = f"this tree / {a.rev} = {new_rate / old_rate:.3f}"
-                key = (a.case, 0.02, threads)
-                if key in BASELINE:
-                    base = BASELINE[key] / DUALSPHYSICS[key]
-                    line += f"; against DualSPHysics 5.4 CPU {new_rate / old_rate * base:.2f}x (the baseline's {base:.2f}x)"
-                print(line)
-        finally:
-            subprocess.run(["git", "worktree", "remove", "--force", str(old)], cwd=ROOT)
+    with checked_out(a.rev) as old:
+        trees = {f"{a.rev}": old, "this tree": ROOT}
+        for code in trees.values():  # compile both, outside the measurements
+            rate(code, a.case, 1, 0.002)
+        for threads in a.threads:
+            rates = {k: [] for k in trees}
+            for _ in range(a.repeat):  # alternate, so that the machine's drift hits both alike
+                for k, code in trees.items():
+                    rates[k].append(rate(code, a.case, threads, tmax))
+            print(f"{a.case}, {threads} thread(s), dp 0.02, {tmax} s:")
+            for k, v in rates.items():
+                print(f"{k:>12}: particle-steps/s {', '.join(f'{x:.3g}' for x in v)}; median {statistics.median(v):.3g}")
+            old_rate, new_rate = (statistics.median(v) for v in rates.values())
+            line = f"this tree / {a.rev} = {new_rate / old_rate:.3f}"
+            key = (a.case, 0.02, threads)
+            if key in BASELINE:
+                base = BASELINE[key] / DUALSPHYSICS[key]
+                line += f"; against DualSPHysics 5.4 CPU {new_rate / old_rate * base:.2f}x (the baseline's {base:.2f}x)"
+            print(line)
 
 
 if __name__ == "__main__":
