@@ -212,7 +212,7 @@ def pair_loop(
         shift_rows = shift_sums
     else:
         shift_rows = np.empty((0, 4))
-    cancels = False
+    cancels = dd.size > 0  # False without a DDT, typed as a bool (a literal False: another signature)
     if ddt is not None:
         cancels = ddt.cancels
     start_sums(n_active, ace, drho, vdt, dd, near, npen_rows, walls_seen, shift_rows, stopped)

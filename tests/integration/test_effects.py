@@ -90,3 +90,26 @@ def test_no_ghost_loop_and_no_motion_unless_asked(tmp_path, monkeypatch):
     with_mdbc = model_of("boundary.default.method=mdbc")
     assert with_mdbc.model.mdbc and with_mdbc.stepper.walls.npen is None  # no no-penetration array
     assert with_mdbc.model.term_names()["mdbc"] == "on" and with_mdbc.model.term_names()["moving_boundaries"] == "off"
+
+
+def cached_signatures(dispatcher):
+    """The signatures numba's cache holds for a jitted function of this code (the cache lives in a
+    folder per digest of sphcore's sources, core/jit.py), whichever process compiled them."""
+    return sorted({str(key[0]) for key in dispatcher._cache._cache_file._load_index()})
+
+
+def test_a_new_combination_compiles_no_new_zeroing_or_finishing_loop(tmp_path):
+    """The pair loop's zeroing and finishing loops (start_sums, finish_rates) take arrays with no
+    rows for the terms that are off, so every combination shares one compiled version of each."""
+    from sphcore.physics import forces
+
+    runs = [
+        ("dambreak_2d", []),
+        ("dambreak_2d", ["physics.viscosity.model=none", "physics.density_diffusion.model=none", "physics.shifting.model=fickian"]),
+        ("channel_cylinder_2d", ["boundary.plates.no_penetration=true"]),  # mDBC and the no-penetration sums
+    ]
+    for k, (scene, sets) in enumerate(runs):  # three combinations of terms
+        sc = load_scene(SCENES / f"{scene}.yaml", ["output.vtk=false", "time.tmax=0.002", "time.output_interval=0.001", *sets])
+        Run(sc, tmp_path / str(k)).run()
+    assert len(cached_signatures(forces.start_sums)) == 1, cached_signatures(forces.start_sums)
+    assert len(cached_signatures(forces.finish_rates)) == 1, cached_signatures(forces.finish_rates)
