@@ -22,12 +22,12 @@ from revision import ROOT, checked_out
 
 # case: (scene, the new combination's settings), at the scene's own dp
 CASES = {
-    # a new kernel: the pair loop and the gauges' Shepard sums
+    # a new kernel: the pair loop (the other passes take the kernel's form at run time)
     "dambreak-cubic": ("dambreak_2d", ["sph.kernel=cubic"]),
     # a new viscosity: the pair loop only
     "dambreak-laminar": ("dambreak_2d", ["physics.viscosity.model=laminar"]),
     # mDBC (slips 2 and 3), laminar viscosity, a new kernel with the tensile correction: the pair
-    # loop, the wall update and the Shepard sums
+    # loop (the wall update and the Shepard sums too before they took core.kernels.AnyKernel)
     "mdbc-tensile": ("channel_cylinder_2d", ["sph.kernel=cubic", "sph.tensile_correction=true"]),
 }
 # the child: the public Run API only, so that it runs any revision's code; numba's compile

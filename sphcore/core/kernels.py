@@ -1,7 +1,10 @@
 """Smoothing kernels with support 2h (DualSPHysics' definitions, docs/physics.md §1).
 
 A kernel is a namedtuple of its constants; its *type* selects the formula at compile time, so
-the pair loops contain no runtime test of which kernel is in use.
+the pair loops contain no runtime test of which kernel is in use. `AnyKernel` holds either
+kernel's constants with its form as data: the loops whose time is not in the kernel (the mDBC
+wall update, the gauges' Shepard sums) take it, so that a new kernel compiles the pair loop
+alone, not those loops as well.
 
     W(r)  kernel value                      [1/m^dim]
     F(r)  gradient factor, grad_a W_ab = F(r) r_ab, F = (dW/dr)/r < 0   [1/m^(dim+2)]
@@ -12,12 +15,15 @@ from collections import namedtuple
 
 import numpy as np
 
-from sphcore.core.jit import by_term, jit
+from sphcore.core.jit import by_term, jit, shared
 
 # W = ad (1 - q/2)^4 (2q + 1),  F = fc (1 - q/2)^3 with fc = -5 ad / h^2
 Wendland = namedtuple("Wendland", ["h", "ih", "ad", "fc"])
 # W = ad [1 - 1.5 q^2 + 0.75 q^3] (q <= 1), (ad/4)(2 - q)^3 (1 < q <= 2)
 CubicSpline = namedtuple("CubicSpline", ["h", "ih", "ad"])
+
+# either of the two, its form as data: 0 Wendland, 1 cubic spline (fc 0)
+AnyKernel = namedtuple("AnyKernel", ["form", "h", "ih", "ad", "fc"])
 
 KERNELS = ("wendland", "cubic")
 
@@ -38,6 +44,14 @@ def name_of(kernel) -> str:
     return "wendland" if isinstance(kernel, Wendland) else "cubic"
 
 
+def as_any(kernel) -> AnyKernel:
+    """The same kernel as an AnyKernel (one compiled type for both forms)."""
+    if isinstance(kernel, Wendland):
+        return AnyKernel(0, kernel.h, kernel.ih, kernel.ad, kernel.fc)
+    return AnyKernel(1, kernel.h, kernel.ih, kernel.ad, 0.0)
+
+
+@shared(inline=True)
 def w_wendland(k, r):
     """W(r) of the Wendland kernel."""
     q = r * k.ih
@@ -47,6 +61,7 @@ def w_wendland(k, r):
     return k.ad * t * t * t * t * (2.0 * q + 1.0)
 
 
+@shared(inline=True)
 def f_wendland(k, r):
     """F(r) of the Wendland kernel."""
     q = r * k.ih
@@ -56,6 +71,7 @@ def f_wendland(k, r):
     return k.fc * t * t * t
 
 
+@shared(inline=True)
 def w_cubic(k, r):
     """W(r) of the cubic spline."""
     q = r * k.ih
@@ -67,6 +83,7 @@ def w_cubic(k, r):
     return 0.25 * k.ad * t * t * t
 
 
+@shared(inline=True)
 def f_cubic(k, r):
     """F(r) of the cubic spline."""
     q = r * k.ih
@@ -78,12 +95,22 @@ def f_cubic(k, r):
     return -0.75 * k.ad * k.ih * t * t / r
 
 
-@by_term({Wendland: w_wendland, CubicSpline: w_cubic})
+def w_any(k, r):
+    """W(r) of an AnyKernel: its form picked at run time."""
+    return w_wendland(k, r) if k.form == 0 else w_cubic(k, r)
+
+
+def f_any(k, r):
+    """F(r) of an AnyKernel: its form picked at run time."""
+    return f_wendland(k, r) if k.form == 0 else f_cubic(k, r)
+
+
+@by_term({Wendland: w_wendland, CubicSpline: w_cubic, AnyKernel: w_any})
 def kernel_w(k, r):
     """Kernel value W(r) [1/m^dim] of kernel k at distance r [m]."""
 
 
-@by_term({Wendland: f_wendland, CubicSpline: f_cubic})
+@by_term({Wendland: f_wendland, CubicSpline: f_cubic, AnyKernel: f_any})
 def kernel_f(k, r):
     """Gradient factor F(r) = (dW/dr)/r [1/m^(dim+2)] of kernel k at distance r [m]."""
 

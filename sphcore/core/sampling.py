@@ -11,19 +11,23 @@ from numba import prange
 
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import pjit
-from sphcore.core.kernels import kernel_w
+from sphcore.core.kernels import as_any, kernel_w
 from sphcore.core.neighbours import image_shift, point_cell
 
 ELEVATION_THRESHOLD = {2: 0.4, 3: 0.5}
 
 
-@pjit
 def shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_fluid):
     """At each point (M, 3): kernel sum sum V_j W, and the unnormalised sums of p and v, over
-    the fluid particles (of_fluid) or the boundary particles. of_fluid has no default: every
-    caller passes a bool, so that each kernel compiles one signature (4-5 s), not two.
+    the fluid particles (of_fluid) or the boundary particles. The kernel is passed on as an
+    AnyKernel and of_fluid as a bool, so that the sums compile once (3-5 s) for every kernel.
 
     Returns (ksum (M,), psum (M,), vsum (M, 3)); divide by ksum for Shepard values."""
+    return _shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, as_any(kernel), bool(of_fluid))
+
+
+@pjit
+def _shepard_sums(points, pos, vel, p, rho, mass, kind, cells, grid, kernel, of_fluid):
     m = points.shape[0]
     ksum = np.zeros(m)
     psum = np.zeros(m)

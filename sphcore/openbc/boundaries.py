@@ -31,6 +31,7 @@ import numpy as np
 from sphcore.config.errors import SceneError
 from sphcore.config.zones import DENSITY, ENTERING, PROFILE, REFILL
 from sphcore.core.codes import ACTIVE, FLUID
+from sphcore.core.kernels import as_any
 from sphcore.core.neighbours import sort_by_cell
 from sphcore.core.sampling import elevation_columns
 from sphcore.core.state import AUX_START
@@ -200,7 +201,7 @@ class OpenBoundaries:
         impose(n, st.pos, st.vel, st.rho, st.p, st.aux["zone"], self.za, self.vz, m.eos)
         if self.vz.vextrap.any() or (self.vz.dmode == DENSITY["extrapolated"]).any():
             extrapolate(
-                n, st.pos, st.vel, st.rho, st.p, st.mass, st.kind, st.aux["zone"], self.za, self.vz, cells, m.grid, m.kernel, m.eos,
+                n, st.pos, st.vel, st.rho, st.p, st.mass, st.kind, st.aux["zone"], self.za, self.vz, cells, m.grid, as_any(m.kernel), m.eos,
                 self.first_order,
             )  # fmt: skip
         if self.absorbing:

@@ -10,7 +10,7 @@ from numba import prange
 
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
-from sphcore.core.kernels import kernel_f, kernel_w
+from sphcore.core.kernels import as_any, kernel_f, kernel_w
 from sphcore.core.neighbours import BLOCK, any_in_reach, is_periodic, offset, within
 from sphcore.physics.shifting import clamp_shift, stops
 
@@ -237,8 +237,9 @@ def _shift(term, kernel, pos, rho, mass, kind, cells, gradc, normal, cls, touch,
 
 def advanced_shift(term, kernel, state, cells, work):
     """The advanced model's shift at the current (sorted) positions into state.aux["shift"];
-    work: the per-particle arrays (gradc, normal, cls, touch) of `advanced_work`."""
-    st = state
+    work: the per-particle arrays (gradc, normal, cls, touch) of `advanced_work`. The kernel is
+    passed on as an AnyKernel: both passes compile once for every kernel."""
+    st, kernel = state, as_any(kernel)
     gradc, normal, cls, touch, nsurf = work
     _classify(term, kernel, st.pos, st.rho, st.mass, st.kind, cells, gradc, normal, cls, touch)
     _count_surface(cls, nsurf)

@@ -10,6 +10,7 @@ from sphcore.config.checks import gauge_names, gauge_units
 from sphcore.config.zones import monitor_names
 from sphcore.core import sampling as gauge_ops
 from sphcore.core.codes import ACTIVE, EXCLUDED, FLUID
+from sphcore.core.kernels import as_any
 from sphcore.run.force_gauge import force_by_fluid
 
 # the monitors every run has: (units, long name) (kinetic energy per metre in 2D), and the integer ones
@@ -65,9 +66,9 @@ def gauge_values(g, state, cells, model, walls=None) -> dict:
         f = np.empty((len(st), 3))
         tvel, off = (walls.tvel, walls.off) if walls is not None else (None, None)
         refs = [0.0] + ([float(g["reference_pressure"])] if g.get("reference_pressure") is not None else [])
-        out = []
+        out, kernel = [], as_any(m.kernel)
         for p_ref in refs:  # the run's force, then the one relative to the reference pressure
-            force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, m.kernel, m.visc, m.tensile, tvel, off, p_ref, f)
+            force_by_fluid(st.pos, st.vel, st.rho, st.p, st.mass, st.kind, body, cells, kernel, m.visc, m.tensile, tvel, off, p_ref, f)
             out.extend(f[: int(cells.start[-2])].sum(0)[:dim].tolist())
         return dict(zip(gauge_names(g, dim), out))
     if g["type"] in ("pressure", "velocity"):

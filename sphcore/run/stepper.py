@@ -17,6 +17,7 @@ import numpy as np
 
 from sphcore.core.codes import ACTIVE, holds_particle
 from sphcore.core.integrators import cfl_dt, step_maxima, symplectic_correct, symplectic_predict, verlet_step
+from sphcore.core.kernels import as_any
 from sphcore.core.neighbours import count_neighbours, sort_by_cell
 from sphcore.gpu.device import cuda_module
 from sphcore.openbc.boundaries import OpenBoundaries
@@ -187,7 +188,7 @@ class Stepper:
             st = self.state
             tvel, off = (self.walls.tvel, self.walls.off) if self.walls is not None else (st.vel, self._no_dry)
             args = (st.pos, st.vel, st.rho, st.mass, st.kind, tvel, off, self.cells, self.shift_dr, r.ace, r.drho, 1.0 / dt)
-            correct_shift(self.model.kernel, *args, self.correction)
+            correct_shift(as_any(self.model.kernel), *args, self.correction)
         if sh.hold_volume:
             hold_volume(n, self.state.kind, self.state.rho, self.state.mass, r.drho)
         return self.shift_dr, self._tick("shifting", t0)

@@ -13,6 +13,7 @@ import numpy as np
 from numba import get_num_threads
 
 from sphcore.config.scene import SceneError
+from sphcore.core.kernels import as_any
 from sphcore.walls.conditions import boundary_arrays, uses_mdbc
 from sphcore.walls.ghosts import Mdbc, mdbc_update
 from sphcore.walls.normals import check_normals, compute_normals
@@ -39,6 +40,7 @@ class MdbcWalls:
             a["normal"], a["normal_dist"] = compute_normals(scene, ref, state.kind, 2.0 * model.h)
         self.model = model
         self.constants = Mdbc(model.dp, model.c0, model.eos.rho0, model.limits.g)
+        self.kernel = as_any(model.kernel)  # one compiled update for both kernels (core/kernels.py)
         n = len(state.rho)
         self.tvel, self.off, self.ghost = np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool)
         self.npen = np.full((n, 3), np.nan) if a["nopen"].any() else None
@@ -62,7 +64,7 @@ class MdbcWalls:
             cells,
             nfluid,
             m.grid,
-            m.kernel,
+            self.kernel,
             m.eos,
             self.constants,
             m.dim,

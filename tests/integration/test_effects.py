@@ -4,6 +4,8 @@ unused integrators are not allocated, and a second process starts without recomp
 import subprocess
 import sys
 
+import numpy as np
+
 from sphcore.config.scene import load_scene
 from sphcore.physics.viscosity import Artificial, Laminar
 from sphcore.run.loop import Run
@@ -39,6 +41,8 @@ def test_integrator_arrays_only_for_the_integrator():
 
 CHILD = """
 import sys
+
+import numpy as np
 from sphcore.config.scene import load_scene
 from sphcore.run.loop import Run
 from sphcore.physics import forces
@@ -113,3 +117,22 @@ def test_a_new_combination_compiles_no_new_zeroing_or_finishing_loop(tmp_path):
         Run(sc, tmp_path / str(k)).run()
     assert len(cached_signatures(forces.start_sums)) == 1, cached_signatures(forces.start_sums)
     assert len(cached_signatures(forces.finish_rates)) == 1, cached_signatures(forces.finish_rates)
+
+
+def test_a_new_kernel_compiles_no_new_wall_update_or_shepard_sums():
+    """Outside the pair loop, the passes take the kernel as an AnyKernel (its form a run-time
+    test): the mDBC wall update and the Shepard sums are never compiled for a kernel's own type,
+    so a scene with the other kernel compiles neither again."""
+    from sphcore.core import sampling
+    from sphcore.prepare.model import fresh_state
+    from sphcore.run.stepper import make_stepper
+    from sphcore.walls import ghosts
+
+    for kernel in ("wendland", "cubic"):  # mDBC walls; a Shepard value at the cylinder
+        sc = load_scene(SCENES / "channel_cylinder_2d.yaml", ["output.vtk=false", f"sph.kernel={kernel}"])
+        s = make_stepper(sc, fresh_state(sc))
+        s.sync()  # the sort and the wall update, no pair loop
+        sampling.point_values(np.zeros((1, 3)), s.state, s.cells, s.model.grid, s.model.kernel, 0.5)
+    for f in (ghosts.mdbc_update, sampling._shepard_sums):
+        signatures = cached_signatures(f)
+        assert signatures and not [t for t in signatures if "Wendland" in t or "CubicSpline" in t], signatures

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from sphcore.core.kernels import CubicSpline, Wendland, evaluate, kernel_f, kernel_w, make_kernel
+from sphcore.core.kernels import AnyKernel, CubicSpline, Wendland, as_any, evaluate, kernel_f, kernel_w, make_kernel
 
 
 @pytest.mark.parametrize("name", ["wendland", "cubic"])
@@ -68,3 +68,19 @@ def test_a_kernel_reads_the_same_in_plain_python_as_jitted(name):
     w, f = evaluate(k, r)
     assert [kernel_w(k, float(x)) for x in r] == w.tolist()
     assert [kernel_f(k, float(x)) for x in r] == f.tolist()
+
+
+@pytest.mark.parametrize("name", ["wendland", "cubic"])
+@pytest.mark.parametrize("dim", [2, 3])
+def test_any_kernel_is_the_same_kernel(name, dim):
+    """as_any(k) picks k's formula at run time (the wall update and the gauges take it): the
+    same W and F as k, bit for bit, jitted and in plain Python, across the cubic's two pieces."""
+    k = make_kernel(name, 0.013, dim)
+    a = as_any(k)
+    assert isinstance(a, AnyKernel) and a.h == k.h
+    r = np.linspace(1e-4, 2.1 * 0.013, 57)
+    w, f = evaluate(k, r)
+    wa, fa = evaluate(a, r)
+    assert wa.tolist() == w.tolist() and fa.tolist() == f.tolist()
+    assert [kernel_w(a, float(x)) for x in r] == w.tolist()
+    assert [kernel_f(a, float(x)) for x in r] == f.tolist()
