@@ -2,9 +2,10 @@
 
 A kernel is a namedtuple of its constants; its *type* selects the formula at compile time, so
 the pair loops contain no runtime test of which kernel is in use. `AnyKernel` holds either
-kernel's constants with its form as data: the loops whose time is not in the kernel (the mDBC
-wall update, the gauges' Shepard sums) take it, so that a new kernel compiles the pair loop
-alone, not those loops as well.
+kernel's constants with its form as data: the neighbour passes other than the pair loop (the
+mDBC wall update, the shifting passes, the open boundaries' extrapolation, the force gauge, the
+Shepard sums) take it, where the test costs nothing measurable (bench/README.md), so that a new
+kernel compiles the pair loop alone, not those passes as well.
 
     W(r)  kernel value                      [1/m^dim]
     F(r)  gradient factor, grad_a W_ab = F(r) r_ab, F = (dW/dr)/r < 0   [1/m^(dim+2)]
@@ -96,7 +97,8 @@ def f_cubic(k, r):
 
 
 def w_any(k, r):
-    """W(r) of an AnyKernel: its form picked at run time."""
+    """W(r) of an AnyKernel: its form picked at run time (the four formulas are @shared, so
+    that jitted code calls them from here)."""
     return w_wendland(k, r) if k.form == 0 else w_cubic(k, r)
 
 
