@@ -80,11 +80,14 @@ def test_schafer_turek_2d1_at_d_over_dp_20(run_d_over_dp_20, figures):
         f"Re {Re:.3f}): C_D {cd:.3f} +- {sd:.3f} ({cd / 5.5795 - 1:+.1%}), C_L {cl:.4f} +- {cl_se:.4f}, delta p {dp:.4f}"
     )
     print(f"  the run's force (the background's pair sum in): C_D {coefficients(mon, st, 8.0, 14.0, 'drag')[0]:.3f}")
+    # the 6 s means move with rounding: +3.87% and +4.62% (C_D), -2.96% and -2.02% (delta p)
+    # at 41232df and at 4e19e57, whose codes differ at rounding level only (a summation order,
+    # the DDT's series; the reach over a bump, validation/channel_obstacle, parts the same way)
     fig = figures("schafer_turek")
     fig.check(
         "2d1_cd_error_dp20",
         cd / 5.5795 - 1,
-        tol=0.005,
+        tol=0.01,
         what="2D-1 (Re 20), D/dp 20: C_D by the measured flow against 5.5795",
         gate="< 0.03 (test_the_drag_is_within_3_percent)",
     )
@@ -92,7 +95,7 @@ def test_schafer_turek_2d1_at_d_over_dp_20(run_d_over_dp_20, figures):
     fig.check(
         "2d1_dp_error_dp20",
         dp / 0.11752 - 1,
-        tol=0.005,
+        tol=0.01,
         what="2D-1, D/dp 20: pressure difference across the cylinder against 0.11752 Pa",
         gate="< 0.10",
     )
@@ -110,7 +113,8 @@ def test_schafer_turek_2d1_at_d_over_dp_20(run_d_over_dp_20, figures):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="by the measured flow C_D is +3.9% at D/dp = 20 (5.795 +- 0.249, Re 19.91) against the 3% gate: what is left "
+    reason="by the measured flow C_D is +3.9% to +4.6% at D/dp = 20 (two codes that differ at rounding level; Re 19.91) "
+    "against the 3% gate: what is left "
     "after the background's share grows as the density diffusion weakens (validation/schafer_turek)",
 )
 def test_the_drag_is_within_3_percent(run_d_over_dp_20):
