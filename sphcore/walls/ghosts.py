@@ -271,7 +271,8 @@ def mdbc_update(
     and a normal, and for modes 2/3/11 its viscous velocity tvel [m/s] and `off` flag; ghost[b] says whether b
     takes its density from a ghost node (an mDBC mode and a normal). mode: (N,) int (0 = DBC);
     wall_acc: (N, 3) wall accelerations [m/s^2] or None (fixed walls); with_mode1: False in the
-    symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics); nfluid:
+    symplectic corrector, where mode 1 keeps its integrated density (as in DualSPHysics); kernel:
+    an AnyKernel (core.kernels.as_any: one compiled update for both kernels); nfluid:
     (N + 1,) fluid among the first k sorted particles (physics.forces.count_fluid); tasks: how
     many parts the blocks of particles are dealt to (the threads)."""
     start, rng, nrng = cells.start, cells.rng, cells.nrng

@@ -400,7 +400,7 @@ def periodic_ghost_wall(shift):
     """Fluid on a lattice in a periodic-x channel, density varying along x and y, and one wall
     particle whose ghost (normal tilted towards -x) falls across the x = 0 edge; everything is
     moved by `shift` along x (wrapped). Returns the wall particle's density."""
-    from sphcore.core.kernels import make_kernel
+    from sphcore.core.kernels import as_any, make_kernel
     from sphcore.core.neighbours import make_grid, sort_by_cell
     from sphcore.physics.eos import make_tait, pressure
     from sphcore.physics.forces import count_fluid
@@ -446,7 +446,7 @@ def periodic_ghost_wall(shift):
         cells,
         nfluid,
         grid,
-        make_kernel("wendland", h, 2),
+        as_any(make_kernel("wendland", h, 2)),
         eos,
         Mdbc(dp, 20.0, 1000.0, np.array([0.0, -9.81, 0.0])),
         2,

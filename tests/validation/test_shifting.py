@@ -13,6 +13,7 @@ from sphcore.analysis.errors import oscillation_period
 from sphcore.analysis.references import martin_moyce_error
 from sphcore.config.scene import SceneError, load_scene
 from sphcore.core.codes import FLUID
+from sphcore.core.kernels import as_any
 from sphcore.physics import shift_corrections, shifting, shifting_advanced
 from sphcore.physics.flows import decay_rate
 from sphcore.physics.forces import interact
@@ -126,7 +127,7 @@ def test_taylor_correction_is_the_sph_gradient_along_the_shift(tmp_path):
     ace, drho, inv_dt = np.zeros((len(st), 3)), np.zeros(len(st)), 1.0e3
     kern = r.model.kernel
     shift_corrections.correct_shift(
-        kern,
+        as_any(kern),  # as the stepper passes it
         st.pos,
         st.vel,
         st.rho,
@@ -280,7 +281,7 @@ def test_the_ale_terms_count_the_walls_share_of_the_kernel(tmp_path):
         else:
             ace, rate = np.zeros((n, 3)), np.zeros(n)
             args = (st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, np.zeros(n, bool), s.cells, du, ace, rate, 1.0)
-            shift_corrections.correct_shift(m.kernel, *args, shift_corrections.FULL_ALE)
+            shift_corrections.correct_shift(as_any(m.kernel), *args, shift_corrections.FULL_ALE)
         whole = fluid & (st.pos[:, 1] < 0.9 - 2 * m.h)  # the kernel cut by the surface only above this
         at_walls = whole & ((st.pos[:, 1] < m.h) | (st.pos[:, 0] < m.h) | (st.pos[:, 0] > 2.0 - m.h))
         scale = 1000.0 * 1e-4 / sc.dp  # rho |du| / dp [kg/m^3 per unit dt]
@@ -341,7 +342,7 @@ def test_the_fickian_shift_lowers_the_kernel_sum_which_only_its_ale_term_carries
     shifting.fickian_shift(m.shifting, 1e-4, n, st.kind, st.vel, s, dr)
     ace, drho = np.zeros((n, 3)), np.zeros(n)
     args = (st.pos, st.vel, st.rho, st.mass, st.kind, st.vel, np.zeros(n, bool), r.stepper.cells, dr, ace, drho, 1.0)
-    shift_corrections.correct_shift(m.kernel, *args, shift_corrections.FULL_ALE)
+    shift_corrections.correct_shift(as_any(m.kernel), *args, shift_corrections.FULL_ALE)
     phi0 = spread(m, st.pos, st.rho, st.mass, st.kind)[1].sum()
     phi1 = spread(m, st.pos + dr, st.rho, st.mass, st.kind)[1].sum()
     carried = (drho / st.rho)[fluid].sum()
