@@ -40,7 +40,6 @@ class MdbcWalls:
             a["normal"], a["normal_dist"] = compute_normals(scene, ref, state.kind, 2.0 * model.h)
         self.model = model
         self.constants = Mdbc(model.dp, model.c0, model.eos.rho0, model.limits.g)
-        self.kernel = as_any(model.kernel)  # one compiled update for both kernels (core/kernels.py)
         n = len(state.rho)
         self.tvel, self.off, self.ghost = np.zeros((n, 3)), np.zeros(n, bool), np.zeros(n, bool)
         self.npen = np.full((n, 3), np.nan) if a["nopen"].any() else None
@@ -64,7 +63,7 @@ class MdbcWalls:
             cells,
             nfluid,
             m.grid,
-            self.kernel,
+            as_any(m.kernel),  # one compiled update for both kernels (core/kernels.py)
             m.eos,
             self.constants,
             m.dim,

@@ -41,8 +41,6 @@ def test_integrator_arrays_only_for_the_integrator():
 
 CHILD = """
 import sys
-
-import numpy as np
 from sphcore.config.scene import load_scene
 from sphcore.run.loop import Run
 from sphcore.physics import forces

@@ -73,7 +73,7 @@ def test_a_kernel_reads_the_same_in_plain_python_as_jitted(name):
 @pytest.mark.parametrize("name", ["wendland", "cubic"])
 @pytest.mark.parametrize("dim", [2, 3])
 def test_any_kernel_is_the_same_kernel(name, dim):
-    """as_any(k) picks k's formula at run time (the wall update and the gauges take it): the
+    """as_any(k) picks k's formula at run time (the passes outside the pair loop take it): the
     same W and F as k, bit for bit, jitted and in plain Python, across the cubic's two pieces."""
     k = make_kernel(name, 0.013, dim)
     a = as_any(k)
