@@ -12,7 +12,6 @@ loop deals them, the share of an even split per thread count.
 
 import argparse
 import statistics
-import sys
 import tempfile
 import time
 
@@ -96,14 +95,12 @@ def pair_work(pos, kind, cells, s2):
     return work
 
 
-def balance(stepper, threads):
+def balance(cells, row_work, threads):
     """The share of an even split that the pair loop's passes give `threads` threads: per pass,
-    the rows' work (pair_work) dealt round-robin to min(rows, TASKS x threads) tasks as the loop
-    deals them, the tasks cut into contiguous runs per thread (numba's static schedule); the sum
-    of the even shares over the sum of the busiest thread's."""
-    c = stepper.cells
-    work = pair_work(stepper.state.pos, stepper.state.kind, c, 4.0 * stepper.model.h**2)
-    row_work = np.array([work[c.start[a] : c.start[b]].sum() for a, b in c.rows])
+    the rows' work (row_work, of pair_work) dealt round-robin to min(rows, TASKS x threads) tasks
+    as the loop deals them, the tasks cut into contiguous runs per thread (numba's static
+    schedule); the sum of the even shares over the sum of the busiest thread's."""
+    c = cells
     even = busiest = 0.0
     for k in range(len(c.passes) - 1):
         lo, hi = c.passes[k], c.passes[k + 1]
@@ -127,21 +124,29 @@ def main():
     fs = loops(stepper)
     print(f"{a.case} dam break, dp {a.dp}, at {a.time} s: {stepper.n_active()} particles; speed-up over {a.threads[0]} thread(s)")
     ups = {(name, t): [] for name in fs for t in a.threads[1:]}
+    seconds = {(name, t): [] for name in fs for t in a.threads}
     for _ in range(a.repeat):  # alternated: a slow spell of a shared machine weighs on every count
         per = {}
         for t in a.threads:
             set_threads(t)
             for name, f in fs.items():
                 per[name, t] = seconds_per_call(f, a.batch)
+                seconds[name, t].append(per[name, t])
         for name in fs:
             for t in a.threads[1:]:
                 ups[name, t].append(per[name, a.threads[0]] / per[name, t])
         print("  " + "  ".join(f"{name} {ups[name, t][-1]:.2f}" for name in fs for t in a.threads[1:]))
     for (name, t), v in ups.items():
         print(f"{name:>14}, {t} threads: median {statistics.median(v):.2f}x, range {min(v):.2f}-{max(v):.2f}")
+    for name in fs:
+        per_call = ", ".join(f"{1e6 * statistics.median(seconds[name, t]):.0f} us at {t}" for t in a.threads)
+        print(f"{name:>14}: a call takes {per_call} (medians)")
+    c = stepper.cells
+    work = pair_work(stepper.state.pos, stepper.state.kind, c, 4.0 * stepper.model.h**2)
+    row_work = np.array([work[c.start[i] : c.start[j]].sum() for i, j in c.rows])
     for t in sorted({*a.threads, 16}):
-        print(f"pair loop balance at {t:>2} threads: {balance(stepper, t):.3f} of an even split")
+        print(f"pair loop balance at {t:>2} threads: {balance(c, row_work, t):.3f} of an even split")
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()
