@@ -8,13 +8,17 @@ way, turns the runs' work into a cost that the schedule of the study's jobs does
 
 Timing from rest keeps the runs short and alike. It leaves out how the flow changes a step's
 cost later (a splash thins the neighbour lists), for every variant alike; the runs' step counts,
-which options.tsv multiplies by, carry the rest."""
+which options.tsv multiplies by, carry the rest. The caller sets numba's threads; the workflow
+times at one by default, since beside a busy process a parallel step's time depends on how the
+system shares the cores out, and more so for the small dps, whose steps are short."""
 
 import math
 import statistics
 import tempfile
 import time
 from pathlib import Path
+
+import numba
 
 from sphcore.config.scene import load_scene
 from sphcore.run.loop import Run
@@ -39,7 +43,7 @@ def round_times(runs: dict, steps: int, rounds: int) -> dict:
 
 
 def step_rows(times: dict, baseline: str, steps: int, dp: float, particles: dict, pairs: dict) -> list:
-    """Rows {variant, dp, particles, steps, rounds, step_ms (median), step_ms_min,
+    """Rows {variant, dp, particles, threads (numba's), steps, rounds, step_ms (median), step_ms_min,
     step_over_baseline (median of the per-round ratios), its spread (the rounds' lowest and
     highest ratio), pairs_per_step (the run's pair interactions per step), us_per_pair (the
     median step's microseconds per pair interaction)} from round_times' {name: [seconds]}."""
@@ -53,6 +57,7 @@ def step_rows(times: dict, baseline: str, steps: int, dp: float, particles: dict
                 "variant": n,
                 "dp": dp,
                 "particles": particles[n],
+                "threads": numba.get_num_threads(),
                 "steps": steps,
                 "rounds": len(t),
                 "step_ms": step_ms,

@@ -16,11 +16,10 @@ rule time_steps:
     log:
         "logs/time_steps/{study}.log",
     # every core, so that no other job shares the machine while it times; numba uses the
-    # simulations' own thread count
+    # timing block's thread count (1 by default)
     threads: machine_threads
     params:
         study=lambda w: STUDIES[w.study],
-        sim_threads=config["threads"],
     message:
         "one step's time of every variant of {wildcards.study}, alternated in one process [{threads} cores held]"
     script:

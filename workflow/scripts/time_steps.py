@@ -1,5 +1,5 @@
 """Snakemake adaptor: one step's time of every variant of a study at each dp of its routes,
-alternated in one process (sphcore.study.timing), with the simulations' thread count."""
+alternated in one process (sphcore.study.timing), at the timing block's thread count."""
 
 import sys
 
@@ -10,8 +10,8 @@ from sphcore.study.tables import write_tsv  # noqa: E402
 from sphcore.study.timing import time_variants  # noqa: E402
 
 sm = snakemake  # noqa: F821
-set_threads(sm.params.sim_threads)
 s = sm.params.study
+set_threads(s["timing"]["threads"])
 variants = {v["name"]: v["set"] for v in s["variants"]}
 # every dp a route runs at (the fine ones; the coarse one and the ladder's with a chain or a ladder), so that
 # chain_saving.tsv can cost each run's work at its own dp's rate

@@ -127,6 +127,7 @@ properties:
           properties:
             steps: {description: "steps per variant and round", type: integer, minimum: 1, default: 50}
             rounds: {description: "timed rounds (after one that loads or compiles the kernels)", type: integer, minimum: 1, default: 20}
+            threads: {description: "numba threads of the timing process (1: the rate of the work itself, which another process on the machine changes least; a rate at the simulations' thread count carries each dp's parallel overheads, and beside a busy process how the system shares the cores out)", type: integer, minimum: 1, default: 1}
         variants:
           description: parameter sweep - each variant is a name (used in paths) and its scene overrides
           type: array
