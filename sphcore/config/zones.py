@@ -73,17 +73,18 @@ class Zone:
             return float(np.interp(t, *self.level_series))
         return self.surface["level"] if mode in ("fixed", "calculated", "absorbing") else None
 
-    def gauge_columns(self, dp, dim, dist) -> np.ndarray:
-        """The horizontal positions (M, dim-1) [m] of a calculated surface's gauge: dist [m]
-        inside the opening, and in 3D every dp along it."""
+    def gauge_columns(self, dp, dim, near, far) -> np.ndarray:
+        """The horizontal positions (M, dim-1) [m] of a calculated surface's gauge: from near to
+        far [m] inside the opening every dp, and in 3D every dp along it."""
+        dists = near + dp * np.arange(int(np.floor((far - near) / dp + 1e-9)) + 1)
         if dim == 2:
-            return np.array([[self.plane + self.sign * dist]])
+            return (self.plane + self.sign * dists)[:, None]
         e = 1 - self.axis  # the other horizontal axis
         n = max(int(round((self.hi[e] - self.lo[e]) / dp)), 1)
-        cols = np.zeros((n, 2))
-        cols[:, self.axis] = self.plane + self.sign * dist
-        cols[:, e] = self.lo[e] + (np.arange(n) + 0.5) * (self.hi[e] - self.lo[e]) / n
-        return cols
+        cols = np.zeros((len(dists), n, 2))
+        cols[:, :, self.axis] = (self.plane + self.sign * dists)[:, None]
+        cols[:, :, e] = self.lo[e] + (np.arange(n) + 0.5) * (self.hi[e] - self.lo[e]) / n
+        return cols.reshape(-1, 2)
 
     def columns(self, dp, dim) -> tuple:
         """The number of the opening's dp lattice columns along each axis (3,): its lateral

@@ -3,8 +3,14 @@
 Point values are kernel-corrected (Shepard) sums over fluid neighbours,
     F(x) = sum_j F_j V_j W(x - x_j) / sum_j V_j W(x - x_j),   valid where sum_j V_j W >= kclimit;
 the free-surface elevation of a column is the highest height where the kernel sum of the fluid
-crosses the threshold (0.4 in 2D, 0.5 in 3D), sampled every dp/2 and interpolated linearly.
+crosses the threshold (0.4 in 2D, 0.5 in 3D), sampled every dp/2 and interpolated linearly. Over
+a flat lattice surface it reads a little high (flat_surface_bias: 0.161 dp for the Wendland kernel
+in 2D at h = 1.2247 dp, 0.197 dp relative to the column's largest sum), since the sum falls to the
+threshold above the top row's half dp.
 """
+
+from functools import cache
+from types import SimpleNamespace
 
 import numpy as np
 from numba import prange
@@ -12,7 +18,7 @@ from numba import prange
 from sphcore.core.codes import FLUID
 from sphcore.core.jit import pjit
 from sphcore.core.kernels import as_any, kernel_w
-from sphcore.core.neighbours import image_shift, point_cell
+from sphcore.core.neighbours import image_shift, make_grid, point_cell, sort_by_cell
 
 ELEVATION_THRESHOLD = {2: 0.4, 3: 0.5}
 
@@ -93,3 +99,26 @@ def elevation_columns(columns, state, cells, grid, kernel, dim, z_lo, z_hi, dz, 
         else:
             out[a] = zs[k]
     return out
+
+
+@cache
+def flat_surface_bias(dim, dp, kernel, per_column=False) -> float:
+    """How far above a flat lattice surface elevation_columns(..., per_column) reads [m]: the
+    reading over a block of particles dp [m] apart (volume dp^dim each) whose top row lies dp/2
+    under the surface, minus that surface; kernel: its constants (core.kernels, hashable)."""
+    h = kernel.h
+    n = int(np.ceil(3.0 * h / dp)) + 1
+    axes = [(np.arange(-n, n) + 0.5) * dp] * (dim - 1) + [-(np.arange(2 * n) + 0.5) * dp]
+    pos = np.zeros(((2 * n) ** dim, 3))
+    pos[:, :dim] = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
+    lo, hi = pos.min(0) - 2.0 * h, pos.max(0) + 2.0 * h
+    if dim == 2:
+        lo[2] = hi[2] = 0.0
+    grid = make_grid(lo, hi, 2.0 * h)
+    order, cells = sort_by_cell(pos, np.ones(len(pos), np.bool_), grid)
+    m = len(pos)
+    block = SimpleNamespace(pos=pos[order], vel=np.zeros((m, 3)), p=np.zeros(m), rho=np.ones(m), mass=np.full(m, dp**dim),
+                            kind=np.full(m, FLUID, np.int32))  # fmt: skip
+    return float(
+        elevation_columns(np.zeros((1, dim - 1)), block, cells, grid, kernel, dim, -dp, 2.0 * h, 0.5 * dp, per_column=per_column)[0]
+    )

@@ -5,9 +5,12 @@ counters, and what the stepper calls once per step.
     impose(state, cells, t)  after it: the zones' surface levels, then the buffer particles'
                              velocity and density at time t [s]
 
-A calculated surface level is the free-surface elevation of the fluid 2h inside the opening
-(analysis.gauges.elevation_columns: where the kernel sum falls to 0.4 in 2D, 0.5 in 3D; in 3D
-the mean over columns dp apart along the opening) plus the zone's offset, measured every step.
+A calculated surface level is the free-surface elevation of the fluid from 4h to 6h inside the
+opening (core.sampling.elevation_columns: where the kernel sum falls to 0.4 in 2D, 0.5 in 3D;
+the mean over columns dp apart, in 3D along the opening too), less what that reading gives over a
+flat lattice surface (flat_surface_bias), plus the zone's offset, measured every step. Not
+nearer: the fluid that has just left the buffer keeps the buffer's top row for about 2h, so a
+level read there stays up with a row that it added (a latch one dp high).
 An absorbing one is Flather's radiation condition for long waves, z_s = z_0 - (w - w_mean)
 sqrt(d / |g|), with w the buffer's mean velocity along n after the extrapolation, d = z_0 - the
 opening's floor and w_mean the given outflow's, -Q / (d x the opening's width), or else w's
@@ -33,12 +36,13 @@ from sphcore.config.zones import DENSITY, ENTERING, PROFILE, REFILL
 from sphcore.core.codes import ACTIVE, FLUID
 from sphcore.core.kernels import as_any
 from sphcore.core.neighbours import sort_by_cell
-from sphcore.core.sampling import elevation_columns
+from sphcore.core.sampling import elevation_columns, flat_surface_bias
 from sphcore.core.state import AUX_START
 from sphcore.openbc.buffers import ZoneArrays, ZoneValues, classify, extrapolate, impose, mean_normal_velocity
 from sphcore.physics.eos import density_of
 
 SPEED_MARGIN = 10.0  # c0 must be at least this many times the largest imposed speed
+GAUGE_FROM, GAUGE_TO = 4.0, 6.0  # a calculated level's gauge, inside the opening [h]
 
 
 class OpenBoundaries:
@@ -168,11 +172,11 @@ class OpenBoundaries:
                 self.za.level[z.index] = np.interp(t + self.t_origin, *z.level_series)
             elif mode == "calculated":
                 up, h = m.dim - 1, m.kernel.h
-                eta = elevation_columns(
-                    z.gauge_columns(m.dp, m.dim, 2.0 * h), state, cells, m.grid, m.kernel, m.dim, z.lo[up], z.hi[up] + 2.0 * h, 0.5 * m.dp
-                )
+                cols = z.gauge_columns(m.dp, m.dim, GAUGE_FROM * h, GAUGE_TO * h)
+                eta = elevation_columns(cols, state, cells, m.grid, m.kernel, m.dim, z.lo[up], z.hi[up] + 2.0 * h, 0.5 * m.dp)
                 if np.isfinite(eta).any():  # at least one dp deep: a discharge needs a wetted opening
-                    self.za.level[z.index] = max(float(np.nanmean(eta)) + z.surface["offset"], z.lo[up] + m.dp)
+                    eta_s = float(np.nanmean(eta)) - flat_surface_bias(m.dim, m.dp, m.kernel)
+                    self.za.level[z.index] = max(eta_s + z.surface["offset"], z.lo[up] + m.dp)
 
     def classify(self, state):
         st = state

@@ -6,14 +6,13 @@ bias over a flat lattice. `initial_conditions.remap` draws the new particles fro
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
 
 from sphcore.core.codes import ACTIVE, FLUID
 from sphcore.core.kernels import make_kernel, name_of
 from sphcore.core.neighbours import make_grid, sort_by_cell
-from sphcore.core.sampling import ELEVATION_THRESHOLD, elevation_columns, shepard_sums
+from sphcore.core.sampling import ELEVATION_THRESHOLD, elevation_columns, flat_surface_bias, shepard_sums
 from sphcore.io.netcdf import StateFileError, read_snapshot
 
 
@@ -168,27 +167,14 @@ def free_surface(src: Source, columns, z_lo, z_hi):
     return eta
 
 
-@cache
-def reading_bias(dim, dp, h, kernel) -> float:
-    """How far above a flat surface free_surface() reads at spacing dp [m], smoothing length h
-    [m] and kernel (its name) [m]: the reading over a lattice block whose top row lies dp/2 under
-    the surface, minus that surface (0.197 dp for the Wendland kernel in 2D at coefh 0.866)."""
-    n = int(np.ceil(3.0 * h / dp)) + 1
-    axes = [(np.arange(-n, n) + 0.5) * dp] * (dim - 1) + [-(np.arange(2 * n) + 0.5) * dp]
-    pos = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
-    m = len(pos)
-    zero = np.zeros(m)
-    flat = make_source(pos, np.zeros_like(pos), zero, zero + 1.0, zero + dp**dim, zero, dim, dp, h, kernel)
-    return float(free_surface(flat, np.zeros((1, dim - 1)), -dp, 2.0 * h)[0])
-
-
 def surface_of_points(src: Source, pts, dp, z_lo, z_hi):
     """The previous surface [m] over the columns (dp wide) of points (M, 3), per point:
-    free_surface() less its reading_bias(), so that the new fluid kept at or below it has its
-    surface (top row + dp/2) at the previous one's nearest new row."""
+    free_surface() less its reading of a flat lattice surface (core.sampling.flat_surface_bias),
+    so that the new fluid kept at or below it has its surface (top row + dp/2) at the previous
+    one's nearest new row."""
     up = src.dim - 1
     ij = np.floor(pts[:, :up] / dp).astype(np.int64)
     key = ij[:, 0] if up == 1 else ij[:, 0] * (ij[:, 1].max() - ij[:, 1].min() + 1) + (ij[:, 1] - ij[:, 1].min())
     _, first, inv = np.unique(key, return_index=True, return_inverse=True)
-    bias = reading_bias(src.dim, src.dp, src.h, name_of(src.kernel))
+    bias = flat_surface_bias(src.dim, src.dp, src.kernel, per_column=True)
     return free_surface(src, (ij[first] + 0.5) * dp, z_lo, z_hi)[inv.ravel()] - bias

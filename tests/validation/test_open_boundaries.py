@@ -394,8 +394,9 @@ def test_a_calculated_level_follows_the_fluid_and_the_buffer_follows_it():
     for _ in range(10):
         s.advance()
     level = s.open.za.level[0]
-    # a flat surface at 0.12 m: the gauge's kernel sum falls to 0.4 within a quarter dp above it
-    assert 0.12 <= level <= 0.12 + 0.25 * sc.dp, level
+    # a flat surface at 0.12 m, read less the gauge's own bias over a lattice (0.161 dp): 0.12000 m
+    # after 10 steps (0.12155 m with the bias left in)
+    assert level == pytest.approx(0.12, abs=0.02 * sc.dp)
     rows = buffer_rows(st, 0)
     assert rows.max() == pytest.approx(0.115) and len(rows) == 12  # two rows added, one per step
     # hydrostatic below the measured level, and the discharge over the 12 rows' height
@@ -404,6 +405,32 @@ def test_a_calculated_level_follows_the_fluid_and_the_buffer_follows_it():
     np.testing.assert_allclose(st.rho[on], [density_of(s.model.eos, 1000.0 * 9.81 * (level - v)) for v in y], rtol=1e-12)
     np.testing.assert_allclose(st.vel[on, 0], 0.01 / (12 * sc.dp), rtol=1e-12)
     assert s.open.monitors(st, s.t)["level_inlet"] == level
+
+
+def test_the_calculated_level_is_read_beyond_the_fluid_that_left_the_buffer():
+    """Fluid that has just crossed the opening keeps the buffer's top row for about 2h. A level
+    read there (2h inside, as it was) rose with a row that it had added and kept it: in the
+    bump's reach a buffer one dp too high for 8-12 s while the reach drained. Here a row one dp
+    above the surface over the first 2h inside must not move the level."""
+    from sphcore.core.codes import FLUID, FREE
+
+    sc = plug(POOL, **{"geometry[1].max": [0.4, 0.12]})
+    st = fresh_state(sc)
+    s = make_stepper(sc, st)
+    s.open._measure_levels(st, 0.0)
+    flat = s.open.za.level[0]
+    assert flat == pytest.approx(0.12, abs=0.02 * sc.dp)  # the reading less its lattice bias
+    top = (st.status == 0) & (st.kind == FLUID) & (st.aux["zone"] < 0) & (np.abs(st.pos[:, 1] - 0.115) < 1e-9)
+    lifted = np.nonzero(top & (st.pos[:, 0] < 2.0 * sc.h))[0]
+    slots = np.nonzero(st.status == FREE)[0][: len(lifted)]
+    assert len(lifted) == 2 and len(slots) == 2  # x = 0.005 and 0.015 m (2h = 0.0245 m)
+    for name in ("pos", "vel", "rho", "p", "mass", "kind", "mk"):
+        getattr(st, name)[slots] = getattr(st, name)[lifted]
+    st.pos[slots, 1] += sc.dp
+    st.status[slots], st.aux["zone"][slots] = 0, -1
+    s.open._measure_levels(st, 0.0)
+    # read 2h inside, as it was: 2.1 mm higher (0.1238 m against 0.1217 m, the bias left in)
+    assert s.open.za.level[0] == pytest.approx(flat, abs=1e-12)
 
 
 def test_a_rising_level_adds_rows_only_on_the_openings_lattice():
@@ -761,32 +788,40 @@ def test_subcritical_flow_over_a_bump(shared_runs, figures):
         f"(exact {crest:.4f} + gauge bias {bias:.4f}), down {mean['eta_down']:.4f}, inlet {mean['level_inlet']:.4f}, "
         f"volume drift {drift:.4f}"
     )
-    # The reach's volume wanders, and rounding decides how: runs whose codes differ at 1e-13
-    # (Fourtakas' series by Horner's rule; c0 x (1 +- 1e-13)) part from 5 s on; in some the
-    # inlet's calculated level steps up 3-4 mm within 0.2 s and the reach then drains. Over five
-    # such runs the figures below spread by Q_out/Q_in 1.0018-1.0156, crest +0.56..+2.54 mm,
-    # up / down / inlet levels by 2.0 / 1.7 / 3.8 mm and the drift -1.62..+0.33%
-    # (validation/channel_obstacle/README.md): the tolerances hold that spread
+    # Runs whose codes differ at 1e-13 (c0 x (1 +- 1e-13)) part from 5 s on. With the level read
+    # 2h inside, in some of them the inlet's buffer kept a row one dp too high for 8-12 s and the
+    # reach drained: over five runs Q_out/Q_in 1.0018-1.0156, crest +0.56..+2.54 mm, drift
+    # -1.62..+0.33%. Read 4h-6h inside with its lattice bias off, three runs give Q_out/Q_in
+    # 1.0012-1.0035, crest +2.15..+2.28 mm, up / down / inlet within 0.3 / 0.15 / 0.15 mm of each
+    # other, drift -0.62..+0.20% (validation/channel_obstacle/README.md); the tolerances hold
+    # about three times that spread
     fig = figures("channel_obstacle")
-    fig.check("outflow_over_inflow", ratio, tol=0.015, what="dp 0.01, 16..24 s: outflow over inflow", gate="within 2%")
+    fig.check("outflow_over_inflow", ratio, tol=0.005, what="dp 0.01, 16..24 s: outflow over inflow", gate="within 2%")
     fig.check(
         "crest_level_error_mm",
         1e3 * (mean["eta_bump"] - bias - crest),
-        tol=2.5,
+        tol=0.5,
         unit="mm",
         what="level over the crest (gauge bias off) against E conserved",
         gate="< 5 mm",
     )
-    for k in ("eta_up", "eta_down", "level_inlet"):
+    # the calculated level has the gauge's bias over a lattice taken off already
+    off = {"eta_up": bias, "eta_down": bias, "level_inlet": 0.0}
+    for k in off:
         fig.check(
-            f"{k}_error_mm", 1e3 * (mean[k] - bias - 0.15), tol=3.5, unit="mm", what=f"{k} (gauge bias off) against 0.15 m", gate="< 10 mm"
+            f"{k}_error_mm",
+            1e3 * (mean[k] - off[k] - 0.15),
+            tol=1.0,
+            unit="mm",
+            what=f"{k} (gauge bias off) against 0.15 m",
+            gate="< 10 mm",
         )
-    fig.check("volume_drift", drift, tol=0.015, what="fluid volume drift over 16..24 s", gate="< 0.025")
+    fig.check("volume_drift", drift, tol=0.01, what="fluid volume drift over 16..24 s", gate="< 0.015")
     assert abs(ratio - 1) < 0.02
     assert abs(mean["eta_bump"] - bias - crest) < 0.5 * dp  # the level over the crest
-    for k in ("eta_up", "eta_down", "level_inlet"):  # E conserved: the same level at both ends
-        assert abs(mean[k] - bias - 0.15) < dp, k
-    assert abs(drift) < 0.025  # neither draining nor filling (the runs above: within 1.7%)
+    for k in off:  # E conserved: the same level at both ends
+        assert abs(mean[k] - off[k] - 0.15) < dp, k
+    assert abs(drift) < 0.015  # neither draining nor filling (the runs above: within 0.62%)
     assert not any(summary.excluded.values())
 
 
