@@ -34,6 +34,10 @@ geometry:
     vertices: [[-0.15, 0.0], [0.75, 0.00000], [0.8, 0.00267], [0.85, 0.00967], [0.9, 0.01833], [0.95, 0.02533], [1, 0.02800],
                [1.05, 0.02533], [1.1, 0.01833], [1.15, 0.00967], [1.2, 0.00267], [1.25, 0.00000], [2.15, 0.0], [2.15, -0.08], [-0.15, -0.08]]
   - {type: fillbox, seed: [0.4, 0.05], min: [0.0, 0.0], max: [2.0, 0.15], velocity: [0.4, 0.0]}
+# a remap into this scene keeps the source's fluid mass to a particle: the reach's level is set by
+# its volume, and each column's surface on its nearest new row lost 2-3% of it from a coarse run
+# (the restart then filled for more than a flow-through, its seiche ringing 4% of the volume)
+initial: {remap_surface: keep_mass}
 open_boundaries:
   zones:
     - name: inlet

@@ -919,7 +919,7 @@ def test_coarse_to_fine_redraws_the_zones_and_keeps_the_series_in_phase(tmp_path
 def test_coarse_to_fine_on_the_free_surface_reach(tmp_path):
     import xarray as xr
 
-    over = ["output.vtk=false", "time.output_interval=0.1", "initial.remap_surface=keep_mass"]
+    over = ["output.vtk=false", "time.output_interval=0.1"]  # the scene remaps with keep_mass
     fine, (pos, zone, status, kind, vol_prev, vol_new), attrs = chain(tmp_path, "channel_obstacle_2d", over, 0.02, 1.0, 1.3)
     fluid = (kind == 0) & (status == 0) & (zone < 0)
     assert not ((pos[fluid, 0] < 0.0) | (pos[fluid, 0] > 2.0)).any()  # no fluid behind a plane
@@ -966,8 +966,9 @@ def test_the_chain_on_the_reach_matches_the_direct_run_after_a_flow_through(tmp_
         r = means(m, t_end - SEICHE, t_end)
     d = means(direct, 24.0 - SEICHE, 24.0)
     print("chain on the reach, restart against direct: " + ", ".join(f"{k} {r[k]:.5f} / {d[k]:.5f}" for k in r))
-    # measured: outflow 0.05909 against 0.05971 (-1.0%), levels -0.46, +0.15, +0.16 mm, volume
-    # +0.17% (with the study's remap at 23.7 s, README: -0.5%, -0.3, +0.3, +0.3 mm)
+    # measured (the scene remaps with keep_mass): outflow 0.05891 against 0.06003 (-1.9%), levels
+    # +0.61, +0.77, +0.69 mm, volume +0.5%; the restart's seiche still swings the volume by 2.7%
+    # (with each column on its nearest row, 3% of the volume lost at the remap: -2.3%, failed)
     fig = figures("coarse_to_fine")
     where = "reach over a bump, dp 0.02 -> 0.01 at 20 s, after a flow-through"
     fig.check(
