@@ -10,7 +10,8 @@ Timing from rest keeps the runs short and alike. It leaves out how the flow chan
 cost later (a splash thins the neighbour lists), for every variant alike; the runs' step counts,
 which options.tsv multiplies by, carry the rest. The caller sets numba's threads; the workflow
 times at one by default, since beside a busy process a parallel step's time depends on how the
-system shares the cores out, and more so for the small dps, whose steps are short."""
+system shares the cores out, and not alike at every dp (the tiny study's time per pair at its
+coarsest dp over its finest's: 2.01 alone, 1.73 at two threads beside a busy process)."""
 
 import math
 import statistics
