@@ -125,6 +125,13 @@ class OpenBoundaries:
                 width = math.prod(z.hi[e] - z.lo[e] for e in range(dim - 1) if e != z.axis)  # 1 in 2D
                 self.w_mean[z.index] = -z.surface["discharge"] / ((z.surface["level"] - z.lo[dim - 1]) * width)
         self.t_absorbed = math.nan  # the run time [s] of the running means' last update
+        # each calculated zone's gauge columns and the reading of a flat lattice surface [m]
+        h = model.kernel.h
+        self.gauges = {
+            z.index: (z.gauge_columns(dp, dim, GAUGE_FROM * h, GAUGE_TO * h), flat_surface_bias(dim, dp, model.kernel))
+            for z in zones
+            if z.surface["mode"] == "calculated"
+        }
         if any(z.surface["mode"] == "calculated" and (t != 0.0 or z.surface["level"] is None) for z in zones):
             self._measure_levels(state, t)
 
@@ -172,10 +179,10 @@ class OpenBoundaries:
                 self.za.level[z.index] = np.interp(t + self.t_origin, *z.level_series)
             elif mode == "calculated":
                 up, h = m.dim - 1, m.kernel.h
-                cols = z.gauge_columns(m.dp, m.dim, GAUGE_FROM * h, GAUGE_TO * h)
+                cols, bias = self.gauges[z.index]
                 eta = elevation_columns(cols, state, cells, m.grid, m.kernel, m.dim, z.lo[up], z.hi[up] + 2.0 * h, 0.5 * m.dp)
                 if np.isfinite(eta).any():  # at least one dp deep: a discharge needs a wetted opening
-                    eta_s = float(np.nanmean(eta)) - flat_surface_bias(m.dim, m.dp, m.kernel)
+                    eta_s = float(np.nanmean(eta)) - bias
                     self.za.level[z.index] = max(eta_s + z.surface["offset"], z.lo[up] + m.dp)
 
     def classify(self, state):
