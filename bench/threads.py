@@ -4,7 +4,7 @@ between thread counts: a parallel loop of arithmetic on its own 160 KB and one t
 (what the cores and the memory give), the pair loop (physics.forces.interact) and the sort
 (Stepper._sort), each batch about --batch seconds. Prints each alternation's speed-ups against
 the first thread count and their medians, then the balance of the pair loop's passes: the rows'
-work (pairs j > i with a fluid member, and a scan per particle that looks) dealt to tasks as the
+work (pairs j > i with a fluid member, and a scan per particle that looks) summed per task as the
 loop deals them, the share of an even split per thread count.
 
     python bench/threads.py [--case 2d|3d] [--dp 0.01] [--time 0.05] [--threads 1 2] [--repeat 12]
@@ -22,7 +22,8 @@ from throughput import CASES
 from sphcore.config.scene import load_scene
 from sphcore.core.jit import set_threads
 from sphcore.core.neighbours import within
-from sphcore.physics.forces import TASKS, interact
+from sphcore.core.passes import deal_rows
+from sphcore.physics.forces import interact
 from sphcore.run.loop import Run
 
 
@@ -95,19 +96,18 @@ def pair_work(pos, kind, cells, s2):
     return work
 
 
-def balance(cells, row_work, threads):
+def balance(cells, nfluid, row_work, threads):
     """The share of an even split that the pair loop's passes give `threads` threads: per pass,
-    the rows' work (row_work, of pair_work) dealt round-robin to min(rows, TASKS x threads) tasks
-    as the loop deals them, the tasks cut into contiguous runs per thread (numba's static
-    schedule); the sum of the even shares over the sum of the busiest thread's."""
+    the rows' work (row_work, of pair_work) summed per task as the loop deals them (one task per
+    thread, core.passes.deal_rows); the sum of the even shares over the sum of the busiest
+    thread's."""
     c = cells
+    order, bounds = deal_rows(c.rows, c.passes, c.start, nfluid, threads)
     even = busiest = 0.0
     for k in range(len(c.passes) - 1):
-        lo, hi = c.passes[k], c.passes[k + 1]
-        ntask = min(hi - lo, TASKS * threads)
-        tasks = np.array([row_work[lo + t : hi : ntask].sum() for t in range(ntask)])
-        even += tasks.sum() / threads
-        busiest += max(run.sum() for run in np.array_split(tasks, threads))
+        tasks = [row_work[order[bounds[k * threads + t] : bounds[k * threads + t + 1]]].sum() for t in range(threads)]
+        even += sum(tasks) / threads
+        busiest += max(tasks)
     return even / busiest
 
 
@@ -145,7 +145,7 @@ def main():
     work = pair_work(stepper.state.pos, stepper.state.kind, c, 4.0 * stepper.model.h**2)
     row_work = np.array([work[c.start[i] : c.start[j]].sum() for i, j in c.rows])
     for t in sorted({*a.threads, 16}):
-        print(f"pair loop balance at {t:>2} threads: {balance(c, row_work, t):.3f} of an even split")
+        print(f"pair loop balance at {t:>2} threads: {balance(c, stepper.nfluid, row_work, t):.3f} of an even split")
 
 
 if __name__ == "__main__":

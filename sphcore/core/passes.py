@@ -19,11 +19,22 @@ periodic axis whose cell count is not a multiple of that the last rows get colou
 so that no two rows of a colour meet across the edge. A row's colour is its y colour plus
 (y colours) x its z colour: 2 passes for a 2D tank, 6 for a 3D box (cells of one support
 along y and z).
+
+Each pass's rows are dealt to one task per thread by their work (`deal_rows`), heaviest first
+to the least loaded task, as numba's schedule is static: a row's work is rough, its fluid
+particles plus a fifth of its others (a boundary particle scans only with fluid in reach).
+Dealt in turn instead, four tasks per thread, the rows of a pass aliased with the tasks where
+the fluid fills part of a plane: the 3D box at 6.6e4 particles kept 0.76 of an even split at
+2 threads and 0.24 at 16 (bench/README.md).
 """
 
 from functools import lru_cache
 
 import numpy as np
+
+from sphcore.core.jit import jit
+
+OTHER_WORK = 0.2  # a non-fluid particle's work in a row against a fluid particle's (deal_rows)
 
 
 def _axis_colours(n: int, periodic: bool, div: int, one_sided: bool):
@@ -63,3 +74,42 @@ def row_passes(grid):
     n = tuple(int(v) for v in grid.n)
     div = tuple(int(v) for v in grid.div)
     return _row_passes(n, tuple(bool(p != 0.0) for p in grid.period), div)
+
+
+@jit
+def deal_rows(rows, passes, start, nfluid, tasks):
+    """Deal each pass's rows (row_passes) to `tasks` tasks of about equal work: the heaviest row
+    first, each to the task with the least work so far (longest processing time first: no task
+    exceeds another by more than its pass's heaviest row). A row's work: its fluid particles +
+    OTHER_WORK x its others (start: the cells' first sorted particles, nfluid (N + 1,): fluid
+    among the first k sorted particles). Returns (order (R,), bounds (P tasks + 1,)): task t of
+    pass k runs rows order[bounds[k tasks + t] : bounds[k tasks + t + 1]], in ascending order
+    (neighbouring rows after one another)."""
+    npass = passes.size - 1
+    order = np.empty(rows.shape[0], np.int64)
+    bounds = np.empty(npass * tasks + 1, np.int64)
+    task = np.empty(rows.shape[0], np.int64)
+    load = np.empty(tasks)
+    fill = np.empty(tasks, np.int64)
+    bounds[0] = passes[0]
+    for k in range(npass):
+        lo, hi = passes[k], passes[k + 1]
+        work = np.empty(hi - lo)
+        for r in range(lo, hi):
+            first, end = start[rows[r, 0]], start[rows[r, 1]]
+            fluid = nfluid[end] - nfluid[first]
+            work[r - lo] = fluid + OTHER_WORK * (end - first - fluid)
+        load[:] = 0.0
+        fill[:] = 0
+        for q in np.argsort(-work, kind="mergesort"):  # stable: the same deal for the same work
+            t = np.argmin(load)
+            task[lo + q] = t
+            load[t] += work[q]
+            fill[t] += 1
+        for t in range(tasks):
+            bounds[k * tasks + t + 1] = bounds[k * tasks + t] + fill[t]
+            fill[t] = bounds[k * tasks + t]
+        for r in range(lo, hi):  # ascending within a task
+            order[fill[task[r]]] = r
+            fill[task[r]] += 1
+    return order, bounds

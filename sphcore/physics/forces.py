@@ -48,6 +48,7 @@ from sphcore.core.codes import FLUID
 from sphcore.core.jit import jit, pjit, shared
 from sphcore.core.kernels import kernel_f
 from sphcore.core.neighbours import any_in_reach, is_periodic, offset, within
+from sphcore.core.passes import deal_rows
 from sphcore.physics.density_diffusion import ddt_pair, ddt_pairs
 from sphcore.physics.no_penetration import NO_SUMS, no_penetration, store_no_penetration
 from sphcore.physics.shifting import NO_SHIFT_SUMS, add_shift_pair, own_shift, shift_pair, store_shift_sums
@@ -64,7 +65,6 @@ Terms = namedtuple("Terms", ["kernel", "visc", "ddt", "tensile", "walls", "shift
 # is on): Fickian grad C [1/m] and div r (NaN: a wall stops the shift), or the ALE terms of
 # ace and drho per unit 1/dt
 Rates = namedtuple("Rates", ["ace", "drho", "vdt", "npen", "shift_sums"])
-TASKS = 4  # tasks per thread in a pass of the pair loop: its rows dealt out in turn, for balance
 
 
 @shared
@@ -110,8 +110,10 @@ def interact(state, cells, nfluid, terms: Terms, rates: Rates):
     st = state
     # 1/rho once per particle, not once per pair (the same bits: numpy rounds it as a division)
     irho = np.reciprocal(st.rho)
-    tasks = TASKS * get_num_threads()  # an argument: read in the loop, it would keep numba from caching it
-    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, tasks, *terms, *rates)
+    # one task per thread, its rows by work (numba's schedule is static); the thread count an
+    # argument: read in the loop, it would keep numba from caching it
+    order, bounds = deal_rows(cells.rows, cells.passes, cells.start, nfluid, get_num_threads())
+    pair_loop(st.pos, st.vel, st.rho, irho, st.p, st.mass, st.kind, cells, nfluid, order, bounds, *terms, *rates)
 
 
 @jit(inline="always")
@@ -186,10 +188,12 @@ def finish_rates(n, rho, cancels, drho, dd, near, npen, walls_seen, shift_sums, 
 
 @pjit
 def pair_loop(
-    pos, vel, rho, irho, p, mass, kind, cells, nfluid, tasks, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen, shift_sums
-):
+    pos, vel, rho, irho, p, mass, kind, cells, nfluid, order, bounds, kernel, visc, ddt, tensile, walls, shift, ace, drho, vdt, npen,
+    shift_sums,
+):  # fmt: skip
     """The loop of `interact` over plain arrays (irho = 1/rho [m^3/kg]) and the members of Terms
-    and Rates; a pass runs in at most `tasks` parallel tasks. Until finish_rates drho holds the
+    and Rates; each pass's rows run in the parallel tasks of (order, bounds) (core/passes.py
+    deal_rows). Until finish_rates drho holds the
     continuity sum without its factor rho_a, and npen the corrections' sums (their counts in
     `walls_seen`)."""
     n_active = cells.start[cells.start.size - 2]
@@ -216,13 +220,14 @@ def pair_loop(
     if ddt is not None:
         cancels = ddt.cancels
     start_sums(n_active, ace, drho, vdt, dd, near, npen_rows, walls_seen, shift_rows, stopped)
-    for k in range(cells.passes.size - 1):
-        lo, hi = cells.passes[k], cells.passes[k + 1]
-        ntask = min(hi - lo, tasks)
+    npass = cells.passes.size - 1
+    ntask = (bounds.size - 1) // npass
+    for k in range(npass):
         for t in prange(ntask):
             nb = np.empty(cells.most, np.int64)
             r2s = np.empty(cells.most)
-            for row in range(lo + t, hi, ntask):
+            for q_row in range(bounds[k * ntask + t], bounds[k * ntask + t + 1]):
+                row = order[q_row]
                 # the pairs of sorted particle i with its neighbours j > i, added to both: ace,
                 # drho (the continuity sum), vdt, dd (the DDT sum), near (a boundary neighbour
                 # outside the DDT's sum), npen and walls_seen (the no-penetration sums),

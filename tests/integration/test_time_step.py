@@ -13,6 +13,7 @@ import sphcore.run.stepper as stepper
 from sphcore.config.scene import load_scene, scene_from_dict
 from sphcore.core.codes import FLUID, OUT_RHO
 from sphcore.core.integrators import Limits, symplectic_predict
+from sphcore.core.passes import deal_rows
 from sphcore.physics.forces import Rates, pair_loop
 from sphcore.run.loop import Run
 
@@ -142,8 +143,9 @@ def test_one_and_two_threads_give_the_same_bits(tmp_path):
 
 def test_the_pair_loop_gives_the_same_bits_however_a_pass_is_dealt_out(tmp_path):
     """The rows of a pass of the pair loop write to disjoint particles (core/passes.py), so
-    dealing them out to 1, 3 or 8 tasks (the order in which a thread meets them) leaves every
-    rate bit for bit: CHILD's scene after 0.05 s (mDBC slip 2 with no-penetration)."""
+    dealing them out to 1, 3 or 8 tasks (the order in which a thread meets them, core/passes.py
+    deal_rows), or in the order of the rows, leaves every rate bit for bit: CHILD's scene after
+    0.05 s (mDBC slip 2 with no-penetration)."""
     sets = ["output.vtk=false", "time.tmax=0.05", "time.output_interval=0.05", "boundary.default.method=mdbc", "boundary.default.slip=2"]
     sc = load_scene(SCENES / "dambreak_2d.yaml", [*sets, "boundary.default.no_penetration=true"], dp=0.05)
     run = Run(sc, tmp_path / "r")
@@ -153,9 +155,12 @@ def test_the_pair_loop_gives_the_same_bits_however_a_pass_is_dealt_out(tmp_path)
     walls = s.walls.term(st)
     terms, n = run.model.pair_terms(walls, None), len(st.rho)
     out = []
-    for tasks in (1, 3, 8):
+    c = s.cells
+    deals = [deal_rows(c.rows, c.passes, c.start, s.nfluid, tasks) for tasks in (1, 3, 8)]
+    deals.append((np.arange(c.rows.shape[0]), c.passes))  # one task per pass, its rows in order
+    for order, bounds in deals:
         rates = Rates(np.zeros((n, 3)), np.zeros(n), np.zeros(n), np.full((n, 3), np.nan), None)
-        pair_loop(st.pos, st.vel, st.rho, 1.0 / st.rho, st.p, st.mass, st.kind, s.cells, s.nfluid, tasks, *terms, *rates)
+        pair_loop(st.pos, st.vel, st.rho, 1.0 / st.rho, st.p, st.mass, st.kind, c, s.nfluid, order, bounds, *terms, *rates)
         out.append(rates)
     assert np.abs(out[0].ace).max() > 0.0 and np.abs(out[0].drho).max() > 0.0
     for other in out[1:]:

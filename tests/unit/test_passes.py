@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sphcore.core.neighbours import adjacent, make_grid
-from sphcore.core.passes import row_passes
+from sphcore.core.passes import OTHER_WORK, deal_rows, row_passes
 
 
 def reach(grid, first, end):
@@ -55,3 +55,33 @@ def test_the_rows_of_a_pass_write_to_disjoint_cells(hi, periodic, div, npasses):
             assert not (r & seen), f"pass {k}: row from cell {first} writes where another row of the pass does"
             seen |= r
     assert passes.size - 1 == npasses
+
+
+@pytest.mark.parametrize("tasks", [1, 2, 3, 16])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_each_pass_is_dealt_by_work_with_every_row_once(tasks, seed):
+    """deal_rows: each pass's rows go to the tasks once each, in ascending order within a task,
+    and no task carries more than the lightest one plus the pass's heaviest row (the bound of
+    dealing the heaviest first to the least loaded). Rows dealt in turn instead miss it on this
+    grid (the 3D box's cells), where the rows of a water column hold most of the particles."""
+    grid = make_grid((0.0, 0.0, 0.0), (4.0, 3.2, 2.4), 0.4, (False, False, False), (3, 1, 1))
+    rows, passes = row_passes(grid)
+    rng = np.random.default_rng(seed)
+    nx, ny, nz = (int(v) for v in grid.n)
+    z, y, x = np.meshgrid(np.arange(nz), np.arange(ny), np.arange(nx), indexing="ij")
+    column = ((x < nx // 4) & (y < ny // 2) & (z < nz // 2)).ravel()  # cells numbered x fastest
+    per_cell = np.where(column, rng.integers(10, 30, column.size), rng.integers(0, 3, column.size))
+    start = np.concatenate([[0], np.cumsum(per_cell), [per_cell.sum()]])  # the last bin: inactive
+    fluid = rng.random(start[-1]) < 0.6
+    nfluid = np.concatenate([[0], np.cumsum(fluid)])
+    order, bounds = deal_rows(rows, passes, start, nfluid, tasks)
+    fluid_of_row = np.array([nfluid[start[e]] - nfluid[start[f]] for f, e in rows])
+    work = fluid_of_row + OTHER_WORK * (np.array([start[e] - start[f] for f, e in rows]) - fluid_of_row)
+    assert bounds.size == tasks * (passes.size - 1) + 1
+    for k in range(passes.size - 1):
+        assert bounds[k * tasks] == passes[k]
+        dealt = [order[bounds[k * tasks + t] : bounds[k * tasks + t + 1]] for t in range(tasks)]
+        assert sorted(np.concatenate(dealt).tolist()) == list(range(passes[k], passes[k + 1]))
+        assert all((np.diff(d) > 0).all() for d in dealt)
+        loads = [work[d].sum() for d in dealt]
+        assert max(loads) - min(loads) <= work[passes[k] : passes[k + 1]].max() + 1e-9
