@@ -193,9 +193,8 @@ def pair_loop(
 ):  # fmt: skip
     """The loop of `interact` over plain arrays (irho = 1/rho [m^3/kg]) and the members of Terms
     and Rates; each pass's rows run in the parallel tasks of (order, bounds) (core/passes.py
-    deal_rows). Until finish_rates drho holds the
-    continuity sum without its factor rho_a, and npen the corrections' sums (their counts in
-    `walls_seen`)."""
+    deal_rows). Until finish_rates drho holds the continuity sum without its factor rho_a, and
+    npen the corrections' sums (their counts in `walls_seen`)."""
     n_active = cells.start[cells.start.size - 2]
     h = kernel.h
     s2 = 4.0 * h * h
@@ -331,28 +330,9 @@ def pair_loop(
                             if fluid_i:
                                 vF = m_j * irho_j * F
                                 shift_acc = add_shift_pair(
-                                    shift_acc,
-                                    shift,
-                                    j,
-                                    fluid_j,
-                                    kind[j],
-                                    vF,
-                                    dx,
-                                    dy,
-                                    dz,
-                                    r2,
-                                    dui,
-                                    dvi,
-                                    dwi,
-                                    ui,
-                                    vi,
-                                    wi,
-                                    rho_i,
-                                    uj,
-                                    vj,
-                                    wj,
+                                    shift_acc, shift, j, fluid_j, kind[j], vF, dx, dy, dz, r2, dui, dvi, dwi, ui, vi, wi, rho_i, uj, vj, wj,
                                     rho_j,
-                                )
+                                )  # fmt: skip
                             if fluid_j:
                                 duj, dvj, dwj = own_shift(shift, j)
                                 vF = m_i * irho_i * F
