@@ -77,6 +77,20 @@ def row_passes(grid):
 
 
 @jit
+def _heaviest_first(work):
+    """Indices of work by decreasing work, equals in index order (an insertion sort: a pass has
+    at most a few thousand rows, and numba's argsort took 1.5-2.5 s of this module's compile)."""
+    idx = np.empty(work.size, np.int64)
+    for k in range(work.size):
+        q = k
+        while q > 0 and work[idx[q - 1]] < work[k]:
+            idx[q] = idx[q - 1]
+            q -= 1
+        idx[q] = k
+    return idx
+
+
+@jit
 def deal_rows(rows, passes, start, nfluid, tasks):
     """Deal each pass's rows (row_passes) to `tasks` tasks of about equal work: the heaviest row
     first, each to the task with the least work so far (longest processing time first: no task
@@ -101,8 +115,11 @@ def deal_rows(rows, passes, start, nfluid, tasks):
             work[r - lo] = fluid + OTHER_WORK * (end - first - fluid)
         load[:] = 0.0
         fill[:] = 0
-        for q in np.argsort(-work, kind="mergesort"):  # stable: the same deal for the same work
-            t = np.argmin(load)
+        for q in _heaviest_first(work):
+            t = 0
+            for u in range(1, tasks):  # the least loaded, the first of equals
+                if load[u] < load[t]:
+                    t = u
             task[lo + q] = t
             load[t] += work[q]
             fill[t] += 1
