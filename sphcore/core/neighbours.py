@@ -215,24 +215,27 @@ def _neighbour_ranges(start, grid):
     for r in prange(ny * nz):  # by rows of cells: no divisions per cell
         cy = r % ny
         cz = r // ny
+        # the rows of cells next to this one (z slowest, then y) and their images, found once
+        # for the row's cells, not per cell
+        near = np.empty((kmax, 3), np.int64)
+        nnear = 0
+        for oz in range(-dz, dz + 1):
+            z, iz, ok_z = _adjacent(cz, oz, nz, grid.period[2])
+            for oy in range(-dy, dy + 1):
+                y, iy, ok_y = _adjacent(cy, oy, ny, grid.period[1])
+                if ok_z and ok_y:
+                    near[nnear, 0], near[nnear, 1], near[nnear, 2] = nx * (y + ny * z), iy, iz
+                    nnear += 1
         for cx in range(nx):
             c = cx + nx * r
             k = 0
             m = 0
-            for oz in range(-dz, dz + 1):
-                z, iz, ok = _adjacent(cz, oz, nz, grid.period[2])
-                if not ok:
-                    continue
-                for oy in range(-dy, dy + 1):
-                    y, iy, ok = _adjacent(cy, oy, ny, grid.period[1])
-                    if not ok:
-                        continue
-                    row = nx * (y + ny * z)
-                    for seg in range(segs):
-                        first, end, ix, ok = _row_range(seg, start, row, cx, dv, nx, grid.period[0])
-                        if ok and end > first:  # an empty range is left out: nothing to visit
-                            k = _put(rng, image, c, k, first, end, ix, iy, iz)
-                            m += end - first
+            for q in range(nnear):
+                for seg in range(segs):
+                    first, end, ix, ok = _row_range(seg, start, near[q, 0], cx, dv, nx, grid.period[0])
+                    if ok and end > first:  # an empty range is left out: nothing to visit
+                        k = _put(rng, image, c, k, first, end, ix, near[q, 1], near[q, 2])
+                        m += end - first
             nrng[c] = k
             ncand[c] = m
     return rng, image, nrng, ncand
