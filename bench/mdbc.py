@@ -3,7 +3,10 @@ dp = 0.02, walls of ceil(2h/dp) layers, CaseDambreakVal2D physics), each boundar
 fresh process with a shared, warm numba cache. Prints particle-steps/s, wall time per step and
 its ratio to DBC (median of --repeat runs, interleaved), and the share of the ghost-node update.
 
-    python bench/mdbc.py [--tmax 0.5] [--repeat 3] [--threads 1]
+    python bench/mdbc.py [--tmax 0.5] [--repeat 3] [--threads 1] [--integrator verlet]
+
+--integrator verlet runs CaseDambreakVal2D's own integrator (bench/throughput.py's), where the
+ghost-node update runs once a step; the scene's symplectic one runs it in predictor and corrector.
 """
 
 import argparse
@@ -65,18 +68,20 @@ def main():
     ap.add_argument("--tmax", type=float, default=0.5)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--integrator", choices=["symplectic", "verlet"], default="symplectic")
     a = ap.parse_args()
+    settings = SETTINGS + [f"time.integrator={a.integrator}"]
     with tempfile.TemporaryDirectory() as cache:
         for sets in CASES.values():  # compile every variant once, outside the measurements
-            child(SETTINGS + sets, a.threads, 0.001, cache)
-        print(f"dam break dp = 0.02, {a.tmax} s simulated, {a.threads} thread(s), median of {a.repeat}")
+            child(settings + sets, a.threads, 0.001, cache)
+        print(f"dam break dp = 0.02, {a.integrator}, {a.tmax} s simulated, {a.threads} thread(s), median of {a.repeat}")
         print(f"{'walls':>20} {'particles':>9} {'steps':>6} {'p-steps/s':>10} {'ms/step':>8} {'vs DBC':>7} {'ghost %':>8}")
         # the repeats interleaved (every case, then again): a slow spell of a shared machine then
         # weighs on every case alike, not on the ratios
         measured = {name: [] for name in CASES}
         for _ in range(a.repeat):
             for name, sets in CASES.items():
-                measured[name].append(child(SETTINGS + sets, a.threads, a.tmax, cache))
+                measured[name].append(child(settings + sets, a.threads, a.tmax, cache))
         base = None
         for name, runs in measured.items():
             rate = statistics.median(r["rate"] for r in runs)
